@@ -53,6 +53,7 @@ from .robot.feedforward import MotorFeedforward, WheelPowers
 from .robot.holonomic import HolonomicCommand, HolonomicController
 from .robot.odometry import TwoDeadWheelLocalizer
 from .robot.pid import PID, PIDF
+
 # --- planning: paths, timing, moves, trajectories ---
 from .plan.constraints import (
     AngularAccel,
@@ -69,6 +70,7 @@ from .plan.moves import MotionState, SpinUp, flywheel_spinup, move_to, replan, t
 from .plan.paths import Constant, Face, GeometricPath, Linear, Spline, Tangent, make_path, reversed_tangent
 from .plan.timing import GridOptions, PathSegment, plan_path, time_path
 from .plan.trajectory import Trajectory, TrajectorySample, ValidationReport, validate
+
 # --- planning: shots and field ---
 from .field import ConvexPolygon, Field, Goal, LaunchZone, load_field
 from .plan.shot_planner import ShotPlan, ShotPlanner, ShotSequence, ShotWeights, plan_shot, plan_shot_sequence
@@ -85,6 +87,7 @@ from .plan.shots import (
     scoring_window,
     shot_feasibility,
 )
+
 # --- drive: simulation, replay, follower ---
 from .drive.follower import AimAssist, FollowLog, FollowMetrics, follow
 from .drive.interface import Drive, DriveReading
@@ -102,6 +105,7 @@ from .drive.replay import (
 from .drive.sim import LimelightReading, SimDrive, SimLimelight
 
 __all__ = sorted(
-    name for name, value in globals().items()
+    name
+    for name, value in globals().items()
     if not name.startswith("_") and not isinstance(value, _ModuleType)
 )

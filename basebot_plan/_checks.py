@@ -30,15 +30,11 @@ def finite_array(value: object, name: str, last_dim: int | None = None) -> np.nd
     except (TypeError, ValueError) as exc:
         raise ParameterError(f"{name} must be numeric, got {_describe(value)}") from exc
     if last_dim is not None and (arr.ndim == 0 or arr.shape[-1] != last_dim):
-        raise ParameterError(
-            f"{name} must have shape (..., {last_dim}), got shape {arr.shape}"
-        )
+        raise ParameterError(f"{name} must have shape (..., {last_dim}), got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
         bad = np.argwhere(~np.isfinite(arr))[0]
         index = tuple(int(i) for i in bad)
-        raise ParameterError(
-            f"{name} must be finite, got {arr[index] if arr.ndim else arr} at index {index}"
-        )
+        raise ParameterError(f"{name} must be finite, got {arr[index] if arr.ndim else arr} at index {index}")
     return arr
 
 

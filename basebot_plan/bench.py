@@ -77,8 +77,16 @@ def run_case(case: BenchCase, repeats: int = 20, budget_s: float = 5.0) -> Bench
     run, baseline = case.setup()
     times = _time(run, repeats, budget_s)
     base = statistics.median(_time(baseline, repeats, budget_s)) if baseline is not None else None
-    return BenchRow(case.name, statistics.median(times), min(times), max(times), len(times), base,
-                    case.target_s, case.baseline_name)
+    return BenchRow(
+        case.name,
+        statistics.median(times),
+        min(times),
+        max(times),
+        len(times),
+        base,
+        case.target_s,
+        case.baseline_name,
+    )
 
 
 def _fmt_time(seconds: float | None) -> str:
@@ -94,14 +102,25 @@ def _fmt_time(seconds: float | None) -> str:
 def format_table(rows: list[BenchRow]) -> str:
     """A plain-text table of the rows, with the baselines listed underneath."""
     header = ["case", "median", "min", "max", "n", "baseline", "ratio", "target", "ok"]
-    body = [[
-        r.name, _fmt_time(r.median_s), _fmt_time(r.min_s), _fmt_time(r.max_s), str(r.repeats),
-        _fmt_time(r.baseline_median_s), "-" if r.ratio is None else f"{r.ratio:.2f}",
-        _fmt_time(r.target_s), {None: "-", True: "yes", False: "NO"}[r.meets_target],
-    ] for r in rows]
+    body = [
+        [
+            r.name,
+            _fmt_time(r.median_s),
+            _fmt_time(r.min_s),
+            _fmt_time(r.max_s),
+            str(r.repeats),
+            _fmt_time(r.baseline_median_s),
+            "-" if r.ratio is None else f"{r.ratio:.2f}",
+            _fmt_time(r.target_s),
+            {None: "-", True: "yes", False: "NO"}[r.meets_target],
+        ]
+        for r in rows
+    ]
     widths = [max(len(line[i]) for line in [header, *body]) for i in range(len(header))]
-    lines = ["  ".join(cell.ljust(width) for cell, width in zip(line, widths, strict=True)).rstrip()
-             for line in [header, [("-" * w) for w in widths], *body]]
+    lines = [
+        "  ".join(cell.ljust(width) for cell, width in zip(line, widths, strict=True)).rstrip()
+        for line in [header, [("-" * w) for w in widths], *body]
+    ]
     notes = [f"  {r.name}: baseline = {r.baseline_name}" for r in rows if r.baseline_name]
     return "\n".join(lines + (["", "baselines:", *notes] if notes else []))
 
@@ -155,11 +174,15 @@ def _ruckig_turn() -> tuple[Callable[[], object], Callable[[], object]]:
     def run() -> object:
         return turn(pose, 2.5, robot=robot)
 
-    return run, _bare_ruckig({
-        "current_position": [0.3], "target_position": [2.5],
-        "max_velocity": [max_turn_rate_rad_per_s(limits, robot)],
-        "max_acceleration": [limits.max_angular_accel_rad_per_s2],
-        "max_jerk": [limits.max_angular_jerk_rad_per_s3]})
+    return run, _bare_ruckig(
+        {
+            "current_position": [0.3],
+            "target_position": [2.5],
+            "max_velocity": [max_turn_rate_rad_per_s(limits, robot)],
+            "max_acceleration": [limits.max_angular_accel_rad_per_s2],
+            "max_jerk": [limits.max_angular_jerk_rad_per_s3],
+        }
+    )
 
 
 def _ruckig_move() -> tuple[Callable[[], object], Callable[[], object]]:
@@ -173,11 +196,17 @@ def _ruckig_move() -> tuple[Callable[[], object], Callable[[], object]]:
     def run() -> object:
         return move_to(start, target, current_vel_field=vel, robot=robot)
 
-    return run, _bare_ruckig({
-        "current_position": [-12.0, -63.0, 1.57], "current_velocity": [5.0, 10.0, 0.2],
-        "target_position": [-12.0, 12.0, 2.36], "max_velocity": [20.0, 20.0, 1.0],
-        "max_acceleration": [21.0, 21.0, 3.1], "min_acceleration": [-21.0, -21.0, -3.1],
-        "max_jerk": [280.0, 280.0, 12.0]})
+    return run, _bare_ruckig(
+        {
+            "current_position": [-12.0, -63.0, 1.57],
+            "current_velocity": [5.0, 10.0, 0.2],
+            "target_position": [-12.0, 12.0, 2.36],
+            "max_velocity": [20.0, 20.0, 1.0],
+            "max_acceleration": [21.0, 21.0, 3.1],
+            "min_acceleration": [-21.0, -21.0, -3.1],
+            "max_jerk": [280.0, 280.0, 12.0],
+        }
+    )
 
 
 def _validate_5s() -> tuple[Callable[[], object], None]:
@@ -260,8 +289,15 @@ def _toppra_5_waypoints() -> tuple[Callable[[], object], Callable[[], object]]:
     from .plan.paths import make_path
     from .plan.timing import time_path, time_piece
 
-    waypoints = np.array([[-12.0, -63.0, 1.5708], [-36.0, -30.0, 2.0], [-10.0, -5.0, 2.6], [20.0, 10.0, 2.2],
-                          [-12.0, 12.0, 2.3562]])
+    waypoints = np.array(
+        [
+            [-12.0, -63.0, 1.5708],
+            [-36.0, -30.0, 2.0],
+            [-10.0, -5.0, 2.6],
+            [20.0, 10.0, 2.2],
+            [-12.0, 12.0, 2.3562],
+        ]
+    )
     path = make_path(waypoints)
     constraints = default_constraints()
     dense_grid = np.linspace(0.0, path.length_in, 2001)
@@ -276,22 +312,45 @@ def _toppra_5_waypoints() -> tuple[Callable[[], object], Callable[[], object]]:
 
 
 CASES: list[BenchCase] = [
-    BenchCase("launch speed + ticks/s, 1e6 distances", _launch_speed_1m, target_s=0.050,
-              baseline_name="the same formula in bare numpy, no checks"),
-    BenchCase("ruckig turn (moves.turn)", _ruckig_turn, target_s=0.2e-3,
-              baseline_name="a bare ruckig calculate call, 1 DOF"),
-    BenchCase("ruckig point-to-point move (moves.move_to)", _ruckig_move, target_s=0.2e-3,
-              baseline_name="a bare ruckig calculate call, 3 DOF"),
+    BenchCase(
+        "launch speed + ticks/s, 1e6 distances",
+        _launch_speed_1m,
+        target_s=0.050,
+        baseline_name="the same formula in bare numpy, no checks",
+    ),
+    BenchCase(
+        "ruckig turn (moves.turn)",
+        _ruckig_turn,
+        target_s=0.2e-3,
+        baseline_name="a bare ruckig calculate call, 1 DOF",
+    ),
+    BenchCase(
+        "ruckig point-to-point move (moves.move_to)",
+        _ruckig_move,
+        target_s=0.2e-3,
+        baseline_name="a bare ruckig calculate call, 3 DOF",
+    ),
     BenchCase("validate a 5 s trajectory (1 ms samples)", _validate_5s, target_s=0.020),
-    BenchCase("toppra timing of a 5-waypoint path (time_path, adaptive grid + slip check)",
-              _toppra_5_waypoints, target_s=0.005,
-              baseline_name="the same path on a uniform 2001-point grid (the dense reference)"),
-    BenchCase("shot pose solve, both zones, after the build (plan_shot)", _shot_solve, target_s=0.005,
-              baseline_name="the same planner with IPOPT instead of sqpmethod/qrqp"),
+    BenchCase(
+        "toppra timing of a 5-waypoint path (time_path, adaptive grid + slip check)",
+        _toppra_5_waypoints,
+        target_s=0.005,
+        baseline_name="the same path on a uniform 2001-point grid (the dense reference)",
+    ),
+    BenchCase(
+        "shot pose solve, both zones, after the build (plan_shot)",
+        _shot_solve,
+        target_s=0.005,
+        baseline_name="the same planner with IPOPT instead of sqpmethod/qrqp",
+    ),
     BenchCase("feasibility map 200 x 200", _feasibility_map_200, target_s=0.050),
     BenchCase("feasible distance interval (closed form)", _feasible_interval, target_s=0.002),
-    BenchCase("follow a 30 s routine on SimDrive at 50 Hz (>= 100x real time)", _follow_30s, target_s=0.300,
-              baseline_name="SimDrive alone: 1501 steps of wait_until + read + write(zeros)"),
+    BenchCase(
+        "follow a 30 s routine on SimDrive at 50 Hz (>= 100x real time)",
+        _follow_30s,
+        target_s=0.300,
+        baseline_name="SimDrive alone: 1501 steps of wait_until + read + write(zeros)",
+    ),
 ]
 
 

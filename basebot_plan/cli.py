@@ -23,8 +23,11 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
     rows = run_all(args.case or None, repeats=args.repeats)
     if args.json:
-        print(json.dumps([{**r.__dict__, "ratio": r.ratio, "meets_target": r.meets_target} for r in rows],
-                         indent=2))
+        print(
+            json.dumps(
+                [{**r.__dict__, "ratio": r.ratio, "meets_target": r.meets_target} for r in rows], indent=2
+            )
+        )
     else:
         print(format_table(rows))
     return 0
@@ -32,8 +35,9 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
 def _add_bench(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("bench", help="time the planner's hot operations (medians and ratios)")
-    p.add_argument("--case", action="append", metavar="TEXT",
-                   help="run only cases whose name contains TEXT (repeatable)")
+    p.add_argument(
+        "--case", action="append", metavar="TEXT", help="run only cases whose name contains TEXT (repeatable)"
+    )
     p.add_argument("--repeats", type=int, default=20, help="timed repeats per case (default 20)")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.set_defaults(handler=_cmd_bench)
@@ -69,16 +73,20 @@ def _cmd_shot(args: argparse.Namespace) -> int:
         print(json.dumps(result, indent=2))
         return 0
     r = result
-    print(f"shot at {d:g} ft to a target {r['height_ft']:g} ft above the launcher "
-          f"({r['launch_angle_deg']:g} deg launch)")
+    print(
+        f"shot at {d:g} ft to a target {r['height_ft']:g} ft above the launcher "
+        f"({r['launch_angle_deg']:g} deg launch)"
+    )
     print(f"  launch speed    {r['launch_speed_ft_s']:.3f} ft/s")
     print(f"  motor speed     {r['motor_rpm']:.1f} rpm")
     print(f"  flywheel        {r['ticks_per_s']:.1f} ticks/s (usable max {usable:g})")
     print(f"  time of flight  {r['time_of_flight_s']:.3f} s")
     print(f"  apex            {r['apex_height_ft']:.3f} ft above the launcher")
     descent = r["descent_angle_deg"]
-    print(f"  at the target   {abs(descent):.2f} deg {'below' if descent >= 0 else 'above'} horizontal"
-          f" ({'descending' if descent >= 0 else 'still rising'})")
+    print(
+        f"  at the target   {abs(descent):.2f} deg {'below' if descent >= 0 else 'above'} horizontal"
+        f" ({'descending' if descent >= 0 else 'still rising'})"
+    )
     print(f"  margin          {r['margin_ft']:.3f} ft below the launch line")
     print(f"  dv0/dd          {r['sensitivity_ft_s_per_ft']:.4f} (ft/s)/ft")
     if not r["within_flywheel_limit"]:
@@ -89,10 +97,15 @@ def _cmd_shot(args: argparse.Namespace) -> int:
 def _add_shot(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("shot", help="launch speed, motor rpm and flywheel ticks/s for a distance (§1)")
     p.add_argument("--distance-ft", type=float, required=True, help="horizontal distance to the target (ft)")
-    p.add_argument("--height-ft", type=float, default=None,
-                   help="target height above the launcher (ft; default: the robot's target_height_ft)")
-    p.add_argument("--robot", metavar="PATH", default=None,
-                   help="robot file (TOML); default: the tuned BaseBot")
+    p.add_argument(
+        "--height-ft",
+        type=float,
+        default=None,
+        help="target height above the launcher (ft; default: the robot's target_height_ft)",
+    )
+    p.add_argument(
+        "--robot", metavar="PATH", default=None, help="robot file (TOML); default: the tuned BaseBot"
+    )
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.set_defaults(handler=_cmd_shot)
 
@@ -107,18 +120,25 @@ def _cmd_feasibility(args: argparse.Namespace) -> int:
     robot = load_robot(args.robot) if args.robot else None
     fmap = feasibility_map(field, field.goal(args.alliance), robot)
     interval = feasible_distance_interval(shooter=robot.shooter if robot else None)
-    summary = {"alliance": args.alliance, "feasible_fraction": float(fmap.feasible.mean()),
-               "d_lo_ft": interval.d_lo_ft, "d_hi_ft": interval.d_hi_ft,
-               "min_speed_distance_ft": interval.min_speed_distance_ft, "output": args.output}
+    summary = {
+        "alliance": args.alliance,
+        "feasible_fraction": float(fmap.feasible.mean()),
+        "d_lo_ft": interval.d_lo_ft,
+        "d_hi_ft": interval.d_hi_ft,
+        "min_speed_distance_ft": interval.min_speed_distance_ft,
+        "output": args.output,
+    }
     if args.output:
         plot_feasibility_map(fmap, field, args.output)
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
-        print(f"{args.alliance} goal: feasible on {100 * summary['feasible_fraction']:.1f} % of the field; "
-              f"distance interval [{interval.d_lo_ft:.3f}, {interval.d_hi_ft:.3f}] ft, least sensitive at "
-              f"{interval.min_speed_distance_ft:.3f} ft"
-              + (f"; map written to {args.output}" if args.output else ""))
+        print(
+            f"{args.alliance} goal: feasible on {100 * summary['feasible_fraction']:.1f} % of the field; "
+            f"distance interval [{interval.d_lo_ft:.3f}, {interval.d_hi_ft:.3f}] ft, least sensitive at "
+            f"{interval.min_speed_distance_ft:.3f} ft"
+            + (f"; map written to {args.output}" if args.output else "")
+        )
     return 0
 
 
@@ -142,7 +162,8 @@ def _waypoint(text: str) -> tuple[float, float, float, float | None]:
         numbers = []
     if len(numbers) not in (3, 4):
         raise argparse.ArgumentTypeError(
-            f"waypoint must be x_in,y_in,heading_deg[,tangent_deg] (three or four numbers), got {text!r}")
+            f"waypoint must be x_in,y_in,heading_deg[,tangent_deg] (three or four numbers), got {text!r}"
+        )
     tangent = math.radians(numbers[3]) if len(numbers) == 4 else None
     return numbers[0], numbers[1], math.radians(numbers[2]), tangent
 
@@ -162,21 +183,42 @@ def _cmd_path(args: argparse.Namespace) -> int:
 
     field = load_field(args.field)
     robot = load_robot(args.robot) if args.robot else None
-    heading = (Face(field.goal(args.heading.removeprefix("face-")).aim_xy_in)
-               if args.heading.startswith("face-") else args.heading)
+    heading = (
+        Face(field.goal(args.heading.removeprefix("face-")).aim_xy_in)
+        if args.heading.startswith("face-")
+        else args.heading
+    )
     waypoints = np.array([w[:3] for w in args.waypoint])
     tangents = [w[3] for w in args.waypoint]
-    trajectory = plan_path(waypoints, heading=heading, robot=robot,
-                           tangents_rad=tangents if any(t is not None for t in tangents) else None)
+    trajectory = plan_path(
+        waypoints,
+        heading=heading,
+        robot=robot,
+        tangents_rad=tangents if any(t is not None for t in tangents) else None,
+    )
     report = validate(trajectory)
     if args.output:
         plot_trajectory(trajectory, field, args.output)
     if args.json:
-        print(json.dumps({
-            "duration_s": trajectory.duration, "ok": report.ok(), "output": args.output,
-            "limits": {c.name: {"worst_ratio": c.worst_ratio, "worst_value": c.worst_value, "unit": c.unit,
-                                "t_s": c.t_s} for c in report.checks},
-        }, indent=2))
+        print(
+            json.dumps(
+                {
+                    "duration_s": trajectory.duration,
+                    "ok": report.ok(),
+                    "output": args.output,
+                    "limits": {
+                        c.name: {
+                            "worst_ratio": c.worst_ratio,
+                            "worst_value": c.worst_value,
+                            "unit": c.unit,
+                            "t_s": c.t_s,
+                        }
+                        for c in report.checks
+                    },
+                },
+                indent=2,
+            )
+        )
     else:
         print(f"{len(args.waypoint)} waypoints, heading {args.heading}: {trajectory.duration:.3f} s")
         print(report)
@@ -187,13 +229,23 @@ def _cmd_path(args: argparse.Namespace) -> int:
 
 def _add_path(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("path", help="time a path through waypoints within the drive's limits and check it")
-    p.add_argument("-w", "--waypoint", type=_waypoint, action="append", required=True,
-                   metavar="X,Y,DEG[,TAN]",
-                   help="a waypoint: x_in,y_in,heading_deg and optionally the direction of travel there, "
-                        "tangent_deg (two or more, in order; write -w=-12,-63,90 when x is negative)")
-    p.add_argument("--heading", choices=_HEADING_CHOICES, default="spline",
-                   help="heading mode for every segment (default: spline through the waypoint headings; "
-                        "face-red/face-blue keep the shooter on that goal)")
+    p.add_argument(
+        "-w",
+        "--waypoint",
+        type=_waypoint,
+        action="append",
+        required=True,
+        metavar="X,Y,DEG[,TAN]",
+        help="a waypoint: x_in,y_in,heading_deg and optionally the direction of travel there, "
+        "tangent_deg (two or more, in order; write -w=-12,-63,90 when x is negative)",
+    )
+    p.add_argument(
+        "--heading",
+        choices=_HEADING_CHOICES,
+        default="spline",
+        help="heading mode for every segment (default: spline through the waypoint headings; "
+        "face-red/face-blue keep the shooter on that goal)",
+    )
     p.add_argument("-o", "--output", metavar="PNG", help="write a plot of the path and its wheel speeds")
     p.add_argument("--field", metavar="PATH", help="field file (default: the DECODE field)")
     p.add_argument("--robot", metavar="PATH", help="robot file (default: the tuned BaseBot)")
@@ -203,7 +255,10 @@ def _add_path(sub: argparse._SubParsersAction) -> None:
 
 # Each subcommand registers itself here: a function that adds its parser and sets `handler`.
 _SUBCOMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [
-    _add_shot, _add_feasibility, _add_path, _add_bench,
+    _add_shot,
+    _add_feasibility,
+    _add_path,
+    _add_bench,
 ]
 
 

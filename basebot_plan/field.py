@@ -116,8 +116,13 @@ class ConvexPolygon:
         sd = np.where(inside_depth <= 0.0, inside_depth, outside)
         return float(sd) if np.ndim(sd) == 0 else sd
 
-    def intersects_rectangles(self, center_in: np.ndarray, heading_rad: np.ndarray | float,
-                              half_length_in: float, half_width_in: float) -> np.ndarray:
+    def intersects_rectangles(
+        self,
+        center_in: np.ndarray,
+        heading_rad: np.ndarray | float,
+        half_length_in: float,
+        half_width_in: float,
+    ) -> np.ndarray:
         """True where a rectangle (robot footprint) overlaps the polygon (separating-axis test).
 
         Args:
@@ -134,7 +139,7 @@ class ConvexPolygon:
         w = np.stack([-np.sin(h), np.cos(h)], axis=-1)
         normals, offsets = self.halfplanes
         # Polygon edge normals: the rectangle's lowest point along n must not be beyond the edge.
-        support = (half_length_in * np.abs(u @ normals.T) + half_width_in * np.abs(w @ normals.T))
+        support = half_length_in * np.abs(u @ normals.T) + half_width_in * np.abs(w @ normals.T)
         overlap = np.all(c @ normals.T - support <= offsets, axis=-1)
         # Rectangle axes: the polygon's projection must meet the rectangle's.
         v = self.vertices
@@ -266,6 +271,7 @@ def _convexity_problem(v: np.ndarray) -> str:
 
 # --- loading ----------------------------------------------------------------------------------------
 
+
 class _Reader:
     """Typed access to one TOML table, raising ProblemFileError with the key path."""
 
@@ -303,8 +309,9 @@ class _Reader:
             if nonnegative and number < 0.0:
                 raise ParameterError(f"must be >= 0, got {number}")
         except ParameterError as exc:
-            raise self.fail(key, f"must be a finite{' positive' if positive else ''} number, got {value!r}"
-                            ) from exc
+            raise self.fail(
+                key, f"must be a finite{' positive' if positive else ''} number, got {value!r}"
+            ) from exc
         return number
 
     def integer(self, key: str) -> int:
@@ -328,8 +335,11 @@ class _Reader:
     def polygon(self, key: str) -> ConvexPolygon:
         value = self.get(key)
         ok = isinstance(value, list) and all(
-            isinstance(p, list) and len(p) == 2
-            and all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in p) for p in value)
+            isinstance(p, list)
+            and len(p) == 2
+            and all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in p)
+            for p in value
+        )
         if not ok:
             raise self.fail(key, f"must be a list of [x_in, y_in] pairs, got {value!r}")
         problem = _convexity_problem(np.asarray(value, dtype=float).reshape(-1, 2))
@@ -342,9 +352,14 @@ def _read_goal(goals: _Reader, alliance: str) -> Goal:
     g = goals.sub(alliance)
     tables = {"aim", "target", "lip", "opening", "tag", "footprint"}
     g.allow(tables)
-    spec = {"aim": {"x_in", "y_in"}, "target": {"height_above_launcher_ft"}, "lip": {"height_in"},
-            "opening": {"width_in", "depth_in", "height_tolerance_in"},
-            "tag": {"id", "x_in", "y_in", "z_in"}, "footprint": {"vertices_in"}}
+    spec = {
+        "aim": {"x_in", "y_in"},
+        "target": {"height_above_launcher_ft"},
+        "lip": {"height_in"},
+        "opening": {"width_in", "depth_in", "height_tolerance_in"},
+        "tag": {"id", "x_in", "y_in", "z_in"},
+        "footprint": {"vertices_in"},
+    }
     t = {name: g.sub(name) for name in sorted(tables)}
     for name, keys in spec.items():
         t[name].allow(keys | {"status"})
@@ -389,9 +404,12 @@ def field_from_mapping(data: dict[str, Any], source: str = "<mapping>") -> Field
         z.allow({"status", "vertices_in"})
         zones.append(LaunchZone(name, z.polygon("vertices_in"), z.status()))
     return Field(
-        name=top.string("name"), **walls,
+        name=top.string("name"),
+        **walls,
         goals={alliance: _read_goal(goals, alliance) for alliance in ALLIANCES},
-        launch_zones=tuple(zones), status={"bounds": bounds.status()}, source=source,
+        launch_zones=tuple(zones),
+        status={"bounds": bounds.status()},
+        source=source,
     )
 
 

@@ -20,8 +20,14 @@ from ._files import read_toml
 from .errors import ParameterError, ProblemFileError
 
 
-def _num(default: float, *, gt: float | None = None, ge: float | None = None, lt: float | None = None,
-         le: float | None = None) -> Any:
+def _num(
+    default: float,
+    *,
+    gt: float | None = None,
+    ge: float | None = None,
+    lt: float | None = None,
+    le: float | None = None,
+) -> Any:
     """A numeric dataclass field with its valid range, checked in ``__post_init__``."""
     return field(default=default, metadata={"gt": gt, "ge": ge, "lt": lt, "le": le})
 
@@ -271,9 +277,14 @@ class RobotParams:
 
 
 _SECTION_CLASSES = {
-    "shooter": ShooterParams, "vision": VisionParams, "feedforward": FeedforwardParams,
-    "gains": ControllerGains, "limits": MotionLimits, "drive": DriveModel,
-    "odometry": OdometryParams, "footprint": Footprint,
+    "shooter": ShooterParams,
+    "vision": VisionParams,
+    "feedforward": FeedforwardParams,
+    "gains": ControllerGains,
+    "limits": MotionLimits,
+    "drive": DriveModel,
+    "odometry": OdometryParams,
+    "footprint": Footprint,
 }
 
 

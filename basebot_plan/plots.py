@@ -52,14 +52,29 @@ def plot_feasibility_map(fmap: FeasibilityMap, field: Field, path: str | Path | 
     fig = Figure(figsize=(7.0, 6.0))
     ax = fig.subplots()
     extent = (field.x_min_in, field.x_max_in, field.y_min_in, field.y_max_in)
-    ax.imshow(np.where(fmap.feasible, np.nan, 1.0), origin="lower", extent=extent, cmap="Greys",
-              vmin=0.0, vmax=3.0, interpolation="nearest")
-    image = ax.imshow(np.where(fmap.feasible, fmap.ticks_per_s, np.nan), origin="lower", extent=extent,
-                      cmap="viridis", interpolation="nearest")
+    ax.imshow(
+        np.where(fmap.feasible, np.nan, 1.0),
+        origin="lower",
+        extent=extent,
+        cmap="Greys",
+        vmin=0.0,
+        vmax=3.0,
+        interpolation="nearest",
+    )
+    image = ax.imshow(
+        np.where(fmap.feasible, fmap.ticks_per_s, np.nan),
+        origin="lower",
+        extent=extent,
+        cmap="viridis",
+        interpolation="nearest",
+    )
     fig.colorbar(image, ax=ax, label="flywheel ticks/s")
     _draw_field(ax, field, highlight=fmap.goal, label_zones=True)
-    ax.set_title(f"Feasible shots at the {fmap.goal.alliance} goal\n({fmap.zone_rule} rule, "
-                 f"margin {fmap.margin_req_ft:g} ft; grey = infeasible)", fontsize=10)
+    ax.set_title(
+        f"Feasible shots at the {fmap.goal.alliance} goal\n({fmap.zone_rule} rule, "
+        f"margin {fmap.margin_req_ft:g} ft; grey = infeasible)",
+        fontsize=10,
+    )
     if path is not None:
         save_figure_atomic(fig, path)
     return fig
@@ -68,15 +83,28 @@ def plot_feasibility_map(fmap: FeasibilityMap, field: Field, path: str | Path | 
 def _draw_field(ax, field: Field, *, highlight: Goal | None = None, label_zones: bool = False) -> None:
     """Walls, launch zones and goals (bases and aim points) on ``ax``, in the field frame."""
     for zone in field.launch_zones:
-        ax.add_patch(Polygon(zone.polygon.vertices, closed=True, fill=False, edgecolor="black",
-                             linestyle="--", linewidth=1.2))
+        ax.add_patch(
+            Polygon(
+                zone.polygon.vertices,
+                closed=True,
+                fill=False,
+                edgecolor="black",
+                linestyle="--",
+                linewidth=1.2,
+            )
+        )
         if label_zones:
             ax.annotate(f"{zone.name} zone", zone.polygon.centroid_in, ha="center", fontsize=8)
     for goal in field.goals.values():
         colour = "tab:red" if goal.alliance == "red" else "tab:blue"
         ax.add_patch(Polygon(goal.footprint.vertices, closed=True, color=colour, alpha=0.6))
-        ax.plot(*goal.aim, marker="x", color=colour, markersize=9,
-                markeredgewidth=2.5 if goal is highlight else 1.0)
+        ax.plot(
+            *goal.aim,
+            marker="x",
+            color=colour,
+            markersize=9,
+            markeredgewidth=2.5 if goal is highlight else 1.0,
+        )
     ax.set_xlim(field.x_min_in, field.x_max_in)
     ax.set_ylim(field.y_min_in, field.y_max_in)
     ax.set_aspect("equal")
@@ -84,8 +112,14 @@ def _draw_field(ax, field: Field, *, highlight: Goal | None = None, label_zones:
     ax.set_ylabel("y (in, red wall to blue wall)")
 
 
-def plot_trajectory(trajectory: Trajectory, field: Field, path: str | Path | None = None, *,
-                    limits: MotionLimits | None = None, arrow_every_s: float = 0.25) -> Figure:
+def plot_trajectory(
+    trajectory: Trajectory,
+    field: Field,
+    path: str | Path | None = None,
+    *,
+    limits: MotionLimits | None = None,
+    arrow_every_s: float = 0.25,
+) -> Figure:
     """A trajectory on the field (heading arrows every ``arrow_every_s``) and its four wheel speeds.
 
     The right panel shows FL, BL, BR, FR wheel speeds (in/s) against time with the +-limit lines of
@@ -99,10 +133,20 @@ def plot_trajectory(trajectory: Trajectory, field: Field, path: str | Path | Non
     _draw_field(ax_field, field)
     ax_field.plot(state.pose_field[:, 0], state.pose_field[:, 1], color="tab:green")
     marks = trajectory.sample(np.arange(0.0, trajectory.duration + 1e-9, arrow_every_s)).pose_field
-    ax_field.quiver(marks[:, 0], marks[:, 1], np.cos(marks[:, 2]), np.sin(marks[:, 2]), angles="xy",
-                    scale_units="xy", scale=0.1, width=0.005, color="tab:green")
-    ax_field.set_title(f"path ({trajectory.duration:.2f} s; arrows: heading every {arrow_every_s:g} s)",
-                       fontsize=10)
+    ax_field.quiver(
+        marks[:, 0],
+        marks[:, 1],
+        np.cos(marks[:, 2]),
+        np.sin(marks[:, 2]),
+        angles="xy",
+        scale_units="xy",
+        scale=0.1,
+        width=0.005,
+        color="tab:green",
+    )
+    ax_field.set_title(
+        f"path ({trajectory.duration:.2f} s; arrows: heading every {arrow_every_s:g} s)", fontsize=10
+    )
     for i, name in enumerate(("FL", "BL", "BR", "FR")):
         ax_wheels.plot(t, state.wheel_speeds[:, i], label=name)
     v_max = limits.max_wheel_speed_in_per_s

@@ -59,8 +59,9 @@ def count_arrays(schema: object) -> int:
 def encode_value(schema: object, value: object, sort_fields: bool = True) -> bytes:
     """A message value's bytes under ``schema`` (struct fields in the same order as :func:`encode_schema`)."""
     if isinstance(schema, dict):
-        return b"".join(encode_value(schema[name], value[name], sort_fields)
-                        for name in _field_names(schema, sort_fields))
+        return b"".join(
+            encode_value(schema[name], value[name], sort_fields) for name in _field_names(schema, sort_fields)
+        )
     if isinstance(schema, tuple) and schema[0] == "enum":
         return struct.pack(">i", schema[1].index(value))
     if isinstance(schema, tuple) and schema[0] == "array":
@@ -94,8 +95,9 @@ class RRLogWriter:
         """Write one message, defining the channel first if it is new."""
         if channel not in self._channels:
             self.define(channel, schema)
-        self._out += (struct.pack(">ii", 1, self._channels[channel])
-                      + encode_value(schema, value, self._sort_fields))
+        self._out += struct.pack(">ii", 1, self._channels[channel]) + encode_value(
+            schema, value, self._sort_fields
+        )
 
     def bytes(self) -> bytes:
         return bytes(self._out)
@@ -109,12 +111,22 @@ class RRLogWriter:
 POSITION_VELOCITY = {"position": "int", "velocity": "int"}
 POSITION_VELOCITY_RAW = {"position": "int", "velocity": "int", "rawPosition": "int", "rawVelocity": "int"}
 TWO_DEAD_WHEEL_INPUTS = {
-    "timestamp": "long", "par": POSITION_VELOCITY, "perp": POSITION_VELOCITY, "yaw": "double",
-    "pitch": "double", "roll": "double", "xRotationRate": "double", "yRotationRate": "double",
+    "timestamp": "long",
+    "par": POSITION_VELOCITY,
+    "perp": POSITION_VELOCITY,
+    "yaw": "double",
+    "pitch": "double",
+    "roll": "double",
+    "xRotationRate": "double",
+    "yRotationRate": "double",
     "zRotationRate": "double",
 }
 MECANUM_COMMAND = {
-    "timestamp": "long", "voltage": "double", "leftFrontPower": "double", "leftBackPower": "double",
-    "rightBackPower": "double", "rightFrontPower": "double",
+    "timestamp": "long",
+    "voltage": "double",
+    "leftFrontPower": "double",
+    "leftBackPower": "double",
+    "rightBackPower": "double",
+    "rightFrontPower": "double",
 }
 POSE = {"timestamp": "long", "x": "double", "y": "double", "heading": "double"}

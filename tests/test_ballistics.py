@@ -109,14 +109,23 @@ def test_min_speed_distance_value():
 
 def _fly(v0, theta, g, d):
     """Integrate x'' = 0, y'' = -g from the origin until x = d; return (t, y, vx, vy) there."""
+
     def rhs(_t, s):
         return [s[2], s[3], 0.0, -g]
 
     def reach(_t, s):
         return s[0] - d
+
     reach.terminal = True
-    sol = solve_ivp(rhs, (0.0, 100.0), [0.0, 0.0, v0 * math.cos(theta), v0 * math.sin(theta)],
-                    method="DOP853", rtol=1e-12, atol=1e-12, events=reach)
+    sol = solve_ivp(
+        rhs,
+        (0.0, 100.0),
+        [0.0, 0.0, v0 * math.cos(theta), v0 * math.sin(theta)],
+        method="DOP853",
+        rtol=1e-12,
+        atol=1e-12,
+        events=reach,
+    )
     _, y, vx, vy = sol.y_events[0][0]
     return sol.t_events[0][0], y, vx, vy
 
@@ -132,9 +141,15 @@ def test_numerical_flight_passes_through_target(d, y):
 
 def test_apex_against_dense_flight():
     v0 = launch_speed_ft_s(10.0)
-    sol = solve_ivp(lambda _t, s: [s[2], s[3], 0.0, -G], (0.0, 2.0),
-                    [0.0, 0.0, v0 * math.cos(THETA), v0 * math.sin(THETA)],
-                    method="DOP853", rtol=1e-12, atol=1e-12, dense_output=True)
+    sol = solve_ivp(
+        lambda _t, s: [s[2], s[3], 0.0, -G],
+        (0.0, 2.0),
+        [0.0, 0.0, v0 * math.cos(THETA), v0 * math.sin(THETA)],
+        method="DOP853",
+        rtol=1e-12,
+        atol=1e-12,
+        dense_output=True,
+    )
     y_dense = sol.sol(np.linspace(0.0, 2.0, 200001))[1]
     assert apex_height_ft(10.0) == pytest.approx(float(np.max(y_dense)), rel=1e-8)
 
@@ -194,8 +209,9 @@ def test_launch_solution_masks_only_infeasible(d):
     np.testing.assert_array_equal(sol.feasible, d * math.tan(THETA) > Y)
     np.testing.assert_allclose(sol.margin_ft, d * math.tan(THETA) - Y, rtol=1e-12)
     assert np.all(np.isnan(sol.speed_ft_s[~sol.feasible]))
-    np.testing.assert_allclose(sol.speed_ft_s[sol.feasible], [hand_v0(x) for x in d[sol.feasible]],
-                               rtol=1e-12)
+    np.testing.assert_allclose(
+        sol.speed_ft_s[sol.feasible], [hand_v0(x) for x in d[sol.feasible]], rtol=1e-12
+    )
 
 
 def test_infeasible_error_says_by_how_much_and_where():
@@ -219,9 +235,19 @@ def test_infeasible_error_says_by_how_much_and_where():
 
 
 @pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf, 0.0, -3.0, np.array([8.0, math.nan])])
-@pytest.mark.parametrize("fn", [launch_speed_ft_s, ticks_per_s_for_distance, validity_margin_ft,
-                                launch_solution, time_of_flight_s, apex_height_ft, descent_angle_rad,
-                                launch_speed_sensitivity])
+@pytest.mark.parametrize(
+    "fn",
+    [
+        launch_speed_ft_s,
+        ticks_per_s_for_distance,
+        validity_margin_ft,
+        launch_solution,
+        time_of_flight_s,
+        apex_height_ft,
+        descent_angle_rad,
+        launch_speed_sensitivity,
+    ],
+)
 def test_bad_distance_names_distance(fn, bad):
     with pytest.raises(ParameterError, match="distance_ft"):
         fn(bad)
@@ -249,14 +275,17 @@ def test_bad_launch_speed(fn, bad):
         fn(bad)
 
 
-@pytest.mark.parametrize(("robot", "tower", "name"), [
-    (np.zeros(3), np.zeros(2), "robot_xy_in"),
-    (np.zeros((4, 2)), np.zeros((4, 3)), "tower_xy_in"),
-    (np.zeros((4, 2)), np.ones((3, 2)), "tower_xy_in"),
-    (np.array([0.0, math.nan]), np.zeros(2), "robot_xy_in"),
-    (np.zeros(2), np.array([math.inf, 0.0]), "tower_xy_in"),
-    (np.ones(2), np.ones(2), "robot_xy_in"),
-])
+@pytest.mark.parametrize(
+    ("robot", "tower", "name"),
+    [
+        (np.zeros(3), np.zeros(2), "robot_xy_in"),
+        (np.zeros((4, 2)), np.zeros((4, 3)), "tower_xy_in"),
+        (np.zeros((4, 2)), np.ones((3, 2)), "tower_xy_in"),
+        (np.array([0.0, math.nan]), np.zeros(2), "robot_xy_in"),
+        (np.zeros(2), np.array([math.inf, 0.0]), "tower_xy_in"),
+        (np.ones(2), np.ones(2), "robot_xy_in"),
+    ],
+)
 def test_bad_positions(robot, tower, name):
     with pytest.raises(ParameterError, match=name):
         ticks_per_s_from_positions(robot, tower)

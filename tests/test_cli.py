@@ -54,12 +54,15 @@ def test_shot_above_flywheel_limit_warns(capsys):
     assert "WARNING" in capsys.readouterr().out
 
 
-@pytest.mark.parametrize(("argv", "words"), [
-    (["--distance-ft", "3"], ["not below", "distance_ft=3"]),
-    (["--distance-ft", "8", "--height-ft", "9"], ["not below", "height_ft=9"]),
-    (["--distance-ft", "-2"], ["distance_ft"]),
-    (["--distance-ft", "nan"], ["distance_ft"]),
-])
+@pytest.mark.parametrize(
+    ("argv", "words"),
+    [
+        (["--distance-ft", "3"], ["not below", "distance_ft=3"]),
+        (["--distance-ft", "8", "--height-ft", "9"], ["not below", "height_ft=9"]),
+        (["--distance-ft", "-2"], ["distance_ft"]),
+        (["--distance-ft", "nan"], ["distance_ft"]),
+    ],
+)
 def test_shot_errors_are_one_line_exit_1(capsys, argv, words):
     assert main(["shot", *argv]) == 1
     captured = capsys.readouterr()
@@ -71,12 +74,20 @@ def test_shot_errors_are_one_line_exit_1(capsys, argv, words):
 
 
 def test_shot_via_subprocess():
-    ok = subprocess.run([sys.executable, "-m", "basebot_plan", "shot", "--distance-ft", "6", "--json"],
-                        capture_output=True, text=True, check=False)
+    ok = subprocess.run(
+        [sys.executable, "-m", "basebot_plan", "shot", "--distance-ft", "6", "--json"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert ok.returncode == 0, ok.stderr
     assert json.loads(ok.stdout)["ticks_per_s"] == pytest.approx(hand(6.0)[2], rel=1e-12)
-    bad = subprocess.run([sys.executable, "-m", "basebot_plan", "shot", "--distance-ft", "2"],
-                         capture_output=True, text=True, check=False)
+    bad = subprocess.run(
+        [sys.executable, "-m", "basebot_plan", "shot", "--distance-ft", "2"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert bad.returncode == 1
     assert bad.stderr.startswith("basebot-plan: error: ") and "not below" in bad.stderr
 
@@ -129,7 +140,8 @@ def test_path_command_takes_a_tangent_per_waypoint(capsys):
 
     assert main(["path", "-w=-48,-48,0", "-w", "0,-30,30,60", "-w", "40,10,60", "--json"]) == 0
     result = json.loads(capsys.readouterr().out)
-    expected = plan_path(np.array([[-48.0, -48.0, 0.0], [0.0, -30.0, math.radians(30)],
-                                   [40.0, 10.0, math.radians(60)]]),
-                         tangents_rad=[None, math.radians(60.0), None])
+    expected = plan_path(
+        np.array([[-48.0, -48.0, 0.0], [0.0, -30.0, math.radians(30)], [40.0, 10.0, math.radians(60)]]),
+        tangents_rad=[None, math.radians(60.0), None],
+    )
     assert result["duration_s"] == pytest.approx(expected.duration, rel=1e-12)

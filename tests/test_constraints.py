@@ -125,8 +125,13 @@ def test_defaults_come_from_motion_limits_and_bad_values_are_rejected():
 def test_tangential_row_on_a_path_not_parameterised_by_arc_length():
     # p(s) = (s^2 / 2, 0) at s = 2: |p_dot| = s s_dot, so d|p_dot|/dt = s_dot^2 + s s_ddot = x + 2 u
     from basebot_plan.plan.paths import PathJet
-    jet = PathJet(s=np.array([2.0]), q=np.array([[2.0, 0.0, 0.0]]), dq=np.array([[2.0, 0.0, 0.0]]),
-                  ddq=np.array([[1.0, 0.0, 0.0]]))
+
+    jet = PathJet(
+        s=np.array([2.0]),
+        q=np.array([[2.0, 0.0, 0.0]]),
+        dq=np.array([[2.0, 0.0, 0.0]]),
+        ddq=np.array([[1.0, 0.0, 0.0]]),
+    )
     rows = TangentialAccel(-30.0, 50.0).rows(jet)
     assert rows.a[0, 0] == pytest.approx(2.0) and rows.b[0, 0] == pytest.approx(1.0)
 
@@ -140,6 +145,6 @@ def test_speed_ratios_are_linear_in_speed():
     assert worst_ratio([wheel], jet, np.zeros(1), np.array([x_wheel / 4]))[0] == pytest.approx(0.5)
     heading_rate = PATH.jet(s).dq[0, 2]
     assert abs(heading_rate) > 1e-3
-    x_omega = (math.pi / heading_rate) ** 2       # |heading' s_dot| = pi
+    x_omega = (math.pi / heading_rate) ** 2  # |heading' s_dot| = pi
     assert worst_ratio([angular], jet, np.zeros(1), np.array([x_omega]))[0] == pytest.approx(1.0)
     assert worst_ratio([angular], jet, np.zeros(1), np.array([x_omega / 4]))[0] == pytest.approx(0.5)

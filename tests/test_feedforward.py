@@ -11,8 +11,8 @@ from basebot_plan.params import DriveModel, FeedforwardParams
 # The reference's tuned numbers, typed from §4.2.1 and §4.6, and eq. 29-30 worked here.
 KS = 0.7277143118850069
 IN_PER_TICK = 0.002958762251124946
-KV_IN = 0.0005548815688021238 / IN_PER_TICK   # k'_V, about 0.18754 V per in/s
-KA_IN = 0.000055 / IN_PER_TICK                 # k'_A, about 0.018589 V per in/s^2
+KV_IN = 0.0005548815688021238 / IN_PER_TICK  # k'_V, about 0.18754 V per in/s
+KA_IN = 0.000055 / IN_PER_TICK  # k'_A, about 0.018589 V per in/s^2
 
 
 @pytest.fixture
@@ -29,12 +29,16 @@ def test_tuned_gains_in_inch_units(ff):
 
 
 def test_from_params_follows_the_robot():
-    robot = RobotParams(feedforward=FeedforwardParams(ks_volts=1.0, kv_volts_per_tick_per_s=0.002,
-                                                      ka_volts_per_tick_per_s2=0.0004),
-                        drive=DriveModel(in_per_tick=0.004))
+    robot = RobotParams(
+        feedforward=FeedforwardParams(
+            ks_volts=1.0, kv_volts_per_tick_per_s=0.002, ka_volts_per_tick_per_s2=0.0004
+        ),
+        drive=DriveModel(in_per_tick=0.004),
+    )
     ff = MotorFeedforward.from_params(robot)
     assert (ff.ks_volts, ff.kv_volts_per_in_per_s, ff.ka_volts_per_in_per_s2) == pytest.approx(
-        (1.0, 0.002 / 0.004, 0.0004 / 0.004))
+        (1.0, 0.002 / 0.004, 0.0004 / 0.004)
+    )
 
 
 def test_volts_worked_by_hand(ff):
@@ -52,8 +56,8 @@ def test_sign_of_zero_is_zero(ff):
 
 
 def test_volts_vectorised_and_broadcast(ff):
-    v = np.array([[-10.0], [0.0]])          # (2, 1)
-    a = np.array([0.0, 5.0, -5.0])          # (3,)
+    v = np.array([[-10.0], [0.0]])  # (2, 1)
+    a = np.array([0.0, 5.0, -5.0])  # (3,)
     got = ff.volts(v, a)
     assert got.shape == (2, 3)
     expected = np.array([[-KS - 10 * KV_IN + ai * KA_IN for ai in a], [ai * KA_IN for ai in a]])
@@ -63,10 +67,11 @@ def test_volts_vectorised_and_broadcast(ff):
 def test_powers_divide_by_battery_and_report_clipping(ff):
     vel = np.array([10.0, -10.0, 0.0, 50.0])
     acc = np.array([0.0, 0.0, 0.0, 0.0])
-    v50 = KS + KV_IN * 50.0                  # about 10.10 V
+    v50 = KS + KV_IN * 50.0  # about 10.10 V
     at12 = ff.powers(vel, acc, 12.0)
-    np.testing.assert_allclose(at12.unclipped, np.array([KS + 10 * KV_IN, -KS - 10 * KV_IN, 0.0, v50]) / 12.0,
-                               rtol=1e-14)
+    np.testing.assert_allclose(
+        at12.unclipped, np.array([KS + 10 * KV_IN, -KS - 10 * KV_IN, 0.0, v50]) / 12.0, rtol=1e-14
+    )
     np.testing.assert_array_equal(at12.powers, at12.unclipped)
     assert not at12.any_clipped
     # at 9 V the fast wheel needs 10.10 / 9 = 1.12 > 1: clipped to 1 and reported
@@ -99,8 +104,9 @@ def test_powers_vectorised_with_one_voltage_per_sample(ff):
     battery = np.array([12.0, 11.0, 13.0])
     out = ff.powers(vel, acc, battery)
     assert out.powers.shape == out.unclipped.shape == out.clipped.shape == (3, 4)
-    np.testing.assert_allclose(out.unclipped[1], (KS + 20 * KV_IN) * np.array([1, -1, 1, -1]) / 11.0,
-                               rtol=1e-14)
+    np.testing.assert_allclose(
+        out.unclipped[1], (KS + 20 * KV_IN) * np.array([1, -1, 1, -1]) / 11.0, rtol=1e-14
+    )
     np.testing.assert_array_equal(out.unclipped[2], np.zeros(4))
 
 
@@ -110,12 +116,15 @@ def test_bad_battery_volts(ff, battery):
         ff.powers(np.zeros(4), np.zeros(4), battery)
 
 
-@pytest.mark.parametrize("vel, acc, name", [
-    (np.zeros(3), np.zeros(4), "wheel_vel_in_per_s"),
-    (np.zeros(4), np.zeros((2, 3)), "wheel_accel_in_per_s2"),
-    (np.array([0.0, math.nan, 0.0, 0.0]), np.zeros(4), "wheel_vel_in_per_s"),
-    (np.zeros(4), np.array([0.0, 0.0, math.inf, 0.0]), "wheel_accel_in_per_s2"),
-])
+@pytest.mark.parametrize(
+    "vel, acc, name",
+    [
+        (np.zeros(3), np.zeros(4), "wheel_vel_in_per_s"),
+        (np.zeros(4), np.zeros((2, 3)), "wheel_accel_in_per_s2"),
+        (np.array([0.0, math.nan, 0.0, 0.0]), np.zeros(4), "wheel_vel_in_per_s"),
+        (np.zeros(4), np.array([0.0, 0.0, math.inf, 0.0]), "wheel_accel_in_per_s2"),
+    ],
+)
 def test_bad_wheel_arrays(ff, vel, acc, name):
     with pytest.raises(ParameterError, match=name):
         ff.powers(vel, acc, 12.0)
@@ -128,10 +137,15 @@ def test_bad_volts_inputs(ff):
         ff.volts(0.0, [1.0, math.inf])
 
 
-@pytest.mark.parametrize("args, name", [
-    ((-0.1, 0.2, 0.02), "ks_volts"), ((0.7, 0.0, 0.02), "kv_volts_per_in_per_s"),
-    ((0.7, math.nan, 0.02), "kv_volts_per_in_per_s"), ((0.7, 0.2, -0.02), "ka_volts_per_in_per_s2"),
-])
+@pytest.mark.parametrize(
+    "args, name",
+    [
+        ((-0.1, 0.2, 0.02), "ks_volts"),
+        ((0.7, 0.0, 0.02), "kv_volts_per_in_per_s"),
+        ((0.7, math.nan, 0.02), "kv_volts_per_in_per_s"),
+        ((0.7, 0.2, -0.02), "ka_volts_per_in_per_s2"),
+    ],
+)
 def test_bad_gains(args, name):
     with pytest.raises(ParameterError, match=name):
         MotorFeedforward(*args)

@@ -24,8 +24,8 @@ def test_default_field_has_the_reference_values():
     assert red.status["aim"] == "estimated" and red.status["tag"] == "confirmed"
     assert red.status["lip"] == "corroborated" and red.status["opening"] == "estimated"
     near, far = field.zone("near"), field.zone("far")
-    assert near.polygon.area_in2 == pytest.approx(0.5 * 144 * 72)   # base 144 (x = -72), height 72
-    assert far.polygon.area_in2 == pytest.approx(0.5 * 48 * 24)     # base 48 (x = 72), height 24
+    assert near.polygon.area_in2 == pytest.approx(0.5 * 144 * 72)  # base 144 (x = -72), height 72
+    assert far.polygon.area_in2 == pytest.approx(0.5 * 48 * 24)  # base 48 (x = 72), height 24
     # Blue's footprint is red's mirrored in y.
     mirrored = {(x, -y) for x, y in red.footprint.vertices_in}
     assert set(blue.footprint.vertices_in) == mirrored
@@ -69,22 +69,34 @@ def _data():
     return tomllib.loads(DEFAULT_FIELD_PATH.read_text())
 
 
-@pytest.mark.parametrize(("edit", "key_path"), [
-    (lambda d: d["bounds"].update(x_max_inch=3.0), "bounds.x_max_inch"),
-    (lambda d: d["goals"]["red"]["lip"].update(height_in="tall"), "goals.red.lip.height_in"),
-    (lambda d: d["goals"]["blue"]["tag"].update(id=20.5), "goals.blue.tag.id"),
-    (lambda d: d["goals"]["red"]["aim"].pop("x_in"), "goals.red.aim.x_in"),
-    (lambda d: d["goals"]["red"]["aim"].update(status="guessed"), "goals.red.aim.status"),
-    (lambda d: d["launch_zones"]["near"].update(vertices_in=[[0, 0], [-72, -72], [-72, 72]]),
-     "launch_zones.near.vertices_in"),                                       # clockwise
-    (lambda d: d["launch_zones"]["far"].update(vertices_in=[[48, 0], [72, -24], [60, 0], [72, 24]]),
-     "launch_zones.far.vertices_in"),                                        # not convex
-    (lambda d: d["launch_zones"]["far"].update(vertices_in=[[0, 0], [1, 1], [2, 2]]),
-     "launch_zones.far.vertices_in"),                                        # collinear
-    (lambda d: d["launch_zones"]["far"].update(vertices_in=[[0, 0], [1, 1]]), "launch_zones.far.vertices_in"),
-    (lambda d: d["bounds"].update(x_max_in=-80.0), "bounds.x_max_in"),
-    (lambda d: d.update(goal={}), "goal"),
-])
+@pytest.mark.parametrize(
+    ("edit", "key_path"),
+    [
+        (lambda d: d["bounds"].update(x_max_inch=3.0), "bounds.x_max_inch"),
+        (lambda d: d["goals"]["red"]["lip"].update(height_in="tall"), "goals.red.lip.height_in"),
+        (lambda d: d["goals"]["blue"]["tag"].update(id=20.5), "goals.blue.tag.id"),
+        (lambda d: d["goals"]["red"]["aim"].pop("x_in"), "goals.red.aim.x_in"),
+        (lambda d: d["goals"]["red"]["aim"].update(status="guessed"), "goals.red.aim.status"),
+        (
+            lambda d: d["launch_zones"]["near"].update(vertices_in=[[0, 0], [-72, -72], [-72, 72]]),
+            "launch_zones.near.vertices_in",
+        ),  # clockwise
+        (
+            lambda d: d["launch_zones"]["far"].update(vertices_in=[[48, 0], [72, -24], [60, 0], [72, 24]]),
+            "launch_zones.far.vertices_in",
+        ),  # not convex
+        (
+            lambda d: d["launch_zones"]["far"].update(vertices_in=[[0, 0], [1, 1], [2, 2]]),
+            "launch_zones.far.vertices_in",
+        ),  # collinear
+        (
+            lambda d: d["launch_zones"]["far"].update(vertices_in=[[0, 0], [1, 1]]),
+            "launch_zones.far.vertices_in",
+        ),
+        (lambda d: d["bounds"].update(x_max_in=-80.0), "bounds.x_max_in"),
+        (lambda d: d.update(goal={}), "goal"),
+    ],
+)
 def test_bad_field_content_names_the_key(edit, key_path):
     data = _data()
     edit(data)

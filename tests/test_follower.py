@@ -73,11 +73,21 @@ def test_nominal_tracking_within_half_an_inch(name, request):
 
 def test_robust_to_ten_percent_mismatch_noise_and_drift(face_goal):
     ff = FeedforwardParams()
-    true_robot = RobotParams(feedforward=FeedforwardParams(
-        ks_volts=ff.ks_volts, kv_volts_per_tick_per_s=1.1 * ff.kv_volts_per_tick_per_s,
-        ka_volts_per_tick_per_s2=1.1 * ff.ka_volts_per_tick_per_s2))
-    sim = SimDrive(true_robot, initial_pose_field=face_goal.start_pose_field, encoder_noise_ticks=2.0,
-                   imu_noise_rad=2e-4, imu_drift_rad_per_s=2e-3, seed=11)
+    true_robot = RobotParams(
+        feedforward=FeedforwardParams(
+            ks_volts=ff.ks_volts,
+            kv_volts_per_tick_per_s=1.1 * ff.kv_volts_per_tick_per_s,
+            ka_volts_per_tick_per_s2=1.1 * ff.ka_volts_per_tick_per_s2,
+        )
+    )
+    sim = SimDrive(
+        true_robot,
+        initial_pose_field=face_goal.start_pose_field,
+        encoder_noise_ticks=2.0,
+        imu_noise_rad=2e-4,
+        imu_drift_rad_per_s=2e-3,
+        seed=11,
+    )
     log = follow(face_goal, sim)
     assert log.metrics.max_position_error_in < 2.0
     assert log.settled
@@ -126,7 +136,7 @@ def test_powers_from_loop_k_are_written_at_loop_k_plus_delay(line_48, delay):
     assert len(writes) == len(log.time_s)
     if delay:
         assert np.all(writes[0] == 0.0)
-    assert writes[delay:] == pytest.approx(log.powers[:len(log.powers) - delay], abs=1e-12)
+    assert writes[delay:] == pytest.approx(log.powers[: len(log.powers) - delay], abs=1e-12)
     assert np.any(log.powers != 0.0)
 
 
@@ -142,8 +152,12 @@ def test_aim_assist_turns_toward_the_goal():
     assert plain.tx_deg is None
     assert camera.observe(plain.true_pose_field[-1]).tx_deg == pytest.approx(10.0, abs=0.1)
     # outside the shooting window the assist does nothing
-    later = follow(hold, SimDrive(initial_pose_field=pose), aim=AimAssist(camera, windows_s=((5.0, 6.0),)),
-                   timeout_after_end_s=0.0)
+    later = follow(
+        hold,
+        SimDrive(initial_pose_field=pose),
+        aim=AimAssist(camera, windows_s=((5.0, 6.0),)),
+        timeout_after_end_s=0.0,
+    )
     assert np.all(np.isnan(later.tx_deg))
     assert camera.observe(later.true_pose_field[-1]).tx_deg == pytest.approx(10.0, abs=0.1)
 
@@ -178,20 +192,24 @@ class FixedLocalizer:
         return self.pose
 
 
-@pytest.mark.parametrize("offset, vel, settles", [
-    ((0.3, 0.0, math.radians(0.5)), (0.5, 0.0, 0.0), True),   # inside 0.5 in, 1 deg, 1 in/s
-    ((2.0, 0.0, 0.0), (0.0, 0.0, 0.0), False),                 # 2 in away
-    ((0.0, 0.0, math.radians(3.0)), (0.0, 0.0, 0.0), False),   # 3 deg off
-    ((0.0, 0.0, 0.0), (5.0, 0.0, 0.0), False),                 # on the pose but still moving at 5 in/s
-])
+@pytest.mark.parametrize(
+    "offset, vel, settles",
+    [
+        ((0.3, 0.0, math.radians(0.5)), (0.5, 0.0, 0.0), True),  # inside 0.5 in, 1 deg, 1 in/s
+        ((2.0, 0.0, 0.0), (0.0, 0.0, 0.0), False),  # 2 in away
+        ((0.0, 0.0, math.radians(3.0)), (0.0, 0.0, 0.0), False),  # 3 deg off
+        ((0.0, 0.0, 0.0), (5.0, 0.0, 0.0), False),  # on the pose but still moving at 5 in/s
+    ],
+)
 def test_settle_needs_position_heading_and_speed(offset, vel, settles):
     end = np.array([10.0, -5.0, 0.4])
     hold = Trajectory.hold(end, 0.1)
-    log = follow(hold, StillDrive(), localizer=FixedLocalizer(end + np.array(offset), vel),
-                 timeout_after_end_s=0.2)
+    log = follow(
+        hold, StillDrive(), localizer=FixedLocalizer(end + np.array(offset), vel), timeout_after_end_s=0.2
+    )
     assert log.settled is settles
     if settles:
-        assert log.metrics.settle_time_s == pytest.approx(0.1)   # the first loop at the end, 5 / 50 Hz
+        assert log.metrics.settle_time_s == pytest.approx(0.1)  # the first loop at the end, 5 / 50 Hz
     else:
         assert log.metrics.settle_time_s is None
 

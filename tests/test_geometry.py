@@ -49,17 +49,22 @@ def test_rotate_by_hand():
 
 def test_compose_by_hand():
     # robot at (1, 2) facing +y; a point 3 in ahead of it is at field (1, 5)
-    np.testing.assert_allclose(compose(np.array([[1.0, 2.0, math.pi / 2]]), np.array([[3.0, 0.0, 0.0]])),
-                               [[1.0, 5.0, math.pi / 2]], atol=1e-12)
+    np.testing.assert_allclose(
+        compose(np.array([[1.0, 2.0, math.pi / 2]]), np.array([[3.0, 0.0, 0.0]])),
+        [[1.0, 5.0, math.pi / 2]],
+        atol=1e-12,
+    )
     # headings add and wrap: 3 + 1 = 4 rad -> 4 - 2 pi
     assert compose(np.array([[0.0, 0.0, 3.0]]), np.array([[0.0, 0.0, 1.0]]))[0, 2] == pytest.approx(
-        4 - 2 * math.pi)
+        4 - 2 * math.pi
+    )
 
 
 def test_inverse_by_hand():
     # (2, 0, pi/2)^-1: the origin seen from a robot at (2, 0) facing +y is 2 in to its right
-    np.testing.assert_allclose(inverse(np.array([[2.0, 0.0, math.pi / 2]])), [[0.0, 2.0, -math.pi / 2]],
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        inverse(np.array([[2.0, 0.0, math.pi / 2]])), [[0.0, 2.0, -math.pi / 2]], atol=1e-12
+    )
 
 
 @given(pose)
@@ -99,8 +104,9 @@ def test_log_of_exp_is_identity(t):
 def test_exp_quarter_circle_by_hand():
     # drive forward along a quarter circle of radius r, turning left: end at (r, r) facing +y
     r = 10.0
-    np.testing.assert_allclose(exp(np.array([r * math.pi / 2, 0.0, math.pi / 2])), [r, r, math.pi / 2],
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        exp(np.array([r * math.pi / 2, 0.0, math.pi / 2])), [r, r, math.pi / 2], atol=1e-12
+    )
 
 
 @pytest.mark.parametrize("theta", [0.0, 1e-9, 5e-7, 2e-6, 1e-3, 0.7, -2.5])

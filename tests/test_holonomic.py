@@ -108,8 +108,9 @@ def test_velocity_error_with_velocity_gains():
     out = HolonomicController(gains).command(pose, [10.0, 0.0, 1.0], pose, [8.0, 1.0, 0.5])
     # e_vel = (10 - 8, 0 - 1, 1 - 0.5); command = v_ff + K_vel e_vel (no pose error)
     np.testing.assert_allclose(out.vel_error_robot, [2.0, -1.0, 0.5], atol=1e-12)
-    np.testing.assert_allclose(out.vel_robot, [10.0 + 0.5 * 2.0, 0.0 - 0.25 * 1.0, 1.0 + 0.1 * 0.5],
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        out.vel_robot, [10.0 + 0.5 * 2.0, 0.0 - 0.25 * 1.0, 1.0 + 0.1 * 0.5], atol=1e-12
+    )
 
 
 def test_velocity_error_uses_the_rotated_feedforward():
@@ -144,16 +145,23 @@ def test_vectorised_matches_single_calls_and_broadcasts():
     one = ctrl.command(target, vel, actual[0])
     assert one.vel_robot.shape == (n, 3)
     np.testing.assert_allclose(one.vel_robot[3], ctrl.command(target[3], vel[3], actual[0]).vel_robot)
-    assert ctrl.command(target.reshape(5, 5, 3), vel.reshape(5, 5, 3), actual.reshape(5, 5, 3)
-                        ).vel_robot.shape == (5, 5, 3)
+    assert ctrl.command(
+        target.reshape(5, 5, 3), vel.reshape(5, 5, 3), actual.reshape(5, 5, 3)
+    ).vel_robot.shape == (5, 5, 3)
 
 
-@pytest.mark.parametrize("which", ["target_pose_field", "target_vel_field", "actual_pose_field",
-                                   "actual_vel_robot"])
+@pytest.mark.parametrize(
+    "which", ["target_pose_field", "target_vel_field", "actual_pose_field", "actual_vel_robot"]
+)
 @pytest.mark.parametrize("bad", [[0.0, math.nan, 0.0], [0.0, 0.0, math.inf], [0.0, 0.0]])
 def test_bad_inputs_name_the_argument(which, bad):
-    args = {"target_pose_field": ZERO, "target_vel_field": ZERO, "actual_pose_field": ZERO,
-            "actual_vel_robot": ZERO, which: bad}
+    args = {
+        "target_pose_field": ZERO,
+        "target_vel_field": ZERO,
+        "actual_pose_field": ZERO,
+        "actual_vel_robot": ZERO,
+        which: bad,
+    }
     with pytest.raises(ParameterError, match=which):
         HolonomicController().command(**args)
 

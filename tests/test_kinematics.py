@@ -13,8 +13,8 @@ from basebot_plan import DriveModel, MecanumKinematics, ParameterError
 IN_PER_TICK = 0.002958762251124946
 LATERAL_IN_PER_TICK = 0.00237698919596079
 TRACK_WIDTH_TICKS = 3651.249759136032
-W_TUNED = IN_PER_TICK * TRACK_WIDTH_TICKS          # about 10.803 in
-M_TUNED = IN_PER_TICK / LATERAL_IN_PER_TICK        # about 1.2448
+W_TUNED = IN_PER_TICK * TRACK_WIDTH_TICKS  # about 10.803 in
+M_TUNED = IN_PER_TICK / LATERAL_IN_PER_TICK  # about 1.2448
 
 
 def test_tuned_w_and_m():
@@ -37,19 +37,25 @@ def test_eq38_by_hand_with_m_1():
 def test_eq38_by_hand_with_tuned_w_and_m():
     kin = MecanumKinematics.from_drive()
     vx, vy, om = 20.0, -8.0, 1.5
-    expected = [vx - M_TUNED * vy - W_TUNED * om, vx + M_TUNED * vy - W_TUNED * om,
-                vx - M_TUNED * vy + W_TUNED * om, vx + M_TUNED * vy + W_TUNED * om]
+    expected = [
+        vx - M_TUNED * vy - W_TUNED * om,
+        vx + M_TUNED * vy - W_TUNED * om,
+        vx - M_TUNED * vy + W_TUNED * om,
+        vx + M_TUNED * vy + W_TUNED * om,
+    ]
     np.testing.assert_allclose(kin.inverse(np.array([vx, vy, om])), expected, rtol=1e-14)
     # pure strafe left: FL and BR run backward, BL and FR forward, each by m * vy
-    np.testing.assert_allclose(kin.inverse(np.array([0.0, 10.0, 0.0])),
-                               10.0 * M_TUNED * np.array([-1, 1, -1, 1]))
+    np.testing.assert_allclose(
+        kin.inverse(np.array([0.0, 10.0, 0.0])), 10.0 * M_TUNED * np.array([-1, 1, -1, 1])
+    )
 
 
 def test_forward_by_hand():
     kin = MecanumKinematics.from_drive()
     # spinning CCW at 1 rad/s: left wheels (FL, BL) at -w, right wheels (BR, FR) at +w
-    np.testing.assert_allclose(kin.forward(np.array([-W_TUNED, -W_TUNED, W_TUNED, W_TUNED])), [0.0, 0.0, 1.0],
-                               atol=1e-14)
+    np.testing.assert_allclose(
+        kin.forward(np.array([-W_TUNED, -W_TUNED, W_TUNED, W_TUNED])), [0.0, 0.0, 1.0], atol=1e-14
+    )
     np.testing.assert_allclose(kin.forward(np.full(4, 12.0)), [12.0, 0.0, 0.0], atol=1e-14)
 
 
@@ -85,13 +91,15 @@ def test_vectorised_shapes():
 
 
 def test_from_drive_follows_the_drive_model():
-    kin = MecanumKinematics.from_drive(DriveModel(in_per_tick=0.002, lateral_in_per_tick=0.001,
-                                                  track_width_ticks=4000.0))
+    kin = MecanumKinematics.from_drive(
+        DriveModel(in_per_tick=0.002, lateral_in_per_tick=0.001, track_width_ticks=4000.0)
+    )
     assert (kin.track_width_in, kin.lateral_multiplier) == pytest.approx((8.0, 2.0))
 
 
-@pytest.mark.parametrize("bad", [np.zeros(2), np.zeros((3, 4)), np.array([0.0, math.nan, 0.0]),
-                                 np.array([math.inf, 0.0, 0.0])])
+@pytest.mark.parametrize(
+    "bad", [np.zeros(2), np.zeros((3, 4)), np.array([0.0, math.nan, 0.0]), np.array([math.inf, 0.0, 0.0])]
+)
 def test_bad_inverse_input(bad):
     with pytest.raises(ParameterError, match="vel_robot"):
         MecanumKinematics.from_drive().inverse(bad)
@@ -103,9 +111,15 @@ def test_bad_forward_input(bad):
         MecanumKinematics.from_drive().forward(bad)
 
 
-@pytest.mark.parametrize("args, name", [((0.0,), "track_width_in"), ((math.nan,), "track_width_in"),
-                                        ((10.0, -1.0), "lateral_multiplier"),
-                                        ((10.0, math.inf), "lateral_multiplier")])
+@pytest.mark.parametrize(
+    "args, name",
+    [
+        ((0.0,), "track_width_in"),
+        ((math.nan,), "track_width_in"),
+        ((10.0, -1.0), "lateral_multiplier"),
+        ((10.0, math.inf), "lateral_multiplier"),
+    ],
+)
 def test_bad_geometry(args, name):
     with pytest.raises(ParameterError, match=name):
         MecanumKinematics(*args)

@@ -63,8 +63,16 @@ def test_wheel_bound_holds_at_every_heading_and_is_tight():
     for _ in range(20):
         vx, vy, omega = rng.normal(0, 10, 3)
         vxr, vyr = c * vx + s * vy, -s * vx + c * vy
-        wheels = np.abs(np.stack([vxr - M * vyr - W * omega, vxr + M * vyr - W * omega,
-                                  vxr - M * vyr + W * omega, vxr + M * vyr + W * omega]))
+        wheels = np.abs(
+            np.stack(
+                [
+                    vxr - M * vyr - W * omega,
+                    vxr + M * vyr - W * omega,
+                    vxr - M * vyr + W * omega,
+                    vxr + M * vyr + W * omega,
+                ]
+            )
+        )
         assert wheels.max() <= K * math.hypot(vx, vy) + W * abs(omega) + 1e-9
         vxr0, vyr0 = c * vx + s * vy, -s * vx + c * vy
         no_turn = np.maximum(np.abs(vxr0 - M * vyr0), np.abs(vxr0 + M * vyr0))
@@ -106,7 +114,8 @@ def test_turn_limited_by_the_wheels():
     assert report.ok(1.005)
     assert report.worst_ratio("wheel_speed") == pytest.approx(1.0, abs=1e-6)
     assert np.abs(traj.sample(np.linspace(0, traj.duration, 500)).vel_field[:, 2]).max() == pytest.approx(
-        20.0 / W, rel=1e-6)
+        20.0 / W, rel=1e-6
+    )
 
 
 def test_turn_from_a_spinning_start():
@@ -123,11 +132,22 @@ heading = st.floats(-math.pi, math.pi)
 
 
 @settings(max_examples=25, deadline=None)
-@given(x0=field_xy, y0=field_xy, h0=heading, x1=field_xy, y1=field_xy, h1=heading,
-       speed_frac=st.floats(0.0, 0.9), direction=heading, omega_frac=st.floats(-0.3, 0.3),
-       acc_frac=st.floats(0.0, 0.6), acc_dir=heading)
-def test_move_to_from_random_states_within_limits_and_exact(x0, y0, h0, x1, y1, h1, speed_frac, direction,
-                                                           omega_frac, acc_frac, acc_dir):
+@given(
+    x0=field_xy,
+    y0=field_xy,
+    h0=heading,
+    x1=field_xy,
+    y1=field_xy,
+    h1=heading,
+    speed_frac=st.floats(0.0, 0.9),
+    direction=heading,
+    omega_frac=st.floats(-0.3, 0.3),
+    acc_frac=st.floats(0.0, 0.6),
+    acc_dir=heading,
+)
+def test_move_to_from_random_states_within_limits_and_exact(
+    x0, y0, h0, x1, y1, h1, speed_frac, direction, omega_frac, acc_frac, acc_dir
+):
     # A current state inside the box: k |v| + w |omega| <= 50 and |a| <= 30 in/s^2.
     omega = omega_frac * math.pi
     speed = speed_frac * (50.0 - W * abs(omega)) / K

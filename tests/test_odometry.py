@@ -24,8 +24,8 @@ from basebot_plan import ParameterError, RobotParams, TwoDeadWheelLocalizer
 
 ROBOT = RobotParams()
 IN_PER_TICK = ROBOT.drive.in_per_tick
-Y_PAR_IN = -ROBOT.odometry.par_y_ticks * IN_PER_TICK      # about +2.82 in (left of centre)
-X_PERP_IN = ROBOT.odometry.perp_x_ticks * IN_PER_TICK     # about -1.72 in (behind centre)
+Y_PAR_IN = -ROBOT.odometry.par_y_ticks * IN_PER_TICK  # about +2.82 in (left of centre)
+X_PERP_IN = ROBOT.odometry.perp_x_ticks * IN_PER_TICK  # about -1.72 in (behind centre)
 
 
 def wrap(angle):
@@ -54,8 +54,9 @@ def arc_pose_field(start, vx, vy, omega, t):
     return np.array([x0 + c0 * dx_r - s0 * dy_r, y0 + s0 * dx_r + c0 * dy_r, wrap(th0 + omega * t)])
 
 
-def drive(loc, vx, vy, omega, duration_s, rate_hz=50, imu0=0.0, ticks0=(0.0, 0.0), rounded=False,
-          with_time=False):
+def drive(
+    loc, vx, vy, omega, duration_s, rate_hz=50, imu0=0.0, ticks0=(0.0, 0.0), rounded=False, with_time=False
+):
     """Feed the localizer the readings of a constant-twist motion, one update per loop."""
     par_rate, perp_rate = wheel_rates_ticks_per_s(vx, vy, omega)
     n = round(duration_s * rate_hz)
@@ -167,11 +168,23 @@ def test_velocity_from_encoder_velocities():
     vx, vy, omega = 15.0, -6.0, 0.9
     par_rate, perp_rate = wheel_rates_ticks_per_s(vx, vy, omega)
     loc = TwoDeadWheelLocalizer()
-    loc.update(0.0, 0.0, 0.0, par_vel_ticks_per_s=par_rate, perp_vel_ticks_per_s=perp_rate,
-               heading_rate_rad_per_s=omega)
+    loc.update(
+        0.0,
+        0.0,
+        0.0,
+        par_vel_ticks_per_s=par_rate,
+        perp_vel_ticks_per_s=perp_rate,
+        heading_rate_rad_per_s=omega,
+    )
     np.testing.assert_allclose(loc.vel_robot, [vx, vy, omega], atol=1e-9)
-    loc.update(par_rate * 0.02, perp_rate * 0.02, omega * 0.02, par_vel_ticks_per_s=par_rate,
-               perp_vel_ticks_per_s=perp_rate, heading_rate_rad_per_s=omega)
+    loc.update(
+        par_rate * 0.02,
+        perp_rate * 0.02,
+        omega * 0.02,
+        par_vel_ticks_per_s=par_rate,
+        perp_vel_ticks_per_s=perp_rate,
+        heading_rate_rad_per_s=omega,
+    )
     np.testing.assert_allclose(loc.vel_robot, [vx, vy, omega], atol=1e-9)
 
 
@@ -205,10 +218,15 @@ def test_pose_property_is_a_copy():
     assert loc.pose_field[0] == 0.0
 
 
-@pytest.mark.parametrize("args, name", [
-    ((math.nan, 0.0, 0.0), "par_ticks"), ((0.0, math.inf, 0.0), "perp_ticks"),
-    ((0.0, 0.0, math.nan), "heading_rad"), (("1", 0.0, 0.0), "par_ticks"),
-])
+@pytest.mark.parametrize(
+    "args, name",
+    [
+        ((math.nan, 0.0, 0.0), "par_ticks"),
+        ((0.0, math.inf, 0.0), "perp_ticks"),
+        ((0.0, 0.0, math.nan), "heading_rad"),
+        (("1", 0.0, 0.0), "par_ticks"),
+    ],
+)
 def test_bad_readings(args, name):
     loc = TwoDeadWheelLocalizer()
     with pytest.raises(ParameterError, match=name):
@@ -221,8 +239,9 @@ def test_partial_encoder_velocities_rejected():
     with pytest.raises(ParameterError, match="perp_vel_ticks_per_s"):
         TwoDeadWheelLocalizer().update(0.0, 0.0, 0.0, par_vel_ticks_per_s=1.0, heading_rate_rad_per_s=0.0)
     with pytest.raises(ParameterError, match="heading_rate_rad_per_s"):
-        TwoDeadWheelLocalizer().update(0.0, 0.0, 0.0, par_vel_ticks_per_s=1.0, perp_vel_ticks_per_s=1.0,
-                                       heading_rate_rad_per_s=math.nan)
+        TwoDeadWheelLocalizer().update(
+            0.0, 0.0, 0.0, par_vel_ticks_per_s=1.0, perp_vel_ticks_per_s=1.0, heading_rate_rad_per_s=math.nan
+        )
 
 
 def test_time_must_increase():

@@ -97,7 +97,7 @@ def test_robot_file_overrides(tmp_path):
     [
         ("[shooter]\nlaunch_angel_deg = 50\n", "shooter.launch_angel_deg", "unknown key"),
         ("[shoter]\nlaunch_angle_deg = 50\n", "shoter", "unknown section"),
-        ("[shooter]\nlaunch_angle_deg = \"fifty\"\n", "shooter.launch_angle_deg", "must be a number"),
+        ('[shooter]\nlaunch_angle_deg = "fifty"\n', "shooter.launch_angle_deg", "must be a number"),
         ("[shooter]\nlaunch_angle_deg = true\n", "shooter.launch_angle_deg", "must be a number"),
         ("[shooter]\nlaunch_angle_deg = 95.0\n", "shooter.launch_angle_deg", "< 90"),
         ("[drive]\nin_per_tick = -1.0\n", "drive.in_per_tick", "> 0"),

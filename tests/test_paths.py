@@ -8,11 +8,22 @@ import pytest
 from basebot_plan.errors import InfeasiblePathError, ParameterError
 from basebot_plan.plan.paths import Constant, Face, Linear, Spline, Tangent, make_path, reversed_tangent
 
-WAYPOINTS = np.array([[-12.0, -63.0, math.pi / 2], [-30.0, -20.0, 2.0], [10.0, 0.0, -2.5],
-                      [-12.0, 12.0, 3 * math.pi / 4]])
+WAYPOINTS = np.array(
+    [[-12.0, -63.0, math.pi / 2], [-30.0, -20.0, 2.0], [10.0, 0.0, -2.5], [-12.0, 12.0, 3 * math.pi / 4]]
+)
 GOAL = (-58.3727, 55.6425)
-MODES = ["spline", Tangent(), reversed_tangent(), Tangent(0.3), Constant(), Linear(), Face(GOAL),
-         [Linear(), Tangent(), Spline()], [Spline(), Face(GOAL), Spline()], [Constant(), Spline(), Tangent()]]
+MODES = [
+    "spline",
+    Tangent(),
+    reversed_tangent(),
+    Tangent(0.3),
+    Constant(),
+    Linear(),
+    Face(GOAL),
+    [Linear(), Tangent(), Spline()],
+    [Spline(), Face(GOAL), Spline()],
+    [Constant(), Spline(), Tangent()],
+]
 
 
 def _wrap(a):
@@ -47,8 +58,11 @@ def test_translation_is_c2_at_waypoints():
     path = make_path(WAYPOINTS, heading="tangent")
     for s in path.knots_s[1:-1]:
         for order in (1, 2):
-            np.testing.assert_allclose(path.deriv(np.array([s - 1e-7]), order)[0, :2],
-                                       path.deriv(np.array([s + 1e-7]), order)[0, :2], atol=1e-5)
+            np.testing.assert_allclose(
+                path.deriv(np.array([s - 1e-7]), order)[0, :2],
+                path.deriv(np.array([s + 1e-7]), order)[0, :2],
+                atol=1e-5,
+            )
 
 
 def test_heading_modes_follow_their_definitions():
@@ -111,8 +125,11 @@ def test_bad_input_names_the_waypoint():
     with pytest.raises(InfeasiblePathError, match=r"cusp between waypoints\[0\] and waypoints\[1\]"):
         make_path([[0.0, 0.0, 0.0], [20.0, 0.0, 0.0]], start_tangent_rad=math.pi)
     with pytest.raises(InfeasiblePathError, match="leaves the field"):
-        make_path([[60.0, -60.0, 0.0], [71.0, 0.0, 0.0], [60.0, 60.0, 0.0]], start_tangent_rad=0.3,
-                  end_tangent_rad=math.pi - 0.3)
+        make_path(
+            [[60.0, -60.0, 0.0], [71.0, 0.0, 0.0], [60.0, 60.0, 0.0]],
+            start_tangent_rad=0.3,
+            end_tangent_rad=math.pi - 0.3,
+        )
     with pytest.raises(InfeasiblePathError, match="passes within"):
         make_path([[0.0, 0.0, 0.0], [40.0, 0.0, 0.0]], heading=Face((20.0, 0.0)))
     with pytest.raises(ParameterError, match=r"heading jumps at waypoints\[1\]"):
@@ -166,4 +183,5 @@ def test_tangents_rad_bad_input():
         make_path(INTERIOR_TANGENT_WPS, tangents_rad=[0.0, None, None], start_tangent_rad=0.1)
     np.testing.assert_allclose(  # NaN means automatic, like None
         make_path(INTERIOR_TANGENT_WPS, tangents_rad=[math.nan, 1.0, None]).eval(np.array([10.0])),
-        make_path(INTERIOR_TANGENT_WPS, tangents_rad=[None, 1.0, None]).eval(np.array([10.0])))
+        make_path(INTERIOR_TANGENT_WPS, tangents_rad=[None, 1.0, None]).eval(np.array([10.0])),
+    )

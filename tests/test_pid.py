@@ -13,8 +13,8 @@ def test_eq24_worked_by_hand_over_four_steps():
     errors = [1.0, 0.5, -0.25, 0.0]
     # u[k] = Kp e[k] + Ki dt sum_{j<=k} e[j] + Kd (e[k] - e[k-1]) / dt, derivative 0 at k = 0
     expected = [
-        2.0 * 1.0 + 0.5 * 0.02 * (1.0) + 0.0,                                   # 2.01
-        2.0 * 0.5 + 0.5 * 0.02 * (1.0 + 0.5) + 0.1 * (0.5 - 1.0) / 0.02,        # -1.485
+        2.0 * 1.0 + 0.5 * 0.02 * (1.0) + 0.0,  # 2.01
+        2.0 * 0.5 + 0.5 * 0.02 * (1.0 + 0.5) + 0.1 * (0.5 - 1.0) / 0.02,  # -1.485
         2.0 * -0.25 + 0.5 * 0.02 * (1.0 + 0.5 - 0.25) + 0.1 * (-0.25 - 0.5) / 0.02,  # -4.2375
         2.0 * 0.0 + 0.5 * 0.02 * (1.0 + 0.5 - 0.25 + 0.0) + 0.1 * (0.0 + 0.25) / 0.02,  # 1.2625
     ]
@@ -109,13 +109,19 @@ def test_pidf_limits_apply_to_the_total_and_stop_windup():
     assert pidf.pid.integral == 0.0
 
 
-@pytest.mark.parametrize("kwargs, name", [
-    ({"kp": -1.0}, "kp"), ({"kp": math.nan}, "kp"), ({"kp": 1.0, "ki": math.inf}, "ki"),
-    ({"kp": 1.0, "kd": -0.1}, "kd"), ({"kp": 1.0, "integral_limit": 0.0}, "integral_limit"),
-    ({"kp": 1.0, "derivative_filter_tau_s": -1.0}, "derivative_filter_tau_s"),
-    ({"kp": 1.0, "output_min": 1.0, "output_max": 1.0}, "output_min"),
-    ({"kp": 1.0, "output_max": math.nan}, "output_max"),
-])
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"kp": -1.0}, "kp"),
+        ({"kp": math.nan}, "kp"),
+        ({"kp": 1.0, "ki": math.inf}, "ki"),
+        ({"kp": 1.0, "kd": -0.1}, "kd"),
+        ({"kp": 1.0, "integral_limit": 0.0}, "integral_limit"),
+        ({"kp": 1.0, "derivative_filter_tau_s": -1.0}, "derivative_filter_tau_s"),
+        ({"kp": 1.0, "output_min": 1.0, "output_max": 1.0}, "output_min"),
+        ({"kp": 1.0, "output_max": math.nan}, "output_max"),
+    ],
+)
 def test_bad_construction_names_the_argument(kwargs, name):
     with pytest.raises(ParameterError, match=name):
         PID(**kwargs)
@@ -126,18 +132,30 @@ def test_bad_pidf_gain():
         PIDF(1.0, 0.0, 0.0, -0.5)
 
 
-@pytest.mark.parametrize("error, dt, name", [
-    (math.nan, 0.02, "error"), (math.inf, 0.02, "error"), (1.0, 0.0, "dt_s"), (1.0, -0.02, "dt_s"),
-    (1.0, math.nan, "dt_s"), ("1", 0.02, "error"),
-])
+@pytest.mark.parametrize(
+    "error, dt, name",
+    [
+        (math.nan, 0.02, "error"),
+        (math.inf, 0.02, "error"),
+        (1.0, 0.0, "dt_s"),
+        (1.0, -0.02, "dt_s"),
+        (1.0, math.nan, "dt_s"),
+        ("1", 0.02, "error"),
+    ],
+)
 def test_bad_update_names_the_argument(error, dt, name):
     with pytest.raises(ParameterError, match=name):
         PID(1.0).update(error, dt)
 
 
-@pytest.mark.parametrize("r, y, dt, name", [
-    (math.nan, 0.0, 0.02, "reference"), (0.0, math.inf, 0.02, "measurement"), (0.0, 0.0, 0.0, "dt_s"),
-])
+@pytest.mark.parametrize(
+    "r, y, dt, name",
+    [
+        (math.nan, 0.0, 0.02, "reference"),
+        (0.0, math.inf, 0.02, "measurement"),
+        (0.0, 0.0, 0.0, "dt_s"),
+    ],
+)
 def test_bad_pidf_update_names_the_argument(r, y, dt, name):
     with pytest.raises(ParameterError, match=name):
         PIDF(1.0, 0.0, 0.0, 1.0).update(r, y, dt)
@@ -145,11 +163,11 @@ def test_bad_pidf_update_names_the_argument(r, y, dt, name):
 
 def test_integral_grows_only_up_to_the_output_limit():
     pid = PID(0.0, 1.0, output_max=1.0)
-    assert pid.update(1.0, 0.6) == pytest.approx(0.6)       # I = 0.6, below the limit
+    assert pid.update(1.0, 0.6) == pytest.approx(0.6)  # I = 0.6, below the limit
     # I would become 1.2, u = 1.2 > 1 while e > 0 pushes up: I stops where u = Ki * I = 1 exactly
     assert pid.update(1.0, 0.6) == pytest.approx(1.0)
     assert pid.integral == pytest.approx(1.0)
-    assert pid.update(1.0, 0.6) == pytest.approx(1.0)       # held at the limit, no windup past it
+    assert pid.update(1.0, 0.6) == pytest.approx(1.0)  # held at the limit, no windup past it
     assert pid.integral == pytest.approx(1.0)
     # the error reverses: I = 1.0 - 0.6 = 0.4 at once (a wound-up 1.8 would still give 1.2 -> 1)
     assert pid.update(-1.0, 0.6) == pytest.approx(0.4)

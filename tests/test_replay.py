@@ -25,16 +25,32 @@ from basebot_plan.plan.timing import plan_path
 DATA = Path(__file__).parent / "data"
 IN_PER_TICK = 0.002958762251124946
 
-NESTED = {"name": "string", "flags": ("array", "boolean"), "grid": ("array", ("array", "int")),
-          "mode": ("enum", ["IDLE", "DRIVE"]), "pose": {"x": "double", "n": "long"}}
-NESTED_VALUE = {"name": "hé", "flags": [True, False], "grid": [[1, 2], [], [-3]], "mode": "DRIVE",
-                "pose": {"x": -1.5, "n": 2**40}}
+NESTED = {
+    "name": "string",
+    "flags": ("array", "boolean"),
+    "grid": ("array", ("array", "int")),
+    "mode": ("enum", ["IDLE", "DRIVE"]),
+    "pose": {"x": "double", "n": "long"},
+}
+NESTED_VALUE = {
+    "name": "hé",
+    "flags": [True, False],
+    "grid": [[1, 2], [], [-3]],
+    "mode": "DRIVE",
+    "pose": {"x": -1.5, "n": 2**40},
+}
 
 
 def test_hand_built_bytes_decode():
     # "RR", revision 1; define channel 0 "T" as long; one message 7; written out by hand from the format
-    data = (b"RR" + struct.pack(">h", 1) + struct.pack(">ii", 0, 1) + b"T" + struct.pack(">i", 2)
-            + struct.pack(">iiq", 1, 0, 7))
+    data = (
+        b"RR"
+        + struct.pack(">h", 1)
+        + struct.pack(">ii", 0, 1)
+        + b"T"
+        + struct.pack(">i", 2)
+        + struct.pack(">iiq", 1, 0, 7)
+    )
     log = read_flight_recorder_log(data)
     assert log.revision == 1 and log.complete
     assert log.schemas == {"T": "long"} and log.messages == {"T": [7]}
@@ -44,21 +60,385 @@ def test_hand_built_bytes_decode():
 # testEncoding: upstream's own expected output (copied verbatim) of its revision-0 LogWriter for
 # Data(w=true, x=1, y=2L, z=3.0, s="hello", n=Nested(m=PrimitiveSchema.DOUBLE)) written three times to
 # TEST_CHANNEL, then data.n once to TEST_CHANNEL2.
-UPSTREAM_LOGWRITERTEST_BYTES = bytes([
-    82, 82, 0, 0, 0, 0, 0, 0, 0, 0, 0, 12, 84, 69, 83, 84, 95, 67, 72, 65, 78, 78, 69, 76, 0, 0, 0, 0, 0,
-    0, 0, 6, 0, 0, 0, 1, 110, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 109, 0, 0, 0, 6, 0, 0, 0, 5, 0, 0, 0, 3,
-    73, 78, 84, 0, 0, 0, 4, 76, 79, 78, 71, 0, 0, 0, 6, 68, 79, 85, 66, 76, 69, 0, 0, 0, 6, 83, 84, 82, 73,
-    78, 71, 0, 0, 0, 7, 66, 79, 79, 76, 69, 65, 78, 0, 0, 0, 1, 115, 0, 0, 0, 4, 0, 0, 0, 1, 119, 0, 0, 0,
-    5, 0, 0, 0, 1, 120, 0, 0, 0, 1, 0, 0, 0, 1, 121, 0, 0, 0, 2, 0, 0, 0, 1, 122, 0, 0, 0, 3, 0, 0, 0, 1,
-    0, 0, 0, 0, 0, 0, 0, 2, 0, 0, 0, 5, 104, 101, 108, 108, 111, 1, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 2, 64,
-    8, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 2, 0, 0, 0, 5, 104, 101, 108, 108, 111, 1, 0, 0,
-    0, 1, 0, 0, 0, 0, 0, 0, 0, 2, 64, 8, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 2, 0, 0, 0, 5,
-    104, 101, 108, 108, 111, 1, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 2, 64, 8, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
-    0, 0, 13, 84, 69, 83, 84, 95, 67, 72, 65, 78, 78, 69, 76, 50, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 109,
-    0, 0, 0, 6, 0, 0, 0, 5, 0, 0, 0, 3, 73, 78, 84, 0, 0, 0, 4, 76, 79, 78, 71, 0, 0, 0, 6, 68, 79, 85, 66,
-    76, 69, 0, 0, 0, 6, 83, 84, 82, 73, 78, 71, 0, 0, 0, 7, 66, 79, 79, 76, 69, 65, 78, 0, 0, 0, 1, 0, 0,
-    0, 1, 0, 0, 0, 2,
-])
+UPSTREAM_LOGWRITERTEST_BYTES = bytes(
+    [
+        82,
+        82,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        12,
+        84,
+        69,
+        83,
+        84,
+        95,
+        67,
+        72,
+        65,
+        78,
+        78,
+        69,
+        76,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        6,
+        0,
+        0,
+        0,
+        1,
+        110,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        1,
+        0,
+        0,
+        0,
+        1,
+        109,
+        0,
+        0,
+        0,
+        6,
+        0,
+        0,
+        0,
+        5,
+        0,
+        0,
+        0,
+        3,
+        73,
+        78,
+        84,
+        0,
+        0,
+        0,
+        4,
+        76,
+        79,
+        78,
+        71,
+        0,
+        0,
+        0,
+        6,
+        68,
+        79,
+        85,
+        66,
+        76,
+        69,
+        0,
+        0,
+        0,
+        6,
+        83,
+        84,
+        82,
+        73,
+        78,
+        71,
+        0,
+        0,
+        0,
+        7,
+        66,
+        79,
+        79,
+        76,
+        69,
+        65,
+        78,
+        0,
+        0,
+        0,
+        1,
+        115,
+        0,
+        0,
+        0,
+        4,
+        0,
+        0,
+        0,
+        1,
+        119,
+        0,
+        0,
+        0,
+        5,
+        0,
+        0,
+        0,
+        1,
+        120,
+        0,
+        0,
+        0,
+        1,
+        0,
+        0,
+        0,
+        1,
+        121,
+        0,
+        0,
+        0,
+        2,
+        0,
+        0,
+        0,
+        1,
+        122,
+        0,
+        0,
+        0,
+        3,
+        0,
+        0,
+        0,
+        1,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        2,
+        0,
+        0,
+        0,
+        5,
+        104,
+        101,
+        108,
+        108,
+        111,
+        1,
+        0,
+        0,
+        0,
+        1,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        2,
+        64,
+        8,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        1,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        2,
+        0,
+        0,
+        0,
+        5,
+        104,
+        101,
+        108,
+        108,
+        111,
+        1,
+        0,
+        0,
+        0,
+        1,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        2,
+        64,
+        8,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        1,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        2,
+        0,
+        0,
+        0,
+        5,
+        104,
+        101,
+        108,
+        108,
+        111,
+        1,
+        0,
+        0,
+        0,
+        1,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        2,
+        64,
+        8,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        13,
+        84,
+        69,
+        83,
+        84,
+        95,
+        67,
+        72,
+        65,
+        78,
+        78,
+        69,
+        76,
+        50,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        1,
+        0,
+        0,
+        0,
+        1,
+        109,
+        0,
+        0,
+        0,
+        6,
+        0,
+        0,
+        0,
+        5,
+        0,
+        0,
+        0,
+        3,
+        73,
+        78,
+        84,
+        0,
+        0,
+        0,
+        4,
+        76,
+        79,
+        78,
+        71,
+        0,
+        0,
+        0,
+        6,
+        68,
+        79,
+        85,
+        66,
+        76,
+        69,
+        0,
+        0,
+        0,
+        6,
+        83,
+        84,
+        82,
+        73,
+        78,
+        71,
+        0,
+        0,
+        0,
+        7,
+        66,
+        79,
+        79,
+        76,
+        69,
+        65,
+        78,
+        0,
+        0,
+        0,
+        1,
+        0,
+        0,
+        0,
+        1,
+        0,
+        0,
+        0,
+        2,
+    ]
+)
 
 
 def test_upstream_revision0_writer_test_bytes_decode_and_the_test_writer_matches_them():
@@ -67,8 +447,9 @@ def test_upstream_revision0_writer_test_bytes_decode_and_the_test_writer_matches
     primitive = EnumSchema(("INT", "LONG", "DOUBLE", "STRING", "BOOLEAN"))  # PrimitiveSchema's constants
     nested = StructSchema((("m", primitive),))
     assert log.schemas == {
-        "TEST_CHANNEL": StructSchema((("n", nested), ("s", "string"), ("w", "boolean"), ("x", "int"),
-                                      ("y", "long"), ("z", "double"))),  # TreeMap order
+        "TEST_CHANNEL": StructSchema(
+            (("n", nested), ("s", "string"), ("w", "boolean"), ("x", "int"), ("y", "long"), ("z", "double"))
+        ),  # TreeMap order
         "TEST_CHANNEL2": nested,
     }
     data = {"n": {"m": "DOUBLE"}, "s": "hello", "w": True, "x": 1, "y": 2, "z": 3.0}
@@ -89,29 +470,33 @@ def test_upstream_revision0_writer_test_bytes_decode_and_the_test_writer_matches
 # log/LogWriter.kt, LogSchemas.kt): the same fields as ReflectedClassSchema{ok: BooleanSchema,
 # v: ArraySchema(IntSchema)} (tags from EntrySchema.Registry).
 HAND_DEFINITION = (
-    "00000000"            # putInt(0): schema (channel definition) entry
-    "00000001" "43"       # putInt(chBytes.size = 1), put("C")
-    "00000000"            # struct tag 0
-    "00000002"            # putInt(fields.size = 2)
-    "00000002" "6f6b"     # field name "ok": length 2, UTF-8 bytes
-    "00000005"            #   BOOLEAN tag 5
-    "00000001" "76"       # field name "v": length 1, UTF-8 byte
-    "00000007"            #   ARRAY tag 7 ...
-    "00000001"            #   ... then the element schema: INT tag 1
+    "00000000"  # putInt(0): schema (channel definition) entry
+    "00000001"
+    "43"  # putInt(chBytes.size = 1), put("C")
+    "00000000"  # struct tag 0
+    "00000002"  # putInt(fields.size = 2)
+    "00000002"
+    "6f6b"  # field name "ok": length 2, UTF-8 bytes
+    "00000005"  #   BOOLEAN tag 5
+    "00000001"
+    "76"  # field name "v": length 1, UTF-8 byte
+    "00000007"  #   ARRAY tag 7 ...
+    "00000001"  #   ... then the element schema: INT tag 1
 )
 HAND_MESSAGE = (
-    "00000001"            # putInt(1): message entry
-    "00000000"            # putInt(index = 0): the first channel
-    "01"                  # ok: put(1) (true)
-    "00000002"            # v: putInt(a.size = 2)
-    "00000005" "ffffffff"  # v[0] = 5, v[1] = -1 (two's complement int32)
+    "00000001"  # putInt(1): message entry
+    "00000000"  # putInt(index = 0): the first channel
+    "01"  # ok: put(1) (true)
+    "00000002"  # v: putInt(a.size = 2)
+    "00000005"
+    "ffffffff"  # v[0] = 5, v[1] = -1 (two's complement int32)
 )
 # revision 0: allocate(8 + 1 + encodedSize) with encodedSize = 8 + (4 + 2 + 4) + (4 + 1 + (8 + 4)) = 35
 # (ArraySchema counts 8 + 4), i.e. 44 bytes, of which the definition above writes 40: 4 zero bytes follow.
-HAND_REV0 = bytes.fromhex("5252" "0000" + HAND_DEFINITION + "00000000" + HAND_MESSAGE)
+HAND_REV0 = bytes.fromhex("52520000" + HAND_DEFINITION + "00000000" + HAND_MESSAGE)
 # revision 1: "RR" + putShort(VERSION = 1); schemaSize = 8 + 10 + (4 + 1 + (4 + 4)) = 31, buffer 40 bytes,
 # all written (require(!buffer.hasRemaining())): no padding.
-HAND_REV1 = bytes.fromhex("5252" "0001" + HAND_DEFINITION + HAND_MESSAGE)
+HAND_REV1 = bytes.fromhex("52520001" + HAND_DEFINITION + HAND_MESSAGE)
 
 
 @pytest.mark.parametrize(("revision", "raw"), [(0, HAND_REV0), (1, HAND_REV1)], ids=["rev0", "rev1"])
@@ -137,16 +522,34 @@ def test_hand_derived_bytes_need_the_right_revision():
 
 def test_revision1_fields_in_declaration_order_and_raw_encoder_fields_still_give_drive_signals():
     # revision 1 does not sort struct fields; later PositionVelocityPairs carry rawPosition, rawVelocity
-    inputs = {"timestamp": "long", "par": POSITION_VELOCITY_RAW, "perp": POSITION_VELOCITY_RAW,
-              "yaw": "double", "pitch": "double", "roll": "double", "xRotationRate": "double",
-              "yRotationRate": "double", "zRotationRate": "double"}
+    inputs = {
+        "timestamp": "long",
+        "par": POSITION_VELOCITY_RAW,
+        "perp": POSITION_VELOCITY_RAW,
+        "yaw": "double",
+        "pitch": "double",
+        "roll": "double",
+        "xRotationRate": "double",
+        "yRotationRate": "double",
+        "zRotationRate": "double",
+    }
     w = RRLogWriter(1)
     for k in range(3):
-        w.write("TWO_DEAD_WHEEL_INPUTS", inputs, {
-            "timestamp": k * 10_000_000, "par": {"position": 7 * k, "velocity": 700, "rawPosition": -7 * k,
-                                                 "rawVelocity": -700},
-            "perp": {"position": 3, "velocity": 0, "rawPosition": 3, "rawVelocity": 0}, "yaw": 0.5 * k,
-            "pitch": 0.0, "roll": 0.0, "xRotationRate": 0.0, "yRotationRate": 0.0, "zRotationRate": 50.0})
+        w.write(
+            "TWO_DEAD_WHEEL_INPUTS",
+            inputs,
+            {
+                "timestamp": k * 10_000_000,
+                "par": {"position": 7 * k, "velocity": 700, "rawPosition": -7 * k, "rawVelocity": -700},
+                "perp": {"position": 3, "velocity": 0, "rawPosition": 3, "rawVelocity": 0},
+                "yaw": 0.5 * k,
+                "pitch": 0.0,
+                "roll": 0.0,
+                "xRotationRate": 0.0,
+                "yRotationRate": 0.0,
+                "zRotationRate": 50.0,
+            },
+        )
     log = read_flight_recorder_log(w.bytes())
     assert [name for name, _ in log.schemas["TWO_DEAD_WHEEL_INPUTS"].fields] == list(inputs)
     d = drive_log_from_flight_log(log, battery_volts=12.0)
@@ -192,14 +595,34 @@ def quickstart_log(revision=1, n=5):
     for k in range(n):
         stamp = 5_000_000_000 + k * 20_000_000
         w.write("TARGET_POSE", POSE, {"timestamp": stamp, "x": float(k), "y": 0.0, "heading": 0.0})
-        w.write("TWO_DEAD_WHEEL_INPUTS", TWO_DEAD_WHEEL_INPUTS, {
-            "timestamp": stamp + 100, "par": {"position": 100 * k, "velocity": 5000},
-            "perp": {"position": -k, "velocity": -50}, "yaw": 0.01 * k, "pitch": 0.0, "roll": 0.0,
-            "xRotationRate": 0.0, "yRotationRate": 0.0, "zRotationRate": 0.5})
+        w.write(
+            "TWO_DEAD_WHEEL_INPUTS",
+            TWO_DEAD_WHEEL_INPUTS,
+            {
+                "timestamp": stamp + 100,
+                "par": {"position": 100 * k, "velocity": 5000},
+                "perp": {"position": -k, "velocity": -50},
+                "yaw": 0.01 * k,
+                "pitch": 0.0,
+                "roll": 0.0,
+                "xRotationRate": 0.0,
+                "yRotationRate": 0.0,
+                "zRotationRate": 0.5,
+            },
+        )
         w.write("ESTIMATED_POSE", POSE, {"timestamp": stamp + 200, "x": 0.1 * k, "y": 0.0, "heading": 0.0})
-        w.write("MECANUM_COMMAND", MECANUM_COMMAND, {
-            "timestamp": stamp + 300, "voltage": 12.5 - 0.1 * k, "leftFrontPower": 0.1,
-            "leftBackPower": 0.2, "rightBackPower": 0.3, "rightFrontPower": 0.4})
+        w.write(
+            "MECANUM_COMMAND",
+            MECANUM_COMMAND,
+            {
+                "timestamp": stamp + 300,
+                "voltage": 12.5 - 0.1 * k,
+                "leftFrontPower": 0.1,
+                "leftBackPower": 0.2,
+                "rightBackPower": 0.3,
+                "rightFrontPower": 0.4,
+            },
+        )
     return w.bytes()
 
 
@@ -270,10 +693,21 @@ def test_replay_localization_straight_line_by_hand():
     # 100 ticks per loop on the parallel wheel, no turn: x grows by 100 inPerTick per sample (§4.7)
     w = RRLogWriter(1)
     for k in range(4):
-        w.write("TWO_DEAD_WHEEL_INPUTS", TWO_DEAD_WHEEL_INPUTS, {
-            "timestamp": k * 20_000_000, "par": {"position": 100 * k, "velocity": 0},
-            "perp": {"position": 0, "velocity": 0}, "yaw": 0.3, "pitch": 0.0, "roll": 0.0,
-            "xRotationRate": 0.0, "yRotationRate": 0.0, "zRotationRate": 0.0})
+        w.write(
+            "TWO_DEAD_WHEEL_INPUTS",
+            TWO_DEAD_WHEEL_INPUTS,
+            {
+                "timestamp": k * 20_000_000,
+                "par": {"position": 100 * k, "velocity": 0},
+                "perp": {"position": 0, "velocity": 0},
+                "yaw": 0.3,
+                "pitch": 0.0,
+                "roll": 0.0,
+                "xRotationRate": 0.0,
+                "yRotationRate": 0.0,
+                "zRotationRate": 0.0,
+            },
+        )
     d = drive_log_from_flight_log(read_flight_recorder_log(w.bytes()), battery_volts=12.0)
     c = replay_localization(d, initial_pose_field=np.array([1.0, 2.0, 0.3]))
     step = 100 * IN_PER_TICK
@@ -341,8 +775,10 @@ def test_csv_errors_name_the_line(tmp_path):
 
 def test_csv_rejects_an_unknown_column(tmp_path):
     # a misspelt optional column would otherwise be dropped without a word
-    header = ("time_s,fl_power,bl_power,br_power,fr_power,battery_volts,par_ticks,perp_ticks,heading_rad,"
-              "par_vel_tick_per_s")
+    header = (
+        "time_s,fl_power,bl_power,br_power,fr_power,battery_volts,par_ticks,perp_ticks,heading_rad,"
+        "par_vel_tick_per_s"
+    )
     bad = tmp_path / "typo.csv"
     bad.write_text(f"{header}\n0,0,0,0,0,12,0,0,0,0\n0.02,0,0,0,0,12,0,0,0,0\n")
     with pytest.raises(LogFormatError, match="unknown columns \\['par_vel_tick_per_s'\\]"):

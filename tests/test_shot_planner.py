@@ -25,6 +25,7 @@ Y = 3.875
 
 # --- optimiser against a brute-force grid -------------------------------------------------------
 
+
 def _grid_objective(xy, start, goal, weights, current_ticks, zone, zone_rule, circles, margin, slack=0.0):
     """The documented objective and constraints, written out again in numpy, on points (N, 2)."""
     lim = ROBOT.limits
@@ -33,14 +34,19 @@ def _grid_objective(xy, start, goal, weights, current_ticks, zone, zone_rule, ci
     def profile(dd):
         return np.where(dd <= k * v * v, 2 * np.sqrt(k * dd), dd / v + k * v)
 
-    travel = profile(np.sqrt(np.sum((xy - start) ** 2, axis=1) + 0.25 ** 2)) - profile(0.25)
+    travel = profile(np.sqrt(np.sum((xy - start) ** 2, axis=1) + 0.25**2)) - profile(0.25)
     assert lim.max_wheel_speed_in_per_s == v
     off = goal.aim - xy
     d = np.hypot(off[:, 0], off[:, 1]) / 12.0
     m = d * T - Y
     with np.errstate(invalid="ignore", divide="ignore"):
-        ticks = 120.0 * 1.2 * 35.0 / (60 * math.pi * 0.315) * np.sqrt(
-            32.2 * d * d / (2 * math.cos(math.radians(48)) ** 2 * m))
+        ticks = (
+            120.0
+            * 1.2
+            * 35.0
+            / (60 * math.pi * 0.315)
+            * np.sqrt(32.2 * d * d / (2 * math.cos(math.radians(48)) ** 2 * m))
+        )
     miss2 = (weights.range_error_in * (2 * Y / d - T)) ** 2 + (2 * weights.speed_error_fraction * m * 12) ** 2
     spin = (np.sqrt((ticks - current_ticks) ** 2 + 1.0) - 1.0) / 3000.0
     j = weights.travel_time_per_s * travel + weights.miss_per_in2 * miss2 + weights.spin_up_per_s * spin
@@ -64,8 +70,14 @@ CASES = [
     ([60.0, 30.0, math.pi], "far", "center", [], 1500.0, ShotWeights()),
     ([-30.0, -50.0, 1.0], "near", "center", [(-38.0, -30.0, 9.0)], 1800.0, ShotWeights()),
     ([10.0, 40.0, 0.0], "near", "footprint", [], 0.0, ShotWeights(miss_per_in2=0.2)),
-    ([20.0, -20.0, 0.0], "near", "center", [(-8.0, -8.0, 6.0), (-30.0, 0.0, 5.0)], 0.0,
-     ShotWeights(spin_up_per_s=2.0)),
+    (
+        [20.0, -20.0, 0.0],
+        "near",
+        "center",
+        [(-8.0, -8.0, 6.0), (-30.0, 0.0, 5.0)],
+        0.0,
+        ShotWeights(spin_up_per_s=2.0),
+    ),
     ([-10.0, 60.0, 0.0], None, "center", [], 0.0, ShotWeights()),
 ]
 
@@ -81,11 +93,21 @@ def test_optimiser_agrees_with_brute_force_grid(start, zone_name, rule, circles,
     zone = None if zone_name is None else FIELD.zone(zone_name)
     j = _grid_objective(xy, np.array(start[:2]), RED, weights, ticks0, zone, rule, circles, 0.25)
     best = int(np.argmin(j))
-    j_opt = _grid_objective(plan.pose_field[None, :2], np.array(start[:2]), RED, weights, ticks0, zone,
-                            rule, circles, 0.25, slack=1e-5)[0]
-    assert plan.objective == pytest.approx(j_opt, abs=1e-9)       # the NLP's objective is the documented one
-    assert j_opt <= j[best] + 1e-9                                 # at least as good as every grid point
-    assert j[best] - j_opt <= 0.02                                 # and the grid, 0.5 in away, is close
+    j_opt = _grid_objective(
+        plan.pose_field[None, :2],
+        np.array(start[:2]),
+        RED,
+        weights,
+        ticks0,
+        zone,
+        rule,
+        circles,
+        0.25,
+        slack=1e-5,
+    )[0]
+    assert plan.objective == pytest.approx(j_opt, abs=1e-9)  # the NLP's objective is the documented one
+    assert j_opt <= j[best] + 1e-9  # at least as good as every grid point
+    assert j[best] - j_opt <= 0.02  # and the grid, 0.5 in away, is close
     # within the grid's resolution: the best grid point is at most two 0.5 in steps away (one step plus
     # the feasible grid points' gap from a boundary the optimum lies on; measured 0.01 .. 0.75 in)
     assert np.linalg.norm(plan.pose_field[:2] - xy[best]) <= 2 * 0.5

@@ -40,7 +40,7 @@ def _height_at(x_ft, ticks, shooter=S):
     """Eq. 5 written out: y = x tan(theta) - g x^2 / (2 v^2 cos^2(theta)), v from ticks (eq. 13-15)."""
     k = 120.0 * 1.2 * 35.0 / (60.0 * math.pi * 0.315)
     v = ticks / k
-    return x_ft * T - 32.2 * x_ft ** 2 / (2.0 * v * v * math.cos(math.radians(48.0)) ** 2)
+    return x_ft * T - 32.2 * x_ft**2 / (2.0 * v * v * math.cos(math.radians(48.0)) ** 2)
 
 
 def test_casadi_expressions_equal_the_ballistics_functions():
@@ -50,22 +50,29 @@ def test_casadi_expressions_equal_the_ballistics_functions():
     dv = ca.Function("dv", [d, y], [ca.gradient(shots.launch_speed_expr(d, y, S), d)])
     dist = np.linspace(3.6, 16.0, 50)
     for height in (Y, 2.0):
-        np.testing.assert_allclose(np.asarray(v0(dist, height)).ravel(), launch_speed_ft_s(dist, height),
-                                   rtol=1e-13)
-        np.testing.assert_allclose(np.asarray(ticks(dist, height)).ravel(),
-                                   ticks_per_s_for_distance(dist, height), rtol=1e-13)
-        np.testing.assert_allclose(np.asarray(dv(dist, height)).ravel(),
-                                   launch_speed_sensitivity(dist, height), rtol=1e-10)
+        np.testing.assert_allclose(
+            np.asarray(v0(dist, height)).ravel(), launch_speed_ft_s(dist, height), rtol=1e-13
+        )
+        np.testing.assert_allclose(
+            np.asarray(ticks(dist, height)).ravel(), ticks_per_s_for_distance(dist, height), rtol=1e-13
+        )
+        np.testing.assert_allclose(
+            np.asarray(dv(dist, height)).ravel(), launch_speed_sensitivity(dist, height), rtol=1e-10
+        )
 
 
-@pytest.mark.parametrize(("shooter", "margin"), [
-    (ShooterParams(), 0.25), (ShooterParams(), 1.0),
-    (ShooterParams(max_flywheel_ticks_per_s=2000.0), 0.0),
-    (ShooterParams(min_flywheel_ticks_per_s=1900.0), 0.25),
-])
+@pytest.mark.parametrize(
+    ("shooter", "margin"),
+    [
+        (ShooterParams(), 0.25),
+        (ShooterParams(), 1.0),
+        (ShooterParams(max_flywheel_ticks_per_s=2000.0), 0.0),
+        (ShooterParams(min_flywheel_ticks_per_s=1900.0), 0.25),
+    ],
+)
 def test_exact_interval_matches_a_dense_scan(shooter, margin):
     iv = feasible_distance_interval(shooter=shooter, margin_ft=margin)
-    d = np.linspace(3.0, 40.0, 740_001)                         # 50 micro-ft steps
+    d = np.linspace(3.0, 40.0, 740_001)  # 50 micro-ft steps
     m = d * T - Y
     ok = m >= margin
     ticks = np.full_like(d, np.inf)
@@ -74,7 +81,7 @@ def test_exact_interval_matches_a_dense_scan(shooter, margin):
     step = d[1] - d[0]
     assert iv.d_lo_ft == pytest.approx(d[ok][0], abs=step)
     assert iv.d_hi_ft == pytest.approx(d[ok][-1], abs=step)
-    assert iv.min_speed_distance_ft == pytest.approx(2 * Y / T)           # about 6.98 ft
+    assert iv.min_speed_distance_ft == pytest.approx(2 * Y / T)  # about 6.98 ft
     assert np.array_equal(iv.contains(d[::50]), ok[::50]) or np.sum(iv.contains(d) != ok) <= 4
     if shooter.min_flywheel_ticks_per_s > 0:
         gap = d[(~ok) & (d > iv.d_lo_ft) & (d < iv.d_hi_ft)]
@@ -90,7 +97,7 @@ def test_interval_infeasible_when_the_flywheel_is_too_slow():
 def test_scoring_window_edges_pass_the_tolerance_heights():
     d = np.array([4.5, 7.0, 10.0, 14.0])
     win = scoring_window(d, goal=RED)
-    tol = 4.0 / 12.0                                       # the field file's height_tolerance_in
+    tol = 4.0 / 12.0  # the field file's height_tolerance_in
     np.testing.assert_allclose(_height_at(d, win.ticks_lo_per_s), Y - tol, atol=1e-9)
     np.testing.assert_allclose(_height_at(d, win.ticks_hi_per_s), Y + tol, atol=1e-9)
     np.testing.assert_allclose(_height_at(d, win.ticks_per_s), Y, atol=1e-9)
@@ -125,7 +132,7 @@ def test_shot_feasibility_reports_every_failure_with_amounts():
     assert {"flywheel_above_max", "outside_launch_zone", "heading_off_goal", "in_keep_out"} == reasons
     amounts = {f.reason: f.amount for f in res.failures}
     assert amounts["flywheel_above_max"] == pytest.approx(ticks - 2800.0 * 0.95)
-    bearing = math.atan2(63.3 - y, -62.9 - x)                 # 135 deg
+    bearing = math.atan2(63.3 - y, -62.9 - x)  # 135 deg
     assert amounts["heading_off_goal"] == pytest.approx(abs(bearing) - math.radians(2.0))
     assert amounts["in_keep_out"] == pytest.approx(2.0 + math.hypot(9, 9) - math.hypot(5, 6))
     assert amounts["outside_launch_zone"] == pytest.approx((y + x) / math.sqrt(2))
@@ -161,7 +168,7 @@ def test_cli_writes_the_map(tmp_path, capsys):
     assert cli.main(["feasibility", "--alliance", "blue", "-o", str(out)]) == 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "blue goal" in capsys.readouterr().out
-    assert not list(tmp_path.glob(".map.png.*"))          # no temp file left behind
+    assert not list(tmp_path.glob(".map.png.*"))  # no temp file left behind
 
 
 def _k_ticks_per_ft_s(shooter=S):
@@ -223,7 +230,7 @@ def test_heading_error_is_heading_minus_bearing():
 def test_excluded_distances_are_clipped_to_the_interval():
     shooter = ShooterParams(min_flywheel_ticks_per_s=2300.0)
     interval = feasible_distance_interval(shooter=shooter, margin_ft=1.0)
-    d_lo = (Y + 1.0) / T                                  # the margin sets d_lo (4.39 ft)
+    d_lo = (Y + 1.0) / T  # the margin sets d_lo (4.39 ft)
     assert interval.d_lo_ft == pytest.approx(d_lo)
     # ticks(d) = 2300 at the roots of a d^2 - T d + y = 0, a = g / (2 c^2 V^2), V = 2300 / K
     v = 2300.0 / _k_ticks_per_ft_s(shooter)

@@ -35,14 +35,17 @@ def euler_wheel(v0, u, duration, dt=1e-5):
     return v, x
 
 
-@pytest.mark.parametrize("v0, u", [
-    (0.0, 6.0),      # start from rest
-    (30.0, 6.0),     # decelerate, stay positive
-    (30.0, 0.3),     # coast to a stop: |u| < kS
-    (20.0, -6.0),    # reverse through zero
-    (0.0, 0.5),      # held by static friction
-    (-10.0, 12.0),   # reverse the other way
-])
+@pytest.mark.parametrize(
+    "v0, u",
+    [
+        (0.0, 6.0),  # start from rest
+        (30.0, 6.0),  # decelerate, stay positive
+        (30.0, 0.3),  # coast to a stop: |u| < kS
+        (20.0, -6.0),  # reverse through zero
+        (0.0, 0.5),  # held by static friction
+        (-10.0, 12.0),  # reverse the other way
+    ],
+)
 def test_wheel_response_matches_fine_euler(v0, u):
     t = np.linspace(0.0, 0.3, 7)
     v_end, x = wheel_response(np.array([v0]), np.array([u]), t, KS, KV, TAU)
@@ -181,8 +184,9 @@ def test_bad_inputs_raise_parameter_error():
 
 def test_limelight_angles_area_and_field_of_view_by_hand():
     goal = np.array([60.0, 0.0])
-    cam = SimLimelight(goal, goal_height_in=40.0, camera_height_in=10.0, camera_pitch_deg=20.0,
-                       ta_scale_percent_ft2=36.0)
+    cam = SimLimelight(
+        goal, goal_height_in=40.0, camera_height_in=10.0, camera_pitch_deg=20.0, ta_scale_percent_ft2=36.0
+    )
     # robot at the origin facing 10 deg left of the goal: the goal is 10 deg to the right -> tx = +10
     r = cam.observe(np.array([0.0, 0.0, math.radians(10.0)]))
     assert r.has_target

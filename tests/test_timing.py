@@ -36,8 +36,10 @@ def _independent_ratios(trajectory: Trajectory, dt_s: float = 1e-3) -> dict[str,
     a_t = (acc[moving, 0] * vel[moving, 0] + acc[moving, 1] * vel[moving, 1]) / speed[moving]
     return {
         "wheel_speed": np.max(np.abs(wheels)) / LIMITS.max_wheel_speed_in_per_s,
-        "tangential_accel": max(np.max(a_t / LIMITS.max_accel_in_per_s2, initial=0.0),
-                                np.max(a_t / LIMITS.min_accel_in_per_s2, initial=0.0)),
+        "tangential_accel": max(
+            np.max(a_t / LIMITS.max_accel_in_per_s2, initial=0.0),
+            np.max(a_t / LIMITS.min_accel_in_per_s2, initial=0.0),
+        ),
         "angular_speed": np.max(np.abs(vel[:, 2])) / LIMITS.max_angular_speed_rad_per_s,
         "angular_accel": np.max(np.abs(acc[:, 2])) / LIMITS.max_angular_accel_rad_per_s2,
     }
@@ -52,8 +54,9 @@ def _assert_within_limits(trajectory: Trajectory) -> None:
     assert report.ok(tol=1.005), str(report)
 
 
-MODES = st.sampled_from(["spline", Tangent(), reversed_tangent(), Tangent(1.0), Constant(), Linear(),
-                         Spline(), Face(GOAL)])
+MODES = st.sampled_from(
+    ["spline", Tangent(), reversed_tangent(), Tangent(1.0), Constant(), Linear(), Spline(), Face(GOAL)]
+)
 
 
 @st.composite
@@ -86,8 +89,9 @@ def test_facing_the_goal_while_driving_keeps_every_wheel_within_50():
         t = np.linspace(0.0, trajectory.duration, 20001)
         pose, vel, _ = trajectory.segments[0].sample_field(t)
         c, s = np.cos(pose[:, 2]), np.sin(pose[:, 2])
-        vel_robot = np.column_stack([c * vel[:, 0] + s * vel[:, 1], -s * vel[:, 0] + c * vel[:, 1],
-                                     vel[:, 2]])
+        vel_robot = np.column_stack(
+            [c * vel[:, 0] + s * vel[:, 1], -s * vel[:, 0] + c * vel[:, 1], vel[:, 2]]
+        )
         assert np.max(np.abs(KINEMATICS.inverse(vel_robot))) <= 50.0 * 1.005
         _assert_within_limits(trajectory)
 
@@ -139,10 +143,12 @@ def test_path_segment_derivatives_match_finite_differences():
 
 
 def test_chained_paths_join_without_stopping():
-    first = plan_path(np.array([[-40.0, -40.0, 0.0], [0.0, -40.0, 0.0]]), heading="tangent",
-                      end_speed_in_per_s=30.0)
-    second = plan_path(np.array([[0.0, -40.0, 0.0], [40.0, -40.0, 0.0]]), heading="tangent",
-                       start_speed_in_per_s=30.0)
+    first = plan_path(
+        np.array([[-40.0, -40.0, 0.0], [0.0, -40.0, 0.0]]), heading="tangent", end_speed_in_per_s=30.0
+    )
+    second = plan_path(
+        np.array([[0.0, -40.0, 0.0], [40.0, -40.0, 0.0]]), heading="tangent", start_speed_in_per_s=30.0
+    )
     assert np.hypot(*first.end_vel_field[:2]) == pytest.approx(30.0, rel=1e-6)
     chained = Trajectory.concatenate([first, second])
     report = validate(chained)
@@ -208,7 +214,7 @@ def test_end_speed_applies_to_the_last_piece_only():
     first, last = trajectory.segments
     speed = lambda seg, t: float(np.hypot(*seg.sample_field(np.array([t]))[1][0, :2]))  # noqa: E731
     assert speed(first, 0.0) == pytest.approx(10.0, rel=1e-6)
-    assert speed(first, first.duration) == pytest.approx(0.0, abs=1e-9)   # the break stops the robot
+    assert speed(first, first.duration) == pytest.approx(0.0, abs=1e-9)  # the break stops the robot
     assert speed(last, 0.0) == pytest.approx(0.0, abs=1e-9)
     assert speed(last, last.duration) == pytest.approx(20.0, rel=1e-6)
 

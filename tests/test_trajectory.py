@@ -207,8 +207,9 @@ def test_join_reports_heading_and_angular_velocity_jumps():
     (join,) = turned.joins
     assert join.heading_gap_rad == pytest.approx(0.5) and not join.continuous
     # heading = t^2 ends at heading 1 with omega 2; the next segment holds heading 1 at omega 0
-    spun = validate(Trajectory([Poly(((0.0,), (0.0,), (0.0, 0.0, 1.0)), 1.0),
-                                Poly(((0.0,), (0.0,), (1.0,)), 1.0)]))
+    spun = validate(
+        Trajectory([Poly(((0.0,), (0.0,), (0.0, 0.0, 1.0)), 1.0), Poly(((0.0,), (0.0,), (1.0,)), 1.0)])
+    )
     (join,) = spun.joins
     assert join.heading_gap_rad == pytest.approx(0.0, abs=1e-12)
     assert join.angular_velocity_gap_rad_per_s == pytest.approx(2.0) and not join.continuous

@@ -80,15 +80,18 @@ def test_combined_rotation_broadcasts():
     np.testing.assert_allclose(out, -stick * K_TURN + tx / TX_MAX * K_SINGLE, rtol=1e-12)
 
 
-@pytest.mark.parametrize(("kwargs", "name"), [
-    ({"right_stick_x": 1.5}, "right_stick_x"),
-    ({"right_stick_x": math.nan}, "right_stick_x"),
-    ({"right_stick_x": 0.0, "tx_deg": math.nan}, "tx_deg"),
-    ({"right_stick_x": 0.0, "tx_deg": math.inf}, "tx_deg"),
-    ({"right_stick_x": 0.0, "tx_deg": 3.0, "mode": "triple"}, "mode"),
-    ({"right_stick_x": 0.0, "mode": "solo"}, "mode"),
-    ({"right_stick_x": np.zeros(3), "tx_deg": np.zeros(2)}, "tx_deg"),
-])
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [
+        ({"right_stick_x": 1.5}, "right_stick_x"),
+        ({"right_stick_x": math.nan}, "right_stick_x"),
+        ({"right_stick_x": 0.0, "tx_deg": math.nan}, "tx_deg"),
+        ({"right_stick_x": 0.0, "tx_deg": math.inf}, "tx_deg"),
+        ({"right_stick_x": 0.0, "tx_deg": 3.0, "mode": "triple"}, "mode"),
+        ({"right_stick_x": 0.0, "mode": "solo"}, "mode"),
+        ({"right_stick_x": np.zeros(3), "tx_deg": np.zeros(2)}, "tx_deg"),
+    ],
+)
 def test_combined_rotation_bad_input(kwargs, name):
     with pytest.raises(ParameterError, match=name):
         combined_rotation(**kwargs)
@@ -151,15 +154,18 @@ def test_fit_is_exact_on_noise_free_samples(a, b, c):
     assert fit.residual_rms < 1e-7
 
 
-@pytest.mark.parametrize(("ta", "speed", "name"), [
-    ([1.0, 2.0], [0.6, 0.5], "at least 3"),
-    ([1.0, 2.0, 3.0], [0.6, 0.5], "same length"),
-    (np.ones((3, 2)), np.ones((3, 2)), "1-D"),
-    ([1.0, 2.0, math.nan], [0.6, 0.5, 0.5], "ta_percent"),
-    ([1.0, 2.0, 3.0], [0.6, math.inf, 0.5], "speed"),
-    ([1.0, 2.0, 300.0], [0.6, 0.5, 0.5], "ta_percent"),
-    ([2.0, 2.0, 2.0], [0.6, 0.5, 0.5], "constant"),
-])
+@pytest.mark.parametrize(
+    ("ta", "speed", "name"),
+    [
+        ([1.0, 2.0], [0.6, 0.5], "at least 3"),
+        ([1.0, 2.0, 3.0], [0.6, 0.5], "same length"),
+        (np.ones((3, 2)), np.ones((3, 2)), "1-D"),
+        ([1.0, 2.0, math.nan], [0.6, 0.5, 0.5], "ta_percent"),
+        ([1.0, 2.0, 3.0], [0.6, math.inf, 0.5], "speed"),
+        ([1.0, 2.0, 300.0], [0.6, 0.5, 0.5], "ta_percent"),
+        ([2.0, 2.0, 2.0], [0.6, 0.5, 0.5], "constant"),
+    ],
+)
 def test_fit_bad_input(ta, speed, name):
     with pytest.raises(ParameterError, match=name):
         fit_empirical_curve(ta, speed)

@@ -141,11 +141,22 @@ class FollowLog:
     metrics: FollowMetrics = field(repr=False)
 
 
-def follow(trajectory: Trajectory, drive: Drive, *, robot: RobotParams | None = None, loop_hz: float = 50.0,
-           timeout_after_end_s: float = 2.0, position_tol_in: float = 0.5,
-           heading_tol_rad: float = math.radians(1.0), speed_tol_in_per_s: float = 1.0,
-           aim: AimAssist | None = None, localizer=None, controller: HolonomicController | None = None,
-           initial_pose_field=None, delay_loops: int = 1) -> FollowLog:
+def follow(
+    trajectory: Trajectory,
+    drive: Drive,
+    *,
+    robot: RobotParams | None = None,
+    loop_hz: float = 50.0,
+    timeout_after_end_s: float = 2.0,
+    position_tol_in: float = 0.5,
+    heading_tol_rad: float = math.radians(1.0),
+    speed_tol_in_per_s: float = 1.0,
+    aim: AimAssist | None = None,
+    localizer=None,
+    controller: HolonomicController | None = None,
+    initial_pose_field=None,
+    delay_loops: int = 1,
+) -> FollowLog:
     """Follow ``trajectory`` on ``drive`` with the reference's control loop (module doc) and log it.
 
     Args:
@@ -175,8 +186,10 @@ def follow(trajectory: Trajectory, drive: Drive, *, robot: RobotParams | None = 
         raise ParameterError(f"trajectory must be a Trajectory, got {type(trajectory).__name__}")
     for method in ("read", "write", "wait_until"):
         if not callable(getattr(drive, method, None)):
-            raise ParameterError(f"drive must implement Drive (read, write, wait_until), got "
-                                 f"{type(drive).__name__} without {method}()")
+            raise ParameterError(
+                f"drive must implement Drive (read, write, wait_until), got "
+                f"{type(drive).__name__} without {method}()"
+            )
     robot = robot or trajectory.robot
     dt = 1.0 / positive_scalar(loop_hz, "loop_hz")
     timeout = nonnegative_scalar(timeout_after_end_s, "timeout_after_end_s")
@@ -219,12 +232,16 @@ def follow(trajectory: Trajectory, drive: Drive, *, robot: RobotParams | None = 
         drive.wait_until(t0 + times[k])
         reading = drive.read()
         pose = localizer.update(
-            reading.par_ticks, reading.perp_ticks, reading.heading_rad,
+            reading.par_ticks,
+            reading.perp_ticks,
+            reading.heading_rad,
             par_vel_ticks_per_s=reading.par_vel_ticks_per_s,
             perp_vel_ticks_per_s=reading.perp_vel_ticks_per_s,
-            heading_rate_rad_per_s=(None if reading.par_vel_ticks_per_s is None
-                                    else reading.heading_rate_rad_per_s),
-            time_s=reading.time_s)
+            heading_rate_rad_per_s=(
+                None if reading.par_vel_ticks_per_s is None else reading.heading_rate_rad_per_s
+            ),
+            time_s=reading.time_s,
+        )
         vel = localizer.vel_robot
         est[k] = pose
         if truth is not None:
@@ -240,8 +257,11 @@ def follow(trajectory: Trajectory, drive: Drive, *, robot: RobotParams | None = 
         cmd[k], unclipped[k], volts[k] = command, powers, reading.battery_volts
         pending.append([min(1.0, max(-1.0, p)) for p in powers])
         drive.write(np.array(pending.popleft()))
-        if times[k] >= duration - 1e-9 and settle_time is None and _settled(
-                pose, vel, end_pose, pos_tol, heading_tol, speed_tol):
+        if (
+            times[k] >= duration - 1e-9
+            and settle_time is None
+            and _settled(pose, vel, end_pose, pos_tol, heading_tol, speed_tol)
+        ):
             settle_time = float(times[k])
             break
     drive.write(np.zeros(4))
@@ -249,10 +269,18 @@ def follow(trajectory: Trajectory, drive: Drive, *, robot: RobotParams | None = 
     clipped = np.abs(unclipped[:n]) > 1.0
     log_truth = None if truth is None else truth[:n]
     return FollowLog(
-        time_s=times[:n], target_pose_field=target_pose[:n], estimated_pose_field=est[:n],
-        true_pose_field=log_truth, command_vel_robot=cmd[:n], powers=np.clip(unclipped[:n], -1.0, 1.0),
-        unclipped_powers=unclipped[:n], clipped=clipped, battery_volts=volts[:n],
-        tx_deg=None if tx_log is None else tx_log[:n], duration_s=duration, end_pose_field=end_pose,
+        time_s=times[:n],
+        target_pose_field=target_pose[:n],
+        estimated_pose_field=est[:n],
+        true_pose_field=log_truth,
+        command_vel_robot=cmd[:n],
+        powers=np.clip(unclipped[:n], -1.0, 1.0),
+        unclipped_powers=unclipped[:n],
+        clipped=clipped,
+        battery_volts=volts[:n],
+        tx_deg=None if tx_log is None else tx_log[:n],
+        duration_s=duration,
+        end_pose_field=end_pose,
         settled=settle_time is not None,
         metrics=_metrics(target_pose[:n], est[:n], log_truth, end_pose, settle_time, clipped),
     )
@@ -308,8 +336,14 @@ def _settled(pose, vel, end_pose, pos_tol: float, heading_tol: float, speed_tol:
     return math.hypot(vel[0], vel[1]) <= speed_tol
 
 
-def _metrics(target: np.ndarray, est: np.ndarray, truth: np.ndarray | None, end_pose: np.ndarray,
-             settle_time: float | None, clipped: np.ndarray) -> FollowMetrics:
+def _metrics(
+    target: np.ndarray,
+    est: np.ndarray,
+    truth: np.ndarray | None,
+    end_pose: np.ndarray,
+    settle_time: float | None,
+    clipped: np.ndarray,
+) -> FollowMetrics:
     actual = est if truth is None else truth
     position_error = np.hypot(*(target[:, :2] - actual[:, :2]).T)
     heading_error = np.abs(np.asarray(wrap_angle(target[:, 2] - actual[:, 2])))
@@ -322,7 +356,8 @@ def _metrics(target: np.ndarray, est: np.ndarray, truth: np.ndarray | None, end_
         max_heading_error_rad=float(heading_error.max()),
         settle_time_s=settle_time,
         saturated_fraction=float(np.mean(clipped.any(axis=1))),
-        max_localization_error_in=(None if truth is None
-                                   else float(np.hypot(*(est[:, :2] - truth[:, :2]).T).max())),
+        max_localization_error_in=(
+            None if truth is None else float(np.hypot(*(est[:, :2] - truth[:, :2]).T).max())
+        ),
         pose_source="estimated" if truth is None else "true",
     )

@@ -85,8 +85,14 @@ class LogFormatError(BasebotError):
             ``None`` where nothing is usable).
     """
 
-    def __init__(self, message: str, *, offset: int | None = None, entry_index: int | None = None,
-                 partial: object = None):
+    def __init__(
+        self,
+        message: str,
+        *,
+        offset: int | None = None,
+        entry_index: int | None = None,
+        partial: object = None,
+    ):
         super().__init__(message)
         self.offset = offset
         self.entry_index = entry_index
@@ -152,9 +158,10 @@ class _Reader:
     def string(self) -> str:
         n = self.count("string length")
         if self.offset + n > len(self.data):
-            raise _Truncated(f"a string of {n} bytes at offset {self.offset} runs past the end "
-                             f"({len(self.data)})")
-        raw = self.data[self.offset:self.offset + n]
+            raise _Truncated(
+                f"a string of {n} bytes at offset {self.offset} runs past the end ({len(self.data)})"
+            )
+        raw = self.data[self.offset : self.offset + n]
         self.offset += n
         return raw.decode("utf-8")
 
@@ -244,8 +251,10 @@ def read_flight_recorder_log(source: str | Path | bytes, *, strict: bool = True)
         except OSError as exc:
             raise LogFormatError(f"{name}: cannot read log file: {exc.strerror}") from exc
     if data[:2] != _MAGIC:
-        raise LogFormatError(f"{name}: not a FlightRecorder log: expected magic b'RR' and a 16-bit revision, "
-                             f"got {data[:4]!r}", offset=0)
+        raise LogFormatError(
+            f"{name}: not a FlightRecorder log: expected magic b'RR' and a 16-bit revision, got {data[:4]!r}",
+            offset=0,
+        )
     schemas: dict[str, object] = {}
     messages: dict[str, list] = {}
     index: list[str] = []
@@ -256,7 +265,7 @@ def read_flight_recorder_log(source: str | Path | bytes, *, strict: bool = True)
     while reader.offset < len(data):
         start = reader.offset
         try:
-            if data[start:start + 2] == _MAGIC:
+            if data[start : start + 2] == _MAGIC:
                 reader.offset += 2
                 revision = _header_revision(reader, name)
                 index = []
@@ -268,16 +277,20 @@ def read_flight_recorder_log(source: str | Path | bytes, *, strict: bool = True)
                 if revision == 0:
                     padding = 4 * _array_count(schema)
                     if reader.take(f">{padding}s", padding) != bytes(padding):
-                        raise ValueError(f"expected {padding} zero bytes of revision-0 padding after the "
-                                         f"definition of {channel!r}")
+                        raise ValueError(
+                            f"expected {padding} zero bytes of revision-0 padding after the "
+                            f"definition of {channel!r}"
+                        )
                 index.append(channel)
                 schemas[channel] = schema
                 messages.setdefault(channel, [])
             elif kind == 1:
                 channel_index = reader.take(">i", 4)
                 if not 0 <= channel_index < len(index):
-                    raise ValueError(f"message on channel index {channel_index}, but only {len(index)} "
-                                     "channels are defined")
+                    raise ValueError(
+                        f"message on channel index {channel_index}, but only {len(index)} "
+                        "channels are defined"
+                    )
                 channel = index[channel_index]
                 messages[channel].append(reader.value(schemas[channel]))
             else:
@@ -303,8 +316,11 @@ def _header_revision(reader: _Reader, name: str) -> int:
     except _Truncated as exc:
         raise LogFormatError(f"{name}: truncated log header at byte offset {start}", offset=start) from exc
     if revision not in _SUPPORTED_REVISIONS:
-        raise LogFormatError(f"{name}: unsupported FlightRecorder log revision {revision} at byte offset "
-                             f"{start}; expected one of {_SUPPORTED_REVISIONS}", offset=start)
+        raise LogFormatError(
+            f"{name}: unsupported FlightRecorder log revision {revision} at byte offset "
+            f"{start}; expected one of {_SUPPORTED_REVISIONS}",
+            offset=start,
+        )
     return revision
 
 
@@ -351,8 +367,10 @@ def _field(message: dict, names: Sequence[str], channel: str, i: int) -> Any:
     value: Any = message
     for name in names:
         if not isinstance(value, dict) or name not in value:
-            raise LogFormatError(f"{channel} message {i} has no field '{'.'.join(names)}' "
-                                 f"(fields: {sorted(message)})", entry_index=i)
+            raise LogFormatError(
+                f"{channel} message {i} has no field '{'.'.join(names)}' (fields: {sorted(message)})",
+                entry_index=i,
+            )
         value = value[name]
     return value
 
@@ -392,8 +410,13 @@ def drive_log_from_flight_log(log: FlightRecorderLog, *, battery_volts: float | 
     cmd_ch = "MECANUM_COMMAND"
     if commands:
         command_time = (_column(commands, ["timestamp"], cmd_ch) - t0) * 1e-9
-        powers = np.stack([_column(commands, [k], cmd_ch) for k in
-                           ("leftFrontPower", "leftBackPower", "rightBackPower", "rightFrontPower")], axis=-1)
+        powers = np.stack(
+            [
+                _column(commands, [k], cmd_ch)
+                for k in ("leftFrontPower", "leftBackPower", "rightBackPower", "rightFrontPower")
+            ],
+            axis=-1,
+        )
         volts = _column(commands, ["voltage"], cmd_ch)
         last = np.clip(np.searchsorted(command_time, time_s, side="right") - 1, 0, None)
         battery = volts[last]
@@ -401,8 +424,9 @@ def drive_log_from_flight_log(log: FlightRecorderLog, *, battery_volts: float | 
         command_time, powers = np.zeros(0), np.zeros((0, 4))
         battery = np.full(len(inputs), float(battery_volts))
     else:
-        raise LogFormatError("log has no MECANUM_COMMAND messages to take the battery voltage from; "
-                             "pass battery_volts")
+        raise LogFormatError(
+            "log has no MECANUM_COMMAND messages to take the battery voltage from; pass battery_volts"
+        )
     est_t, est = _poses(log, "ESTIMATED_POSE", t0)
     tgt_t, tgt = _poses(log, "TARGET_POSE", t0)
     return DriveLog(
@@ -416,14 +440,25 @@ def drive_log_from_flight_log(log: FlightRecorderLog, *, battery_volts: float | 
         command_powers=powers,
         par_vel_ticks_per_s=_column(inputs, ["par", "velocity"], ch),
         perp_vel_ticks_per_s=_column(inputs, ["perp", "velocity"], ch),
-        estimated_time_s=est_t, estimated_pose_field=est,
-        target_time_s=tgt_t, target_pose_field=tgt,
+        estimated_time_s=est_t,
+        estimated_pose_field=est,
+        target_time_s=tgt_t,
+        target_pose_field=tgt,
         source="FlightRecorder log" + ("" if log.complete else f" (partial: {log.error})"),
     )
 
 
-CSV_REQUIRED = ("time_s", "fl_power", "bl_power", "br_power", "fr_power", "battery_volts",
-                "par_ticks", "perp_ticks", "heading_rad")
+CSV_REQUIRED = (
+    "time_s",
+    "fl_power",
+    "bl_power",
+    "br_power",
+    "fr_power",
+    "battery_volts",
+    "par_ticks",
+    "perp_ticks",
+    "heading_rad",
+)
 CSV_OPTIONAL = ("heading_rate_rad_per_s", "par_vel_ticks_per_s", "perp_vel_ticks_per_s")
 
 
@@ -445,26 +480,32 @@ def read_drive_csv(path: str | Path) -> DriveLog:
         lines = path.read_text(encoding="utf-8").splitlines()
     except OSError as exc:
         raise LogFormatError(f"{path}: cannot read CSV: {exc.strerror}") from exc
-    numbered = [(n, line) for n, line in enumerate(lines, start=1)
-                if line.strip() and not line.startswith("#")]
+    numbered = [
+        (n, line) for n, line in enumerate(lines, start=1) if line.strip() and not line.startswith("#")
+    ]
     if not numbered:
         raise LogFormatError(f"{path}: no header row")
     header_line, header = numbered[0][0], next(csv.reader([numbered[0][1]]))
     header = [h.strip() for h in header]
     missing = [c for c in CSV_REQUIRED if c not in header]
     if missing:
-        raise LogFormatError(f"{path}, line {header_line}: missing columns {missing}; header is {header}",
-                             offset=header_line)
+        raise LogFormatError(
+            f"{path}, line {header_line}: missing columns {missing}; header is {header}", offset=header_line
+        )
     unknown = [c for c in header if c not in CSV_REQUIRED + CSV_OPTIONAL]
     if unknown:
-        raise LogFormatError(f"{path}, line {header_line}: unknown columns {unknown}; expected "
-                             f"{list(CSV_REQUIRED)}, optionally {list(CSV_OPTIONAL)}", offset=header_line)
+        raise LogFormatError(
+            f"{path}, line {header_line}: unknown columns {unknown}; expected "
+            f"{list(CSV_REQUIRED)}, optionally {list(CSV_OPTIONAL)}",
+            offset=header_line,
+        )
     rows = []
     for n, line in numbered[1:]:
         cells = next(csv.reader([line]))
         if len(cells) != len(header):
-            raise LogFormatError(f"{path}, line {n}: expected {len(header)} cells, got {len(cells)}",
-                                 offset=n)
+            raise LogFormatError(
+                f"{path}, line {n}: expected {len(header)} cells, got {len(cells)}", offset=n
+            )
         try:
             values = [float(c) for c in cells]
         except ValueError as exc:
@@ -479,15 +520,20 @@ def read_drive_csv(path: str | Path) -> DriveLog:
     time_s = col["time_s"]
     if np.any(np.diff(time_s) <= 0.0):
         bad = int(np.argmax(np.diff(time_s) <= 0.0)) + 1
-        raise LogFormatError(f"{path}, line {numbered[1 + bad][0]}: time_s must increase, got {time_s[bad]} "
-                             f"after {time_s[bad - 1]}", offset=numbered[1 + bad][0])
+        raise LogFormatError(
+            f"{path}, line {numbered[1 + bad][0]}: time_s must increase, got {time_s[bad]} "
+            f"after {time_s[bad - 1]}",
+            offset=numbered[1 + bad][0],
+        )
     rate = col.get("heading_rate_rad_per_s")
     if rate is None:
         rate = np.gradient(np.unwrap(col["heading_rad"]), time_s)
     return DriveLog(
         time_s=time_s - time_s[0],
-        par_ticks=col["par_ticks"], perp_ticks=col["perp_ticks"],
-        heading_rad=col["heading_rad"], heading_rate_rad_per_s=rate,
+        par_ticks=col["par_ticks"],
+        perp_ticks=col["perp_ticks"],
+        heading_rad=col["heading_rad"],
+        heading_rate_rad_per_s=rate,
         battery_volts=col["battery_volts"],
         command_time_s=time_s - time_s[0],
         command_powers=np.stack([col[k] for k in ("fl_power", "bl_power", "br_power", "fr_power")], axis=-1),
@@ -536,14 +582,17 @@ class ReplayDrive:
         k, log = self._index, self.log
         return DriveReading(
             time_s=float(log.time_s[k]),
-            par_ticks=int(round(log.par_ticks[k])), perp_ticks=int(round(log.perp_ticks[k])),
+            par_ticks=int(round(log.par_ticks[k])),
+            perp_ticks=int(round(log.perp_ticks[k])),
             heading_rad=float(log.heading_rad[k]),
             heading_rate_rad_per_s=float(log.heading_rate_rad_per_s[k]),
             battery_volts=float(log.battery_volts[k]),
-            par_vel_ticks_per_s=(None if log.par_vel_ticks_per_s is None
-                                 else float(log.par_vel_ticks_per_s[k])),
-            perp_vel_ticks_per_s=(None if log.perp_vel_ticks_per_s is None
-                                  else float(log.perp_vel_ticks_per_s[k])),
+            par_vel_ticks_per_s=(
+                None if log.par_vel_ticks_per_s is None else float(log.par_vel_ticks_per_s[k])
+            ),
+            perp_vel_ticks_per_s=(
+                None if log.perp_vel_ticks_per_s is None else float(log.perp_vel_ticks_per_s[k])
+            ),
         )
 
     def write(self, powers: np.ndarray) -> None:
@@ -608,8 +657,9 @@ def _nanmax(values: np.ndarray) -> float:
     return float(finite.max()) if finite.size else math.nan
 
 
-def replay_localization(log: DriveLog, robot: RobotParams | None = None, *,
-                        initial_pose_field: np.ndarray | None = None) -> ReplayComparison:
+def replay_localization(
+    log: DriveLog, robot: RobotParams | None = None, *, initial_pose_field: np.ndarray | None = None
+) -> ReplayComparison:
     """Run :class:`~basebot_plan.robot.odometry.TwoDeadWheelLocalizer` (reference §4.7) over ``log``.
 
     Args:
@@ -631,8 +681,12 @@ def replay_localization(log: DriveLog, robot: RobotParams | None = None, *,
     to_target = np.hypot(*(replayed[:, :2] - target[:, :2]).T)
     with_target = np.flatnonzero(np.isfinite(to_target))
     return ReplayComparison(
-        time_s=log.time_s, replayed_pose_field=replayed, logged_pose_field=logged, target_pose_field=target,
-        max_position_difference_in=_nanmax(diff), max_heading_difference_rad=_nanmax(heading_diff),
+        time_s=log.time_s,
+        replayed_pose_field=replayed,
+        logged_pose_field=logged,
+        target_pose_field=target,
+        max_position_difference_in=_nanmax(diff),
+        max_heading_difference_rad=_nanmax(heading_diff),
         max_position_error_to_target_in=_nanmax(to_target),
         final_position_error_to_target_in=float(to_target[with_target[-1]]) if with_target.size else math.nan,
     )

@@ -65,15 +65,25 @@ class SimDrive:
         time_s: the simulation clock (s).
     """
 
-    def __init__(self, true_robot: RobotParams | None = None, *, initial_pose_field=(0.0, 0.0, 0.0),
-                 battery_volts: float = 12.0, battery_sag_volts_per_power: float = 0.0,
-                 encoder_noise_ticks: float = 0.0, imu_noise_rad: float = 0.0,
-                 imu_drift_rad_per_s: float = 0.0, physics_dt_s: float = 0.001, seed: int = 0):
+    def __init__(
+        self,
+        true_robot: RobotParams | None = None,
+        *,
+        initial_pose_field=(0.0, 0.0, 0.0),
+        battery_volts: float = 12.0,
+        battery_sag_volts_per_power: float = 0.0,
+        encoder_noise_ticks: float = 0.0,
+        imu_noise_rad: float = 0.0,
+        imu_drift_rad_per_s: float = 0.0,
+        physics_dt_s: float = 0.001,
+        seed: int = 0,
+    ):
         robot = true_robot or RobotParams()
         if robot.feedforward.ka_volts_per_tick_per_s2 <= 0.0:
             raise ParameterError(
                 "true_robot.feedforward.ka_volts_per_tick_per_s2 must be > 0 for a plant with inertia, "
-                f"got {robot.feedforward.ka_volts_per_tick_per_s2}")
+                f"got {robot.feedforward.ka_volts_per_tick_per_s2}"
+            )
         self.true_robot = robot
         self._battery_volts = positive_scalar(battery_volts, "battery_volts")
         self._sag = nonnegative_scalar(battery_sag_volts_per_power, "battery_sag_volts_per_power")
@@ -90,10 +100,12 @@ class SimDrive:
         self._twist_from_wheels = kinematics.forward(np.eye(4)).T  # (3, 4), linear map
         in_per_tick = robot.drive.in_per_tick
         # encoder ticks from the robot-frame displacement (dx, dy, dheading): (2, 3)
-        self._ticks_from_twist = np.array([
-            [1.0 / in_per_tick, 0.0, robot.odometry.par_y_ticks],
-            [0.0, 1.0 / in_per_tick, robot.odometry.perp_x_ticks],
-        ])
+        self._ticks_from_twist = np.array(
+            [
+                [1.0 / in_per_tick, 0.0, robot.odometry.par_y_ticks],
+                [0.0, 1.0 / in_per_tick, robot.odometry.perp_x_ticks],
+            ]
+        )
 
         pose = single_vector(initial_pose_field, "initial_pose_field")
         self._pose = pose.copy()
@@ -182,8 +194,9 @@ class SimDrive:
     def _advance(self, duration_s: float) -> None:
         substeps = max(1, math.ceil(duration_s / self._physics_dt - 1e-9))
         t = np.arange(substeps + 1) * (duration_s / substeps)
-        v_end, x = wheel_response(self._wheel_v, self.battery_volts * self._powers, t,
-                                  self._ks, self._kv, self._tau)
+        v_end, x = wheel_response(
+            self._wheel_v, self.battery_volts * self._powers, t, self._ks, self._kv, self._tau
+        )
         # cumulative robot-frame motion (substeps + 1, 3); each sub-step moves along the arc of its
         # mean twist: local displacement (A dx - B dy, B dx + A dy), A = sin(d)/d, B = (1 - cos d)/d
         motion = x @ self._twist_from_wheels.T
@@ -216,8 +229,14 @@ def _wrap(angle_rad: float) -> float:
     return (angle_rad + math.pi) % (2.0 * math.pi) - math.pi
 
 
-def wheel_response(v0: np.ndarray, volts: np.ndarray, t: np.ndarray, ks_volts: float,
-                   kv_volts_per_in_per_s: float, tau_s: float) -> tuple[np.ndarray, np.ndarray]:
+def wheel_response(
+    v0: np.ndarray,
+    volts: np.ndarray,
+    t: np.ndarray,
+    ks_volts: float,
+    kv_volts_per_in_per_s: float,
+    tau_s: float,
+) -> tuple[np.ndarray, np.ndarray]:
     """Exact response of wheels obeying k'_A dv/dt = u - k_S sign(v) - k'_V v, u constant.
 
     Args:
@@ -296,9 +315,17 @@ class SimLimelight:
         vision: the tuned vision values (for ``tx_max_deg``).
     """
 
-    def __init__(self, goal_xy_field, *, goal_height_in: float = 38.75, camera_height_in: float = 10.0,
-                 camera_pitch_deg: float = 20.0, ty_max_deg: float = 20.5,
-                 ta_scale_percent_ft2: float = 36.0, vision: VisionParams | None = None):
+    def __init__(
+        self,
+        goal_xy_field,
+        *,
+        goal_height_in: float = 38.75,
+        camera_height_in: float = 10.0,
+        camera_pitch_deg: float = 20.0,
+        ty_max_deg: float = 20.5,
+        ta_scale_percent_ft2: float = 36.0,
+        vision: VisionParams | None = None,
+    ):
         goal = finite_array(goal_xy_field, "goal_xy_field", last_dim=2)
         if goal.shape != (2,):
             raise ParameterError(f"goal_xy_field must have shape (2,), got {goal.shape}")

@@ -133,8 +133,15 @@ class TangentialAccel:
         dq, ddq = jet.dq, jet.ddq
         speed = np.hypot(dq[:, 0], dq[:, 1])
         b = (dq[:, 0] * ddq[:, 0] + dq[:, 1] * ddq[:, 1]) / speed
-        return LinearRows(speed[:, None], b[:, None], np.array([self.min_accel_in_per_s2]),
-                          np.array([self.max_accel_in_per_s2]), False, False, interpolate=False)
+        return LinearRows(
+            speed[:, None],
+            b[:, None],
+            np.array([self.min_accel_in_per_s2]),
+            np.array([self.max_accel_in_per_s2]),
+            False,
+            False,
+            interpolate=False,
+        )
 
 
 @dataclass(frozen=True)
@@ -229,8 +236,9 @@ class SpeedCap:
         return _x_rows(np.where(inside, dq[:, 0] ** 2 + dq[:, 1] ** 2, 0.0), self.max_speed_in_per_s**2, True)
 
 
-def default_constraints(robot: RobotParams | None = None,
-                        limits: MotionLimits | None = None) -> tuple[PathConstraint, ...]:
+def default_constraints(
+    robot: RobotParams | None = None, limits: MotionLimits | None = None
+) -> tuple[PathConstraint, ...]:
     """The four limits of reference §4.5 for ``robot`` (tuned BaseBot by default), ``limits`` overriding."""
     robot = robot or RobotParams()
     limits = limits or robot.limits
@@ -255,8 +263,9 @@ class _ToppraRows(LinearConstraint):
         self.set_discretization_type(DiscretizationType.Interpolation)
         self.identical = True
 
-    def compute_constraint_params(self, path: object, gridpoints: np.ndarray, *args: object,
-                                  **kwargs: object):
+    def compute_constraint_params(
+        self, path: object, gridpoints: np.ndarray, *args: object, **kwargs: object
+    ):
         if not np.array_equal(np.asarray(gridpoints, dtype=float), self._jet.s):
             raise ParameterError("toppra's grid differs from the grid the constraint was evaluated on")
         rows = self._constraint.rows(self._jet)
@@ -270,8 +279,17 @@ class _ToppraRows(LinearConstraint):
         g = np.concatenate([rows.hi, -rows.lo])
         if not rows.interpolate:
             return rows.a, rows.b, np.zeros_like(rows.a), f, g, None, None
-        return canlinear_colloc_to_interpolate(rows.a, rows.b, np.zeros_like(rows.a), f, g, None, None,
-                                               np.asarray(gridpoints, dtype=float), identical=True)
+        return canlinear_colloc_to_interpolate(
+            rows.a,
+            rows.b,
+            np.zeros_like(rows.a),
+            f,
+            g,
+            None,
+            None,
+            np.asarray(gridpoints, dtype=float),
+            identical=True,
+        )
 
 
 def to_toppra(constraint: PathConstraint, jet: PathJet) -> LinearConstraint:
@@ -279,8 +297,9 @@ def to_toppra(constraint: PathConstraint, jet: PathJet) -> LinearConstraint:
     return _ToppraRows(constraint, jet)
 
 
-def worst_ratio(constraints: Sequence[PathConstraint], jet: PathJet, u: np.ndarray,
-                x: np.ndarray) -> np.ndarray:
+def worst_ratio(
+    constraints: Sequence[PathConstraint], jet: PathJet, u: np.ndarray, x: np.ndarray
+) -> np.ndarray:
     """Worst ratio to the limit over ``constraints`` at states (jet.s, u, x), each (M,) -> (M,).
 
     A row's ratio is ``(a u + b x) / hi`` when that is >= 0 and ``(a u + b x) / lo`` otherwise;

@@ -56,13 +56,15 @@ class _Phases:
         """The phases of ``profile``; the final state (ruckig's exact target) holds from ``duration_s``
         on, so sampling at the trajectory's duration returns the target, not a rounded sum."""
         brake = profile.brake
-        table = np.array([
-            [0.0, *brake.t, *profile.t],
-            [*brake.p, *profile.p[:7], profile.pf],
-            [*brake.v, *profile.v[:7], profile.vf],
-            [*brake.a, *profile.a[:7], profile.af],
-            [*brake.j, *profile.j, 0.0],
-        ])
+        table = np.array(
+            [
+                [0.0, *brake.t, *profile.t],
+                [*brake.p, *profile.p[:7], profile.pf],
+                [*brake.v, *profile.v[:7], profile.vf],
+                [*brake.a, *profile.a[:7], profile.af],
+                [*brake.j, *profile.j, 0.0],
+            ]
+        )
         starts = np.cumsum(table[0])
         starts[-1] = max(duration_s, starts[-2])
         return cls(starts, table[1], table[2], table[3], table[4])
@@ -132,8 +134,9 @@ def _calculate(inp: ruckig.InputParameter, what: str) -> ruckig.Trajectory:
     try:
         result = ruckig.Ruckig(dofs).calculate(inp, traj)
     except ruckig.RuckigError as exc:
-        raise InfeasiblePathError(f"{what}: ruckig rejected the input: {exc}",
-                                  return_code=ruckig.Result.ErrorInvalidInput) from exc
+        raise InfeasiblePathError(
+            f"{what}: ruckig rejected the input: {exc}", return_code=ruckig.Result.ErrorInvalidInput
+        ) from exc
     if result not in (ruckig.Result.Working, ruckig.Result.Finished):
         raise InfeasiblePathError(f"{what}: ruckig failed with {result}", return_code=result)
     return traj
@@ -148,9 +151,15 @@ def max_turn_rate_rad_per_s(limits: MotionLimits, robot: RobotParams) -> float:
     return min(limits.max_angular_speed_rad_per_s, wheel_bound)
 
 
-def turn(pose_field: np.ndarray, target_heading_rad: float, *, limits: MotionLimits | None = None,
-         robot: RobotParams | None = None, current_omega_rad_per_s: float = 0.0,
-         current_alpha_rad_per_s2: float = 0.0) -> Trajectory:
+def turn(
+    pose_field: np.ndarray,
+    target_heading_rad: float,
+    *,
+    limits: MotionLimits | None = None,
+    robot: RobotParams | None = None,
+    current_omega_rad_per_s: float = 0.0,
+    current_alpha_rad_per_s2: float = 0.0,
+) -> Trajectory:
     """Turn in place from ``pose_field`` (3,) to ``target_heading_rad``, the shortest way round.
 
     The heading change is ``wrap(target - heading)`` in [-pi, pi), so the final heading equals the
@@ -186,8 +195,9 @@ def turn(pose_field: np.ndarray, target_heading_rad: float, *, limits: MotionLim
     inp.max_jerk = [limits.max_angular_jerk_rad_per_s3]
     traj = _calculate(inp, "turn")
     heading = _Phases.from_profile(traj.profiles[0][0], traj.duration)
-    segment = RuckigSegment(traj.duration, pose[:2].copy(), 0.0,
-                            (_Phases.constant(0.0), _Phases.constant(0.0), heading))
+    segment = RuckigSegment(
+        traj.duration, pose[:2].copy(), 0.0, (_Phases.constant(0.0), _Phases.constant(0.0), heading)
+    )
     return Trajectory([segment], robot)
 
 
@@ -225,9 +235,18 @@ def _split_circle(radius: float, need_u: float, need_n: float) -> tuple[float, f
     return b_u, math.sqrt(radius**2 - b_u**2)
 
 
-def move_limits(distance_in: float, dheading_rad: float, vel0_un: np.ndarray, acc0_un: np.ndarray,
-                velf_un: np.ndarray, straight: bool, symmetric: bool, limits: MotionLimits,
-                robot: RobotParams, fixed_heading_rad: float | None = None) -> MoveLimits:
+def move_limits(
+    distance_in: float,
+    dheading_rad: float,
+    vel0_un: np.ndarray,
+    acc0_un: np.ndarray,
+    velf_un: np.ndarray,
+    straight: bool,
+    symmetric: bool,
+    limits: MotionLimits,
+    robot: RobotParams,
+    fixed_heading_rad: float | None = None,
+) -> MoveLimits:
     """Box limits for a move that keep every wheel and the tangential acceleration within limits.
 
     Speed budget: k V + w Omega = v_max with k = sqrt(1 + m^2) (module docstring). Omega takes the
@@ -260,20 +279,25 @@ def move_limits(distance_in: float, dheading_rad: float, vel0_un: np.ndarray, ac
     alpha, jerk = limits.max_angular_accel_rad_per_s2, limits.max_jerk_in_per_s3
     if straight:
         v_u, v_n = speed, speed
-        a_hi, a_lo = ((a_sym, -a_sym) if symmetric
-                      else (limits.max_accel_in_per_s2, limits.min_accel_in_per_s2))
+        a_hi, a_lo = (
+            (a_sym, -a_sym) if symmetric else (limits.max_accel_in_per_s2, limits.min_accel_in_per_s2)
+        )
         a_n = a_sym
         j_u = j_n = jerk
     else:
-        v_u, v_n = _split_circle(speed, max(abs(vel0_un[0]), abs(velf_un[0])),
-                                 max(abs(vel0_un[1]), abs(velf_un[1])))
+        v_u, v_n = _split_circle(
+            speed, max(abs(vel0_un[0]), abs(velf_un[0])), max(abs(vel0_un[1]), abs(velf_un[1]))
+        )
         a_hi, a_n = _split_circle(a_sym, abs(acc0_un[0]), abs(acc0_un[1]))
         a_lo = -a_hi
         j_u = j_n = jerk / math.sqrt(2.0)
     return MoveLimits(
-        max_velocity=(v_u, v_n, omega), max_acceleration=(a_hi, a_n, alpha),
+        max_velocity=(v_u, v_n, omega),
+        max_acceleration=(a_hi, a_n, alpha),
         min_acceleration=(a_lo, -a_n, -alpha),
-        max_jerk=(j_u, j_n, limits.max_angular_jerk_rad_per_s3), speed_in_per_s=speed, straight=straight,
+        max_jerk=(j_u, j_n, limits.max_angular_jerk_rad_per_s3),
+        speed_in_per_s=speed,
+        straight=straight,
     )
 
 
@@ -283,12 +307,32 @@ def _rotate_into(vec: np.ndarray, angle: float) -> np.ndarray:
     return np.array([c * vec[0] + s * vec[1], -s * vec[0] + c * vec[1], vec[2]])
 
 
-def _solve_move(start: np.ndarray, vel0: np.ndarray, acc0: np.ndarray, velf: np.ndarray, dpos: np.ndarray,
-                dheading: float, angle: float, straight: bool, symmetric: bool, limits: MotionLimits,
-                robot: RobotParams) -> tuple[ruckig.Trajectory, MoveLimits]:
+def _solve_move(
+    start: np.ndarray,
+    vel0: np.ndarray,
+    acc0: np.ndarray,
+    velf: np.ndarray,
+    dpos: np.ndarray,
+    dheading: float,
+    angle: float,
+    straight: bool,
+    symmetric: bool,
+    limits: MotionLimits,
+    robot: RobotParams,
+) -> tuple[ruckig.Trajectory, MoveLimits]:
     fixed = dheading == 0.0 and vel0[2] == 0.0 and acc0[2] == 0.0 and velf[2] == 0.0
-    box = move_limits(float(dpos[0]), dheading, vel0, acc0, velf, straight, symmetric, limits, robot,
-                      fixed_heading_rad=angle - float(start[2]) if fixed else None)
+    box = move_limits(
+        float(dpos[0]),
+        dheading,
+        vel0,
+        acc0,
+        velf,
+        straight,
+        symmetric,
+        limits,
+        robot,
+        fixed_heading_rad=angle - float(start[2]) if fixed else None,
+    )
     inp = ruckig.InputParameter(3)
     inp.current_position = [0.0, 0.0, float(start[2])]
     inp.current_velocity = [float(vel0[0]), float(vel0[1]), float(vel0[2])]
@@ -302,10 +346,16 @@ def _solve_move(start: np.ndarray, vel0: np.ndarray, acc0: np.ndarray, velf: np.
     return _calculate(inp, "move_to"), box
 
 
-def move_to(current_pose_field: np.ndarray, target_pose_field: np.ndarray, *,
-            current_vel_field: np.ndarray = (0.0, 0.0, 0.0), current_acc_field: np.ndarray = (0.0, 0.0, 0.0),
-            target_vel_field: np.ndarray = (0.0, 0.0, 0.0), limits: MotionLimits | None = None,
-            robot: RobotParams | None = None) -> Trajectory:
+def move_to(
+    current_pose_field: np.ndarray,
+    target_pose_field: np.ndarray,
+    *,
+    current_vel_field: np.ndarray = (0.0, 0.0, 0.0),
+    current_acc_field: np.ndarray = (0.0, 0.0, 0.0),
+    target_vel_field: np.ndarray = (0.0, 0.0, 0.0),
+    limits: MotionLimits | None = None,
+    robot: RobotParams | None = None,
+) -> Trajectory:
     """Holonomic point-to-point move in the field frame from any state, x, y and heading synchronised.
 
     ruckig works in a frame whose u axis points from the current to the target position (the
@@ -370,9 +420,15 @@ class MotionState:
     acc_field: np.ndarray = field(default_factory=lambda: np.zeros(3))
 
 
-def replan(trajectory_or_state: Trajectory | MotionState | TrajectorySample, t_s: float | None,
-           target_pose_field: np.ndarray, *, target_vel_field: np.ndarray = (0.0, 0.0, 0.0),
-           limits: MotionLimits | None = None, robot: RobotParams | None = None) -> Trajectory:
+def replan(
+    trajectory_or_state: Trajectory | MotionState | TrajectorySample,
+    t_s: float | None,
+    target_pose_field: np.ndarray,
+    *,
+    target_vel_field: np.ndarray = (0.0, 0.0, 0.0),
+    limits: MotionLimits | None = None,
+    robot: RobotParams | None = None,
+) -> Trajectory:
     """A new move to ``target_pose_field`` from a state in the middle of a motion (online re-plan).
 
     With a :class:`Trajectory`, the state is its sample at ``t_s`` (pose, velocity, acceleration);
@@ -402,11 +458,19 @@ def replan(trajectory_or_state: Trajectory | MotionState | TrajectorySample, t_s
             raise ParameterError(f"t_s must be None when replanning from a measured state, got {t_s!r}")
         state = trajectory_or_state
     else:
-        raise ParameterError("trajectory_or_state must be a Trajectory, MotionState or TrajectorySample, "
-                             f"got {type(trajectory_or_state).__name__}")
-    return move_to(state.pose_field, target_pose_field, current_vel_field=state.vel_field,
-                   current_acc_field=state.acc_field, target_vel_field=target_vel_field, limits=limits,
-                   robot=robot)
+        raise ParameterError(
+            "trajectory_or_state must be a Trajectory, MotionState or TrajectorySample, "
+            f"got {type(trajectory_or_state).__name__}"
+        )
+    return move_to(
+        state.pose_field,
+        target_pose_field,
+        current_vel_field=state.vel_field,
+        current_acc_field=state.acc_field,
+        target_vel_field=target_vel_field,
+        limits=limits,
+        robot=robot,
+    )
 
 
 @dataclass(frozen=True)
@@ -439,8 +503,9 @@ class SpinUp:
         return float(accel[0]) if t.ndim == 0 else accel.reshape(t.shape)
 
 
-def flywheel_spinup(current_ticks_per_s: float, target_ticks_per_s: float, *,
-                    shooter: ShooterParams | None = None) -> SpinUp:
+def flywheel_spinup(
+    current_ticks_per_s: float, target_ticks_per_s: float, *, shooter: ShooterParams | None = None
+) -> SpinUp:
     """Time-optimal flywheel speed change under acceleration and jerk limits (ruckig, velocity control).
 
     From rest acceleration to rest acceleration, the closed form is T = dv / A + A / J when
@@ -461,8 +526,10 @@ def flywheel_spinup(current_ticks_per_s: float, target_ticks_per_s: float, *,
     current = nonnegative_scalar(current_ticks_per_s, "current_ticks_per_s")
     target = nonnegative_scalar(target_ticks_per_s, "target_ticks_per_s")
     if target > shooter.max_flywheel_ticks_per_s:
-        raise ParameterError(f"target_ticks_per_s must be <= max_flywheel_ticks_per_s "
-                             f"({shooter.max_flywheel_ticks_per_s}), got {target}")
+        raise ParameterError(
+            f"target_ticks_per_s must be <= max_flywheel_ticks_per_s "
+            f"({shooter.max_flywheel_ticks_per_s}), got {target}"
+        )
     inp = ruckig.InputParameter(1)
     inp.control_interface = ruckig.ControlInterface.Velocity
     inp.current_velocity = [current]
@@ -472,5 +539,11 @@ def flywheel_spinup(current_ticks_per_s: float, target_ticks_per_s: float, *,
     inp.max_jerk = [shooter.flywheel_max_jerk_ticks_per_s3]
     traj = _calculate(inp, "flywheel_spinup")
     phases = _Phases.from_profile(traj.profiles[0][0], traj.duration)
-    return SpinUp(traj.duration, current, target, shooter.flywheel_max_accel_ticks_per_s2,
-                  shooter.flywheel_max_jerk_ticks_per_s3, phases)
+    return SpinUp(
+        traj.duration,
+        current,
+        target,
+        shooter.flywheel_max_accel_ticks_per_s2,
+        shooter.flywheel_max_jerk_ticks_per_s3,
+        phases,
+    )

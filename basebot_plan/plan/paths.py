@@ -98,8 +98,13 @@ class Face:
 
 
 HeadingMode = Tangent | Constant | Linear | Spline | Face
-_MODE_NAMES = {"tangent": Tangent(), "reversed": reversed_tangent(), "constant": Constant(),
-               "linear": Linear(), "spline": Spline()}
+_MODE_NAMES = {
+    "tangent": Tangent(),
+    "reversed": reversed_tangent(),
+    "constant": Constant(),
+    "linear": Linear(),
+    "spline": Spline(),
+}
 
 
 def _as_mode(mode: object, name: str) -> HeadingMode:
@@ -115,8 +120,10 @@ def _as_mode(mode: object, name: str) -> HeadingMode:
             raise ParameterError(f"{name}.point_field must be (x_in, y_in), got {mode.point_field!r}")
         finite_scalar(mode.offset_rad, f"{name}.offset_rad")
         return mode
-    raise ParameterError(f"{name} must be a heading mode (Tangent, Constant, Linear, Spline, Face) or one "
-                         f"of {sorted(_MODE_NAMES)}, got {mode!r}")
+    raise ParameterError(
+        f"{name} must be a heading mode (Tangent, Constant, Linear, Spline, Face) or one "
+        f"of {sorted(_MODE_NAMES)}, got {mode!r}"
+    )
 
 
 def _modes(heading: object, n_segments: int) -> tuple[HeadingMode, ...]:
@@ -132,8 +139,10 @@ def _modes(heading: object, n_segments: int) -> tuple[HeadingMode, ...]:
 def _check_waypoints(waypoints: object) -> np.ndarray:
     wp = np.asarray(waypoints, dtype=float) if not isinstance(waypoints, str) else None
     if wp is None or wp.ndim != 2 or wp.shape[1] != 3:
-        raise ParameterError(f"waypoints must be an (N, 3) array of [x_in, y_in, heading_rad], got "
-                             f"{getattr(wp, 'shape', waypoints)!r}")
+        raise ParameterError(
+            f"waypoints must be an (N, 3) array of [x_in, y_in, heading_rad], got "
+            f"{getattr(wp, 'shape', waypoints)!r}"
+        )
     if wp.shape[0] < 2:
         raise InfeasiblePathError(f"waypoints must hold at least two waypoints, got {wp.shape[0]}")
     bad = np.flatnonzero(~np.all(np.isfinite(wp), axis=1))
@@ -141,14 +150,18 @@ def _check_waypoints(waypoints: object) -> np.ndarray:
         raise ParameterError(f"waypoints[{bad[0]}] must be finite, got {wp[bad[0]].tolist()}")
     outside = np.flatnonzero(np.any(np.abs(wp[:, :2]) > FIELD_HALF_SIZE_IN, axis=1))
     if outside.size:
-        raise InfeasiblePathError(f"waypoints[{outside[0]}] = {wp[outside[0], :2].tolist()} is outside the "
-                                  f"field (|x|, |y| <= {FIELD_HALF_SIZE_IN} in)")
+        raise InfeasiblePathError(
+            f"waypoints[{outside[0]}] = {wp[outside[0], :2].tolist()} is outside the "
+            f"field (|x|, |y| <= {FIELD_HALF_SIZE_IN} in)"
+        )
     chords = np.hypot(*np.diff(wp[:, :2], axis=0).T)
     short = np.flatnonzero(chords < 1e-6)
     if short.size:
-        raise InfeasiblePathError(f"waypoints[{short[0]}] and waypoints[{short[0] + 1}] coincide "
-                                  f"({wp[short[0], :2].tolist()}): zero-length segment; a pure turn is a "
-                                  f"ruckig move, not a path")
+        raise InfeasiblePathError(
+            f"waypoints[{short[0]}] and waypoints[{short[0] + 1}] coincide "
+            f"({wp[short[0], :2].tolist()}): zero-length segment; a pure turn is a "
+            f"ruckig move, not a path"
+        )
     return wp
 
 
@@ -182,8 +195,10 @@ def _shape(knots: np.ndarray, xy: np.ndarray, dirs: list[np.ndarray | None]) -> 
         return [(1, direction), (2, zero)] if direction is not None else [(2, zero), (3, zero)]
 
     anchors = [0, *(i for i in range(1, len(dirs) - 1) if dirs[i] is not None), len(dirs) - 1]
-    pieces = tuple(make_interp_spline(knots[a:b + 1], xy[a:b + 1], k=5, bc_type=(bc(dirs[a]), bc(dirs[b])))
-                   for a, b in zip(anchors[:-1], anchors[1:], strict=True))
+    pieces = tuple(
+        make_interp_spline(knots[a : b + 1], xy[a : b + 1], k=5, bc_type=(bc(dirs[a]), bc(dirs[b])))
+        for a, b in zip(anchors[:-1], anchors[1:], strict=True)
+    )
     return pieces[0] if len(pieces) == 1 else _Pieces(knots[anchors[:-1]], pieces)
 
 
@@ -204,16 +219,20 @@ def _fit_translation(xy: np.ndarray, dirs: list[np.ndarray | None]) -> tuple[BSp
         sane = np.isfinite(lengths) & (lengths > 1e-6) & (lengths < _MAX_LENGTH_OVER_CHORD * chords)
         if not np.all(sane):
             i = int(np.flatnonzero(~sane)[0])
-            raise InfeasiblePathError(f"cusp between waypoints[{i}] and waypoints[{i + 1}]: no smooth spline "
-                                      f"through the waypoints there; {_CUSP_ADVICE}")
+            raise InfeasiblePathError(
+                f"cusp between waypoints[{i}] and waypoints[{i + 1}]: no smooth spline "
+                f"through the waypoints there; {_CUSP_ADVICE}"
+            )
         new_knots = np.concatenate([[0.0], np.cumsum(lengths)])
         converged = np.max(np.abs(new_knots - knots)) <= _ARC_LENGTH_RTOL * new_knots[-1]
         if converged:
             break
         if _ == _ARC_LENGTH_ITERATIONS - 1:
             i = int(np.argmax(np.abs(np.diff(new_knots) - np.diff(knots))))
-            raise InfeasiblePathError(f"the spline between waypoints[{i}] and waypoints[{i + 1}] does not "
-                                      f"settle (it loops or cusps); {_CUSP_ADVICE}")
+            raise InfeasiblePathError(
+                f"the spline between waypoints[{i}] and waypoints[{i + 1}] does not "
+                f"settle (it loops or cusps); {_CUSP_ADVICE}"
+            )
         knots = new_knots
     knots = new_knots
     shape = _shape(knots, xy, dirs)
@@ -223,8 +242,11 @@ def _fit_translation(xy: np.ndarray, dirs: list[np.ndarray | None]) -> tuple[BSp
     flat = np.flatnonzero(np.diff(fine_s) <= 1e-9 * fine_s[-1])
     if flat.size:
         i = int(np.searchsorted(knots, fine_u[flat[0]], side="right") - 1)
-        raise InfeasiblePathError(f"cusp between waypoints[{i}] and waypoints[{i + 1}]: the spline turns "
-                                  f"back on itself there; {_CUSP_ADVICE}", s=float(fine_s[flat[0]]))
+        raise InfeasiblePathError(
+            f"cusp between waypoints[{i}] and waypoints[{i + 1}]: the spline turns "
+            f"back on itself there; {_CUSP_ADVICE}",
+            s=float(fine_s[flat[0]]),
+        )
     ends = []
     for u in (knots[0], knots[-1]):
         d1, d2 = shape(u, 1), shape(u, 2)
@@ -265,7 +287,8 @@ def _check_cusps(shape: BSpline, knots: np.ndarray) -> None:
             raise InfeasiblePathError(
                 f"cusp between waypoints[{i}] and waypoints[{i + 1}]: the spline's direction reverses "
                 f"(|dp/ds| = {np.min(speed):.3g}, expected about 1); {_CUSP_ADVICE}, or change the tangents",
-                s=float(s[np.argmin(speed)]))
+                s=float(s[np.argmin(speed)]),
+            )
 
 
 def _arc_lengths(spline: BSpline, knots: np.ndarray) -> np.ndarray:
@@ -354,8 +377,9 @@ class GeometricPath:
                 heading[k][idx] = values[k]
         return tuple(np.column_stack([p[k], heading[k]]) for k in range(3))  # type: ignore[return-value]
 
-    def _derived_heading(self, s: np.ndarray, seg: np.ndarray,
-                         p: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _derived_heading(
+        self, s: np.ndarray, seg: np.ndarray, p: list[np.ndarray]
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Tangent and face headings and their s-derivatives at s (M,) on derived segments seg (M,)."""
         face = np.array([isinstance(m, Face) for m in self.modes])[seg]
         point = np.array([m.point_field if isinstance(m, Face) else (0.0, 0.0) for m in self.modes])[seg]
@@ -376,9 +400,14 @@ class GeometricPath:
         return h0, h1, h2
 
 
-def make_path(waypoints: np.ndarray, *, heading: object = "spline", start_tangent_rad: float | None = None,
-              end_tangent_rad: float | None = None,
-              tangents_rad: Sequence[float | None] | None = None) -> GeometricPath:
+def make_path(
+    waypoints: np.ndarray,
+    *,
+    heading: object = "spline",
+    start_tangent_rad: float | None = None,
+    end_tangent_rad: float | None = None,
+    tangents_rad: Sequence[float | None] | None = None,
+) -> GeometricPath:
     """A geometric path through ``waypoints`` (N, 3) ``[x_in, y_in, heading_rad]``, N >= 2.
 
     Args:
@@ -408,26 +437,40 @@ def make_path(waypoints: np.ndarray, *, heading: object = "spline", start_tangen
     return _with_headings(wp, knots, modes, translation)
 
 
-def _tangent_dirs(n: int, start_tangent_rad: float | None, end_tangent_rad: float | None,
-                  tangents_rad: Sequence[float | None] | None) -> list[np.ndarray | None]:
+def _tangent_dirs(
+    n: int,
+    start_tangent_rad: float | None,
+    end_tangent_rad: float | None,
+    tangents_rad: Sequence[float | None] | None,
+) -> list[np.ndarray | None]:
     """Unit tangent vectors (N,) from the ways of giving them (``None`` = automatic)."""
     angles: list[float | None] = [None] * n
     if tangents_rad is not None:
         if isinstance(tangents_rad, str) or not isinstance(tangents_rad, Sequence | np.ndarray):
-            raise ParameterError(f"tangents_rad must be a sequence of {n} angles or None, "
-                                 f"got {tangents_rad!r}")
+            raise ParameterError(
+                f"tangents_rad must be a sequence of {n} angles or None, got {tangents_rad!r}"
+            )
         if len(tangents_rad) != n:
-            raise ParameterError(f"tangents_rad must hold one entry per waypoint ({n}), "
-                                 f"got {len(tangents_rad)}")
-        angles = [None if a is None or (isinstance(a, float) and math.isnan(a))
-                  else finite_scalar(a, f"tangents_rad[{i}]") for i, a in enumerate(tangents_rad)]
-    for index, value, name in ((0, start_tangent_rad, "start_tangent_rad"),
-                               (n - 1, end_tangent_rad, "end_tangent_rad")):
+            raise ParameterError(
+                f"tangents_rad must hold one entry per waypoint ({n}), got {len(tangents_rad)}"
+            )
+        angles = [
+            None
+            if a is None or (isinstance(a, float) and math.isnan(a))
+            else finite_scalar(a, f"tangents_rad[{i}]")
+            for i, a in enumerate(tangents_rad)
+        ]
+    for index, value, name in (
+        (0, start_tangent_rad, "start_tangent_rad"),
+        (n - 1, end_tangent_rad, "end_tangent_rad"),
+    ):
         if value is None:
             continue
         if angles[index] is not None:
-            raise ParameterError(f"{name} and tangents_rad[{index}] both give waypoint {index}'s tangent; "
-                                 f"give one, got {value!r} and {angles[index]!r}")
+            raise ParameterError(
+                f"{name} and tangents_rad[{index}] both give waypoint {index}'s tangent; "
+                f"give one, got {value!r} and {angles[index]!r}"
+            )
         angles[index] = finite_scalar(value, name)
     return [None if a is None else np.array([math.cos(a), math.sin(a)]) for a in angles]
 
@@ -441,25 +484,37 @@ def _check_geometry(translation: BSpline, knots: np.ndarray, modes: tuple[Headin
             k = int(np.argmax(np.max(np.abs(xy), axis=1)))
             raise InfeasiblePathError(
                 f"the path between waypoints[{i}] and waypoints[{i + 1}] leaves the field at "
-                f"{xy[k].round(2).tolist()} (|x|, |y| <= {FIELD_HALF_SIZE_IN} in)", s=float(s[k]))
+                f"{xy[k].round(2).tolist()} (|x|, |y| <= {FIELD_HALF_SIZE_IN} in)",
+                s=float(s[k]),
+            )
         if isinstance(mode, Face):
             dist = np.hypot(*(np.asarray(mode.point_field, dtype=float) - xy).T)
             if np.min(dist) < _MIN_FACE_DISTANCE_IN:
                 raise InfeasiblePathError(
                     f"the path between waypoints[{i}] and waypoints[{i + 1}] passes within "
                     f"{np.min(dist):.3g} in of the point it faces {tuple(mode.point_field)}",
-                    s=float(s[np.argmin(dist)]))
+                    s=float(s[np.argmin(dist)]),
+                )
 
 
-def _with_headings(wp: np.ndarray, knots: np.ndarray, modes: tuple[HeadingMode, ...],
-                   translation: BSpline) -> GeometricPath:
+def _with_headings(
+    wp: np.ndarray, knots: np.ndarray, modes: tuple[HeadingMode, ...], translation: BSpline
+) -> GeometricPath:
     """Resolve the headings segment by segment (see the module docstring) into a GeometricPath."""
     n_seg = len(modes)
     derived = [isinstance(m, (Tangent, Face)) for m in modes]
     coeffs = np.zeros((4, n_seg))
     # A provisional path that evaluates derived headings without unwrapping, to read their end values.
-    probe = GeometricPath(wp, knots, modes, translation, PPoly(coeffs.copy(), knots),
-                          np.array([0.0, knots[-1]]), np.zeros(2), ())
+    probe = GeometricPath(
+        wp,
+        knots,
+        modes,
+        translation,
+        PPoly(coeffs.copy(), knots),
+        np.array([0.0, knots[-1]]),
+        np.zeros(2),
+        (),
+    )
 
     def derived_ends(i: int) -> tuple[np.ndarray, np.ndarray]:
         s = np.linspace(knots[i], knots[i + 1], _SAMPLES_PER_SEGMENT)
@@ -484,7 +539,8 @@ def _with_headings(wp: np.ndarray, knots: np.ndarray, modes: tuple[HeadingMode, 
                 raise ParameterError(
                     f"heading jumps at waypoints[{i}]: segment {i - 1} ends at {previous_end:.6f} rad but "
                     f"segment {i} ({type(modes[i]).__name__}) starts at {raw[0] + shift:.6f} rad; use a "
-                    f"linear or spline segment between them")
+                    f"linear or spline segment between them"
+                )
             start_h[i], end_h[i] = raw[0] + shift, raw[-1] + shift
             start_rate[i], end_rate[i] = h1[0], h1[-1]
             tables.append((np.linspace(knots[i], knots[i + 1], _SAMPLES_PER_SEGMENT), raw + shift))
@@ -495,11 +551,20 @@ def _with_headings(wp: np.ndarray, knots: np.ndarray, modes: tuple[HeadingMode, 
             j = i
             while j < n_seg and isinstance(modes[j], Spline):
                 j += 1
-            _spline_run(i, j, wp, knots, modes, coeffs, previous_end, end_rate if i > 0 else None,
-                        derived_next=(derived_ends(j) if j < n_seg and derived[j] else None))
+            _spline_run(
+                i,
+                j,
+                wp,
+                knots,
+                modes,
+                coeffs,
+                previous_end,
+                end_rate if i > 0 else None,
+                derived_next=(derived_ends(j) if j < n_seg and derived[j] else None),
+            )
             for k in range(i, j):
                 start_h[k] = coeffs[3, k]
-                end_h[k] = PPoly(coeffs[:, k:k + 1], knots[k:k + 2])(knots[k + 1])
+                end_h[k] = PPoly(coeffs[:, k : k + 1], knots[k : k + 2])(knots[k + 1])
             previous_end = end_h[j - 1]
             i = j
             continue
@@ -513,7 +578,8 @@ def _with_headings(wp: np.ndarray, knots: np.ndarray, modes: tuple[HeadingMode, 
         if isinstance(modes[i], Constant) and j_next_derived and abs(_wrap(end_value - start)) > 1e-6:
             raise ParameterError(
                 f"heading jumps at waypoints[{i + 1}]: constant segment {i} holds {start:.6f} rad but "
-                f"segment {i + 1} ({type(modes[i + 1]).__name__}) starts at {end_value:.6f} rad")
+                f"segment {i + 1} ({type(modes[i + 1]).__name__}) starts at {end_value:.6f} rad"
+            )
         coeffs[2, i] = (end - start) / (knots[i + 1] - knots[i])
         coeffs[3, i] = start
         start_h[i], end_h[i] = start, end
@@ -525,8 +591,11 @@ def _with_headings(wp: np.ndarray, knots: np.ndarray, modes: tuple[HeadingMode, 
     for k in range(n_seg):
         if not derived[k]:
             start_rate[k], end_rate[k] = poly_rates[0][k], poly_rates[1][k]
-    breaks = tuple(float(knots[k]) for k in range(1, n_seg)
-                   if abs(start_rate[k] - end_rate[k - 1]) > _BREAK_TOL_RAD_PER_IN)
+    breaks = tuple(
+        float(knots[k])
+        for k in range(1, n_seg)
+        if abs(start_rate[k] - end_rate[k - 1]) > _BREAK_TOL_RAD_PER_IN
+    )
     table_s = np.concatenate([t[0] for t in tables]) if tables else np.array([0.0, knots[-1]])
     table_h = np.concatenate([t[1] for t in tables]) if tables else np.zeros(2)
     return GeometricPath(wp, knots, modes, translation, heading_poly, table_s, table_h, breaks)
@@ -536,11 +605,19 @@ def _wrap(angle: float) -> float:
     return (angle + math.pi) % _TWO_PI - math.pi
 
 
-def _spline_run(i: int, j: int, wp: np.ndarray, knots: np.ndarray, modes: tuple[HeadingMode, ...],
-                coeffs: np.ndarray, previous_end: float | None, end_rate: np.ndarray | None,
-                derived_next: tuple[np.ndarray, np.ndarray] | None) -> None:
+def _spline_run(
+    i: int,
+    j: int,
+    wp: np.ndarray,
+    knots: np.ndarray,
+    modes: tuple[HeadingMode, ...],
+    coeffs: np.ndarray,
+    previous_end: float | None,
+    end_rate: np.ndarray | None,
+    derived_next: tuple[np.ndarray, np.ndarray] | None,
+) -> None:
     """Fit the C2 heading spline over segments i..j-1 into ``coeffs`` (clamped where it meets others)."""
-    values = wp[i:j + 1, 2].copy()
+    values = wp[i : j + 1, 2].copy()
     if previous_end is not None:
         values[0] = previous_end
     start_bc: tuple[int, float] = (2, 0.0) if previous_end is None else (1, float(end_rate[i - 1]))
@@ -554,5 +631,5 @@ def _spline_run(i: int, j: int, wp: np.ndarray, knots: np.ndarray, modes: tuple[
             end_bc = (1, 0.0)
     for k in range(1, values.size):
         values[k] = values[k - 1] + _wrap(values[k] - values[k - 1])
-    spline = CubicSpline(knots[i:j + 1], values, bc_type=(start_bc, end_bc))
+    spline = CubicSpline(knots[i : j + 1], values, bc_type=(start_bc, end_bc))
     coeffs[:, i:j] = spline.c

@@ -34,20 +34,34 @@ from .shots import (
     shot_feasibility,
 )
 
-_SMOOTH_DIST_IN = 0.25      # smoothing of the travel distance at zero (in)
-_SMOOTH_TICKS = 1.0         # smoothing of |ticks change| at zero (ticks/s)
-_SMOOTH_ABS = 1e-3          # smoothing of |cos|, |sin| in the footprint extent (never below |.|)
+_SMOOTH_DIST_IN = 0.25  # smoothing of the travel distance at zero (in)
+_SMOOTH_TICKS = 1.0  # smoothing of |ticks change| at zero (ticks/s)
+_SMOOTH_ABS = 1e-3  # smoothing of |cos|, |sin| in the footprint extent (never below |.|)
 _SOLVER_OPTIONS = {
-    "ipopt": {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.tol": 1e-9,
-              "ipopt.constr_viol_tol": 1e-9, "ipopt.max_iter": 200},
-    "sqpmethod": {"qpsol": "qrqp", "qpsol_options": {"print_iter": False, "print_header": False,
-                                                     "error_on_fail": False},
-                  "print_header": False, "print_iteration": False, "print_time": False,
-                  "print_status": False, "hessian_approximation": "limited-memory", "max_iter": 200,
-                  "tol_pr": 1e-9, "tol_du": 1e-9},
+    "ipopt": {
+        "ipopt.print_level": 0,
+        "print_time": False,
+        "ipopt.sb": "yes",
+        "ipopt.tol": 1e-9,
+        "ipopt.constr_viol_tol": 1e-9,
+        "ipopt.max_iter": 200,
+    },
+    "sqpmethod": {
+        "qpsol": "qrqp",
+        "qpsol_options": {"print_iter": False, "print_header": False, "error_on_fail": False},
+        "print_header": False,
+        "print_iteration": False,
+        "print_time": False,
+        "print_status": False,
+        "hessian_approximation": "limited-memory",
+        "max_iter": 200,
+        "tol_pr": 1e-9,
+        "tol_du": 1e-9,
+    },
 }
 _INFEASIBLE_STATUSES = ("Infeasible_Problem_Detected", "Local_Infeasibility")
-_FEAS_TOL = 1e-6            # constraint tolerance accepted from the solver (in, ft, ticks/s scale)
+_FEAS_TOL = 1e-6  # constraint tolerance accepted from the solver (in, ft, ticks/s scale)
+
 
 @dataclass(frozen=True)
 class ShotWeights:
@@ -72,13 +86,23 @@ class ShotWeights:
     speed_error_fraction: float = 0.02
 
     def __post_init__(self) -> None:
-        for name in ("travel_time_per_s", "miss_per_in2", "spin_up_per_s", "range_error_in",
-                     "speed_error_fraction"):
+        for name in (
+            "travel_time_per_s",
+            "miss_per_in2",
+            "spin_up_per_s",
+            "range_error_in",
+            "speed_error_fraction",
+        ):
             nonnegative_scalar(getattr(self, name), f"ShotWeights.{name}")
 
     def as_vector(self) -> list[float]:
-        return [self.travel_time_per_s, self.miss_per_in2, self.spin_up_per_s, self.range_error_in,
-                self.speed_error_fraction]
+        return [
+            self.travel_time_per_s,
+            self.miss_per_in2,
+            self.spin_up_per_s,
+            self.range_error_in,
+            self.speed_error_fraction,
+        ]
 
 
 @dataclass(frozen=True)
@@ -149,7 +173,7 @@ def _travel_time_from_squared(distance_sq_in2, robot: RobotParams, sqrt, if_else
     def profile(d):
         return if_else(d <= k * v * v, 2.0 * sqrt(k * d), d / v + k * v)
 
-    return profile(sqrt(distance_sq_in2 + _SMOOTH_DIST_IN ** 2)) - profile(_SMOOTH_DIST_IN)
+    return profile(sqrt(distance_sq_in2 + _SMOOTH_DIST_IN**2)) - profile(_SMOOTH_DIST_IN)
 
 
 def miss_in(distance_ft, height_ft, weights_range_error_in, speed_error_fraction, shooter: ShooterParams):
@@ -201,10 +225,19 @@ class ShotPlanner:
         seeds_per_zone: how many seed points per zone piece the initial guess is chosen from.
     """
 
-    def __init__(self, field: Field | None = None, robot: RobotParams | None = None, goal: Goal | None = None,
-                 *, zone_rule: str = "center", zones: Sequence[LaunchZone] | None = None,
-                 max_keep_out: int = 4, height_ft: float | None = None, seeds_per_zone: int = 64,
-                 solver: str = "sqpmethod"):
+    def __init__(
+        self,
+        field: Field | None = None,
+        robot: RobotParams | None = None,
+        goal: Goal | None = None,
+        *,
+        zone_rule: str = "center",
+        zones: Sequence[LaunchZone] | None = None,
+        max_keep_out: int = 4,
+        height_ft: float | None = None,
+        seeds_per_zone: int = 64,
+        solver: str = "sqpmethod",
+    ):
         self.field = field or load_field()
         self.robot = robot or RobotParams()
         self.goal = goal or self.field.goal("red")
@@ -217,16 +250,18 @@ class ShotPlanner:
             raise ParameterError(f"max_keep_out must be an integer >= 0, got {max_keep_out!r}")
         self.max_keep_out = max_keep_out
         shooter = self.robot.shooter
-        self.height_ft = shooter.target_height_ft if height_ft is None else positive_scalar(height_ft,
-                                                                                               "height_ft")
+        self.height_ft = (
+            shooter.target_height_ft if height_ft is None else positive_scalar(height_ft, "height_ft")
+        )
         self._interval0 = feasible_distance_interval(self.height_ft, shooter=shooter, margin_ft=0.0)
         reach_in = self._interval0.d_lo_ft * IN_PER_FT
         radius = self.robot.footprint.half_diagonal_in
         self._polygons = tuple(
-            g.footprint for g in self.field.goals.values()
+            g.footprint
+            for g in self.field.goals.values()
             if not (g is self.goal or g.aim_xy_in == self.goal.aim_xy_in)
-            or float(np.max(np.linalg.norm(g.footprint.vertices - self.goal.aim, axis=1))) + radius
-            > reach_in)
+            or float(np.max(np.linalg.norm(g.footprint.vertices - self.goal.aim, axis=1))) + radius > reach_in
+        )
         pieces = self.zones or (None,)
         self._problems = tuple(self._build(piece, seeds_per_zone) for piece in pieces)
 
@@ -254,8 +289,9 @@ class ShotPlanner:
         ticks = k * ca.sqrt(g2c2 * d * d / ca.fmax(m, 1e-6))
         travel = _travel_time_from_squared(ca.sumsqr(c - start), robot, ca.sqrt, ca.if_else)
         miss = miss_in(d, y, w[3], w[4], shooter)
-        spin = (ca.sqrt((ticks - current) ** 2 + _SMOOTH_TICKS ** 2) - _SMOOTH_TICKS) \
-            / shooter.flywheel_max_accel_ticks_per_s2
+        spin = (
+            ca.sqrt((ticks - current) ** 2 + _SMOOTH_TICKS**2) - _SMOOTH_TICKS
+        ) / shooter.flywheel_max_accel_ticks_per_s2
         f = w[0] * travel + w[1] * miss * miss + w[2] * spin
         g, lbg, ubg = [], [], []
 
@@ -266,11 +302,11 @@ class ShotPlanner:
 
         add(m - margin_req, 0.0, ca.inf)
         speed2 = k * k * g2c2 * d * d
-        add(shooter.usable_max_flywheel_ticks_per_s ** 2 * m - speed2, 0.0, ca.inf)
-        add(speed2 - shooter.min_flywheel_ticks_per_s ** 2 * m, 0.0, ca.inf)
+        add(shooter.usable_max_flywheel_ticks_per_s**2 * m - speed2, 0.0, ca.inf)
+        add(speed2 - shooter.min_flywheel_ticks_per_s**2 * m, 0.0, ca.inf)
         hl, hw = 0.5 * robot.footprint.length_in, 0.5 * robot.footprint.width_in
-        ux = ca.sqrt((off[0] / dist_in) ** 2 + _SMOOTH_ABS ** 2)
-        uy = ca.sqrt((off[1] / dist_in) ** 2 + _SMOOTH_ABS ** 2)
+        ux = ca.sqrt((off[0] / dist_in) ** 2 + _SMOOTH_ABS**2)
+        uy = ca.sqrt((off[1] / dist_in) ** 2 + _SMOOTH_ABS**2)
         ex, ey = hl * ux + hw * uy, hl * uy + hw * ux
         add(c[0] - ex - field.x_min_in, 0.0, ca.inf)
         add(field.x_max_in - c[0] - ex, 0.0, ca.inf)
@@ -283,10 +319,10 @@ class ShotPlanner:
                 add(float(b) - ca.dot(ca.DM(a_row), point), 0.0, ca.inf)
             if q is not None:
                 r_in = 0.5 * min(robot.footprint.length_in, robot.footprint.width_in)
-                add(r_in ** 2 - ca.sumsqr(c - q), 0.0, ca.inf)
+                add(r_in**2 - ca.sumsqr(c - q), 0.0, ca.inf)
         radius = robot.footprint.half_diagonal_in
         for i in range(self.max_keep_out):
-            o, r = p[9 + 3 * i: 11 + 3 * i], p[11 + 3 * i]
+            o, r = p[9 + 3 * i : 11 + 3 * i], p[11 + 3 * i]
             add(ca.sumsqr(c - o) - (r + radius) ** 2, 0.0, ca.inf)
         for n, poly in zip(normals, self._polygons, strict=True):
             for v in poly.vertices:
@@ -294,26 +330,39 @@ class ShotPlanner:
             add(1.0 - ca.sumsqr(n), 0.0, ca.inf)
         g_vec = ca.vertcat(*g)
         nlp = {"x": z, "p": p, "f": f, "g": g_vec}
-        solvers = [ca.nlpsol("shot", name, nlp, _SOLVER_OPTIONS[name])
-                   for name in dict.fromkeys([self.solver, "ipopt"])]
+        solvers = [
+            ca.nlpsol("shot", name, nlp, _SOLVER_OPTIONS[name])
+            for name in dict.fromkeys([self.solver, "ipopt"])
+        ]
         terms = ca.Function("terms", [z, p], [f, g_vec, travel, miss, spin, ticks, m])
         seeds = self._seeds(zone, n_seeds)
-        return {"zone": zone, "solvers": solvers, "terms": terms, "batch": terms.map(len(seeds)),
-                "seeds": seeds, "lbg": np.array(lbg), "ubg": np.array(ubg), "nz": z.numel(),
-                "has_q": q is not None}
+        return {
+            "zone": zone,
+            "solvers": solvers,
+            "terms": terms,
+            "batch": terms.map(len(seeds)),
+            "seeds": seeds,
+            "lbg": np.array(lbg),
+            "ubg": np.array(ubg),
+            "nz": z.numel(),
+            "has_q": q is not None,
+        }
 
     def _seeds(self, zone: LaunchZone | None, n: int) -> np.ndarray:
         """Seed centres (n, 2): a lattice over the zone piece (or the field)."""
         side = max(2, int(math.ceil(math.sqrt(2 * n))))
         if zone is None:
             f = self.field
-            gx, gy = np.meshgrid(np.linspace(f.x_min_in, f.x_max_in, side + 2)[1:-1],
-                                 np.linspace(f.y_min_in, f.y_max_in, side + 2)[1:-1])
+            gx, gy = np.meshgrid(
+                np.linspace(f.x_min_in, f.x_max_in, side + 2)[1:-1],
+                np.linspace(f.y_min_in, f.y_max_in, side + 2)[1:-1],
+            )
             return np.stack([gx.ravel(), gy.ravel()], axis=1)
         v = zone.polygon.vertices
         lo, hi = v.min(axis=0), v.max(axis=0)
-        gx, gy = np.meshgrid(np.linspace(lo[0], hi[0], side + 2)[1:-1],
-                             np.linspace(lo[1], hi[1], side + 2)[1:-1])
+        gx, gy = np.meshgrid(
+            np.linspace(lo[0], hi[0], side + 2)[1:-1], np.linspace(lo[1], hi[1], side + 2)[1:-1]
+        )
         pts = np.stack([gx.ravel(), gy.ravel()], axis=1)
         inside = pts[zone.polygon.contains(pts)]
         return np.vstack([inside, zone.polygon.centroid_in[None, :]])
@@ -336,11 +385,19 @@ class ShotPlanner:
             parts.append(away / np.maximum(np.linalg.norm(away, axis=1, keepdims=True), 1e-9))
         return np.hstack(parts)
 
-    def _params(self, start_xy: np.ndarray, current_ticks: float, weights: ShotWeights, margin_ft: float,
-                circles: tuple[KeepOut, ...]) -> np.ndarray:
+    def _params(
+        self,
+        start_xy: np.ndarray,
+        current_ticks: float,
+        weights: ShotWeights,
+        margin_ft: float,
+        circles: tuple[KeepOut, ...],
+    ) -> np.ndarray:
         if len(circles) > self.max_keep_out:
-            raise ParameterError(f"keep_out has {len(circles)} circles, more than this planner's "
-                                 f"max_keep_out={self.max_keep_out}; build a ShotPlanner with more")
+            raise ParameterError(
+                f"keep_out has {len(circles)} circles, more than this planner's "
+                f"max_keep_out={self.max_keep_out}; build a ShotPlanner with more"
+            )
         far = np.array([10.0 * (self.field.x_max_in - self.field.x_min_in), 0.0, 0.0])
         slots = [np.array([k.x_in, k.y_in, k.radius_in]) for k in circles]
         slots += [far] * (self.max_keep_out - len(circles))
@@ -350,10 +407,16 @@ class ShotPlanner:
         lbg, ubg = prob["lbg"][:, None], prob["ubg"][:, None]
         return np.max(np.maximum(lbg - g, 0.0) + np.maximum(g - ubg, 0.0), axis=0)
 
-    def plan(self, start_pose_field: np.ndarray, *, current_ticks_per_s: float = 0.0,
-             weights: ShotWeights | None = None,
-             keep_out: Sequence[KeepOut | tuple[float, float, float]] = (),
-             margin_ft: float = DEFAULT_MARGIN_FT, warm_start: ShotPlan | None = None) -> ShotPlan:
+    def plan(
+        self,
+        start_pose_field: np.ndarray,
+        *,
+        current_ticks_per_s: float = 0.0,
+        weights: ShotWeights | None = None,
+        keep_out: Sequence[KeepOut | tuple[float, float, float]] = (),
+        margin_ft: float = DEFAULT_MARGIN_FT,
+        warm_start: ShotPlan | None = None,
+    ) -> ShotPlan:
         """Solve for the best shot pose from ``start_pose_field`` (3,); the arguments are those of
         :func:`plan_shot` (``current_ticks_per_s``: the flywheel's speed now; ``keep_out``: circles
         ``(x_in, y_in, radius_in)`` or :class:`KeepOut`, at most ``max_keep_out``)."""
@@ -384,8 +447,9 @@ class ShotPlanner:
                 if solved:
                     break
             status, obj = stats["return_status"], float(sol["f"])
-            attempts.append(ZoneAttempt(name, status, obj if solved else math.nan,
-                                        int(stats.get("iter_count", 0))))
+            attempts.append(
+                ZoneAttempt(name, status, obj if solved else math.nan, int(stats.get("iter_count", 0)))
+            )
             if solved:
                 if best is None or obj < best[0]:
                     best = (obj, prob, z)
@@ -406,8 +470,9 @@ class ShotPlanner:
         far_in = float(np.max(np.linalg.norm(zone.polygon.vertices - self.goal.aim, axis=1)))
         return near_in <= interval.d_hi_ft * IN_PER_FT and far_in >= interval.d_lo_ft * IN_PER_FT
 
-    def _initial_guess(self, prob: dict, params: np.ndarray, start_xy: np.ndarray,
-                       warm_start: ShotPlan | None) -> tuple[np.ndarray, bool]:
+    def _initial_guess(
+        self, prob: dict, params: np.ndarray, start_xy: np.ndarray, warm_start: ShotPlan | None
+    ) -> tuple[np.ndarray, bool]:
         """The best seed (decision vector) and whether it is feasible."""
         centres = prob["seeds"].copy()
         centres[-1] = start_xy if warm_start is None else warm_start.pose_field[:2]
@@ -422,15 +487,26 @@ class ShotPlanner:
         if all(a.status == "out_of_range" for a in attempts):
             reason = "flywheel_above_max" if interval.lo_limit == "flywheel_max" else "not_below_launch_line"
             return InfeasibleShotError(
-                reason, f"no launch zone has a point at a feasible distance [{interval.d_lo_ft:.3f}, "
-                f"{interval.d_hi_ft:.3f}] ft from the {self.goal.alliance} aim point")
+                reason,
+                f"no launch zone has a point at a feasible distance [{interval.d_lo_ft:.3f}, "
+                f"{interval.d_hi_ft:.3f}] ft from the {self.goal.alliance} aim point",
+            )
         return InfeasibleShotError(
-            "outside_launch_zone", "no pose in any launch zone satisfies the walls, keep-outs, margin and "
-            f"flywheel range: {[(a.zone, a.status) for a in attempts]}")
+            "outside_launch_zone",
+            "no pose in any launch zone satisfies the walls, keep-outs, margin and "
+            f"flywheel range: {[(a.zone, a.status) for a in attempts]}",
+        )
 
-    def _result(self, best: tuple[float, dict, np.ndarray], params: np.ndarray, start: np.ndarray,
-                current: float, attempts: list[ZoneAttempt], circles: tuple[KeepOut, ...],
-                margin_ft: float) -> ShotPlan:
+    def _result(
+        self,
+        best: tuple[float, dict, np.ndarray],
+        params: np.ndarray,
+        start: np.ndarray,
+        current: float,
+        attempts: list[ZoneAttempt],
+        circles: tuple[KeepOut, ...],
+        margin_ft: float,
+    ) -> ShotPlan:
         obj, prob, z = best
         out = prob["terms"](z, params)
         f, travel, miss, spin, ticks, m = (float(out[i]) for i in (0, 2, 3, 4, 5, 6))
@@ -439,24 +515,59 @@ class ShotPlanner:
         pose = np.array([c[0], c[1], math.atan2(off[1], off[0])])
         name = "anywhere" if prob["zone"] is None else prob["zone"].name
         att = next(a for a in attempts if a.zone == name)
-        check = shot_feasibility(pose, goal=self.goal, field=self.field, robot=self.robot,
-                                 zone_rule=self.zone_rule, zones=self.zones, keep_out=circles,
-                                 heading_tolerance_rad=0.0, margin_ft=margin_ft - _FEAS_TOL,
-                                 height_ft=self.height_ft)
+        check = shot_feasibility(
+            pose,
+            goal=self.goal,
+            field=self.field,
+            robot=self.robot,
+            zone_rule=self.zone_rule,
+            zones=self.zones,
+            keep_out=circles,
+            heading_tolerance_rad=0.0,
+            margin_ft=margin_ft - _FEAS_TOL,
+            height_ft=self.height_ft,
+        )
         if not check.feasible:
-            raise SolverError(f"the solver's shot pose {pose.tolist()} fails the feasibility check: "
-                              f"{[f.message for f in check.failures]}", "verification_failed", z)
-        return ShotPlan(pose, float(np.hypot(*off)) / IN_PER_FT, ticks, m,
-                        self.robot.shooter.usable_max_flywheel_ticks_per_s - ticks, f, travel, miss, spin,
-                        name, att.status, att.iterations, tuple(attempts), start.copy(), current)
+            raise SolverError(
+                f"the solver's shot pose {pose.tolist()} fails the feasibility check: "
+                f"{[f.message for f in check.failures]}",
+                "verification_failed",
+                z,
+            )
+        return ShotPlan(
+            pose,
+            float(np.hypot(*off)) / IN_PER_FT,
+            ticks,
+            m,
+            self.robot.shooter.usable_max_flywheel_ticks_per_s - ticks,
+            f,
+            travel,
+            miss,
+            spin,
+            name,
+            att.status,
+            att.iterations,
+            tuple(attempts),
+            start.copy(),
+            current,
+        )
 
 
-def plan_shot(start_pose_field: np.ndarray, *, goal: Goal | None = None, field: Field | None = None,
-              robot: RobotParams | None = None, current_ticks_per_s: float = 0.0,
-              weights: ShotWeights | None = None,
-              keep_out: Sequence[KeepOut | tuple[float, float, float]] = (), zone_rule: str = "center",
-              zones: Sequence[LaunchZone] | None = None, margin_ft: float = DEFAULT_MARGIN_FT,
-              planner: ShotPlanner | None = None, warm_start: ShotPlan | None = None) -> ShotPlan:
+def plan_shot(
+    start_pose_field: np.ndarray,
+    *,
+    goal: Goal | None = None,
+    field: Field | None = None,
+    robot: RobotParams | None = None,
+    current_ticks_per_s: float = 0.0,
+    weights: ShotWeights | None = None,
+    keep_out: Sequence[KeepOut | tuple[float, float, float]] = (),
+    zone_rule: str = "center",
+    zones: Sequence[LaunchZone] | None = None,
+    margin_ft: float = DEFAULT_MARGIN_FT,
+    planner: ShotPlanner | None = None,
+    warm_start: ShotPlan | None = None,
+) -> ShotPlan:
     """The best shot pose from ``start_pose_field`` (DESIGN.md section 5; the NLP of :class:`ShotPlanner`).
 
     Building the casadi problems costs far more than a solve: pass ``planner=`` (built once with
@@ -485,13 +596,22 @@ def plan_shot(start_pose_field: np.ndarray, *, goal: Goal | None = None, field: 
         SolverError: IPOPT failed for another reason (its ``return_status`` and last iterate).
     """
     if planner is None:
-        planner = ShotPlanner(field, robot, goal, zone_rule=zone_rule, zones=zones,
-                              max_keep_out=max(4, len(keep_out)))
+        planner = ShotPlanner(
+            field, robot, goal, zone_rule=zone_rule, zones=zones, max_keep_out=max(4, len(keep_out))
+        )
     elif any(v is not None for v in (goal, field, robot, zones)) or zone_rule != "center":
-        raise ParameterError("with planner= given, goal, field, robot, zone_rule and zones come from the "
-                             "planner; do not pass them")
-    return planner.plan(start_pose_field, current_ticks_per_s=current_ticks_per_s, weights=weights,
-                        keep_out=keep_out, margin_ft=margin_ft, warm_start=warm_start)
+        raise ParameterError(
+            "with planner= given, goal, field, robot, zone_rule and zones come from the "
+            "planner; do not pass them"
+        )
+    return planner.plan(
+        start_pose_field,
+        current_ticks_per_s=current_ticks_per_s,
+        weights=weights,
+        keep_out=keep_out,
+        margin_ft=margin_ft,
+        warm_start=warm_start,
+    )
 
 
 @dataclass(frozen=True)
@@ -507,11 +627,16 @@ class ShotSequence:
     total_objective: float = 0.0
 
 
-def plan_shot_sequence(start_pose_field: np.ndarray, cycles: int | Sequence[np.ndarray], *,
-                       planner: ShotPlanner | None = None, current_ticks_per_s: float = 0.0,
-                       weights: ShotWeights | None = None,
-                       keep_out: Sequence[KeepOut | tuple[float, float, float]] = (),
-                       margin_ft: float = DEFAULT_MARGIN_FT) -> ShotSequence:
+def plan_shot_sequence(
+    start_pose_field: np.ndarray,
+    cycles: int | Sequence[np.ndarray],
+    *,
+    planner: ShotPlanner | None = None,
+    current_ticks_per_s: float = 0.0,
+    weights: ShotWeights | None = None,
+    keep_out: Sequence[KeepOut | tuple[float, float, float]] = (),
+    margin_ft: float = DEFAULT_MARGIN_FT,
+) -> ShotSequence:
     """Shot poses for several cycles, each starting where the last action ends.
 
     With a list of intake poses: the first shot starts at ``start_pose_field``; after shot i the robot
@@ -540,8 +665,14 @@ def plan_shot_sequence(start_pose_field: np.ndarray, cycles: int | Sequence[np.n
     for intake in [None, *intakes]:
         if intake is not None:
             pose = intake
-        plan = planner.plan(pose, current_ticks_per_s=ticks, weights=weights, keep_out=keep_out,
-                            margin_ft=margin_ft, warm_start=plans[-1] if plans else None)
+        plan = planner.plan(
+            pose,
+            current_ticks_per_s=ticks,
+            weights=weights,
+            keep_out=keep_out,
+            margin_ft=margin_ft,
+            warm_start=plans[-1] if plans else None,
+        )
         plans.append(plan)
         pose, ticks = plan.pose_field, plan.ticks_per_s
     return ShotSequence(tuple(plans), float(sum(p.objective for p in plans)))

@@ -40,15 +40,20 @@ DEFAULT_MARGIN_FT = 0.25
 DEFAULT_HEADING_TOLERANCE_RAD = math.radians(2.0)
 """Default heading tolerance for "facing the goal"."""
 
-_BOUNDARY_TOL_IN = 1e-6   # a centre this close to a zone edge, wall or keep-out counts as on the line
+_BOUNDARY_TOL_IN = 1e-6  # a centre this close to a zone edge, wall or keep-out counts as on the line
 
 
 # --- ballistic formulas as expressions (numpy floats/arrays or casadi symbols) ---------------------
 
+
 def _ticks_per_ft_s(shooter: ShooterParams) -> float:
     """K of eq. 13-15: ticks/s per ft/s of launch speed."""
-    return (shooter.gearing_constant * shooter.empirical_factor * shooter.ticks_per_rev
-            / (60.0 * math.pi * shooter.wheel_diameter_ft))
+    return (
+        shooter.gearing_constant
+        * shooter.empirical_factor
+        * shooter.ticks_per_rev
+        / (60.0 * math.pi * shooter.wheel_diameter_ft)
+    )
 
 
 def launch_speed_expr(distance_ft, height_ft, shooter: ShooterParams):
@@ -68,6 +73,7 @@ def ticks_expr(distance_ft, height_ft, shooter: ShooterParams):
 
 
 # --- feasible distance interval ---------------------------------------------------------------------
+
 
 @dataclass(frozen=True)
 class DistanceInterval:
@@ -107,7 +113,7 @@ def _speed_roots(height_ft: float, speed_ft_s: float, shooter: ShooterParams) ->
     """Distances where v0(d) = V: a d^2 - T d + y = 0 with a = g / (2 c^2 V^2), or None if none."""
     theta = shooter.launch_angle_rad
     t = math.tan(theta)
-    a = shooter.gravity_ft_per_s2 / (2.0 * math.cos(theta) ** 2 * speed_ft_s ** 2)
+    a = shooter.gravity_ft_per_s2 / (2.0 * math.cos(theta) ** 2 * speed_ft_s**2)
     disc = t * t - 4.0 * a * height_ft
     if disc < 0.0:
         return None
@@ -116,8 +122,12 @@ def _speed_roots(height_ft: float, speed_ft_s: float, shooter: ShooterParams) ->
     return 2.0 * height_ft / (t + root), (t + root) / (2.0 * a)
 
 
-def feasible_distance_interval(height_ft: float | None = None, *, shooter: ShooterParams | None = None,
-                               margin_ft: float = DEFAULT_MARGIN_FT) -> DistanceInterval:
+def feasible_distance_interval(
+    height_ft: float | None = None,
+    *,
+    shooter: ShooterParams | None = None,
+    margin_ft: float = DEFAULT_MARGIN_FT,
+) -> DistanceInterval:
     """The exact interval [d_lo, d_hi] (ft) where a shot is possible (eq. 9, 10, 13-15), closed form.
 
     The margin gives d > (y + margin) / tan(theta). With V the launch speed of the usable maximum
@@ -147,7 +157,9 @@ def feasible_distance_interval(height_ft: float | None = None, *, shooter: Shoot
         raise InfeasibleShotError(
             "flywheel_above_max",
             f"the slowest shot at height_ft={y:g} needs {ticks_star:.1f} ticks/s (at {d_star:.3f} ft), above "
-            f"the usable maximum {usable:.1f} ticks/s", amount=ticks_star - usable)
+            f"the usable maximum {usable:.1f} ticks/s",
+            amount=ticks_star - usable,
+        )
     d_margin = (y + margin) / math.tan(shooter.launch_angle_rad)
     lo_limit = "validity_margin" if d_margin >= roots[0] else "flywheel_max"
     d_lo, d_hi = max(d_margin, roots[0]), roots[1]
@@ -155,7 +167,8 @@ def feasible_distance_interval(height_ft: float | None = None, *, shooter: Shoot
         raise InfeasibleShotError(
             "not_below_launch_line",
             f"margin_ft={margin:g} needs d >= {d_margin:.3f} ft, beyond the flywheel's reach {d_hi:.3f} ft",
-            amount=d_lo - d_hi)
+            amount=d_lo - d_hi,
+        )
     excluded = None
     if shooter.min_flywheel_ticks_per_s > 0.0:
         slow = _speed_roots(y, shooter.min_flywheel_ticks_per_s / k, shooter)
@@ -165,6 +178,7 @@ def feasible_distance_interval(height_ft: float | None = None, *, shooter: Shoot
 
 
 # --- scoring window (eq. 5) --------------------------------------------------------------------------
+
 
 @dataclass(frozen=True)
 class ScoringWindow:
@@ -196,9 +210,14 @@ def _tolerance_ft(goal: Goal | None, height_tolerance_ft: float | None) -> float
     return goal.opening_height_tolerance_in / IN_PER_FT
 
 
-def scoring_window(distance_ft: np.ndarray | float, *, goal: Goal | None = None,
-                   height_tolerance_ft: float | None = None, height_ft: float | None = None,
-                   shooter: ShooterParams | None = None) -> ScoringWindow:
+def scoring_window(
+    distance_ft: np.ndarray | float,
+    *,
+    goal: Goal | None = None,
+    height_tolerance_ft: float | None = None,
+    height_ft: float | None = None,
+    shooter: ShooterParams | None = None,
+) -> ScoringWindow:
     """The band of flywheel ticks/s that scores at each distance (eq. 5 and 9).
 
     Args:
@@ -216,8 +235,13 @@ def scoring_window(distance_ft: np.ndarray | float, *, goal: Goal | None = None,
     low = launch_solution(distance_ft, y - tol, shooter=shooter)
     high = launch_solution(distance_ft, y + tol, shooter=shooter)
     hi = np.where(high.feasible, k * high.speed_ft_s, np.where(low.feasible, np.inf, np.nan))
-    return ScoringWindow(np.asarray(distance_ft, dtype=float) + 0.0 * nominal.margin_ft,
-                         k * nominal.speed_ft_s, k * low.speed_ft_s, hi, tol)
+    return ScoringWindow(
+        np.asarray(distance_ft, dtype=float) + 0.0 * nominal.margin_ft,
+        k * nominal.speed_ft_s,
+        k * low.speed_ft_s,
+        hi,
+        tol,
+    )
 
 
 @dataclass(frozen=True)
@@ -243,9 +267,15 @@ class RangeTolerance:
     long_ft: np.ndarray
 
 
-def range_tolerance(distance_ft: np.ndarray | float, ticks_per_s: np.ndarray | float | None = None, *,
-                    goal: Goal | None = None, height_tolerance_ft: float | None = None,
-                    height_ft: float | None = None, shooter: ShooterParams | None = None) -> RangeTolerance:
+def range_tolerance(
+    distance_ft: np.ndarray | float,
+    ticks_per_s: np.ndarray | float | None = None,
+    *,
+    goal: Goal | None = None,
+    height_tolerance_ft: float | None = None,
+    height_ft: float | None = None,
+    shooter: ShooterParams | None = None,
+) -> RangeTolerance:
     """The range window at a flywheel speed (the planned distance's ticks(d) by default), from eq. 5.
 
     Args:
@@ -284,6 +314,7 @@ def range_tolerance(distance_ft: np.ndarray | float, ticks_per_s: np.ndarray | f
 
 
 # --- feasibility of one pose ---------------------------------------------------------------------
+
 
 @dataclass(frozen=True)
 class ShotFailure:
@@ -382,20 +413,29 @@ def _footprint_extent_in(robot: RobotParams, heading: np.ndarray) -> tuple[np.nd
     return hl * c + hw * s, hl * s + hw * c
 
 
-def _zone_mask(zone: LaunchZone, xy: np.ndarray, heading: np.ndarray, robot: RobotParams,
-               zone_rule: str) -> np.ndarray:
+def _zone_mask(
+    zone: LaunchZone, xy: np.ndarray, heading: np.ndarray, robot: RobotParams, zone_rule: str
+) -> np.ndarray:
     if zone_rule == "center":
         return zone.polygon.contains(xy, tol_in=_BOUNDARY_TOL_IN)
-    return zone.polygon.intersects_rectangles(xy, heading, 0.5 * robot.footprint.length_in,
-                                              0.5 * robot.footprint.width_in)
+    return zone.polygon.intersects_rectangles(
+        xy, heading, 0.5 * robot.footprint.length_in, 0.5 * robot.footprint.width_in
+    )
 
 
-def shot_feasibility(pose_field: np.ndarray, *, goal: Goal | None = None, field: Field | None = None,
-                     robot: RobotParams | None = None, zone_rule: str = "center",
-                     zones: Sequence[LaunchZone] | None = None,
-                     keep_out: Sequence[KeepOut | tuple[float, float, float]] = (),
-                     heading_tolerance_rad: float = DEFAULT_HEADING_TOLERANCE_RAD,
-                     margin_ft: float = DEFAULT_MARGIN_FT, height_ft: float | None = None) -> ShotFeasibility:
+def shot_feasibility(
+    pose_field: np.ndarray,
+    *,
+    goal: Goal | None = None,
+    field: Field | None = None,
+    robot: RobotParams | None = None,
+    zone_rule: str = "center",
+    zones: Sequence[LaunchZone] | None = None,
+    keep_out: Sequence[KeepOut | tuple[float, float, float]] = (),
+    heading_tolerance_rad: float = DEFAULT_HEADING_TOLERANCE_RAD,
+    margin_ft: float = DEFAULT_MARGIN_FT,
+    height_ft: float | None = None,
+) -> ShotFeasibility:
     """Check a shot from ``pose_field`` and list every failing condition with its amount.
 
     Conditions: margin d tan(theta) - y >= ``margin_ft`` (eq. 10); ticks(d) within
@@ -437,51 +477,97 @@ def shot_feasibility(pose_field: np.ndarray, *, goal: Goal | None = None, field:
     ticks = float(_ticks_per_ft_s(shooter) * sol.speed_ft_s)
     failures: list[ShotFailure] = []
     if margin < margin_req:
-        failures.append(ShotFailure(
-            "not_below_launch_line", margin_req - margin, "ft",
-            f"d tan(theta) - y = {margin:.3f} ft at {d:.3f} ft, below the margin {margin_req:g} ft"))
+        failures.append(
+            ShotFailure(
+                "not_below_launch_line",
+                margin_req - margin,
+                "ft",
+                f"d tan(theta) - y = {margin:.3f} ft at {d:.3f} ft, below the margin {margin_req:g} ft",
+            )
+        )
     usable = shooter.usable_max_flywheel_ticks_per_s
     if np.isfinite(ticks) and ticks > usable:
-        failures.append(ShotFailure("flywheel_above_max", ticks - usable, "ticks/s",
-                                    f"needs {ticks:.1f} ticks/s, above the usable maximum {usable:.1f}"))
+        failures.append(
+            ShotFailure(
+                "flywheel_above_max",
+                ticks - usable,
+                "ticks/s",
+                f"needs {ticks:.1f} ticks/s, above the usable maximum {usable:.1f}",
+            )
+        )
     if np.isfinite(ticks) and ticks < shooter.min_flywheel_ticks_per_s:
-        failures.append(ShotFailure(
-            "flywheel_below_min", shooter.min_flywheel_ticks_per_s - ticks, "ticks/s",
-            f"needs {ticks:.1f} ticks/s, below the minimum {shooter.min_flywheel_ticks_per_s:.1f}"))
+        failures.append(
+            ShotFailure(
+                "flywheel_below_min",
+                shooter.min_flywheel_ticks_per_s - ticks,
+                "ticks/s",
+                f"needs {ticks:.1f} ticks/s, below the minimum {shooter.min_flywheel_ticks_per_s:.1f}",
+            )
+        )
     chosen = _zones(field, zones)
     inside = tuple(z.name for z in chosen if bool(_zone_mask(z, xy, np.asarray(heading), robot, zone_rule)))
     if chosen and not inside:
         gap = min(float(z.polygon.signed_distance_in(xy)) for z in chosen)
-        failures.append(ShotFailure("outside_launch_zone", gap, "in",
-                                    f"outside every launch zone ({zone_rule} rule); centre {gap:.2f} in "
-                                    "from the nearest"))
+        failures.append(
+            ShotFailure(
+                "outside_launch_zone",
+                gap,
+                "in",
+                f"outside every launch zone ({zone_rule} rule); centre {gap:.2f} in from the nearest",
+            )
+        )
     bearing = math.atan2(offset[1], offset[0])
     heading_error = float(wrap_angle(heading - bearing))
     if abs(heading_error) > tol:
-        failures.append(ShotFailure("heading_off_goal", abs(heading_error) - tol, "rad",
-                                    f"heading is {heading_error:+.4f} rad off the goal (tolerance {tol:g})"))
+        failures.append(
+            ShotFailure(
+                "heading_off_goal",
+                abs(heading_error) - tol,
+                "rad",
+                f"heading is {heading_error:+.4f} rad off the goal (tolerance {tol:g})",
+            )
+        )
     ex, ey = _footprint_extent_in(robot, np.asarray(heading))
-    over = max(field.x_min_in - (xy[0] - ex), xy[0] + ex - field.x_max_in,
-               field.y_min_in - (xy[1] - ey), xy[1] + ey - field.y_max_in)
+    over = max(
+        field.x_min_in - (xy[0] - ex),
+        xy[0] + ex - field.x_max_in,
+        field.y_min_in - (xy[1] - ey),
+        xy[1] + ey - field.y_max_in,
+    )
     if over > _BOUNDARY_TOL_IN:
-        failures.append(ShotFailure("out_of_bounds", float(over), "in",
-                                    f"the footprint crosses a wall by {float(over):.2f} in"))
+        failures.append(
+            ShotFailure(
+                "out_of_bounds", float(over), "in", f"the footprint crosses a wall by {float(over):.2f} in"
+            )
+        )
     hl, hw = 0.5 * robot.footprint.length_in, 0.5 * robot.footprint.width_in
     for g in field.goals.values():
         if bool(g.footprint.intersects_rectangles(xy, heading, hl, hw)):
-            failures.append(ShotFailure("in_keep_out", robot.footprint.half_diagonal_in
-                                        - float(g.footprint.signed_distance_in(xy)), "in",
-                                        f"the footprint overlaps the {g.alliance} goal's base"))
+            failures.append(
+                ShotFailure(
+                    "in_keep_out",
+                    robot.footprint.half_diagonal_in - float(g.footprint.signed_distance_in(xy)),
+                    "in",
+                    f"the footprint overlaps the {g.alliance} goal's base",
+                )
+            )
     for k in circles:
         overlap = k.radius_in + robot.footprint.half_diagonal_in - math.hypot(xy[0] - k.x_in, xy[1] - k.y_in)
         if overlap > _BOUNDARY_TOL_IN:
-            failures.append(ShotFailure("in_keep_out", overlap, "in",
-                                        f"within {overlap:.2f} in of the keep-out circle at "
-                                        f"({k.x_in:g}, {k.y_in:g}) r={k.radius_in:g}"))
+            failures.append(
+                ShotFailure(
+                    "in_keep_out",
+                    overlap,
+                    "in",
+                    f"within {overlap:.2f} in of the keep-out circle at "
+                    f"({k.x_in:g}, {k.y_in:g}) r={k.radius_in:g}",
+                )
+            )
     return ShotFeasibility(not failures, tuple(failures), d, margin, ticks, heading_error, inside)
 
 
 # --- feasibility map -------------------------------------------------------------------------------
+
 
 @dataclass(frozen=True)
 class FeasibilityMap:
@@ -513,9 +599,17 @@ class FeasibilityMap:
     margin_req_ft: float
 
 
-def feasibility_map(field: Field | None = None, goal: Goal | None = None, robot: RobotParams | None = None,
-                    nx: int = 200, ny: int = 200, *, zone_rule: str = "center",
-                    margin_ft: float = DEFAULT_MARGIN_FT, height_ft: float | None = None) -> FeasibilityMap:
+def feasibility_map(
+    field: Field | None = None,
+    goal: Goal | None = None,
+    robot: RobotParams | None = None,
+    nx: int = 200,
+    ny: int = 200,
+    *,
+    zone_rule: str = "center",
+    margin_ft: float = DEFAULT_MARGIN_FT,
+    height_ft: float | None = None,
+) -> FeasibilityMap:
     """Vectorised :func:`shot_feasibility` (heading facing the goal) over an ``ny x nx`` grid of the field.
 
     Args:
@@ -545,17 +639,33 @@ def feasibility_map(field: Field | None = None, goal: Goal | None = None, robot:
     sol = launch_solution(dist_in / IN_PER_FT, y, shooter=shooter)
     ticks = _ticks_per_ft_s(shooter) * sol.speed_ft_s
     with np.errstate(invalid="ignore"):
-        flywheel_ok = ((ticks <= shooter.usable_max_flywheel_ticks_per_s)
-                       & (ticks >= shooter.min_flywheel_ticks_per_s))
+        flywheel_ok = (ticks <= shooter.usable_max_flywheel_ticks_per_s) & (
+            ticks >= shooter.min_flywheel_ticks_per_s
+        )
     in_zone = np.zeros(xy.shape[:-1], dtype=bool)
     for zone in field.launch_zones:
         in_zone |= _zone_mask(zone, xy, heading, robot, zone_rule)
     ex, ey = _footprint_extent_in(robot, heading)
-    clear = ((xy[..., 0] - ex >= field.x_min_in) & (xy[..., 0] + ex <= field.x_max_in)
-             & (xy[..., 1] - ey >= field.y_min_in) & (xy[..., 1] + ey <= field.y_max_in))
+    clear = (
+        (xy[..., 0] - ex >= field.x_min_in)
+        & (xy[..., 0] + ex <= field.x_max_in)
+        & (xy[..., 1] - ey >= field.y_min_in)
+        & (xy[..., 1] + ey <= field.y_max_in)
+    )
     hl, hw = 0.5 * robot.footprint.length_in, 0.5 * robot.footprint.width_in
     for g in field.goals.values():
         clear &= ~g.footprint.intersects_rectangles(xy, heading, hl, hw)
     feasible = (sol.margin_ft >= margin_req) & flywheel_ok & in_zone & clear
-    return FeasibilityMap(xs, ys, dist_in / IN_PER_FT, ticks, sol.margin_ft, in_zone, clear, feasible,
-                          goal, zone_rule, margin_req)
+    return FeasibilityMap(
+        xs,
+        ys,
+        dist_in / IN_PER_FT,
+        ticks,
+        sol.margin_ft,
+        in_zone,
+        clear,
+        feasible,
+        goal,
+        zone_rule,
+        margin_req,
+    )

@@ -118,8 +118,13 @@ class PathSegment:
         return q, dq * sd[:, None], ddq * (sd**2)[:, None] + dq * sdd[:, None]
 
 
-def make_grid(path: GeometricPath, s_start: float, s_end: float, options: GridOptions,
-              extra_points: Sequence[float] = ()) -> np.ndarray:
+def make_grid(
+    path: GeometricPath,
+    s_start: float,
+    s_end: float,
+    options: GridOptions,
+    extra_points: Sequence[float] = (),
+) -> np.ndarray:
     """Grid points (K,) on [s_start, s_end]: dense where curvature + heading' is large (module docstring)."""
     fine = np.linspace(s_start, s_end, max(64, int(2 * (s_end - s_start))))
     _, dq, ddq = path.derivatives(fine)
@@ -130,22 +135,30 @@ def make_grid(path: GeometricPath, s_start: float, s_end: float, options: GridOp
     count = np.concatenate([[0.0], np.cumsum(0.5 * (density[1:] + density[:-1]) * np.diff(fine))])
     n = max(options.min_points - 1, int(math.ceil(count[-1])))
     grid = np.interp(np.linspace(0.0, count[-1], n + 1), count, fine)
-    knots = path.knots_s[(path.knots_s > s_start + 2 * _KNOT_GAP_IN)
-                         & (path.knots_s < s_end - 2 * _KNOT_GAP_IN)]
+    knots = path.knots_s[
+        (path.knots_s > s_start + 2 * _KNOT_GAP_IN) & (path.knots_s < s_end - 2 * _KNOT_GAP_IN)
+    ]
     inner = [p for p in extra_points if s_start < p < s_end]
-    grid = np.unique(np.concatenate([grid, knots - _KNOT_GAP_IN, knots + _KNOT_GAP_IN, inner,
-                                     [s_start, s_end]]))
+    grid = np.unique(
+        np.concatenate([grid, knots - _KNOT_GAP_IN, knots + _KNOT_GAP_IN, inner, [s_start, s_end]])
+    )
     keep = np.concatenate([[True], np.diff(grid) > 0.5 * _KNOT_GAP_IN])
     return grid[keep]
 
 
-def _solve(path: GeometricPath, constraints: Sequence[PathConstraint], grid: np.ndarray, sd_start: float,
-           sd_end: float) -> np.ndarray:
+def _solve(
+    path: GeometricPath,
+    constraints: Sequence[PathConstraint],
+    grid: np.ndarray,
+    sd_start: float,
+    sd_end: float,
+) -> np.ndarray:
     """toppra's path speeds (K,) on ``grid``; InfeasiblePathError with the return code and where if none."""
     toppra_path = _ToppraPathInterval(grid[0], grid[-1])
     jet = path.jet(grid)
-    instance = toppra_algorithm.TOPPRA([to_toppra(c, jet) for c in constraints], toppra_path,
-                                       gridpoints=grid, solver_wrapper="seidel")
+    instance = toppra_algorithm.TOPPRA(
+        [to_toppra(c, jet) for c in constraints], toppra_path, gridpoints=grid, solver_wrapper="seidel"
+    )
     _, sd, _, controllable = instance.compute_parameterization(sd_start, sd_end, return_data=True)
     code = instance.problem_data.return_code
     if sd is not None and np.all(np.isfinite(sd)):
@@ -154,16 +167,23 @@ def _solve(path: GeometricPath, constraints: Sequence[PathConstraint], grid: np.
         k = int(np.flatnonzero(np.isnan(controllable).any(axis=1)).max())
         raise InfeasiblePathError(
             f"toppra cannot time the path ({code}): no controllable speed at s = {grid[k]:.3f} in "
-            f"(pose {path.eval(grid[k:k + 1])[0].round(3).tolist()}); the end speed may be too high or "
-            f"the limits inconsistent", return_code=code, s=float(grid[k]))
+            f"(pose {path.eval(grid[k : k + 1])[0].round(3).tolist()}); the end speed may be too high or "
+            f"the limits inconsistent",
+            return_code=code,
+            s=float(grid[k]),
+        )
     if sd is None:
         top = math.sqrt(max(controllable[0, 1], 0.0)) * float(np.hypot(*path.deriv(grid[:1], 1)[0, :2]))
         raise InfeasiblePathError(
             f"toppra cannot time the path ({code}): the start speed is not controllable at s = "
-            f"{grid[0]:.3f} in (at most about {top:.3f} in/s there)", return_code=code, s=float(grid[0]))
+            f"{grid[0]:.3f} in (at most about {top:.3f} in/s there)",
+            return_code=code,
+            s=float(grid[0]),
+        )
     k = int(np.flatnonzero(~np.isfinite(sd))[0])
-    raise InfeasiblePathError(f"toppra's forward pass failed ({code}) at s = {grid[k]:.3f} in",
-                              return_code=code, s=float(grid[k]))
+    raise InfeasiblePathError(
+        f"toppra's forward pass failed ({code}) at s = {grid[k]:.3f} in", return_code=code, s=float(grid[k])
+    )
 
 
 class _ToppraPathInterval:
@@ -174,8 +194,9 @@ class _ToppraPathInterval:
         self.dof = 3
 
 
-def _slip(path: GeometricPath, constraints: Sequence[PathConstraint], grid: np.ndarray,
-          sd: np.ndarray) -> np.ndarray:
+def _slip(
+    path: GeometricPath, constraints: Sequence[PathConstraint], grid: np.ndarray, sd: np.ndarray
+) -> np.ndarray:
     """Worst ratio to any limit on each interval (K - 1,) past its start, at its constant u and linear x."""
     x = sd**2
     u = 0.5 * np.diff(x) / np.diff(grid)
@@ -186,9 +207,17 @@ def _slip(path: GeometricPath, constraints: Sequence[PathConstraint], grid: np.n
     return ratio.reshape(s.shape).max(axis=1)
 
 
-def time_piece(path: GeometricPath, constraints: Sequence[PathConstraint], s_start: float, s_end: float, *,
-               sd_start: float = 0.0, sd_end: float = 0.0, options: GridOptions | None = None,
-               grid: np.ndarray | None = None) -> PathSegment:
+def time_piece(
+    path: GeometricPath,
+    constraints: Sequence[PathConstraint],
+    s_start: float,
+    s_end: float,
+    *,
+    sd_start: float = 0.0,
+    sd_end: float = 0.0,
+    options: GridOptions | None = None,
+    grid: np.ndarray | None = None,
+) -> PathSegment:
     """Time the path between s_start and s_end (no break inside) with toppra; refine where limits slip.
 
     Args:
@@ -223,17 +252,27 @@ def time_piece(path: GeometricPath, constraints: Sequence[PathConstraint], s_sta
         raise InfeasiblePathError(
             f"a limit slips by {100 * (slip[k] - 1):.2f} % between toppra's grid points near s = "
             f"{grid[k]:.3f} in even after {_MAX_REFINEMENTS} refinements; smooth the path there",
-            return_code="limit_slip", s=float(grid[k]))
+            return_code="limit_slip",
+            s=float(grid[k]),
+        )
     if np.any((sd[:-1] + sd[1:]) <= 0.0):
         k = int(np.flatnonzero((sd[:-1] + sd[1:]) <= 0.0)[0])
-        raise InfeasiblePathError(f"toppra stalls (path speed 0) between s = {grid[k]:.3f} and "
-                                  f"{grid[k + 1]:.3f} in", s=float(grid[k]))
+        raise InfeasiblePathError(
+            f"toppra stalls (path speed 0) between s = {grid[k]:.3f} and {grid[k + 1]:.3f} in",
+            s=float(grid[k]),
+        )
     return PathSegment(path, grid, sd)
 
 
-def time_path(path: GeometricPath, constraints: Sequence[PathConstraint] | None = None, *,
-              robot: RobotParams | None = None, start_speed_in_per_s: float = 0.0,
-              end_speed_in_per_s: float = 0.0, options: GridOptions | None = None) -> tuple[PathSegment, ...]:
+def time_path(
+    path: GeometricPath,
+    constraints: Sequence[PathConstraint] | None = None,
+    *,
+    robot: RobotParams | None = None,
+    start_speed_in_per_s: float = 0.0,
+    end_speed_in_per_s: float = 0.0,
+    options: GridOptions | None = None,
+) -> tuple[PathSegment, ...]:
     """Time a whole path: one :class:`PathSegment` per piece between breaks (stopping at each break).
 
     Args:
@@ -253,17 +292,29 @@ def time_path(path: GeometricPath, constraints: Sequence[PathConstraint] | None 
     for i in range(len(ends) - 1):
         sd_start = v_start / speeds[0] if i == 0 else 0.0
         sd_end = v_end / speeds[1] if i == len(ends) - 2 else 0.0
-        pieces.append(time_piece(path, constraints, ends[i], ends[i + 1], sd_start=sd_start, sd_end=sd_end,
-                                 options=options))
+        pieces.append(
+            time_piece(
+                path, constraints, ends[i], ends[i + 1], sd_start=sd_start, sd_end=sd_end, options=options
+            )
+        )
     return tuple(pieces)
 
 
-def plan_path(waypoints: np.ndarray, *, heading: object = "spline", robot: RobotParams | None = None,
-              limits: MotionLimits | None = None, start_speed_in_per_s: float = 0.0,
-              end_speed_in_per_s: float = 0.0, speed_caps: Sequence[SpeedCap] = (),
-              extra_constraints: Sequence[PathConstraint] = (), start_tangent_rad: float | None = None,
-              end_tangent_rad: float | None = None, tangents_rad: Sequence[float | None] | None = None,
-              options: GridOptions | None = None) -> Trajectory:
+def plan_path(
+    waypoints: np.ndarray,
+    *,
+    heading: object = "spline",
+    robot: RobotParams | None = None,
+    limits: MotionLimits | None = None,
+    start_speed_in_per_s: float = 0.0,
+    end_speed_in_per_s: float = 0.0,
+    speed_caps: Sequence[SpeedCap] = (),
+    extra_constraints: Sequence[PathConstraint] = (),
+    start_tangent_rad: float | None = None,
+    end_tangent_rad: float | None = None,
+    tangents_rad: Sequence[float | None] | None = None,
+    options: GridOptions | None = None,
+) -> Trajectory:
     """The time-optimal trajectory through ``waypoints`` within the drive's limits.
 
     Args:
@@ -288,12 +339,22 @@ def plan_path(waypoints: np.ndarray, *, heading: object = "spline", robot: Robot
         ParameterError, InfeasiblePathError: see :func:`~.paths.make_path` and :func:`time_piece`.
     """
     robot = robot or RobotParams()
-    path = make_path(waypoints, heading=heading, start_tangent_rad=start_tangent_rad,
-                     end_tangent_rad=end_tangent_rad, tangents_rad=tangents_rad)
+    path = make_path(
+        waypoints,
+        heading=heading,
+        start_tangent_rad=start_tangent_rad,
+        end_tangent_rad=end_tangent_rad,
+        tangents_rad=tangents_rad,
+    )
     for i, cap in enumerate(speed_caps):
         if not isinstance(cap, SpeedCap):
             raise ParameterError(f"speed_caps[{i}] must be a SpeedCap, got {cap!r}")
     constraints = (*default_constraints(robot, limits), *speed_caps, *extra_constraints)
-    pieces = time_path(path, constraints, start_speed_in_per_s=start_speed_in_per_s,
-                       end_speed_in_per_s=end_speed_in_per_s, options=options)
+    pieces = time_path(
+        path,
+        constraints,
+        start_speed_in_per_s=start_speed_in_per_s,
+        end_speed_in_per_s=end_speed_in_per_s,
+        options=options,
+    )
     return Trajectory(pieces, robot)

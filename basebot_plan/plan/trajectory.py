@@ -85,8 +85,9 @@ class _HoldSegment:
         return np.broadcast_to(self.pose_field, (n, 3)).copy(), zeros, zeros.copy()
 
 
-def robot_twist(pose_field: np.ndarray, vel_field: np.ndarray,
-                acc_field: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def robot_twist(
+    pose_field: np.ndarray, vel_field: np.ndarray, acc_field: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """Robot-frame twist and its time derivative from field-frame states, all (..., 3).
 
     vel_robot = B(theta) v with B = [[c, s, 0], [-s, c, 0], [0, 0, 1]];
@@ -125,8 +126,9 @@ class Trajectory:
             raise ParameterError("segments must hold at least one segment, got none")
         for i, seg in enumerate(segments):
             if not (hasattr(seg, "duration") and callable(getattr(seg, "sample_field", None))):
-                raise ParameterError(f"segments[{i}] must implement Segment (duration, sample_field), "
-                                     f"got {type(seg).__name__}")
+                raise ParameterError(
+                    f"segments[{i}] must implement Segment (duration, sample_field), got {type(seg).__name__}"
+                )
             nonnegative_scalar(seg.duration, f"segments[{i}].duration")
         self._segments = segments
         self._robot = robot or RobotParams()
@@ -142,8 +144,7 @@ class Trajectory:
 
     # --- construction -------------------------------------------------------------------------
     @classmethod
-    def hold(cls, pose_field: np.ndarray, duration_s: float,
-             robot: RobotParams | None = None) -> Trajectory:
+    def hold(cls, pose_field: np.ndarray, duration_s: float, robot: RobotParams | None = None) -> Trajectory:
         """Stay still at ``pose_field`` (3,) ``[x_in, y_in, heading_rad]`` for ``duration_s`` seconds."""
         pose = single_vector(pose_field, "pose_field")
         return cls([_HoldSegment(pose.copy(), nonnegative_scalar(duration_s, "duration_s"))], robot)
@@ -229,7 +230,7 @@ class Trajectory:
             order = np.argsort(index, kind="stable")
             bounds = np.searchsorted(index[order], np.arange(len(self._segments) + 1))
             for i in np.flatnonzero(np.diff(bounds)):
-                rows = order[bounds[i]:bounds[i + 1]]
+                rows = order[bounds[i] : bounds[i + 1]]
                 local = np.clip(t[rows] - self._starts[i], 0.0, self._segments[i].duration)
                 pose[rows], vel[rows], acc[rows] = self.sample_segment(int(i), local)
         vel_robot, acc_robot = robot_twist(pose, vel, acc)
@@ -237,9 +238,12 @@ class Trajectory:
         shape = t_in.shape
         out = TrajectorySample(
             t_s=float(t_in) if t_in.ndim == 0 else t_in,
-            pose_field=pose.reshape(*shape, 3), vel_field=vel.reshape(*shape, 3),
-            acc_field=acc.reshape(*shape, 3), vel_robot=vel_robot.reshape(*shape, 3),
-            acc_robot=acc_robot.reshape(*shape, 3), wheel_speeds=wheels.reshape(*shape, 4),
+            pose_field=pose.reshape(*shape, 3),
+            vel_field=vel.reshape(*shape, 3),
+            acc_field=acc.reshape(*shape, 3),
+            vel_robot=vel_robot.reshape(*shape, 3),
+            acc_robot=acc_robot.reshape(*shape, 3),
+            wheel_speeds=wheels.reshape(*shape, 4),
         )
         return out
 
@@ -342,37 +346,53 @@ class ValidationReport:
         return self._violations(self.ratio_tol)
 
     def _violations(self, tol: float) -> tuple[LimitCheck | JoinCheck, ...]:
-        return (tuple(c for c in self.checks if c.worst_ratio > tol)
-                + tuple(j for j in self.joins if not j.continuous))
+        return tuple(c for c in self.checks if c.worst_ratio > tol) + tuple(
+            j for j in self.joins if not j.continuous
+        )
 
     def __str__(self) -> str:
-        lines = [f"validation of a {self.duration_s:.3f} s trajectory ({self.n_samples} samples)",
-                 f"{'limit':<18}{'worst':>12}{'limit':>10}  {'unit':<9}{'ratio':>7}{'t (s)':>9}  pose"]
+        lines = [
+            f"validation of a {self.duration_s:.3f} s trajectory ({self.n_samples} samples)",
+            f"{'limit':<18}{'worst':>12}{'limit':>10}  {'unit':<9}{'ratio':>7}{'t (s)':>9}  pose",
+        ]
         for c in self.checks:
             pose = ", ".join(f"{v:.2f}" for v in c.pose_field)
             flag = "  <-- over" if c.worst_ratio > self.ratio_tol else ""
-            lines.append(f"{c.name:<18}{c.worst_value:>12.4f}{c.limit:>10.4f}  {c.unit:<9}"
-                         f"{c.worst_ratio:>7.4f}{c.t_s:>9.4f}  ({pose}){flag}")
+            lines.append(
+                f"{c.name:<18}{c.worst_value:>12.4f}{c.limit:>10.4f}  {c.unit:<9}"
+                f"{c.worst_ratio:>7.4f}{c.t_s:>9.4f}  ({pose}){flag}"
+            )
         for j in self.joins:
             state = "ok" if j.continuous else "DISCONTINUOUS"
-            lines.append(f"join {j.index}->{j.index + 1} at {j.t_s:.4f} s: position gap "
-                         f"{j.position_gap_in:.2e} in, heading {j.heading_gap_rad:.2e} rad, velocity "
-                         f"{j.velocity_gap_in_per_s:.2e} in/s, omega {j.angular_velocity_gap_rad_per_s:.2e} "
-                         f"rad/s: {state}")
+            lines.append(
+                f"join {j.index}->{j.index + 1} at {j.t_s:.4f} s: position gap "
+                f"{j.position_gap_in:.2e} in, heading {j.heading_gap_rad:.2e} rad, velocity "
+                f"{j.velocity_gap_in_per_s:.2e} in/s, omega {j.angular_velocity_gap_rad_per_s:.2e} "
+                f"rad/s: {state}"
+            )
         return "\n".join(lines)
 
 
-def _worst(name: str, values: np.ndarray, limits: np.ndarray, unit: str, t: np.ndarray,
-           pose: np.ndarray) -> LimitCheck:
+def _worst(
+    name: str, values: np.ndarray, limits: np.ndarray, unit: str, t: np.ndarray, pose: np.ndarray
+) -> LimitCheck:
     ratio = values / limits
     k = int(np.argmax(ratio))
-    return LimitCheck(name, float(abs(limits[k])), unit, float(values[k]), float(ratio[k]), float(t[k]),
-                      pose[k].copy())
+    return LimitCheck(
+        name, float(abs(limits[k])), unit, float(values[k]), float(ratio[k]), float(t[k]), pose[k].copy()
+    )
 
 
-def validate(trajectory: Trajectory, limits: MotionLimits | None = None, *,
-             robot: RobotParams | None = None, dt_s: float = 1e-3, join_tol: float = 1e-6,
-             speed_eps_in_per_s: float = 1e-3, tol: float = 1.005) -> ValidationReport:
+def validate(
+    trajectory: Trajectory,
+    limits: MotionLimits | None = None,
+    *,
+    robot: RobotParams | None = None,
+    dt_s: float = 1e-3,
+    join_tol: float = 1e-6,
+    speed_eps_in_per_s: float = 1e-3,
+    tol: float = 1.005,
+) -> ValidationReport:
     """Check a trajectory against the drive limits of reference §4.5, independent of its generator.
 
     Samples every ``dt_s`` seconds and at both ends of every segment, computes the robot twist
@@ -440,10 +460,12 @@ def validate(trajectory: Trajectory, limits: MotionLimits | None = None, *,
     checks = (
         _worst("wheel_speed", wheel, limits.max_wheel_speed_in_per_s * ones, "in/s", t, pose),
         _worst("tangential_accel", a_t, a_bound, "in/s^2", t, pose),
-        _worst("angular_speed", np.abs(vel[:, 2]), limits.max_angular_speed_rad_per_s * ones, "rad/s",
-               t, pose),
-        _worst("angular_accel", np.abs(acc[:, 2]), limits.max_angular_accel_rad_per_s2 * ones, "rad/s^2",
-               t, pose),
+        _worst(
+            "angular_speed", np.abs(vel[:, 2]), limits.max_angular_speed_rad_per_s * ones, "rad/s", t, pose
+        ),
+        _worst(
+            "angular_accel", np.abs(acc[:, 2]), limits.max_angular_accel_rad_per_s2 * ones, "rad/s^2", t, pose
+        ),
     )
 
     joins = []
@@ -453,6 +475,9 @@ def validate(trajectory: Trajectory, limits: MotionLimits | None = None, *,
         dhead = float(abs((p1[0, 2] - p0[1, 2] + math.pi) % _TWO_PI - math.pi))
         dvel = float(np.hypot(*(v1[0, :2] - v0[1, :2])))
         domega = float(abs(v1[0, 2] - v0[1, 2]))
-        joins.append(JoinCheck(i, float(starts[i + 1]), dpos, dhead, dvel, domega,
-                               max(dpos, dhead, dvel, domega) <= join_tol))
+        joins.append(
+            JoinCheck(
+                i, float(starts[i + 1]), dpos, dhead, dvel, domega, max(dpos, dhead, dvel, domega) <= join_tol
+            )
+        )
     return ValidationReport(checks, tuple(joins), trajectory.duration, int(t.size), tol)

@@ -52,8 +52,9 @@ def _shooter(shooter: ShooterParams | None) -> ShooterParams:
     return params_or_default(shooter, ShooterParams, "shooter")
 
 
-def _target(distance_ft: object, height_ft: object, shooter: ShooterParams
-            ) -> tuple[np.ndarray, np.ndarray | float]:
+def _target(
+    distance_ft: object, height_ft: object, shooter: ShooterParams
+) -> tuple[np.ndarray, np.ndarray | float]:
     """Checked ``(d, y)``: d finite and > 0, y finite and broadcastable against d."""
     d = positive_array(distance_ft, "distance_ft")
     if height_ft is None:
@@ -78,8 +79,9 @@ def _speed_squared(d: np.ndarray, margin: np.ndarray, shooter: ShooterParams) ->
     return scale * (d * d) / margin
 
 
-def _require_below_launch_line(d: np.ndarray, y: np.ndarray | float, margin: np.ndarray,
-                               shooter: ShooterParams) -> None:
+def _require_below_launch_line(
+    d: np.ndarray, y: np.ndarray | float, margin: np.ndarray, shooter: ShooterParams
+) -> None:
     if np.all(margin > 0.0):
         return
     bad = ~(margin > 0.0)
@@ -98,8 +100,9 @@ def _require_below_launch_line(d: np.ndarray, y: np.ndarray | float, margin: np.
     )
 
 
-def _checked_speed(distance_ft: object, height_ft: object, shooter: ShooterParams | None
-                   ) -> tuple[np.ndarray, np.ndarray | float, np.ndarray, ShooterParams]:
+def _checked_speed(
+    distance_ft: object, height_ft: object, shooter: ShooterParams | None
+) -> tuple[np.ndarray, np.ndarray | float, np.ndarray, ShooterParams]:
     """``(d, y, v0, shooter)`` with every target checked feasible."""
     shooter = _shooter(shooter)
     d, y = _target(distance_ft, height_ft, shooter)
@@ -115,8 +118,12 @@ def _launch_speed_array(speed: object, name: str) -> np.ndarray:
     return v
 
 
-def validity_margin_ft(distance_ft: float | np.ndarray, height_ft: float | np.ndarray | None = None, *,
-                       shooter: ShooterParams | None = None) -> float | np.ndarray:
+def validity_margin_ft(
+    distance_ft: float | np.ndarray,
+    height_ft: float | np.ndarray | None = None,
+    *,
+    shooter: ShooterParams | None = None,
+) -> float | np.ndarray:
     """m = d*tan(theta) - y (ft), eq. 10: positive iff the target is below the launch line.
 
     Args:
@@ -129,8 +136,12 @@ def validity_margin_ft(distance_ft: float | np.ndarray, height_ft: float | np.nd
     return scalar_or_array(_margin(d, y, shooter))
 
 
-def launch_solution(distance_ft: float | np.ndarray, height_ft: float | np.ndarray | None = None, *,
-                    shooter: ShooterParams | None = None) -> LaunchSolution:
+def launch_solution(
+    distance_ft: float | np.ndarray,
+    height_ft: float | np.ndarray | None = None,
+    *,
+    shooter: ShooterParams | None = None,
+) -> LaunchSolution:
     """v0 of eq. 9 for every target, NaN (and ``feasible`` False) where eq. 10 fails; never raises for that.
 
     Args:
@@ -149,8 +160,12 @@ def launch_solution(distance_ft: float | np.ndarray, height_ft: float | np.ndarr
     return LaunchSolution(speed_ft_s=speed, feasible=feasible, margin_ft=margin)
 
 
-def launch_speed_ft_s(distance_ft: float | np.ndarray, height_ft: float | np.ndarray | None = None, *,
-                      shooter: ShooterParams | None = None) -> float | np.ndarray:
+def launch_speed_ft_s(
+    distance_ft: float | np.ndarray,
+    height_ft: float | np.ndarray | None = None,
+    *,
+    shooter: ShooterParams | None = None,
+) -> float | np.ndarray:
     """Launch speed v0 = sqrt(g d^2 / (2 cos^2(theta) (d tan(theta) - y))) in ft/s (eq. 9).
 
     Args:
@@ -166,8 +181,9 @@ def launch_speed_ft_s(distance_ft: float | np.ndarray, height_ft: float | np.nda
     return scalar_or_array(_checked_speed(distance_ft, height_ft, shooter)[2])
 
 
-def motor_rpm(launch_speed_ft_s: float | np.ndarray, *,
-              shooter: ShooterParams | None = None) -> float | np.ndarray:
+def motor_rpm(
+    launch_speed_ft_s: float | np.ndarray, *, shooter: ShooterParams | None = None
+) -> float | np.ndarray:
     """n_motor = k_magic * v0 / (pi * d_wheel) * k_emp, in rpm (eq. 13).
 
     Args:
@@ -180,8 +196,9 @@ def motor_rpm(launch_speed_ft_s: float | np.ndarray, *,
     return scalar_or_array(scale * v)
 
 
-def flywheel_ticks_per_s(launch_speed_ft_s: float | np.ndarray, *,
-                         shooter: ShooterParams | None = None) -> float | np.ndarray:
+def flywheel_ticks_per_s(
+    launch_speed_ft_s: float | np.ndarray, *, shooter: ShooterParams | None = None
+) -> float | np.ndarray:
     """Flywheel encoder speed n_motor * T_rev / 60 in ticks/s, T_rev = C_motor * G_r (eq. 13-15).
 
     Args:
@@ -192,8 +209,12 @@ def flywheel_ticks_per_s(launch_speed_ft_s: float | np.ndarray, *,
     return motor_rpm(launch_speed_ft_s, shooter=shooter) * (shooter.ticks_per_rev / 60.0)
 
 
-def ticks_per_s_for_distance(distance_ft: float | np.ndarray, height_ft: float | np.ndarray | None = None,
-                             *, shooter: ShooterParams | None = None) -> float | np.ndarray:
+def ticks_per_s_for_distance(
+    distance_ft: float | np.ndarray,
+    height_ft: float | np.ndarray | None = None,
+    *,
+    shooter: ShooterParams | None = None,
+) -> float | np.ndarray:
     """Flywheel ticks/s to hit a target at ``distance_ft``: eq. 9 then eq. 13-15.
 
     Args:
@@ -208,9 +229,13 @@ def ticks_per_s_for_distance(distance_ft: float | np.ndarray, height_ft: float |
     return flywheel_ticks_per_s(scalar_or_array(speed), shooter=shooter)
 
 
-def ticks_per_s_from_positions(robot_xy_in: np.ndarray, tower_xy_in: np.ndarray, *,
-                               height_ft: float | np.ndarray | None = None,
-                               shooter: ShooterParams | None = None) -> float | np.ndarray:
+def ticks_per_s_from_positions(
+    robot_xy_in: np.ndarray,
+    tower_xy_in: np.ndarray,
+    *,
+    height_ft: float | np.ndarray | None = None,
+    shooter: ShooterParams | None = None,
+) -> float | np.ndarray:
     """The reference's Algorithm 1.5: field positions (in) -> flywheel ticks/s.
 
     x_dist = |robot - tower| / 12 (ft), then eq. 9 and eq. 13-15.
@@ -242,8 +267,12 @@ def ticks_per_s_from_positions(robot_xy_in: np.ndarray, tower_xy_in: np.ndarray,
     return ticks_per_s_for_distance(distance_ft, height_ft, shooter=shooter)
 
 
-def time_of_flight_s(distance_ft: float | np.ndarray, height_ft: float | np.ndarray | None = None, *,
-                     shooter: ShooterParams | None = None) -> float | np.ndarray:
+def time_of_flight_s(
+    distance_ft: float | np.ndarray,
+    height_ft: float | np.ndarray | None = None,
+    *,
+    shooter: ShooterParams | None = None,
+) -> float | np.ndarray:
     """Flight time to the target, t = d / (v0 cos(theta)) in s (eq. 3 at x = d).
 
     Raises as :func:`launch_speed_ft_s`.
@@ -252,8 +281,12 @@ def time_of_flight_s(distance_ft: float | np.ndarray, height_ft: float | np.ndar
     return scalar_or_array(d / (v0 * math.cos(shooter.launch_angle_rad)))
 
 
-def apex_height_ft(distance_ft: float | np.ndarray, height_ft: float | np.ndarray | None = None, *,
-                   shooter: ShooterParams | None = None) -> float | np.ndarray:
+def apex_height_ft(
+    distance_ft: float | np.ndarray,
+    height_ft: float | np.ndarray | None = None,
+    *,
+    shooter: ShooterParams | None = None,
+) -> float | np.ndarray:
     """Highest point of the trajectory above the launcher, (v0 sin(theta))^2 / (2 g) in ft (from eq. 2).
 
     The apex lies beyond the target when the ball is still rising there (d < 2y / tan(theta)).
@@ -264,8 +297,12 @@ def apex_height_ft(distance_ft: float | np.ndarray, height_ft: float | np.ndarra
     return scalar_or_array(vy * vy / (2.0 * shooter.gravity_ft_per_s2))
 
 
-def descent_angle_rad(distance_ft: float | np.ndarray, height_ft: float | np.ndarray | None = None, *,
-                      shooter: ShooterParams | None = None) -> float | np.ndarray:
+def descent_angle_rad(
+    distance_ft: float | np.ndarray,
+    height_ft: float | np.ndarray | None = None,
+    *,
+    shooter: ShooterParams | None = None,
+) -> float | np.ndarray:
     """Angle of the velocity below horizontal at the target, atan(tan(theta) - 2y/d) in rad.
 
     From the slope of eq. 5 at x = d with v0 of eq. 9: dy/dx = tan(theta) - 2 m / d = 2y/d - tan(theta).
@@ -276,8 +313,12 @@ def descent_angle_rad(distance_ft: float | np.ndarray, height_ft: float | np.nda
     return scalar_or_array(np.arctan(math.tan(shooter.launch_angle_rad) - 2.0 * y / d))
 
 
-def launch_speed_sensitivity(distance_ft: float | np.ndarray, height_ft: float | np.ndarray | None = None,
-                             *, shooter: ShooterParams | None = None) -> float | np.ndarray:
+def launch_speed_sensitivity(
+    distance_ft: float | np.ndarray,
+    height_ft: float | np.ndarray | None = None,
+    *,
+    shooter: ShooterParams | None = None,
+) -> float | np.ndarray:
     """dv0/dd = v0 (d tan(theta) - 2y) / (2 d (d tan(theta) - y)) in (ft/s)/ft (derivative of eq. 9).
 
     From d(ln v0)/dd = 1/d - tan(theta) / (2 m). Zero at :func:`min_speed_distance_ft`.
@@ -288,8 +329,9 @@ def launch_speed_sensitivity(distance_ft: float | np.ndarray, height_ft: float |
     return scalar_or_array(v0 * (dt - 2.0 * y) / (2.0 * d * (dt - y)))
 
 
-def min_speed_distance_ft(height_ft: float | np.ndarray | None = None, *,
-                          shooter: ShooterParams | None = None) -> float | np.ndarray:
+def min_speed_distance_ft(
+    height_ft: float | np.ndarray | None = None, *, shooter: ShooterParams | None = None
+) -> float | np.ndarray:
     """The distance where v0(d) is least and dv0/dd = 0: d* = 2y / tan(theta) in ft (DESIGN.md section 5).
 
     About 6.98 ft for the tuned values. There the ball is at its apex as it reaches the target.

@@ -72,8 +72,9 @@ class MotorFeedforward:
         robot = params_or_default(robot, RobotParams, "robot")
         return cls(robot.feedforward.ks_volts, robot.kv_volts_per_in_per_s, robot.ka_volts_per_in_per_s2)
 
-    def volts(self, vel_in_per_s: np.ndarray | float,
-              accel_in_per_s2: np.ndarray | float) -> np.ndarray | float:
+    def volts(
+        self, vel_in_per_s: np.ndarray | float, accel_in_per_s2: np.ndarray | float
+    ) -> np.ndarray | float:
         """kS sign(v) + kV' v + kA' a in volts; v and a broadcast together, scalars in give a float out."""
         v = finite_array(vel_in_per_s, "vel_in_per_s")
         a = finite_array(accel_in_per_s2, "accel_in_per_s2")
@@ -82,8 +83,12 @@ class MotorFeedforward:
     def _volts(self, v: np.ndarray, a: np.ndarray) -> np.ndarray:
         return self.ks_volts * np.sign(v) + self.kv_volts_per_in_per_s * v + self.ka_volts_per_in_per_s2 * a
 
-    def powers(self, wheel_vel_in_per_s: np.ndarray, wheel_accel_in_per_s2: np.ndarray,
-               battery_volts: np.ndarray | float) -> WheelPowers:
+    def powers(
+        self,
+        wheel_vel_in_per_s: np.ndarray,
+        wheel_accel_in_per_s2: np.ndarray,
+        battery_volts: np.ndarray | float,
+    ) -> WheelPowers:
         """Motor powers (eq. 28) for wheel speeds and accelerations (..., 4), FL, BL, BR, FR.
 
         ``battery_volts`` (V, > 0) is a float or an array (...) broadcasting against the leading axes

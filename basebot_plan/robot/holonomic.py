@@ -76,9 +76,13 @@ class HolonomicController:
         g = self.gains
         return np.array([g.axial_vel_gain, g.lateral_vel_gain, g.heading_vel_gain])
 
-    def command(self, target_pose_field: np.ndarray, target_vel_field: np.ndarray,
-                actual_pose_field: np.ndarray, actual_vel_robot: np.ndarray | None = None
-                ) -> HolonomicCommand:
+    def command(
+        self,
+        target_pose_field: np.ndarray,
+        target_vel_field: np.ndarray,
+        actual_pose_field: np.ndarray,
+        actual_vel_robot: np.ndarray | None = None,
+    ) -> HolonomicCommand:
         """The robot-frame velocity command for one (or many) control steps.
 
         Args:
@@ -92,11 +96,15 @@ class HolonomicController:
         target = finite_array(target_pose_field, "target_pose_field", last_dim=3)
         target_vel = finite_array(target_vel_field, "target_vel_field", last_dim=3)
         actual = finite_array(actual_pose_field, "actual_pose_field", last_dim=3)
-        actual_vel = (np.zeros(3) if actual_vel_robot is None
-                      else finite_array(actual_vel_robot, "actual_vel_robot", last_dim=3))
+        actual_vel = (
+            np.zeros(3)
+            if actual_vel_robot is None
+            else finite_array(actual_vel_robot, "actual_vel_robot", last_dim=3)
+        )
         try:
             target, target_vel, actual, actual_vel = np.broadcast_arrays(
-                target, target_vel, actual, actual_vel)
+                target, target_vel, actual, actual_vel
+            )
         except ValueError as exc:
             raise ParameterError(
                 f"target_pose_field {target.shape}, target_vel_field {target_vel.shape}, actual_pose_field "

@@ -47,8 +47,9 @@ class TwoDeadWheelLocalizer:
         initial_pose_field: (3,) starting pose (in, in, rad), field frame.
     """
 
-    def __init__(self, robot: RobotParams | None = None, initial_pose_field: np.ndarray = (0.0, 0.0, 0.0)
-                 ) -> None:
+    def __init__(
+        self, robot: RobotParams | None = None, initial_pose_field: np.ndarray = (0.0, 0.0, 0.0)
+    ) -> None:
         robot = params_or_default(robot, RobotParams, "robot")
         self._in_per_tick = robot.drive.in_per_tick
         self._par_y_ticks = robot.odometry.par_y_ticks
@@ -78,13 +79,23 @@ class TwoDeadWheelLocalizer:
         return np.array(self._vel)
 
     def _twist(self, d_par: float, d_perp: float, d_heading: float) -> tuple[float, float, float]:
-        return (self._in_per_tick * (d_par - self._par_y_ticks * d_heading),
-                self._in_per_tick * (d_perp - self._perp_x_ticks * d_heading),
-                d_heading)
+        return (
+            self._in_per_tick * (d_par - self._par_y_ticks * d_heading),
+            self._in_per_tick * (d_perp - self._perp_x_ticks * d_heading),
+            d_heading,
+        )
 
-    def update(self, par_ticks: float, perp_ticks: float, heading_rad: float, *,
-               par_vel_ticks_per_s: float | None = None, perp_vel_ticks_per_s: float | None = None,
-               heading_rate_rad_per_s: float | None = None, time_s: float | None = None) -> np.ndarray:
+    def update(
+        self,
+        par_ticks: float,
+        perp_ticks: float,
+        heading_rad: float,
+        *,
+        par_vel_ticks_per_s: float | None = None,
+        perp_vel_ticks_per_s: float | None = None,
+        heading_rate_rad_per_s: float | None = None,
+        time_s: float | None = None,
+    ) -> np.ndarray:
         """Advance by one loop's readings and return the new pose (3,) (in, in, rad), field frame.
 
         Args:
@@ -97,8 +108,11 @@ class TwoDeadWheelLocalizer:
         """
         # Scalar math on Python floats: this runs once per control loop, where numpy's per-call cost on
         # 3-vectors would dominate (the follower must run far faster than real time).
-        reading = (finite_scalar(par_ticks, "par_ticks"), finite_scalar(perp_ticks, "perp_ticks"),
-                   finite_scalar(heading_rad, "heading_rad"))
+        reading = (
+            finite_scalar(par_ticks, "par_ticks"),
+            finite_scalar(perp_ticks, "perp_ticks"),
+            finite_scalar(heading_rad, "heading_rad"),
+        )
         rates = self._rates(par_vel_ticks_per_s, perp_vel_ticks_per_s, heading_rate_rad_per_s)
         now = None if time_s is None else finite_scalar(time_s, "time_s")
         if now is not None and self._last_time_s is not None and now <= self._last_time_s:
@@ -124,8 +138,9 @@ class TwoDeadWheelLocalizer:
         return self.pose_field
 
     @staticmethod
-    def _rates(par: float | None, perp: float | None,
-               heading: float | None) -> tuple[float, float, float] | None:
+    def _rates(
+        par: float | None, perp: float | None, heading: float | None
+    ) -> tuple[float, float, float] | None:
         given = {"par_vel_ticks_per_s": par, "perp_vel_ticks_per_s": perp, "heading_rate_rad_per_s": heading}
         missing = [name for name, value in given.items() if value is None]
         if len(missing) == 3:
@@ -141,8 +156,9 @@ def _wrap(angle_rad: float) -> float:
     return (angle_rad + math.pi) % (2.0 * math.pi) - math.pi
 
 
-def _compose_exp(pose: tuple[float, float, float], twist: tuple[float, float, float]
-                 ) -> tuple[float, float, float]:
+def _compose_exp(
+    pose: tuple[float, float, float], twist: tuple[float, float, float]
+) -> tuple[float, float, float]:
     """``pose * exp(twist)`` on floats: :func:`basebot_plan.geometry.exp` then ``compose``."""
     dx, dy, dh = twist
     if abs(dh) < SMALL_ANGLE_RAD:

@@ -52,9 +52,17 @@ class PID:
         derivative_filter_tau_s: time constant of the derivative low-pass in s (0 = unfiltered).
     """
 
-    def __init__(self, kp: float, ki: float = 0.0, kd: float = 0.0, *, output_min: float = -math.inf,
-                 output_max: float = math.inf, integral_limit: float | None = None,
-                 derivative_filter_tau_s: float = 0.0) -> None:
+    def __init__(
+        self,
+        kp: float,
+        ki: float = 0.0,
+        kd: float = 0.0,
+        *,
+        output_min: float = -math.inf,
+        output_max: float = math.inf,
+        integral_limit: float | None = None,
+        derivative_filter_tau_s: float = 0.0,
+    ) -> None:
         self.kp = nonnegative_scalar(kp, "kp")
         self.ki = nonnegative_scalar(ki, "ki")
         self.kd = nonnegative_scalar(kd, "kd")
@@ -64,8 +72,9 @@ class PID:
             raise ParameterError(
                 f"output_min must be below output_max ({self.output_max}), got {self.output_min}"
             )
-        self.integral_limit = (None if integral_limit is None
-                               else positive_scalar(integral_limit, "integral_limit"))
+        self.integral_limit = (
+            None if integral_limit is None else positive_scalar(integral_limit, "integral_limit")
+        )
         self.derivative_filter_tau_s = nonnegative_scalar(derivative_filter_tau_s, "derivative_filter_tau_s")
         self.reset()
 
@@ -98,8 +107,9 @@ class PID:
         base = self.kp * error + self.kd * derivative + offset
         unclipped = base + self.ki * candidate
         pushes = self.ki * (candidate - self._integral)
-        saturating = ((unclipped > self.output_max and pushes > 0.0)
-                      or (unclipped < self.output_min and pushes < 0.0))
+        saturating = (unclipped > self.output_max and pushes > 0.0) or (
+            unclipped < self.output_min and pushes < 0.0
+        )
         if saturating:
             # integrate only up to the limit: the integral that puts the output exactly on it, kept
             # between the old integral and the candidate (never past it, never undone)
@@ -125,12 +135,28 @@ class PIDF:
         output_min, output_max, integral_limit, derivative_filter_tau_s: as for :class:`PID`.
     """
 
-    def __init__(self, kp: float, ki: float, kd: float, kf: float, *, output_min: float = -math.inf,
-                 output_max: float = math.inf, integral_limit: float | None = None,
-                 derivative_filter_tau_s: float = 0.0) -> None:
+    def __init__(
+        self,
+        kp: float,
+        ki: float,
+        kd: float,
+        kf: float,
+        *,
+        output_min: float = -math.inf,
+        output_max: float = math.inf,
+        integral_limit: float | None = None,
+        derivative_filter_tau_s: float = 0.0,
+    ) -> None:
         self.kf = nonnegative_scalar(kf, "kf")
-        self._pid = PID(kp, ki, kd, output_min=output_min, output_max=output_max,
-                        integral_limit=integral_limit, derivative_filter_tau_s=derivative_filter_tau_s)
+        self._pid = PID(
+            kp,
+            ki,
+            kd,
+            output_min=output_min,
+            output_max=output_max,
+            integral_limit=integral_limit,
+            derivative_filter_tau_s=derivative_filter_tau_s,
+        )
 
     @property
     def pid(self) -> PID:

@@ -86,8 +86,9 @@ def _r_mod(tx_deg: object, mode: str, vision: VisionParams) -> np.ndarray:
     return np.clip(tx, -tx_max, tx_max) * (gain / tx_max)
 
 
-def steering_assist(tx_deg: float | np.ndarray, *, mode: str = "single",
-                    vision: VisionParams | None = None) -> float | np.ndarray:
+def steering_assist(
+    tx_deg: float | np.ndarray, *, mode: str = "single", vision: VisionParams | None = None
+) -> float | np.ndarray:
     """Rotation modifier r_mod = t_x / t_x,max * k_steer (eq. 16).
 
     Args:
@@ -102,8 +103,13 @@ def steering_assist(tx_deg: float | np.ndarray, *, mode: str = "single",
     return scalar_or_array(_r_mod(tx_deg, mode, vision))
 
 
-def combined_rotation(right_stick_x: float | np.ndarray, tx_deg: float | np.ndarray | None = None, *,
-                      mode: str = "single", vision: VisionParams | None = None) -> float | np.ndarray:
+def combined_rotation(
+    right_stick_x: float | np.ndarray,
+    tx_deg: float | np.ndarray | None = None,
+    *,
+    mode: str = "single",
+    vision: VisionParams | None = None,
+) -> float | np.ndarray:
     """omega_total = -right_stick_x * k_turn + r_mod (eq. 17-18).
 
     Args:
@@ -133,8 +139,14 @@ def combined_rotation(right_stick_x: float | np.ndarray, tx_deg: float | np.ndar
         ) from exc
 
 
-def empirical_motor_speed(ta_percent: float | np.ndarray, *, a: float | None = None, b: float | None = None,
-                          c: float | None = None, vision: VisionParams | None = None) -> float | np.ndarray:
+def empirical_motor_speed(
+    ta_percent: float | np.ndarray,
+    *,
+    a: float | None = None,
+    b: float | None = None,
+    c: float | None = None,
+    vision: VisionParams | None = None,
+) -> float | np.ndarray:
     """v_motor = A exp(B t_a) + C (eq. 19; with the tuned A, B, C this is eq. 21).
 
     Args:
@@ -209,12 +221,21 @@ def fit_empirical_curve(ta_percent: np.ndarray, speed: np.ndarray) -> CurveFit:
         sol = opti.solve()
     except RuntimeError as exc:
         status = opti.return_status()
-        last = {"a": float(opti.debug.value(a_shift)) * math.exp(-float(opti.debug.value(b)) * t0),
-                "b": float(opti.debug.value(b)), "c": float(opti.debug.value(c))}
+        last = {
+            "a": float(opti.debug.value(a_shift)) * math.exp(-float(opti.debug.value(b)) * t0),
+            "b": float(opti.debug.value(b)),
+            "c": float(opti.debug.value(c)),
+        }
         raise SolverError(f"fitting eq. 19 to {ta.size} samples failed", status, last) from exc
     b_fit = float(sol.value(b))
     a_fit = float(sol.value(a_shift)) * math.exp(-b_fit * t0)
     c_fit = float(sol.value(c))
     rms = float(np.sqrt(np.mean((a_fit * np.exp(b_fit * ta) + c_fit - v) ** 2)))
-    return CurveFit(a=a_fit, b=b_fit, c=c_fit, residual_rms=rms, n_samples=int(ta.size),
-                    solver_status=opti.return_status())
+    return CurveFit(
+        a=a_fit,
+        b=b_fit,
+        c=c_fit,
+        residual_rms=rms,
+        n_samples=int(ta.size),
+        solver_status=opti.return_status(),
+    )

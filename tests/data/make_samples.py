@@ -30,8 +30,10 @@ from basebot_plan.drive.follower import follow  # noqa: E402
 from basebot_plan.drive.sim import SimDrive  # noqa: E402
 from basebot_plan.plan.timing import plan_path  # noqa: E402
 
-SOURCE = ("made by basebot_plan's SimDrive (simulated BaseBot, tuned values, encoder noise 0.5 ticks, "
-          "IMU noise 1e-4 rad, seed 5) following (-12,-63,90deg)->(-12,12,135deg) at 50 Hz; not a real robot")
+SOURCE = (
+    "made by basebot_plan's SimDrive (simulated BaseBot, tuned values, encoder noise 0.5 ticks, "
+    "IMU noise 1e-4 rad, seed 5) following (-12,-63,90deg)->(-12,12,135deg) at 50 Hz; not a real robot"
+)
 T0_NS = 1_000_000_000_000
 
 
@@ -66,8 +68,14 @@ FACE_GOAL = np.array([[-12.0, -63.0, math.pi / 2], [-12.0, 12.0, math.radians(13
 def write_samples(folder: Path) -> None:
     """Run the simulated follow and write ``sim_follow_rev0.log`` and ``sim_follow.csv`` into ``folder``."""
     trajectory = plan_path(FACE_GOAL)
-    drive = RecordingDrive(SimDrive(initial_pose_field=trajectory.start_pose_field, encoder_noise_ticks=0.5,
-                                    imu_noise_rad=1e-4, seed=5))
+    drive = RecordingDrive(
+        SimDrive(
+            initial_pose_field=trajectory.start_pose_field,
+            encoder_noise_ticks=0.5,
+            imu_noise_rad=1e-4,
+            seed=5,
+        )
+    )
     log = follow(trajectory, drive)
     # follow() reads once for its clock, then once per loop; the last write stops the motors
     readings, truths = drive.readings[1:], drive.truths[1:]
@@ -79,25 +87,51 @@ def write_samples(folder: Path) -> None:
         target, est, true = log.target_pose_field[k], log.estimated_pose_field[k], truths[k]
         powers = drive.writes[k]
         writer.write("TARGET_POSE", POSE, _pose(stamp, target))
-        writer.write("TWO_DEAD_WHEEL_INPUTS", TWO_DEAD_WHEEL_INPUTS, {
-            "timestamp": stamp + 1000,
-            "par": {"position": reading.par_ticks, "velocity": int(reading.par_vel_ticks_per_s)},
-            "perp": {"position": reading.perp_ticks, "velocity": int(reading.perp_vel_ticks_per_s)},
-            "yaw": reading.heading_rad, "pitch": 0.0, "roll": 0.0,
-            "xRotationRate": 0.0, "yRotationRate": 0.0, "zRotationRate": reading.heading_rate_rad_per_s,
-        })
+        writer.write(
+            "TWO_DEAD_WHEEL_INPUTS",
+            TWO_DEAD_WHEEL_INPUTS,
+            {
+                "timestamp": stamp + 1000,
+                "par": {"position": reading.par_ticks, "velocity": int(reading.par_vel_ticks_per_s)},
+                "perp": {"position": reading.perp_ticks, "velocity": int(reading.perp_vel_ticks_per_s)},
+                "yaw": reading.heading_rad,
+                "pitch": 0.0,
+                "roll": 0.0,
+                "xRotationRate": 0.0,
+                "yRotationRate": 0.0,
+                "zRotationRate": reading.heading_rate_rad_per_s,
+            },
+        )
         writer.write("ESTIMATED_POSE", POSE, _pose(stamp + 2000, est))
-        writer.write("MECANUM_COMMAND", MECANUM_COMMAND, {
-            "timestamp": stamp + 3000, "voltage": reading.battery_volts,
-            "leftFrontPower": powers[0], "leftBackPower": powers[1],
-            "rightBackPower": powers[2], "rightFrontPower": powers[3],
-        })
+        writer.write(
+            "MECANUM_COMMAND",
+            MECANUM_COMMAND,
+            {
+                "timestamp": stamp + 3000,
+                "voltage": reading.battery_volts,
+                "leftFrontPower": powers[0],
+                "leftBackPower": powers[1],
+                "rightBackPower": powers[2],
+                "rightFrontPower": powers[3],
+            },
+        )
         writer.write("SIM_TRUE_POSE", POSE, _pose(stamp + 4000, true))
-        rows.append([reading.time_s, *powers, reading.battery_volts, reading.par_ticks, reading.perp_ticks,
-                     reading.heading_rad, reading.heading_rate_rad_per_s])
+        rows.append(
+            [
+                reading.time_s,
+                *powers,
+                reading.battery_volts,
+                reading.par_ticks,
+                reading.perp_ticks,
+                reading.heading_rad,
+                reading.heading_rate_rad_per_s,
+            ]
+        )
     (folder / "sim_follow_rev0.log").write_bytes(writer.bytes())
-    header = ("time_s,fl_power,bl_power,br_power,fr_power,battery_volts,par_ticks,perp_ticks,heading_rad,"
-              "heading_rate_rad_per_s")
+    header = (
+        "time_s,fl_power,bl_power,br_power,fr_power,battery_volts,par_ticks,perp_ticks,heading_rad,"
+        "heading_rate_rad_per_s"
+    )
     lines = [f"# {SOURCE}", "# one row per 50 Hz control loop; powers are those written in that loop", header]
     lines += [",".join(f"{v:.10g}" if isinstance(v, float) else str(v) for v in row) for row in rows]
     (folder / "sim_follow.csv").write_text("\n".join(lines) + "\n", encoding="utf-8")
