@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from ._checks import finite_array, finite_scalar, positive_scalar
-from ._files import read_toml
+from ._files import default_problem_file, read_toml
 from .errors import ParameterError, ProblemFileError
 
 STATUSES = ("confirmed", "corroborated", "estimated", "tuned")
@@ -28,9 +28,8 @@ a tuned value of the technical reference."""
 
 ALLIANCES = ("red", "blue")
 
-# The default field ships in the repository's problems/ folder, next to the package (flat layout).
-# This path works from a source checkout or an editable install, not from a built wheel.
-DEFAULT_FIELD_PATH = Path(__file__).resolve().parent.parent / "problems" / "fields" / "decode.toml"
+# The default field is problems/fields/decode.toml, shipped inside the package (editable install or wheel).
+DEFAULT_FIELD_PATH = default_problem_file("fields/decode.toml")
 
 _AREA_TOL = 1e-9
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ._files import read_toml
+from ._files import default_problem_file, read_toml
 from .errors import ParameterError, ProblemFileError
 
 
@@ -315,6 +315,11 @@ def robot_from_mapping(data: dict[str, Any], source: str = "<mapping>") -> Robot
             bad = next((k for k in table if f".{k} " in str(exc)), "")
             raise ProblemFileError(source, f"{name}.{bad}" if bad else name, str(exc)) from exc
     return RobotParams(**sections)
+
+
+DEFAULT_ROBOT_PATH = default_problem_file("robots/basebot.toml")
+"""``problems/robots/basebot.toml``, shipped inside the package (editable install or wheel): the
+reference's robot file, which loads to exactly the defaults."""
 
 
 def load_robot(path: str | Path) -> RobotParams:
