@@ -36,6 +36,31 @@ class ProblemFileError(BasebotError):
         self.line = line
 
 
+class LogFormatError(BasebotError):
+    """A robot log cannot be read past some point.
+
+    Attributes:
+        offset: byte offset (FlightRecorder) or line number (CSV) of the entry that failed.
+        entry_index: index of that entry (0 = the first after the header), or ``None``.
+        partial: what was read before the failure (a
+            :class:`~basebot_plan.drive.flight_recorder.FlightRecorderLog` with ``error`` set, or ``None``
+            where nothing is usable).
+    """
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        offset: int | None = None,
+        entry_index: int | None = None,
+        partial: object = None,
+    ):
+        super().__init__(message)
+        self.offset = offset
+        self.entry_index = entry_index
+        self.partial = partial
+
+
 class InfeasibleShotError(BasebotError):
     """No launch can reach the target from here.
 

@@ -130,3 +130,42 @@ MECANUM_COMMAND = {
     "rightFrontPower": "double",
 }
 POSE = {"timestamp": "long", "x": "double", "y": "double", "heading": "double"}
+
+
+def quickstart_log(revision: int = 1, n: int = 5) -> bytes:
+    """A log of ``n`` quickstart loops 20 ms apart, each writing TARGET_POSE (x = k), then
+    TWO_DEAD_WHEEL_INPUTS (par = 100 k), ESTIMATED_POSE (x = 0.1 k) and MECANUM_COMMAND (12.5 - 0.1 k V),
+    100 ns apart."""
+    w = RRLogWriter(revision)
+    for k in range(n):
+        stamp = 5_000_000_000 + k * 20_000_000
+        w.write("TARGET_POSE", POSE, {"timestamp": stamp, "x": float(k), "y": 0.0, "heading": 0.0})
+        w.write(
+            "TWO_DEAD_WHEEL_INPUTS",
+            TWO_DEAD_WHEEL_INPUTS,
+            {
+                "timestamp": stamp + 100,
+                "par": {"position": 100 * k, "velocity": 5000},
+                "perp": {"position": -k, "velocity": -50},
+                "yaw": 0.01 * k,
+                "pitch": 0.0,
+                "roll": 0.0,
+                "xRotationRate": 0.0,
+                "yRotationRate": 0.0,
+                "zRotationRate": 0.5,
+            },
+        )
+        w.write("ESTIMATED_POSE", POSE, {"timestamp": stamp + 200, "x": 0.1 * k, "y": 0.0, "heading": 0.0})
+        w.write(
+            "MECANUM_COMMAND",
+            MECANUM_COMMAND,
+            {
+                "timestamp": stamp + 300,
+                "voltage": 12.5 - 0.1 * k,
+                "leftFrontPower": 0.1,
+                "leftBackPower": 0.2,
+                "rightBackPower": 0.3,
+                "rightFrontPower": 0.4,
+            },
+        )
+    return w.bytes()

@@ -10,7 +10,7 @@ A SimDrive (tuned values, small encoder and IMU noise, seed 5) follows the face-
   MECANUM_COMMAND), plus SOURCE (a string saying the simulator made it) and SIM_TRUE_POSE. Unlike the
   quickstart, which downsamples MECANUM_COMMAND, TARGET_POSE and ESTIMATED_POSE to one per 50 ms
   (``DownsampledWriter``), every loop is written, so a replay can be compared loop by loop;
-- ``sim_follow.csv``: the documented drive CSV (basebot_plan.drive.replay), with a comment header.
+- ``sim_follow.csv``: the documented drive CSV (basebot_plan.drive.drive_log), with a comment header.
 """
 
 from __future__ import annotations

@@ -1,0 +1,272 @@
+"""RoadRunner FlightRecorder ``.log`` files: their schemas, and a decoder of both revisions.
+
+FlightRecorder ``.log`` layout, checked against the writers' source (repository, path):
+
+- revision 0: acmerobotics/road-runner-ftc ``RoadRunner/src/main/java/com/acmerobotics/roadrunner/ftc/
+  LogFile.kt`` (``LogWriter``, ``StructSchema``, ``PrimitiveSchema``, ``EnumSchema``, ``ArraySchema``,
+  ``schemaOfClass``) and its byte-exact test ``RoadRunner/src/test/java/com/acmerobotics/roadrunner/ftc/
+  LogWriterTest.kt``; the padding bug is road-runner-ftc issue 22 ("ArraySchema writes 4 mysterious empty
+  bytes");
+- revision 1: acmerobotics/ftc-dashboard ``DashboardCore/src/main/java/com/acmerobotics/dashboard/log/
+  LogWriter.kt`` (``VERSION: Short = 1``), ``LogSchemas.kt`` (``EntrySchema.Registry``) and ``LogReader.kt``;
+  written by ``FtcDashboard/src/main/java/com/acmerobotics/dashboard/log/FlightRecorder.kt``;
+- a reader of both: Mechanical-Advantage/AdvantageScope ``src/hub/dataSources/roadrunnerlog/RRLOGDecoder.ts``.
+
+Every integer is big-endian (``java.nio.ByteBuffer``); a string is an int32 UTF-8 byte count then the bytes::
+
+    file    = "RR" int16 revision (0 or 1), then entries until the end of the file
+    entry   = int32 0, string channel name, schema            channel definition (index = count so far)
+            | int32 1, int32 channel index, value              message on that channel
+    schema  = int32 0, int32 n, n * (string field name, schema)   struct
+            | int32 1 int | 2 long | 3 double | 4 string | 5 boolean
+            | int32 6, int32 n, n * string constant name           enum (constants in ordinal order)
+            | int32 7, schema                                      array of the element schema
+    value   = struct: each field's value in the schema's field order; int: int32; long: int64;
+              double: float64; string: string; boolean: one byte (0 = false, written 0 or 1);
+              enum: int32 ordinal; array: int32 n, then n values
+
+Struct fields are read in the order the schema lists them: revision 0 sorts them by name (a ``TreeMap``),
+revision 1 keeps its reflection's order (``associate``, no sorting). Revision 0's quirk: the writer
+allocates each definition with ``ArraySchema.encodedSize() = 8 + element`` but ``encode`` writes only the
+4-byte tag, and the whole zero-filled buffer is written, so each channel definition is followed by 4 zero
+bytes per array schema it contains (nested ones included). Revision 1 sizes arrays as ``4 + element`` and
+checks the buffer is full: no padding; tags, entries and values are otherwise the same. A second "RR"
+header where an entry would start (entries start with a 0x00 byte) begins a new log (files joined end to
+end, as AdvantageScope allows); channel indices restart there.
+"""
+
+from __future__ import annotations
+
+import struct
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ..errors import LogFormatError
+
+_MAGIC = b"RR"
+_SUPPORTED_REVISIONS = (0, 1)
+_PRIMITIVES = {1: "int", 2: "long", 3: "double", 4: "string", 5: "boolean"}
+
+
+@dataclass(frozen=True)
+class StructSchema:
+    """A struct: named fields, in the order they are stored."""
+
+    fields: tuple[tuple[str, object], ...]
+
+
+@dataclass(frozen=True)
+class EnumSchema:
+    """An enum: its constants' names, by ordinal."""
+
+    constants: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class ArraySchema:
+    """An array of one element schema."""
+
+    element: object
+
+
+def _array_count(schema: object) -> int:
+    if isinstance(schema, StructSchema):
+        return sum(_array_count(s) for _, s in schema.fields)
+    if isinstance(schema, ArraySchema):
+        return 1 + _array_count(schema.element)
+    return 0
+
+
+class _Truncated(Exception):
+    pass
+
+
+class _Reader:
+    """Big-endian reads over a bytes object; raises _Truncated / ValueError on bad data."""
+
+    def __init__(self, data: bytes, offset: int):
+        self.data = data
+        self.offset = offset
+
+    def take(self, fmt: str, size: int) -> Any:
+        if self.offset + size > len(self.data):
+            raise _Truncated(f"needs {size} bytes at offset {self.offset}, the file ends at {len(self.data)}")
+        value = struct.unpack_from(fmt, self.data, self.offset)[0]
+        self.offset += size
+        return value
+
+    def count(self, what: str) -> int:
+        n = self.take(">i", 4)
+        if n < 0:
+            raise ValueError(f"negative {what} {n} at offset {self.offset - 4}")
+        return n
+
+    def string(self) -> str:
+        n = self.count("string length")
+        if self.offset + n > len(self.data):
+            raise _Truncated(
+                f"a string of {n} bytes at offset {self.offset} runs past the end ({len(self.data)})"
+            )
+        raw = self.data[self.offset : self.offset + n]
+        self.offset += n
+        return raw.decode("utf-8")
+
+    def schema(self, depth: int = 0) -> object:
+        if depth > 64:
+            raise ValueError("schemas nested deeper than 64 levels")
+        tag = self.take(">i", 4)
+        if tag == 0:
+            n = self.count("struct field count")
+            return StructSchema(tuple((self.string(), self.schema(depth + 1)) for _ in range(n)))
+        if tag in _PRIMITIVES:
+            return _PRIMITIVES[tag]
+        if tag == 6:
+            n = self.count("enum constant count")
+            return EnumSchema(tuple(self.string() for _ in range(n)))
+        if tag == 7:
+            return ArraySchema(self.schema(depth + 1))
+        raise ValueError(f"unknown schema tag {tag} at offset {self.offset - 4}")
+
+    def value(self, schema: object) -> Any:
+        if isinstance(schema, StructSchema):
+            return {name: self.value(s) for name, s in schema.fields}
+        if schema == "double":
+            return self.take(">d", 8)
+        if schema == "int":
+            return self.take(">i", 4)
+        if schema == "long":
+            return self.take(">q", 8)
+        if schema == "boolean":
+            return self.take(">B", 1) != 0
+        if schema == "string":
+            return self.string()
+        if isinstance(schema, EnumSchema):
+            ordinal = self.take(">i", 4)
+            if not 0 <= ordinal < len(schema.constants):
+                raise ValueError(f"enum ordinal {ordinal} outside 0..{len(schema.constants) - 1}")
+            return schema.constants[ordinal]
+        if isinstance(schema, ArraySchema):
+            return [self.value(schema.element) for _ in range(self.count("array length"))]
+        raise ValueError(f"unknown schema {schema!r}")
+
+
+@dataclass(frozen=True)
+class FlightRecorderLog:
+    """A decoded FlightRecorder log.
+
+    Attributes:
+        revision: the file's log revision (0 or 1; the last header's, for joined files).
+        schemas: channel name -> schema (:class:`StructSchema`, :class:`EnumSchema`,
+            :class:`ArraySchema` or a primitive's name ``"int"``, ``"long"``, ``"double"``, ``"string"``,
+            ``"boolean"``).
+        messages: channel name -> its messages in file order (struct -> dict, enum -> constant name,
+            array -> list, long/int -> int, double -> float).
+        error: ``None`` for a complete log, else where and why reading stopped (the messages before it
+            are all here).
+    """
+
+    revision: int
+    schemas: dict[str, object]
+    messages: dict[str, list]
+    error: str | None = None
+
+    @property
+    def complete(self) -> bool:
+        """True when the whole file was read."""
+        return self.error is None
+
+
+def read_flight_recorder_log(source: str | Path | bytes, *, strict: bool = True) -> FlightRecorderLog:
+    """Decode a RoadRunner FlightRecorder ``.log`` file (path) or its bytes (format in the module doc).
+
+    Args:
+        source: a path, or the file's bytes.
+        strict: raise on a truncated or corrupt file (default); with False, return what was read before
+            the failure with :attr:`FlightRecorderLog.error` set, and warn.
+
+    Raises:
+        LogFormatError: not a FlightRecorder log (no "RR" magic, unknown revision), or (strict) truncated
+            or corrupt; the error says at which byte offset and entry, and carries the partial log.
+    """
+    if isinstance(source, (bytes, bytearray)):
+        data, name = bytes(source), "<bytes>"
+    else:
+        name = str(source)
+        try:
+            data = Path(source).read_bytes()
+        except OSError as exc:
+            raise LogFormatError(f"{name}: cannot read log file: {exc.strerror}") from exc
+    if data[:2] != _MAGIC:
+        raise LogFormatError(
+            f"{name}: not a FlightRecorder log: expected magic b'RR' and a 16-bit revision, got {data[:4]!r}",
+            offset=0,
+        )
+    schemas: dict[str, object] = {}
+    messages: dict[str, list] = {}
+    index: list[str] = []
+    reader = _Reader(data, 2)
+    revision = _header_revision(reader, name)
+    entry = 0
+    error = None
+    while reader.offset < len(data):
+        start = reader.offset
+        try:
+            if data[start : start + 2] == _MAGIC:
+                reader.offset += 2
+                revision = _header_revision(reader, name)
+                index = []
+                continue
+            kind = reader.take(">i", 4)
+            if kind == 0:
+                channel = reader.string()
+                schema = reader.schema()
+                if revision == 0:
+                    padding = 4 * _array_count(schema)
+                    if reader.take(f">{padding}s", padding) != bytes(padding):
+                        raise ValueError(
+                            f"expected {padding} zero bytes of revision-0 padding after the "
+                            f"definition of {channel!r}"
+                        )
+                index.append(channel)
+                schemas[channel] = schema
+                messages.setdefault(channel, [])
+            elif kind == 1:
+                channel_index = reader.take(">i", 4)
+                if not 0 <= channel_index < len(index):
+                    raise ValueError(
+                        f"message on channel index {channel_index}, but only {len(index)} "
+                        "channels are defined"
+                    )
+                channel = index[channel_index]
+                messages[channel].append(reader.value(schemas[channel]))
+            else:
+                raise ValueError(f"unknown entry type {kind}")
+        except LogFormatError:
+            raise
+        except (_Truncated, ValueError, struct.error, UnicodeDecodeError) as exc:
+            kind_text = "truncated" if isinstance(exc, _Truncated) else "corrupt"
+            error = f"{name}: {kind_text} log at entry {entry} (byte offset {start}): {exc}"
+            partial = FlightRecorderLog(revision, schemas, messages, error)
+            if strict:
+                raise LogFormatError(error, offset=start, entry_index=entry, partial=partial) from exc
+            warnings.warn(error, stacklevel=2)
+            return partial
+        entry += 1
+    return FlightRecorderLog(revision, schemas, messages, error)
+
+
+def _header_revision(reader: _Reader, name: str) -> int:
+    start = reader.offset
+    try:
+        revision = reader.take(">h", 2)
+    except _Truncated as exc:
+        raise LogFormatError(f"{name}: truncated log header at byte offset {start}", offset=start) from exc
+    if revision not in _SUPPORTED_REVISIONS:
+        raise LogFormatError(
+            f"{name}: unsupported FlightRecorder log revision {revision} at byte offset "
+            f"{start}; expected one of {_SUPPORTED_REVISIONS}",
+            offset=start,
+        )
+    return revision
