@@ -1,111 +1,54 @@
 """basebot-plan: plan and check autonomous routines for the BaseBot FTC mecanum robot.
 
-The public API, importable from the top level::
+The verbs a team uses are at the top level; everything else lives in three namespaces::
 
-    from basebot_plan import RobotParams, launch_speed_ft_s, MecanumKinematics
+    import basebot_plan as bp
 
-Units: inches, seconds and radians, except where a name says otherwise (``distance_ft``).
+    traj = bp.plan_path(waypoints, heading=bp.Face(goal_xy))    # plan, check, follow
+    print(bp.validate(traj))
+    log = bp.follow(traj, bp.SimDrive(initial_pose_field=traj.start_pose_field))
+
+    bp.robot.launch_speed_ft_s(10.0)    # the reference's models and parameters (basebot_plan.robot)
+    bp.plan.feasibility_map()           # shots, paths, moves, constraints (basebot_plan.plan)
+    bp.drive.read_flight_recorder_log   # the follower, drives and robot logs (basebot_plan.drive)
+
+Names are loaded on first use, so importing the package is quick. Units: inches, seconds and
+radians, except where a name says otherwise (``distance_ft``).
 """
 
-from types import ModuleType as _ModuleType
+from ._lazy import lazy_exports
 
-from .errors import (
-    BasebotError,
-    InfeasiblePathError,
-    InfeasibleShotError,
-    ParameterError,
-    ProblemFileError,
-    SolverError,
-)
-from .params import (
-    ControllerGains,
-    DriveModel,
-    FeedforwardParams,
-    Footprint,
-    MotionLimits,
-    OdometryParams,
-    RobotParams,
-    ShooterParams,
-    VisionParams,
-    load_robot,
-)
-from .robot.kinematics import MecanumKinematics
+__version__ = "0.1.0"
 
-# --- robot models (foundation) ---
-from .robot.ballistics import (
-    LaunchSolution,
-    flywheel_ticks_per_s,
-    launch_solution,
-    launch_speed_ft_s,
-    min_speed_distance_ft,
-    motor_rpm,
-    ticks_per_s_for_distance,
-    ticks_per_s_from_positions,
-)
-from .robot.vision import (
-    CurveFit,
-    combined_rotation,
-    empirical_motor_speed,
-    fit_empirical_curve,
-    steering_assist,
-)
-from .robot.feedforward import MotorFeedforward, WheelPowers
-from .robot.holonomic import HolonomicCommand, HolonomicController
-from .robot.odometry import TwoDeadWheelLocalizer
-from .robot.pid import PID, PIDF
-
-# --- planning: paths, timing, moves, trajectories ---
-from .plan.constraints import (
-    AngularAccel,
-    AngularSpeed,
-    LateralAccel,
-    PathConstraint,
-    SpeedCap,
-    TangentialAccel,
-    WheelAccel,
-    WheelSpeed,
-    default_constraints,
-)
-from .plan.moves import MotionState, SpinUp, flywheel_spinup, move_to, replan, turn
-from .plan.paths import Constant, Face, GeometricPath, Linear, Spline, Tangent, make_path, reversed_tangent
-from .plan.timing import GridOptions, PathSegment, plan_path, time_path
-from .plan.trajectory import Trajectory, TrajectorySample, ValidationReport, validate
-
-# --- planning: shots and field ---
-from .field import ConvexPolygon, Field, Goal, LaunchZone, load_field
-from .plan.shot_planner import ShotPlan, ShotPlanner, ShotSequence, ShotWeights, plan_shot, plan_shot_sequence
-from .plan.shots import (
-    DistanceInterval,
-    FeasibilityMap,
-    KeepOut,
-    RangeTolerance,
-    ScoringWindow,
-    ShotFeasibility,
-    feasibility_map,
-    feasible_distance_interval,
-    range_tolerance,
-    scoring_window,
-    shot_feasibility,
-)
-
-# --- drive: simulation, replay, follower ---
-from .drive.follower import AimAssist, FollowLog, FollowMetrics, follow
-from .drive.interface import Drive, DriveReading
-from .drive.replay import (
-    DriveLog,
-    FlightRecorderLog,
-    LogFormatError,
-    ReplayComparison,
-    ReplayDrive,
-    drive_log_from_flight_log,
-    read_drive_csv,
-    read_flight_recorder_log,
-    replay_localization,
-)
-from .drive.sim import LimelightReading, SimDrive, SimLimelight
-
-__all__ = sorted(
-    name
-    for name, value in globals().items()
-    if not name.startswith("_") and not isinstance(value, _ModuleType)
+__getattr__, __dir__, __all__ = lazy_exports(
+    __name__,
+    {
+        **dict.fromkeys(
+            [
+                "BasebotError",
+                "InfeasiblePathError",
+                "InfeasibleShotError",
+                "LogFormatError",
+                "ParameterError",
+                "ProblemFileError",
+                "SolverError",
+            ],
+            ".errors",
+        ),
+        "RobotParams": ".params",
+        "load_robot": ".params",
+        "load_field": ".field",
+        **dict.fromkeys(["Constant", "Face", "Linear", "Spline", "Tangent"], ".plan.paths"),
+        "plan_path": ".plan.timing",
+        "turn": ".plan.moves",
+        "move_to": ".plan.moves",
+        "plan_shot": ".plan.shot_planner",
+        "shot_feasibility": ".plan.shots",
+        "Trajectory": ".plan.trajectory",
+        "validate": ".plan.trajectory",
+        "follow": ".drive.follower",
+        "SimDrive": ".drive.sim",
+        "ReplayDrive": ".drive.replay",
+    },
+    subpackages=("robot", "plan", "drive"),
 )

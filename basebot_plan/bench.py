@@ -26,12 +26,14 @@ class BenchCase:
             callables; ``baseline`` may be ``None``.
         target_s: the issue's target for the median, in seconds (``None`` = no target).
         baseline_name: what the baseline is, for the table's footnote.
+        max_repeats: at most this many timed repeats, whatever the run asks (slow cases), or ``None``.
     """
 
     name: str
     setup: Callable[[], tuple[Callable[[], object], Callable[[], object] | None]]
     target_s: float | None = None
     baseline_name: str = ""
+    max_repeats: int | None = None
 
 
 @dataclass(frozen=True)
@@ -75,6 +77,7 @@ def _time(fn: Callable[[], object], repeats: int, budget_s: float) -> list[float
 def run_case(case: BenchCase, repeats: int = 20, budget_s: float = 5.0) -> BenchRow:
     """Time ``case`` ``repeats`` times (fewer if its time budget runs out, at least 3)."""
     run, baseline = case.setup()
+    repeats = repeats if case.max_repeats is None else min(repeats, case.max_repeats)
     times = _time(run, repeats, budget_s)
     base = statistics.median(_time(baseline, repeats, budget_s)) if baseline is not None else None
     return BenchRow(
@@ -132,7 +135,7 @@ def format_table(rows: list[BenchRow]) -> str:
 
 def _launch_speed_1m() -> tuple[Callable[[], object], Callable[[], object]]:
     from .params import ShooterParams
-    from .robot.ballistics import flywheel_ticks_per_s, launch_speed_ft_s
+    from .robot.ballistics import flywheel_ticks_per_s, launch_speed_ft_s, ticks_expr
 
     shooter = ShooterParams()
     distance_ft = np.linspace(4.0, 14.0, 1_000_000)
@@ -140,13 +143,8 @@ def _launch_speed_1m() -> tuple[Callable[[], object], Callable[[], object]]:
     def run() -> object:
         return flywheel_ticks_per_s(launch_speed_ft_s(distance_ft, shooter=shooter), shooter=shooter)
 
-    theta, g, y = shooter.launch_angle_rad, shooter.gravity_ft_per_s2, shooter.target_height_ft
-    scale = shooter.gearing_constant * shooter.empirical_factor / (np.pi * shooter.wheel_diameter_ft)
-    scale *= shooter.ticks_per_rev / 60.0
-
-    def baseline() -> object:
-        d = distance_ft
-        return scale * np.sqrt(g * d * d / (2.0 * np.cos(theta) ** 2 * (d * np.tan(theta) - y)))
+    def baseline() -> object:  # the same formula on the raw array, without the checks
+        return ticks_expr(distance_ft, shooter.target_height_ft, shooter)
 
     return run, baseline
 
@@ -218,7 +216,7 @@ def _validate_5s() -> tuple[Callable[[], object], None]:
     first = move_to([-48.0, -48.0, 0.0], [0.0, -12.0, 1.0], robot=robot)
     second = turn(first.end_pose_field, -1.0, robot=robot)
     third = move_to(second.end_pose_field, [24.0, 24.0, 0.5], robot=robot)
-    traj = Trajectory.concatenate([first, second, third])
+    traj = first.then(second, third)
     traj = traj.then(Trajectory.hold(traj.end_pose_field, max(5.0 - traj.duration, 0.0), robot=robot))
 
     def run() -> object:
@@ -267,7 +265,7 @@ def _follow_30s() -> tuple[Callable[[], object], Callable[[], object]]:
     while sum(p.duration for p in pieces) + legs[len(pieces) % 4].duration < 30.0:
         pieces.append(legs[len(pieces) % 4])
     pieces.append(Trajectory.hold(pieces[-1].end_pose_field, 30.0 - sum(p.duration for p in pieces)))
-    routine = Trajectory.concatenate(pieces)
+    routine = pieces[0].then(*pieces[1:])
     loops = round(30.0 * 50.0) + 1
 
     def run() -> object:
@@ -311,6 +309,26 @@ def _toppra_5_waypoints() -> tuple[Callable[[], object], Callable[[], object]]:
     return run, baseline
 
 
+def _command(*argv: str) -> tuple[Callable[[], object], Callable[[], object]]:
+    """A fresh interpreter running ``argv`` (``basebot-plan ...`` or ``python ...``), timed as a whole
+    process; the baseline is ``python -c pass``, the interpreter's own start-up."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    if argv[0] == "basebot-plan":
+        script = Path(sys.executable).with_name("basebot-plan")
+        entry = [str(script)] if script.exists() else [sys.executable, "-m", "basebot_plan.cli"]
+        command = [*entry, *argv[1:]]
+    else:
+        command = [sys.executable, *argv[1:]]
+
+    def run_quietly(cmd: list[str]) -> Callable[[], object]:
+        return lambda: subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+    return run_quietly(command), run_quietly([sys.executable, "-c", "pass"])
+
+
 CASES: list[BenchCase] = [
     BenchCase(
         "launch speed + ticks/s, 1e6 distances",
@@ -350,6 +368,20 @@ CASES: list[BenchCase] = [
         _follow_30s,
         target_s=0.300,
         baseline_name="SimDrive alone: 1501 steps of wait_until + read + write(zeros)",
+    ),
+    *(
+        BenchCase(
+            f"process: {name}",
+            lambda argv=argv: _command(*argv),
+            target_s=target_s,
+            baseline_name="python -c pass (interpreter start-up)",
+            max_repeats=5,
+        )
+        for name, argv, target_s in (
+            ('python -c "import basebot_plan"', ("python", "-c", "import basebot_plan"), 0.25),
+            ("basebot-plan --help", ("basebot-plan", "--help"), 0.4),
+            ("basebot-plan shot --distance-ft 10", ("basebot-plan", "shot", "--distance-ft", "10"), 0.6),
+        )
     ),
 ]
 

@@ -11,8 +11,8 @@ import argparse
 import json
 import sys
 from collections.abc import Callable, Sequence
-from importlib.metadata import version
 
+from . import __version__
 from .errors import BasebotError
 
 Handler = Callable[[argparse.Namespace], int]
@@ -172,22 +172,29 @@ _HEADING_CHOICES = ("spline", "tangent", "reversed", "constant", "linear", "face
 
 
 def _cmd_path(args: argparse.Namespace) -> int:
+    import math
+
     import numpy as np
 
     from .field import load_field
     from .params import load_robot
-    from .plan.paths import Face
+    from .plan.paths import Constant, Face, Linear, Spline, Tangent
     from .plan.timing import plan_path
     from .plan.trajectory import validate
     from .plots import plot_trajectory
 
     field = load_field(args.field)
     robot = load_robot(args.robot) if args.robot else None
-    heading = (
-        Face(field.goal(args.heading.removeprefix("face-")).aim_xy_in)
-        if args.heading.startswith("face-")
-        else args.heading
-    )
+    modes = {
+        "spline": Spline(),
+        "tangent": Tangent(),
+        "reversed": Tangent(math.pi),
+        "constant": Constant(),
+        "linear": Linear(),
+        "face-red": Face(field.goal("red").aim_xy_in),
+        "face-blue": Face(field.goal("blue").aim_xy_in),
+    }
+    heading = modes[args.heading]
     waypoints = np.array([w[:3] for w in args.waypoint])
     tangents = [w[3] for w in args.waypoint]
     trajectory = plan_path(
@@ -267,7 +274,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="basebot-plan",
         description="Plan and check autonomous routines for the BaseBot FTC mecanum robot.",
     )
-    parser.add_argument("--version", action="version", version=f"%(prog)s {version('basebot-plan')}")
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for add in _SUBCOMMANDS:
         add(sub)

@@ -8,18 +8,37 @@ frame. Scalars in, scalars out is not meaningful here; a single pose is shape ``
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ._checks import finite_array
 
-SMALL_ANGLE_RAD = 1e-6
-"""Below this rotation, sin(t)/t and (1 - cos t)/t are taken from their Taylor series."""
+SERIES_ANGLE_RAD = 1e-2
+"""Below this rotation, sin(t)/t and (1 - cos t)/t are taken from their Taylor series (to t^4: the
+first term left out is below 3e-16 here, so the series and the closed form agree to rounding)."""
+
+_TWO_PI = 2.0 * math.pi
 
 
 def wrap_angle(angle_rad: np.ndarray | float) -> np.ndarray | float:
     """Wrap angles to [-pi, pi). Shape preserved; a float in gives a float out."""
-    wrapped = (np.asarray(angle_rad, dtype=float) + np.pi) % (2.0 * np.pi) - np.pi
+    wrapped = (np.asarray(angle_rad, dtype=float) + np.pi) % _TWO_PI - np.pi
     return float(wrapped) if np.ndim(wrapped) == 0 else wrapped
+
+
+def wrap_angle_float(angle_rad: float) -> float:
+    """:func:`wrap_angle` for one Python float, for per-loop code (a property test keeps them equal)."""
+    return (angle_rad + math.pi) % _TWO_PI - math.pi
+
+
+def turn_offset(angle_rad: np.ndarray | float, reference_rad: np.ndarray | float) -> np.ndarray | float:
+    """The whole turns 2 pi k that, added to ``angle_rad``, bring it nearest to ``reference_rad``.
+
+    ``angle + turn_offset(angle, ref)`` is the unwrapped twin of :func:`wrap_angle`: the same direction,
+    on the reference's branch. Arrays broadcast; exactly half a turn away rounds k to even, as ``round``.
+    """
+    return _TWO_PI * np.round((reference_rad - angle_rad) / _TWO_PI)
 
 
 def _wrapped(angle_rad: np.ndarray) -> np.ndarray:
@@ -28,7 +47,10 @@ def _wrapped(angle_rad: np.ndarray) -> np.ndarray:
 
 
 def rotate(vec: np.ndarray, angle_rad: np.ndarray | float) -> np.ndarray:
-    """Rotate the x, y part of ``vec`` (..., 2 or 3) by ``angle_rad`` (...,) CCW; a third entry is kept."""
+    """Rotate the x, y part of ``vec`` (..., 2 or 3) by ``angle_rad`` (...,) CCW; a third entry is kept.
+
+    ``rotate(v_field, -heading)`` is the field-to-robot rotation B(heading) of a twist.
+    """
     vec = np.asarray(vec, dtype=float)
     c, s = np.cos(angle_rad), np.sin(angle_rad)
     shape = np.broadcast_shapes(vec.shape[:-1], np.shape(angle_rad)) + vec.shape[-1:]
@@ -36,6 +58,12 @@ def rotate(vec: np.ndarray, angle_rad: np.ndarray | float) -> np.ndarray:
     out[..., 0] = c * vec[..., 0] - s * vec[..., 1]
     out[..., 1] = s * vec[..., 0] + c * vec[..., 1]
     return out
+
+
+def rotate_float(x: float, y: float, angle_rad: float) -> tuple[float, float]:
+    """:func:`rotate` of one vector ``(x, y)`` on Python floats (a property test keeps them equal)."""
+    c, s = math.cos(angle_rad), math.sin(angle_rad)
+    return c * x - s * y, s * x + c * y
 
 
 def compose(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -58,14 +86,24 @@ def relative(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return compose(inverse(a), b)
 
 
-def _sin_over_x_and_versine_over_x(theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """sin(t)/t and (1 - cos t)/t, with their Taylor series near t = 0."""
-    small = np.abs(theta) < SMALL_ANGLE_RAD
+def exp_coefficients(theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A = sin(t)/t and B = (1 - cos t)/t for rotations ``theta`` (...,), series below
+    :data:`SERIES_ANGLE_RAD`."""
+    theta = np.asarray(theta, dtype=float)
+    small = np.abs(theta) < SERIES_ANGLE_RAD
     safe = np.where(small, 1.0, theta)
     t2 = theta * theta
-    a = np.where(small, 1.0 - t2 / 6.0, np.sin(safe) / safe)
-    b = np.where(small, theta / 2.0 - theta * t2 / 24.0, (1.0 - np.cos(safe)) / safe)
+    a = np.where(small, 1.0 - t2 / 6.0 + t2 * t2 / 120.0, np.sin(safe) / safe)
+    b = np.where(small, theta * (0.5 - t2 / 24.0 + t2 * t2 / 720.0), (1.0 - np.cos(safe)) / safe)
     return a, b
+
+
+def exp_coefficients_float(theta: float) -> tuple[float, float]:
+    """:func:`exp_coefficients` for one Python float (a property test keeps them equal)."""
+    if abs(theta) < SERIES_ANGLE_RAD:
+        t2 = theta * theta
+        return 1.0 - t2 / 6.0 + t2 * t2 / 120.0, theta * (0.5 - t2 / 24.0 + t2 * t2 / 720.0)
+    return math.sin(theta) / theta, (1.0 - math.cos(theta)) / theta
 
 
 def exp(twist: np.ndarray) -> np.ndarray:
@@ -75,7 +113,7 @@ def exp(twist: np.ndarray) -> np.ndarray:
     """
     twist = finite_array(twist, "twist", last_dim=3)
     theta = twist[..., 2]
-    a, b = _sin_over_x_and_versine_over_x(theta)
+    a, b = exp_coefficients(theta)
     x = a * twist[..., 0] - b * twist[..., 1]
     y = b * twist[..., 0] + a * twist[..., 1]
     return np.stack([x, y, wrap_angle(theta)], axis=-1)
@@ -85,8 +123,19 @@ def log(pose: np.ndarray) -> np.ndarray:
     """SE(2) logarithm, the inverse of :func:`exp` for headings in [-pi, pi): pose (..., 3) -> twist."""
     pose = finite_array(pose, "pose", last_dim=3)
     theta = np.asarray(wrap_angle(pose[..., 2]))
-    a, b = _sin_over_x_and_versine_over_x(theta)
+    a, b = exp_coefficients(theta)
     det = a * a + b * b
     dx = (a * pose[..., 0] + b * pose[..., 1]) / det
     dy = (-b * pose[..., 0] + a * pose[..., 1]) / det
     return np.stack([dx, dy, theta], axis=-1)
+
+
+def compose_exp_float(
+    pose: tuple[float, float, float], twist: tuple[float, float, float]
+) -> tuple[float, float, float]:
+    """``compose(pose, exp(twist))`` on Python floats, for per-loop odometry (a property test keeps
+    them equal)."""
+    dx, dy, dh = twist
+    a, b = exp_coefficients_float(dh)
+    lx, ly = rotate_float(a * dx - b * dy, b * dx + a * dy, pose[2])
+    return pose[0] + lx, pose[1] + ly, wrap_angle_float(pose[2] + dh)

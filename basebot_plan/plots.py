@@ -18,7 +18,6 @@ from matplotlib.patches import Polygon
 
 from .errors import ParameterError
 from .field import Field, Goal
-from .params import MotionLimits
 from .plan.shots import FeasibilityMap
 from .plan.trajectory import Trajectory
 
@@ -117,15 +116,14 @@ def plot_trajectory(
     field: Field,
     path: str | Path | None = None,
     *,
-    limits: MotionLimits | None = None,
     arrow_every_s: float = 0.25,
 ) -> Figure:
     """A trajectory on the field (heading arrows every ``arrow_every_s``) and its four wheel speeds.
 
     The right panel shows FL, BL, BR, FR wheel speeds (in/s) against time with the +-limit lines of
-    ``limits`` (the trajectory's robot's limits by default). Writes ``path`` atomically when given.
+    the trajectory's robot's limits. Writes ``path`` atomically when given.
     """
-    limits = limits or trajectory.robot.limits
+    limits = trajectory.robot.limits
     t = np.linspace(0.0, trajectory.duration, max(2, int(trajectory.duration * 200) + 1))
     state = trajectory.sample(t)
     fig = Figure(figsize=(12.0, 5.0))

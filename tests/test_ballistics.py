@@ -3,26 +3,37 @@ differences, validity properties and bad input."""
 
 import math
 
+import casadi as ca
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
-from basebot_plan import InfeasibleShotError, ParameterError, ShooterParams
+from basebot_plan import InfeasibleShotError, ParameterError
+from basebot_plan.robot import ShooterParams
 from basebot_plan.robot.ballistics import (
+    IN_PER_FT,
     LaunchSolution,
     apex_height_ft,
     descent_angle_rad,
+    drop_coefficient_ft_per_s2,
     flywheel_ticks_per_s,
     launch_solution,
+    launch_speed_expr,
     launch_speed_ft_s,
     launch_speed_sensitivity,
+    launch_speed_squared_expr,
     min_speed_distance_ft,
     motor_rpm,
+    rpm_per_ft_s,
+    target_slope_expr,
+    ticks_expr,
+    ticks_per_ft_s,
     ticks_per_s_for_distance,
     ticks_per_s_from_positions,
     time_of_flight_s,
+    validity_margin_expr,
     validity_margin_ft,
 )
 
@@ -102,6 +113,58 @@ def test_min_speed_distance_value():
     # DESIGN.md section 5: 2 * 3.875 / tan 48 = 7.75 / 1.110613 = 6.978 ft
     assert min_speed_distance_ft() == pytest.approx(6.978, abs=1e-3)
     assert min_speed_distance_ft() == pytest.approx(2 * Y / math.tan(THETA), rel=1e-12)
+
+
+def test_expression_constants_worked_by_hand():
+    # cos^2 48 = 0.447736: a = 32.2 / 0.895472 = 35.9587 ft/s^2
+    assert drop_coefficient_ft_per_s2(ShooterParams()) == pytest.approx(35.9587, abs=1e-4)
+    assert drop_coefficient_ft_per_s2(ShooterParams()) == pytest.approx(
+        G / (2.0 * math.cos(THETA) ** 2), rel=1e-15
+    )
+    # 120 * 1.2 / (pi * 0.315) = 145.51 rpm per ft/s; * 35 / 60 = 84.88 ticks/s per ft/s
+    assert rpm_per_ft_s(ShooterParams()) == pytest.approx(145.513, abs=1e-3)
+    assert ticks_per_ft_s(ShooterParams()) == pytest.approx(
+        K_MAGIC * K_EMP * T_REV / (60.0 * math.pi * D_WHEEL), rel=1e-15
+    )
+    assert IN_PER_FT == 12.0
+
+
+# --- one formula for numpy and casadi -------------------------------------------------------------
+
+
+_EXPRESSIONS = (validity_margin_expr, launch_speed_expr, ticks_expr, target_slope_expr)
+
+
+@settings(deadline=None, max_examples=60)
+@given(
+    targets=st.lists(st.tuples(st.floats(0.1, 100.0), st.floats(1e-3, 50.0)), min_size=1, max_size=8),
+    angle=st.floats(5.0, 85.0),
+    symbol=st.sampled_from([ca.SX, ca.MX]),
+)
+def test_casadi_symbols_and_numpy_evaluate_the_same_expressions(targets, angle, symbol):
+    """The NLP (casadi) and the checked numpy functions run the same code: they must give the same numbers."""
+    shooter = ShooterParams(launch_angle_deg=angle)
+    theta = math.radians(angle)
+    d = np.array([t[0] for t in targets])
+    m = np.array([t[1] for t in targets])
+    y = d * math.tan(theta) - m  # every target below the launch line by m
+    ds, ys, ms = symbol.sym("d"), symbol.sym("y"), symbol.sym("m")
+    outs = [e(ds, ys, shooter) for e in _EXPRESSIONS]
+    fn = ca.Function("f", [ds, ys, ms], [*outs, launch_speed_squared_expr(ds, ms, shooter)])
+    got = [np.asarray(v).ravel() for v in fn.map(len(d))(d[None, :], y[None, :], m[None, :])]
+    want = [e(d, y, shooter) for e in _EXPRESSIONS] + [launch_speed_squared_expr(d, m, shooter)]
+    for g, w in zip(got, want, strict=True):
+        np.testing.assert_allclose(g, w, rtol=1e-13, atol=1e-13)
+    # ... and those numbers are eq. 9 and eq. 10 worked out independently
+    np.testing.assert_allclose(want[0], m, rtol=1e-9, atol=1e-12)
+    v0 = [hand_v0(di, yi, theta=theta) for di, yi in zip(d, y, strict=True)]
+    np.testing.assert_allclose(want[1], v0, rtol=1e-9)
+    # casadi's derivative of v0, which the NLP's gradients use, is the derivative of eq. 9
+    dv = ca.Function("dv", [ds, ys], [ca.jacobian(launch_speed_expr(ds, ys, shooter), ds)])
+    dt, v0 = d * math.tan(theta), np.array(v0)
+    slope = np.asarray(dv.map(len(d))(d[None, :], y[None, :])).ravel()
+    scale = v0 * (dt + 2.0 * np.abs(y)) / (2.0 * d * m)  # size of the terms that cancel near d*
+    assert np.all(np.abs(slope - v0 * (dt - 2.0 * y) / (2.0 * d * (dt - y))) <= 1e-10 * scale)
 
 
 # --- oracle: integrate the point-mass flight -----------------------------------------------------
@@ -312,3 +375,21 @@ def test_target_exactly_on_the_launch_line_is_infeasible():
     assert math.isnan(float(sol.speed_ft_s))
     with pytest.raises(InfeasibleShotError):
         launch_speed_ft_s(d, y)
+
+
+def test_casadi_expressions_equal_the_ballistics_functions():
+    d, y = ca.SX.sym("d"), ca.SX.sym("y")
+    v0 = ca.Function("v0", [d, y], [launch_speed_expr(d, y, ShooterParams())])
+    ticks = ca.Function("t", [d, y], [ticks_expr(d, y, ShooterParams())])
+    dv = ca.Function("dv", [d, y], [ca.gradient(launch_speed_expr(d, y, ShooterParams()), d)])
+    dist = np.linspace(3.6, 16.0, 50)
+    for height in (3.875, 2.0):  # the tuned target height (§1.4) and another
+        np.testing.assert_allclose(
+            np.asarray(v0(dist, height)).ravel(), launch_speed_ft_s(dist, height), rtol=1e-13
+        )
+        np.testing.assert_allclose(
+            np.asarray(ticks(dist, height)).ravel(), ticks_per_s_for_distance(dist, height), rtol=1e-13
+        )
+        np.testing.assert_allclose(
+            np.asarray(dv(dist, height)).ravel(), launch_speed_sensitivity(dist, height), rtol=1e-10
+        )

@@ -4,9 +4,12 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
-from basebot_plan import MotorFeedforward, ParameterError, RobotParams
+from basebot_plan import ParameterError, RobotParams
 from basebot_plan.params import DriveModel, FeedforwardParams
+from basebot_plan.robot import MotorFeedforward
 
 # The reference's tuned numbers, typed from §4.2.1 and §4.6, and eq. 29-30 worked here.
 KS = 0.7277143118850069
@@ -162,3 +165,22 @@ def test_power_of_exactly_one_is_not_reported_as_clipped():
     out = ff.powers(np.array([12.0, -12.0, 6.0, 12.000001]), np.zeros(4), 12.0)
     np.testing.assert_array_equal(out.powers[:3], [1.0, -1.0, 0.5])
     np.testing.assert_array_equal(out.clipped, [False, False, False, True])
+
+
+wheel = st.floats(-80.0, 80.0)
+wheels = st.tuples(wheel, wheel, wheel, wheel)
+
+
+@given(
+    st.floats(0.0, 2.0),
+    st.floats(0.01, 1.0),
+    st.floats(0.0, 0.1),
+    st.one_of(wheels, st.just((0.0, -0.0, 1e-300, -1e-300))),
+    wheels,
+    st.floats(7.0, 15.0),
+)
+def test_float_step_equals_the_array_powers(ks, kv, ka, vel, acc, battery):
+    # The follower runs step() every loop; powers() is the checked array form worked by hand above.
+    ff = MotorFeedforward(ks, kv, ka)
+    ref = ff.powers(np.array(vel), np.array(acc), battery).unclipped
+    assert ff.step(vel, acc, battery) == pytest.approx(ref, rel=1e-12, abs=1e-12)

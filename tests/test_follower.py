@@ -1,24 +1,20 @@
 """The closed loop (reference Algorithm 4.8) on SimDrive: tracking, robustness, convergence, settling."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from basebot_plan import (
-    Drive,
-    HolonomicController,
-    MecanumKinematics,
-    MotorFeedforward,
-    ParameterError,
-    RobotParams,
-    Trajectory,
-)
-from basebot_plan.drive.follower import AimAssist, _Loop, follow
+from basebot_plan import ParameterError, RobotParams, Trajectory
+from basebot_plan.drive import Drive
+from basebot_plan.drive.follower import AimAssist, follow
 from basebot_plan.drive.interface import DriveReading
+from basebot_plan.drive.replay import ReplayDrive
 from basebot_plan.drive.sim import SimDrive, SimLimelight
-from basebot_plan.params import FeedforwardParams
+from basebot_plan.params import ControllerGains, FeedforwardParams
 from basebot_plan.plan.timing import plan_path
+from basebot_plan.robot import HolonomicController, MecanumKinematics, MotorFeedforward
 
 FACE_GOAL = np.array([[-12.0, -63.0, math.pi / 2], [-12.0, 12.0, math.radians(135.0)]])
 LINE_48 = np.array([[0.0, 0.0, 0.0], [48.0, 0.0, 0.0]])
@@ -34,27 +30,26 @@ def line_48():
     return plan_path(LINE_48)
 
 
-def test_inner_loop_equals_controller_kinematics_and_feedforward():
-    robot = RobotParams()
-    controller = HolonomicController(robot.gains)
-    ff = MotorFeedforward.from_params(robot)
+def test_follower_runs_the_given_controller_on_the_estimated_pose(line_48):
+    # Start off the path and with RoadRunner's feedforward rotation: the logged command must be the
+    # controller's, on the logged target and estimated pose (velocity gains zero: no velocity term).
+    controller = HolonomicController(ControllerGains(axial_gain_per_s=3.0), rotate_feedforward=False)
+    start = line_48.start_pose_field + np.array([1.0, 2.0, 0.3])
+    log = follow(line_48, SimDrive(initial_pose_field=start), controller=controller, initial_pose_field=start)
+    target_vel = line_48.sample(log.time_s).vel_field
+    expected = controller.command(log.target_pose_field, target_vel, log.estimated_pose_field).vel_robot
+    np.testing.assert_allclose(log.command_vel_robot, expected, atol=1e-9)
+    # and the powers are the feedforward of that command's wheel speeds and the trajectory's accelerations
+    robot = line_48.robot
     kin = MecanumKinematics.from_drive(robot.drive)
-    loop = _Loop(controller, ff, kin.matrix)
-    rng = np.random.default_rng(3)
-    for _ in range(20):
-        target, actual = rng.uniform(-50, 50, 3), rng.uniform(-50, 50, 3)
-        target_vel, actual_vel = rng.uniform(-30, 30, 3), rng.uniform(-30, 30, 3)
-        acc, volts = rng.uniform(-40, 40, 3), rng.uniform(10, 14)
-        ref = controller.command(target, target_vel, actual, actual_vel)
-        cmd = loop.command(target, target_vel.tolist(), actual, actual_vel, None)
-        assert cmd == pytest.approx(ref.vel_robot, abs=1e-9)
-        wheel_acc = kin.inverse(acc)
-        ref_powers = ff.powers(kin.inverse(ref.vel_robot), wheel_acc, volts).unclipped
-        assert loop.powers(cmd, wheel_acc.tolist(), volts) == pytest.approx(ref_powers, abs=1e-12)
+    wheel_acc = kin.inverse(line_48.sample(log.time_s).acc_robot)
+    powers = MotorFeedforward.from_params(robot).powers(kin.inverse(expected), wheel_acc, log.battery_volts)
+    np.testing.assert_allclose(log.unclipped_powers, powers.unclipped, atol=1e-9)
 
 
 def test_sim_and_replay_drives_are_drives():
     assert isinstance(SimDrive(), Drive)
+    assert isinstance(ReplayDrive.from_file(Path(__file__).parent / "data" / "sim_follow.csv"), Drive)
 
 
 @pytest.mark.parametrize("name", ["face_goal", "line_48"])
@@ -212,17 +207,3 @@ def test_settle_needs_position_heading_and_speed(offset, vel, settles):
         assert log.metrics.settle_time_s == pytest.approx(0.1)  # the first loop at the end, 5 / 50 Hz
     else:
         assert log.metrics.settle_time_s is None
-
-
-def test_aim_assist_adds_to_the_heading_rate_feedforward():
-    robot = RobotParams()
-    controller = HolonomicController(robot.gains)
-    kin = MecanumKinematics.from_drive(robot.drive)
-    loop = _Loop(controller, MotorFeedforward.from_params(robot), kin.matrix)
-    target, pose = np.array([1.0, 2.0, 0.3]), np.array([0.5, 2.5, 0.1])
-    target_vel, vel = [10.0, -4.0, 0.5], np.array([9.0, 1.0, 0.4])
-    ref = controller.command(target, np.array(target_vel), pose, vel).vel_robot
-    cmd = loop.command(target, target_vel, pose, vel, -0.2)
-    assert cmd[:2] == pytest.approx(ref[:2], abs=1e-12)
-    # omega = omega_target + omega_aim + K_headingVel (omega_target - omega) = 0.5 - 0.2 + 0 (tuned K_vel = 0)
-    assert cmd[2] == pytest.approx(0.5 - 0.2, abs=1e-12)

@@ -9,7 +9,21 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from basebot_plan import ParameterError
-from basebot_plan.geometry import compose, exp, inverse, log, relative, rotate, wrap_angle
+from basebot_plan.geometry import (
+    compose,
+    compose_exp_float,
+    exp,
+    exp_coefficients,
+    exp_coefficients_float,
+    inverse,
+    log,
+    relative,
+    rotate,
+    rotate_float,
+    turn_offset,
+    wrap_angle,
+    wrap_angle_float,
+)
 
 coord = st.floats(-200.0, 200.0)
 heading = st.floats(-math.pi, math.pi, exclude_max=True)
@@ -157,3 +171,47 @@ def test_bad_compose_input():
         compose(np.zeros((1, 3)), np.array([[0.0, math.nan, 0.0]]))
     with pytest.raises(ParameterError, match="a"):
         compose(np.zeros((1, 4)), np.zeros((1, 3)))
+
+
+# --- the float twins used in per-loop code equal the array forms ---------------------------------
+
+
+@given(st.floats(-1e3, 1e3))
+def test_wrap_angle_float_equals_wrap_angle(a):
+    assert wrap_angle_float(a) == wrap_angle(a)
+
+
+@given(coord, coord, st.floats(-10.0, 10.0))
+def test_rotate_float_equals_rotate(x, y, a):
+    assert rotate_float(x, y, a) == pytest.approx(tuple(rotate(np.array([x, y]), a)), abs=1e-12)
+
+
+@given(st.one_of(st.floats(-4.0, 4.0), st.floats(-0.02, 0.02)))
+def test_exp_coefficients_float_equals_array(t):
+    a, b = exp_coefficients(np.array([t]))
+    assert exp_coefficients_float(t) == pytest.approx((a[0], b[0]), rel=1e-15, abs=1e-300)
+
+
+@given(pose, st.tuples(coord, coord, st.one_of(st.floats(-3.1, 3.1), st.floats(-0.02, 0.02))).map(np.array))
+def test_compose_exp_float_equals_compose_of_exp(p, t):
+    expected = compose(p, exp(t))
+    out = compose_exp_float(tuple(p), tuple(t))
+    assert out[:2] == pytest.approx(tuple(expected[:2]), abs=1e-9)
+    assert angle_close(out[2], expected[2])
+
+
+@given(st.floats(-0.02, 0.02))
+def test_exp_coefficients_series_agree_with_closed_form_near_the_switch(t):
+    # Either side of SERIES_ANGLE_RAD the series and sin/t, (1 - cos t)/t give the same numbers.
+    if abs(t) < 1e-4:
+        return
+    a, b = exp_coefficients(np.array([t]))
+    assert a[0] == pytest.approx(math.sin(t) / t, rel=1e-14)
+    assert b[0] == pytest.approx((1.0 - math.cos(t)) / t, rel=1e-11)
+
+
+def test_turn_offset_by_hand():
+    assert turn_offset(0.1, 2 * math.pi) == pytest.approx(2 * math.pi)
+    assert turn_offset(0.1, -4 * math.pi + 0.3) == pytest.approx(-4 * math.pi)
+    assert turn_offset(3.0, -3.0) == pytest.approx(-2 * math.pi)  # 3 rad is nearest -3 rad one turn down
+    np.testing.assert_allclose(turn_offset(np.array([0.0, 7.0]), 0.0), [0.0, -2 * math.pi])

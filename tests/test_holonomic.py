@@ -10,7 +10,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from basebot_plan import ControllerGains, HolonomicController, ParameterError
+from basebot_plan import ParameterError
+from basebot_plan.robot import ControllerGains, HolonomicController
 
 K_AXIAL, K_LATERAL, K_HEADING = 5.0, 7.0, 6.0
 ZERO = np.zeros(3)
@@ -177,3 +178,51 @@ def test_bad_construction():
     with pytest.raises(ParameterError, match="rotate_feedforward"):
         HolonomicController(rotate_feedforward="yes")
     assert HolonomicController().gains == ControllerGains()
+
+
+def test_heading_feedback_replaces_the_heading_pose_term():
+    gains = ControllerGains(heading_vel_gain=0.5)
+    target, actual = [1.0, 2.0, 0.3], [0.5, 2.5, 0.1]
+    out = HolonomicController(gains).command(target, [10.0, -4.0, 0.5], actual, [9.0, 1.0, 0.4], -0.2)
+    plain = HolonomicController(gains).command(target, [10.0, -4.0, 0.5], actual, [9.0, 1.0, 0.4])
+    np.testing.assert_allclose(out.vel_robot[:2], plain.vel_robot[:2], atol=1e-12)
+    # omega = omega_target + override + K_headingVel (omega_target - omega) = 0.5 - 0.2 + 0.5 * 0.1
+    assert out.vel_robot[2] == pytest.approx(0.5 - 0.2 + 0.5 * 0.1, abs=1e-12)
+    # without the override the heading term is K_heading * (0.3 - 0.1)
+    assert plain.vel_robot[2] == pytest.approx(0.5 + K_HEADING * 0.2 + 0.5 * 0.1, abs=1e-12)
+
+
+gain = st.floats(0.0, 20.0)
+vel_gain = st.floats(0.0, 2.0)
+position = st.floats(-80.0, 80.0)
+angle = st.floats(-10.0, 10.0)
+speed = st.floats(-60.0, 60.0)
+vec3 = st.tuples(position, position, angle)
+twist3 = st.tuples(speed, speed, st.floats(-4.0, 4.0))
+
+
+@given(
+    st.tuples(gain, gain, gain, vel_gain, vel_gain, vel_gain),
+    st.booleans(),
+    vec3,
+    twist3,
+    vec3,
+    twist3,
+    st.one_of(st.none(), st.floats(-4.0, 4.0)),
+)
+def test_float_step_equals_the_array_command(gains, rotate_feedforward, target, target_vel, actual, vel, aim):
+    # The follower runs step() every loop; command() is the checked array form tested by hand above.
+    kp_ax, kp_lat, kp_h, kv_ax, kv_lat, kv_h = gains
+    controller = HolonomicController(
+        ControllerGains(
+            axial_gain_per_s=kp_ax,
+            lateral_gain_per_s=kp_lat,
+            heading_gain_per_s=kp_h,
+            axial_vel_gain=kv_ax,
+            lateral_vel_gain=kv_lat,
+            heading_vel_gain=kv_h,
+        ),
+        rotate_feedforward=rotate_feedforward,
+    )
+    ref = controller.command(target, target_vel, actual, vel, aim).vel_robot
+    assert controller.step(target, target_vel, actual, vel, aim) == pytest.approx(ref, rel=1e-9, abs=1e-9)

@@ -7,7 +7,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from basebot_plan import DriveModel, MecanumKinematics, ParameterError
+from basebot_plan import ParameterError
+from basebot_plan.robot import DriveModel, MecanumKinematics
 
 # §4.6 tuned values, and the DESIGN.md section 3 derived quantities worked here
 IN_PER_TICK = 0.002958762251124946
@@ -123,3 +124,12 @@ def test_bad_forward_input(bad):
 def test_bad_geometry(args, name):
     with pytest.raises(ParameterError, match=name):
         MecanumKinematics(*args)
+
+
+@given(
+    st.tuples(st.floats(-80, 80), st.floats(-80, 80), st.floats(-5, 5)), st.floats(1, 20), st.floats(0.5, 2)
+)
+def test_float_inverse_equals_the_array_inverse(v, w, m):
+    kinematics = MecanumKinematics(w, m)
+    expected = kinematics.inverse(np.array(v))
+    assert kinematics.inverse_float(*v) == pytest.approx(expected, rel=1e-12, abs=1e-12)

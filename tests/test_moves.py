@@ -8,18 +8,12 @@ import ruckig
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from basebot_plan import (
-    InfeasiblePathError,
-    MotionState,
-    ParameterError,
-    flywheel_spinup,
-    move_to,
-    replan,
-    turn,
-    validate,
-)
-from basebot_plan.params import MotionLimits, ShooterParams
-from basebot_plan.plan.moves import _Phases
+from basebot_plan import InfeasiblePathError, ParameterError, move_to, turn, validate
+from basebot_plan.geometry import rotate
+from basebot_plan.params import MotionLimits, RobotParams, ShooterParams
+from basebot_plan.plan import MotionState, flywheel_spinup, replan
+from basebot_plan.plan.moves import _Phases, move_limits
+from basebot_plan.robot import MecanumKinematics
 
 IN_PER_TICK = 0.002958762251124946
 W = IN_PER_TICK * 3651.249759136032  # ~10.80 in (DESIGN.md section 3)
@@ -56,30 +50,26 @@ def test_phase_evaluation_matches_ruckig_at_time_with_a_brake():
 
 
 def test_wheel_bound_holds_at_every_heading_and_is_tight():
-    # |v_w| <= sqrt(1 + m^2) |v| + w |omega| for every heading; equality at the worst heading (omega = 0).
-    rng = np.random.default_rng(0)
+    # move_limits' box (|v_u| <= V_u, |v_n| <= V_n, |omega| <= Omega) must keep every wheel of the
+    # library's kinematics within v_max at every heading, and reach it at the box's worst corner:
+    # max over headings and wheels of |M B(h) v| = sqrt(1 + m^2) |v| + w |omega| (module docstring).
+    robot = RobotParams()
+    kinematics = MecanumKinematics.from_drive(robot.drive)
     headings = np.linspace(-math.pi, math.pi, 20001)
-    c, s = np.cos(headings), np.sin(headings)
+    rng = np.random.default_rng(0)
+    zero = np.zeros(3)
     for _ in range(20):
-        vx, vy, omega = rng.normal(0, 10, 3)
-        vxr, vyr = c * vx + s * vy, -s * vx + c * vy
-        wheels = np.abs(
-            np.stack(
-                [
-                    vxr - M * vyr - W * omega,
-                    vxr + M * vyr - W * omega,
-                    vxr - M * vyr + W * omega,
-                    vxr + M * vyr + W * omega,
-                ]
-            )
-        )
-        assert wheels.max() <= K * math.hypot(vx, vy) + W * abs(omega) + 1e-9
-        vxr0, vyr0 = c * vx + s * vy, -s * vx + c * vy
-        no_turn = np.maximum(np.abs(vxr0 - M * vyr0), np.abs(vxr0 + M * vyr0))
-        assert no_turn.max() == pytest.approx(K * math.hypot(vx, vy), rel=1e-6)
-
-
-# --- turn ----------------------------------------------------------------------------------------
+        distance, dheading = rng.uniform(1.0, 100.0), rng.uniform(-math.pi, math.pi)
+        box = move_limits(distance, dheading, zero, zero, zero, False, False, robot.limits, robot)
+        v_u, v_n, omega = box.max_velocity
+        assert math.hypot(v_u, v_n) == pytest.approx(box.speed_in_per_s)
+        worst = 0.0
+        for su, sn, so in ((1, 1, 1), (1, -1, 1), (-1, 1, -1), (1, 1, -1)):
+            vel_field = np.array([su * v_u, sn * v_n, so * omega])
+            vel_robot = rotate(vel_field, -headings[:, None])  # every heading of the robot
+            worst = max(worst, np.abs(kinematics.inverse(vel_robot)).max())
+        assert worst <= robot.limits.max_wheel_speed_in_per_s + 1e-9
+        assert worst == pytest.approx(robot.limits.max_wheel_speed_in_per_s, rel=1e-6)
 
 
 def test_turn_shortest_way_round_and_exact_final_heading():
@@ -102,15 +92,16 @@ def test_big_turn_duration_against_trapezoid_and_within_limits():
     report = validate(traj)
     assert report.ok(1.005), str(report)
     assert report.worst_ratio("angular_accel") <= 1.0 + 1e-9
-    stiff = turn([0.0, 0.0, 0.2], 0.2 + dtheta, limits=MotionLimits(max_angular_jerk_rad_per_s3=1e5))
+    stiff_robot = RobotParams(limits=MotionLimits(max_angular_jerk_rad_per_s3=1e5))
+    stiff = turn([0.0, 0.0, 0.2], 0.2 + dtheta, robot=stiff_robot)
     assert stiff.duration == pytest.approx(t_triangle, rel=2e-3)
 
 
 def test_turn_limited_by_the_wheels():
     # With 20 in/s wheels a turn may spin at most 20 / w = 1.85 rad/s < pi; a 3 rad turn reaches it.
     limits = MotionLimits(max_wheel_speed_in_per_s=20.0, max_angular_accel_rad_per_s2=6.0)
-    traj = turn([0.0, 0.0, 0.0], 3.0, limits=limits)
-    report = validate(traj, limits)
+    traj = turn([0.0, 0.0, 0.0], 3.0, robot=RobotParams(limits=limits))
+    report = validate(traj)
     assert report.ok(1.005)
     assert report.worst_ratio("wheel_speed") == pytest.approx(1.0, abs=1e-6)
     assert np.abs(traj.sample(np.linspace(0, traj.duration, 500)).vel_field[:, 2]).max() == pytest.approx(
@@ -268,7 +259,7 @@ def test_strafing_at_a_fixed_heading_cruises_at_50_over_m():
 
 def test_move_respects_a_lower_angular_speed_limit():
     limits = MotionLimits(max_angular_speed_rad_per_s=1.0)
-    traj = move_to(np.array([0.0, 0.0, 0.0]), np.array([2.0, 0.0, 3.0]), limits=limits)
+    traj = move_to(np.array([0.0, 0.0, 0.0]), np.array([2.0, 0.0, 3.0]), robot=RobotParams(limits=limits))
     omega = traj.sample(np.linspace(0.0, traj.duration, 4001)).vel_field[:, 2]
     assert np.max(np.abs(omega)) <= 1.0 + 1e-9
     assert np.max(np.abs(omega)) == pytest.approx(1.0, rel=1e-3)  # 3 rad needs the full rate

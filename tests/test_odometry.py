@@ -20,7 +20,8 @@ import math
 import numpy as np
 import pytest
 
-from basebot_plan import ParameterError, RobotParams, TwoDeadWheelLocalizer
+from basebot_plan import ParameterError, RobotParams
+from basebot_plan.robot import TwoDeadWheelLocalizer
 
 ROBOT = RobotParams()
 IN_PER_TICK = ROBOT.drive.in_per_tick

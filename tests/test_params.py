@@ -6,18 +6,15 @@ from pathlib import Path
 
 import pytest
 
-from basebot_plan import (
+from basebot_plan import ParameterError, ProblemFileError, RobotParams, load_robot
+from basebot_plan.robot import (
     ControllerGains,
     DriveModel,
     FeedforwardParams,
     MotionLimits,
     OdometryParams,
-    ParameterError,
-    ProblemFileError,
-    RobotParams,
     ShooterParams,
     VisionParams,
-    load_robot,
 )
 
 ROBOT_FILE = Path(__file__).resolve().parents[1] / "problems" / "robots" / "basebot.toml"

@@ -6,16 +6,16 @@ import numpy as np
 import pytest
 
 from basebot_plan.errors import InfeasiblePathError, ParameterError
-from basebot_plan.plan.paths import Constant, Face, Linear, Spline, Tangent, make_path, reversed_tangent
+from basebot_plan.plan.paths import Constant, Face, Linear, Spline, Tangent, make_path
 
 WAYPOINTS = np.array(
     [[-12.0, -63.0, math.pi / 2], [-30.0, -20.0, 2.0], [10.0, 0.0, -2.5], [-12.0, 12.0, 3 * math.pi / 4]]
 )
 GOAL = (-58.3727, 55.6425)
 MODES = [
-    "spline",
+    Spline(),
     Tangent(),
-    reversed_tangent(),
+    Tangent(math.pi),
     Tangent(0.3),
     Constant(),
     Linear(),
@@ -55,7 +55,7 @@ def test_s_is_arc_length_and_path_interpolates_waypoints():
 
 
 def test_translation_is_c2_at_waypoints():
-    path = make_path(WAYPOINTS, heading="tangent")
+    path = make_path(WAYPOINTS, heading=Tangent())
     for s in path.knots_s[1:-1]:
         for order in (1, 2):
             np.testing.assert_allclose(
@@ -67,12 +67,12 @@ def test_translation_is_c2_at_waypoints():
 
 def test_heading_modes_follow_their_definitions():
     s = np.linspace(0.0, 1.0, 401)
-    tangent = make_path(WAYPOINTS, heading="tangent")
+    tangent = make_path(WAYPOINTS, heading=Tangent())
     ss = s * tangent.length_in
     d = tangent.deriv(ss, 1)
     heading = tangent.eval(ss)[:, 2]
     np.testing.assert_allclose(_wrap(heading - np.arctan2(d[:, 1], d[:, 0])), 0.0, atol=1e-9)
-    backwards = make_path(WAYPOINTS, heading=reversed_tangent()).eval(ss)[:, 2]
+    backwards = make_path(WAYPOINTS, heading=Tangent(math.pi)).eval(ss)[:, 2]
     np.testing.assert_allclose(_wrap(backwards - heading - math.pi), 0.0, atol=1e-9)
 
     face = make_path(WAYPOINTS, heading=Face(GOAL))
@@ -80,10 +80,10 @@ def test_heading_modes_follow_their_definitions():
     toward = np.arctan2(GOAL[1] - q[:, 1], GOAL[0] - q[:, 0])
     np.testing.assert_allclose(_wrap(q[:, 2] - toward), 0.0, atol=1e-9)
 
-    constant = make_path(WAYPOINTS, heading="constant").eval(ss)[:, 2]
+    constant = make_path(WAYPOINTS, heading=Constant()).eval(ss)[:, 2]
     np.testing.assert_allclose(constant, WAYPOINTS[0, 2])
 
-    linear = make_path(WAYPOINTS[:2], heading="linear")
+    linear = make_path(WAYPOINTS[:2], heading=Linear())
     ss = s * linear.length_in
     expected = WAYPOINTS[0, 2] + s * (WAYPOINTS[1, 2] - WAYPOINTS[0, 2])
     np.testing.assert_allclose(linear.eval(ss)[:, 2], expected, atol=1e-12)
@@ -94,20 +94,20 @@ def test_heading_modes_follow_their_definitions():
 
 def test_headings_are_unwrapped_and_take_the_short_way():
     waypoints = np.array([[0.0, 0.0, 3.0], [30.0, 0.0, -3.0], [30.0, 30.0, 3.0]])
-    for mode in ("linear", "spline"):
+    for mode in (Linear(), Spline()):
         path = make_path(waypoints, heading=mode)
         heading = path.eval(np.linspace(0.0, path.length_in, 5001))[:, 2]
         assert np.max(np.abs(np.diff(heading))) < 0.01
         # 3.0 -> -3.0 is 2 pi - 6 = 0.283 rad counter-clockwise, not 6 rad clockwise.
         assert path.eval(path.knots_s[1:2])[0, 2] == pytest.approx(3.0 + (2 * math.pi - 6.0))
-    tangent = make_path(np.array([[0.0, 0.0, 0.0], [-30.0, 1.0, 0.0], [-60.0, -1.0, 0.0]]), heading="tangent")
+    tangent = make_path(np.array([[0.0, 0.0, 0.0], [-30.0, 1.0, 0.0], [-60.0, -1.0, 0.0]]), heading=Tangent())
     heading = tangent.eval(np.linspace(0.0, tangent.length_in, 5001))[:, 2]  # crosses +-pi
     assert np.max(np.abs(np.diff(heading))) < 0.01
 
 
 def test_breaks_where_heading_rate_jumps():
     waypoints = np.array([[0.0, 0.0, 0.0], [30.0, 0.0, 1.0], [60.0, 0.0, 1.2]])
-    path = make_path(waypoints, heading="linear")
+    path = make_path(waypoints, heading=Linear())
     assert path.breaks_s == pytest.approx((path.knots_s[1],))
     assert make_path(waypoints).breaks_s == ()
     assert make_path(waypoints, heading=[Spline(), Tangent()]).breaks_s == ()
@@ -135,9 +135,12 @@ def test_bad_input_names_the_waypoint():
     with pytest.raises(ParameterError, match=r"heading jumps at waypoints\[1\]"):
         make_path(WAYPOINTS[:3], heading=[Tangent(), Face(GOAL)])
     with pytest.raises(ParameterError, match="one mode per segment"):
-        make_path(WAYPOINTS, heading=["spline"])
+        make_path(WAYPOINTS, heading=[Spline()])
     with pytest.raises(ParameterError, match="heading"):
         make_path(WAYPOINTS, heading="sideways")
+    # one spelling per mode: a name is refused, with the object to write instead
+    with pytest.raises(ParameterError, match=r"got 'tangent'; write Tangent\(\)"):
+        make_path(WAYPOINTS, heading="tangent")
 
 
 INTERIOR_TANGENT_WPS = [[-48.0, -48.0, 0.0], [0.0, -30.0, 0.0], [40.0, 10.0, 0.0]]

@@ -4,7 +4,8 @@ import math
 
 import pytest
 
-from basebot_plan import PID, PIDF, ParameterError
+from basebot_plan import ParameterError
+from basebot_plan.robot import PID, PIDF
 
 
 def test_eq24_worked_by_hand_over_four_steps():

@@ -128,6 +128,18 @@ def test_sensitivity_only_without_zone_gives_the_min_speed_distance():
     assert plan.distance_ft == pytest.approx(2 * Y / T, abs=1e-4)
 
 
+def test_plan_reports_the_ticks_margin_and_miss_of_its_distance():
+    # the NLP's casadi terms at the solution against eq. 9, 10, 13-15 and the miss formula by hand
+    plan = plan_shot(np.array([0.0, 0.0, 0.0]))
+    d = plan.distance_ft
+    k = 120.0 * 1.2 * 35.0 / (60.0 * math.pi * 0.315)
+    ticks = k * math.sqrt(32.2 * d * d / (2.0 * math.cos(math.radians(48.0)) ** 2 * (d * T - Y)))
+    assert plan.ticks_per_s == pytest.approx(ticks, rel=1e-12)
+    assert plan.margin_ft == pytest.approx(d * T - Y, rel=1e-12)
+    miss = math.hypot(2.0 * (2.0 * Y / d - T), 2.0 * 0.02 * (d * T - Y) * 12.0)
+    assert plan.miss_in == pytest.approx(miss, rel=1e-12)
+
+
 def test_infeasible_raises_with_reason():
     blocked = [(-36.0, 0.0, 60.0), (60.0, 0.0, 40.0)]
     with pytest.raises(InfeasibleShotError) as info:

@@ -6,15 +6,15 @@ scoring windows (eq. 5 evaluated directly), the reference's numbers worked by ha
 
 import math
 
-import casadi as ca
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from basebot_plan import cli
 from basebot_plan.errors import InfeasibleShotError
 from basebot_plan.field import load_field
 from basebot_plan.params import RobotParams, ShooterParams
-from basebot_plan.plan import shots
 from basebot_plan.plan.shots import (
     feasibility_map,
     feasible_distance_interval,
@@ -23,8 +23,6 @@ from basebot_plan.plan.shots import (
     shot_feasibility,
 )
 from basebot_plan.robot.ballistics import (
-    launch_speed_ft_s,
-    launch_speed_sensitivity,
     ticks_per_s_for_distance,
 )
 
@@ -41,24 +39,6 @@ def _height_at(x_ft, ticks, shooter=S):
     k = 120.0 * 1.2 * 35.0 / (60.0 * math.pi * 0.315)
     v = ticks / k
     return x_ft * T - 32.2 * x_ft**2 / (2.0 * v * v * math.cos(math.radians(48.0)) ** 2)
-
-
-def test_casadi_expressions_equal_the_ballistics_functions():
-    d, y = ca.SX.sym("d"), ca.SX.sym("y")
-    v0 = ca.Function("v0", [d, y], [shots.launch_speed_expr(d, y, S)])
-    ticks = ca.Function("t", [d, y], [shots.ticks_expr(d, y, S)])
-    dv = ca.Function("dv", [d, y], [ca.gradient(shots.launch_speed_expr(d, y, S), d)])
-    dist = np.linspace(3.6, 16.0, 50)
-    for height in (Y, 2.0):
-        np.testing.assert_allclose(
-            np.asarray(v0(dist, height)).ravel(), launch_speed_ft_s(dist, height), rtol=1e-13
-        )
-        np.testing.assert_allclose(
-            np.asarray(ticks(dist, height)).ravel(), ticks_per_s_for_distance(dist, height), rtol=1e-13
-        )
-        np.testing.assert_allclose(
-            np.asarray(dv(dist, height)).ravel(), launch_speed_sensitivity(dist, height), rtol=1e-10
-        )
 
 
 @pytest.mark.parametrize(
@@ -86,6 +66,27 @@ def test_exact_interval_matches_a_dense_scan(shooter, margin):
     if shooter.min_flywheel_ticks_per_s > 0:
         gap = d[(~ok) & (d > iv.d_lo_ft) & (d < iv.d_hi_ft)]
         assert iv.excluded_ft == pytest.approx((gap[0], gap[-1]), abs=2 * step)
+
+
+@settings(deadline=None)
+@given(height=st.floats(0.5, 8.0), max_ticks=st.floats(1500.0, 6000.0))
+def test_interval_ends_are_where_the_fastest_ball_passes_the_target(height, max_ticks):
+    """The closed-form inverse of eq. 9 (distance from speed): at d_lo and d_hi, a ball launched at the
+    usable maximum passes exactly through the target (eq. 5 written out)."""
+    shooter = ShooterParams(max_flywheel_ticks_per_s=max_ticks)
+    usable = 0.95 * max_ticks
+    try:
+        iv = feasible_distance_interval(height, shooter=shooter, margin_ft=0.0)
+    except InfeasibleShotError:
+        # even the apex of the fastest ball, tan^2(theta) V^2 / (4 a) (eq. 5), is below the target
+        v = usable / (120.0 * 1.2 * 35.0 / (60.0 * math.pi * 0.315))
+        a = 32.2 / (2.0 * math.cos(math.radians(48.0)) ** 2)
+        assert T * T * v * v / (4.0 * a) < height * (1.0 + 1e-12)
+        return
+    assert iv.lo_limit == "flywheel_max"  # with no margin, the launch line y / tan(theta) is never binding
+    for d in (iv.d_lo_ft, iv.d_hi_ft):
+        assert _height_at(d, usable) == pytest.approx(height, abs=1e-9)
+    assert iv.d_lo_ft <= 2.0 * height / T <= iv.d_hi_ft
 
 
 def test_interval_infeasible_when_the_flywheel_is_too_slow():

@@ -11,7 +11,7 @@ from toppra.algorithm.algorithm import ParameterizationReturnCode
 from basebot_plan.errors import InfeasiblePathError
 from basebot_plan.params import DriveModel, MotionLimits
 from basebot_plan.plan.constraints import LateralAccel, SpeedCap, WheelAccel, default_constraints
-from basebot_plan.plan.paths import Constant, Face, Linear, Spline, Tangent, make_path, reversed_tangent
+from basebot_plan.plan.paths import Constant, Face, Linear, Spline, Tangent, make_path
 from basebot_plan.plan.timing import PathSegment, plan_path, time_piece
 from basebot_plan.plan.trajectory import Trajectory, validate
 from basebot_plan.robot.kinematics import MecanumKinematics
@@ -55,7 +55,7 @@ def _assert_within_limits(trajectory: Trajectory) -> None:
 
 
 MODES = st.sampled_from(
-    ["spline", Tangent(), reversed_tangent(), Tangent(1.0), Constant(), Linear(), Spline(), Face(GOAL)]
+    [Spline(), Tangent(), Tangent(math.pi), Tangent(1.0), Constant(), Linear(), Spline(), Face(GOAL)]
 )
 
 
@@ -84,7 +84,7 @@ def test_random_paths_stay_within_every_limit(case):
 
 def test_facing_the_goal_while_driving_keeps_every_wheel_within_50():
     waypoints = np.array([[-12.0, -63.0, math.radians(90.0)], [-12.0, 12.0, math.radians(135.0)]])
-    for heading in ("spline", Face(GOAL)):
+    for heading in (Spline(), Face(GOAL)):
         trajectory = plan_path(waypoints, heading=heading)
         t = np.linspace(0.0, trajectory.duration, 20001)
         pose, vel, _ = trajectory.segments[0].sample_field(t)
@@ -108,13 +108,13 @@ def test_straight_line_takes_the_closed_form_time(length_in):
         expected = v_max / a_up + v_max / a_down + cruise / v_max
     start = np.array([0.0, -length_in / 2, math.pi / 2])
     waypoints = np.array([start, start + [0.0, length_in, 0.0]])
-    for heading in ("constant", "tangent"):
+    for heading in (Constant(), Tangent()):
         trajectory = plan_path(waypoints, heading=heading)
         assert trajectory.duration == pytest.approx(expected, rel=0.005)
         _assert_within_limits(trajectory)
 
 
-@pytest.mark.parametrize("heading", ["spline", "tangent", Face(GOAL), "linear"], ids=str)
+@pytest.mark.parametrize("heading", [Spline(), Tangent(), Face(GOAL), Linear()], ids=str)
 def test_duration_within_1_percent_of_a_dense_grid(heading):
     waypoints = np.array([[-12.0, -63.0, 1.6], [-30.0, -20.0, 2.0], [10.0, 0.0, -2.5], [-12.0, 12.0, 2.4]])
     trajectory = plan_path(waypoints, heading=heading)
@@ -144,13 +144,13 @@ def test_path_segment_derivatives_match_finite_differences():
 
 def test_chained_paths_join_without_stopping():
     first = plan_path(
-        np.array([[-40.0, -40.0, 0.0], [0.0, -40.0, 0.0]]), heading="tangent", end_speed_in_per_s=30.0
+        np.array([[-40.0, -40.0, 0.0], [0.0, -40.0, 0.0]]), heading=Tangent(), end_speed_in_per_s=30.0
     )
     second = plan_path(
-        np.array([[0.0, -40.0, 0.0], [40.0, -40.0, 0.0]]), heading="tangent", start_speed_in_per_s=30.0
+        np.array([[0.0, -40.0, 0.0], [40.0, -40.0, 0.0]]), heading=Tangent(), start_speed_in_per_s=30.0
     )
     assert np.hypot(*first.end_vel_field[:2]) == pytest.approx(30.0, rel=1e-6)
-    chained = Trajectory.concatenate([first, second])
+    chained = first.then(second)
     report = validate(chained)
     assert all(j.velocity_gap_in_per_s < 1e-6 for j in report.joins)
     _assert_within_limits(chained)
@@ -159,7 +159,7 @@ def test_chained_paths_join_without_stopping():
 def test_speed_cap_holds_on_its_stretch():
     waypoints = np.array([[-50.0, 0.0, 0.0], [50.0, 0.0, 0.0]])
     cap = SpeedCap(40.0, 60.0, 10.0)
-    trajectory = plan_path(waypoints, heading="tangent", speed_caps=[cap])
+    trajectory = plan_path(waypoints, heading=Tangent(), speed_caps=[cap])
     segment = trajectory.segments[0]
     t = np.linspace(0.0, segment.duration, 20001)
     s, _, _ = segment.sample_path(t)
@@ -193,24 +193,24 @@ def test_infeasible_timing_raises_with_return_code_and_place():
     # 12 in from rest can reach at most sqrt(2 * 50 * 12) = 34.6 in/s, not 49.
     waypoints = np.array([[0.0, 0.0, 0.0], [12.0, 0.0, 0.0]])
     with pytest.raises(InfeasiblePathError) as info:
-        plan_path(waypoints, heading="tangent", end_speed_in_per_s=49.0)
+        plan_path(waypoints, heading=Tangent(), end_speed_in_per_s=49.0)
     assert isinstance(info.value.return_code, ParameterizationReturnCode)
     assert info.value.s is not None and 0.0 <= info.value.s <= 12.0
 
 
 def test_break_stops_the_robot():
     waypoints = np.array([[0.0, 0.0, 0.0], [30.0, 0.0, 1.0], [60.0, 0.0, 1.2]])
-    trajectory = plan_path(waypoints, heading="linear")
+    trajectory = plan_path(waypoints, heading=Linear())
     assert len(trajectory.segments) == 2
     first = trajectory.segments[0]
     assert np.allclose(first.sample_field(np.array([first.duration]))[1], 0.0)
-    assert make_path(waypoints, heading="linear").breaks_s
+    assert make_path(waypoints, heading=Linear()).breaks_s
     _assert_within_limits(trajectory)
 
 
 def test_end_speed_applies_to_the_last_piece_only():
     waypoints = np.array([[0.0, 0.0, 0.0], [30.0, 0.0, 1.0], [60.0, 0.0, 1.2]])
-    trajectory = plan_path(waypoints, heading="linear", start_speed_in_per_s=10.0, end_speed_in_per_s=20.0)
+    trajectory = plan_path(waypoints, heading=Linear(), start_speed_in_per_s=10.0, end_speed_in_per_s=20.0)
     first, last = trajectory.segments
     speed = lambda seg, t: float(np.hypot(*seg.sample_field(np.array([t]))[1][0, :2]))  # noqa: E731
     assert speed(first, 0.0) == pytest.approx(10.0, rel=1e-6)

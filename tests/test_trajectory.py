@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from basebot_plan import ParameterError, Trajectory, validate
-from basebot_plan.params import MotionLimits
+from basebot_plan.params import MotionLimits, RobotParams
 
 # Reference §4.6 drive values, worked by hand here (DESIGN.md section 3: w = inPerTick * trackWidthTicks).
 IN_PER_TICK = 0.002958762251124946
@@ -175,8 +175,11 @@ def test_hold_is_at_rest():
 
 def test_custom_limits_change_ratios():
     seg = Poly(((0.0, 20.0), (0.0,), (0.0,)), 1.0)  # straight ahead: every wheel 20 in/s
-    report = validate(Trajectory([seg]), MotionLimits(max_wheel_speed_in_per_s=10.0))
-    assert report.worst_ratio("wheel_speed") == pytest.approx(2.0)
+    slow = RobotParams(limits=MotionLimits(max_wheel_speed_in_per_s=10.0))
+    assert validate(Trajectory([seg], slow)).worst_ratio("wheel_speed") == pytest.approx(2.0)
+    # another robot's limits for the same trajectory
+    assert validate(Trajectory([seg]), robot=slow).worst_ratio("wheel_speed") == pytest.approx(2.0)
+    assert validate(Trajectory([seg])).worst_ratio("wheel_speed") == pytest.approx(20.0 / 50.0)
 
 
 def test_bad_input():

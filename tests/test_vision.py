@@ -8,7 +8,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from basebot_plan import ParameterError, SolverError, VisionParams
+from basebot_plan import ParameterError, SolverError
+from basebot_plan.robot import VisionParams
 from basebot_plan.robot.vision import (
     CurveFit,
     combined_rotation,

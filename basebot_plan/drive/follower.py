@@ -26,11 +26,9 @@ ASSUMPTION: r_mod is a fraction of full turn speed, omega_max of reference §4.5
 term of the pose feedback, so the camera, not the odometry's heading, closes the heading loop; it adds to
 the trajectory's heading-rate feedforward.
 
-The per-loop arithmetic of steps 3-5 runs on Python floats with the values taken once from the
-controller and feedforward parameters (the test suite checks it against
-:class:`~basebot_plan.robot.holonomic.HolonomicController` and
-:class:`~basebot_plan.robot.feedforward.MotorFeedforward`): a 30 s routine at 50 Hz then simulates far
-faster than real time.
+Steps 3-5 call the float forms of the models every loop (``HolonomicController.step``,
+``MecanumKinematics.inverse_float``, ``MotorFeedforward.step``; each kept equal to its array form by a
+property test), so a 30 s routine at 50 Hz simulates far faster than real time.
 """
 
 from __future__ import annotations
@@ -43,7 +41,7 @@ import numpy as np
 
 from .._checks import nonnegative_scalar, positive_scalar
 from ..errors import ParameterError
-from ..geometry import wrap_angle
+from ..geometry import wrap_angle, wrap_angle_float
 from ..params import RobotParams
 from ..plan.trajectory import Trajectory
 from ..robot.feedforward import MotorFeedforward
@@ -209,11 +207,10 @@ def follow(
     times = np.arange(n_max) * dt
     sample = trajectory.sample(times)
     target_pose = sample.pose_field
-    target_vel = sample.vel_field.tolist()
+    target_pose_rows, target_vel = target_pose.tolist(), sample.vel_field.tolist()
     kinematics = MecanumKinematics.from_drive(robot.drive)
-    m = kinematics.matrix
-    wheel_acc = (sample.acc_robot @ m.T).tolist()
-    loop = _Loop(controller, MotorFeedforward.from_params(robot), m)
+    wheel_acc = kinematics.inverse(sample.acc_robot).tolist()
+    feedforward = MotorFeedforward.from_params(robot)
     end_pose = trajectory.end_pose_field
     omega_max = robot.limits.max_angular_speed_rad_per_s
     has_truth = hasattr(drive, "true_pose_field")
@@ -252,8 +249,9 @@ def follow(
             if seen.has_target:
                 tx_log[k] = seen.tx_deg
                 omega_aim = -float(steering_assist(seen.tx_deg, mode=aim.mode)) * omega_max
-        command = loop.command(target_pose[k], target_vel[k], pose, vel, omega_aim)
-        powers = loop.powers(command, wheel_acc[k], reading.battery_volts)
+        command = controller.step(target_pose_rows[k], target_vel[k], pose.tolist(), vel.tolist(), omega_aim)
+        wheel_vel = kinematics.inverse_float(*command)
+        powers = feedforward.step(wheel_vel, wheel_acc[k], reading.battery_volts)
         cmd[k], unclipped[k], volts[k] = command, powers, reading.battery_volts
         pending.append([min(1.0, max(-1.0, p)) for p in powers])
         drive.write(np.array(pending.popleft()))
@@ -286,52 +284,10 @@ def follow(
     )
 
 
-class _Loop:
-    """Steps 3-5 of Algorithm 4.8 on floats, with the gains of a controller and a feedforward."""
-
-    def __init__(self, controller: HolonomicController, feedforward: MotorFeedforward, matrix: np.ndarray):
-        self.kp = controller.position_gains_per_s.tolist()
-        self.kv = controller.velocity_gains.tolist()
-        self.rotate = controller.rotate_feedforward
-        self.ks = feedforward.ks_volts
-        self.kvff = feedforward.kv_volts_per_in_per_s
-        self.kaff = feedforward.ka_volts_per_in_per_s2
-        self.m = matrix.tolist()
-
-    def command(self, target, target_vel, pose, vel, omega_aim: float | None) -> list[float]:
-        """v_cmd (eq. 34) in the actual robot frame; with ``omega_aim`` it replaces the heading feedback."""
-        xt, yt, tht = float(target[0]), float(target[1]), float(target[2])
-        xa, ya, tha = float(pose[0]), float(pose[1]), float(pose[2])
-        c, s = math.cos(tha), math.sin(tha)
-        dx, dy = xt - xa, yt - ya
-        error = (c * dx + s * dy, -s * dx + c * dy, (tht - tha + math.pi) % (2.0 * math.pi) - math.pi)
-        if not self.rotate:
-            c, s = math.cos(tht), math.sin(tht)
-        vx, vy, w = target_vel
-        ff = (c * vx + s * vy, -s * vx + c * vy, w)
-        out = [ff[i] + self.kp[i] * error[i] + self.kv[i] * (ff[i] - float(vel[i])) for i in range(3)]
-        if omega_aim is not None:
-            out[2] = ff[2] + omega_aim + self.kv[2] * (ff[2] - float(vel[2]))
-        return out
-
-    def powers(self, command: list[float], wheel_acc: list[float], battery_volts: float) -> list[float]:
-        """Unclipped powers (eq. 28) for wheel speeds M v_cmd and accelerations ``wheel_acc``."""
-        out = []
-        for row, a in zip(self.m, wheel_acc, strict=True):
-            v = row[0] * command[0] + row[1] * command[1] + row[2] * command[2]
-            sign = (v > 0.0) - (v < 0.0)
-            out.append((self.ks * sign + self.kvff * v + self.kaff * a) / battery_volts)
-        return out
-
-
-def _wrap(angle_rad: float) -> float:
-    return (angle_rad + math.pi) % (2.0 * math.pi) - math.pi
-
-
 def _settled(pose, vel, end_pose, pos_tol: float, heading_tol: float, speed_tol: float) -> bool:
     if math.hypot(pose[0] - end_pose[0], pose[1] - end_pose[1]) > pos_tol:
         return False
-    if abs((end_pose[2] - pose[2] + math.pi) % (2.0 * math.pi) - math.pi) > heading_tol:
+    if abs(wrap_angle_float(end_pose[2] - pose[2])) > heading_tol:
         return False
     return math.hypot(vel[0], vel[1]) <= speed_tol
 

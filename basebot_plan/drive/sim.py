@@ -32,13 +32,11 @@ import numpy as np
 
 from .._checks import finite_array, finite_scalar, nonnegative_scalar, positive_scalar, single_vector
 from ..errors import ParameterError
-from ..geometry import wrap_angle
+from ..geometry import exp, rotate, wrap_angle, wrap_angle_float
 from ..params import RobotParams, VisionParams
+from ..robot.ballistics import IN_PER_FT
 from ..robot.kinematics import MecanumKinematics
 from .interface import DriveReading
-
-# below this sub-step turn (rad) the arc factors' series to d^4 are exact to double precision
-_SERIES_ANGLE = 1e-2
 
 
 class SimDrive:
@@ -166,7 +164,7 @@ class SimDrive:
             time_s=self.time_s,
             par_ticks=round(float(ticks[0])),
             perp_ticks=round(float(ticks[1])),
-            heading_rad=_wrap(heading),
+            heading_rad=wrap_angle_float(heading),
             heading_rate_rad_per_s=rate,
             battery_volts=self.battery_volts,
             par_vel_ticks_per_s=float(round(vel[0])),
@@ -198,35 +196,16 @@ class SimDrive:
             self._wheel_v, self.battery_volts * self._powers, t, self._ks, self._kv, self._tau
         )
         # cumulative robot-frame motion (substeps + 1, 3); each sub-step moves along the arc of its
-        # mean twist: local displacement (A dx - B dy, B dx + A dy), A = sin(d)/d, B = (1 - cos d)/d
+        # mean twist (the SE(2) exponential), from the heading it starts at
         motion = x @ self._twist_from_wheels.T
-        step = np.diff(motion, axis=0)
-        dtheta = step[:, 2]
-        if np.abs(dtheta).max() < _SERIES_ANGLE:
-            d2 = dtheta * dtheta
-            a = 1.0 - d2 / 6.0 + d2 * d2 / 120.0
-            b = dtheta * (0.5 - d2 / 24.0 + d2 * d2 / 720.0)
-        else:
-            safe = np.where(dtheta == 0.0, 1.0, dtheta)
-            a = np.where(dtheta == 0.0, 1.0, np.sin(safe) / safe)
-            b = np.where(dtheta == 0.0, 0.0, (1.0 - np.cos(safe)) / safe)
-        local_x = a * step[:, 0] - b * step[:, 1]
-        local_y = b * step[:, 0] + a * step[:, 1]
-        theta_start = self._pose[2] + motion[:-1, 2]
-        c, s = np.cos(theta_start), np.sin(theta_start)
+        local = exp(np.diff(motion, axis=0))
         total = motion[-1]
-        self._pose[0] += float(c @ local_x - s @ local_y)
-        self._pose[1] += float(s @ local_x + c @ local_y)
-        self._pose[2] = _wrap(self._pose[2] + total[2])
+        self._pose[:2] += rotate(local[:, :2], self._pose[2] + motion[:-1, 2]).sum(axis=0)
+        self._pose[2] = wrap_angle_float(self._pose[2] + total[2])
         self._heading_unwrapped += float(total[2])
         self._encoders = self._encoders + self._ticks_from_twist @ total
         self._wheel_v = v_end
         self.time_s += duration_s
-
-
-def _wrap(angle_rad: float) -> float:
-    """A float angle wrapped to [-pi, pi) (the scalar twin of :func:`~basebot_plan.geometry.wrap_angle`)."""
-    return (angle_rad + math.pi) % (2.0 * math.pi) - math.pi
 
 
 def wheel_response(
@@ -342,13 +321,13 @@ class SimLimelight:
         x, y, heading = (float(v) for v in pose_field)
         dx, dy = self.goal_xy_field[0] - x, self.goal_xy_field[1] - y
         distance = math.hypot(dx, dy)
-        bearing = float(wrap_angle(math.atan2(dy, dx) - heading))
+        bearing = wrap_angle_float(math.atan2(dy, dx) - heading)
         tx = -math.degrees(bearing)
         ty = math.degrees(math.atan2(self.goal_height_in - self.camera_height_in, distance))
         ty -= self.camera_pitch_deg
         if abs(tx) > self.tx_max_deg or abs(ty) > self.ty_max_deg or distance == 0.0:
             return LimelightReading(False, 0.0, 0.0, 0.0, distance)
-        ta = min(100.0, self.ta_scale_percent_ft2 / (distance / 12.0) ** 2)
+        ta = min(100.0, self.ta_scale_percent_ft2 / (distance / IN_PER_FT) ** 2)
         return LimelightReading(True, tx, ty, ta, distance)
 
     def read(self, drive: SimDrive) -> LimelightReading:

@@ -42,7 +42,8 @@ from toppra.constraint.linear_constraint import canlinear_colloc_to_interpolate
 
 from .._checks import nonnegative_scalar, positive_scalar
 from ..errors import ParameterError
-from ..params import MotionLimits, RobotParams
+from ..geometry import rotate
+from ..params import RobotParams
 from ..robot.kinematics import MecanumKinematics
 from .paths import PathJet
 
@@ -89,8 +90,7 @@ class PathConstraint(Protocol):
 
 def _robot_frame(q: np.ndarray, dq: np.ndarray) -> np.ndarray:
     """B(heading) dq for q, dq (M, 3) -> (M, 3)."""
-    c, s = np.cos(q[:, 2]), np.sin(q[:, 2])
-    return np.column_stack([c * dq[:, 0] + s * dq[:, 1], -s * dq[:, 0] + c * dq[:, 1], dq[:, 2]])
+    return rotate(dq, -q[:, 2])
 
 
 def _x_rows(b: np.ndarray, bound: float, squared: bool) -> LinearRows:
@@ -236,12 +236,10 @@ class SpeedCap:
         return _x_rows(np.where(inside, dq[:, 0] ** 2 + dq[:, 1] ** 2, 0.0), self.max_speed_in_per_s**2, True)
 
 
-def default_constraints(
-    robot: RobotParams | None = None, limits: MotionLimits | None = None
-) -> tuple[PathConstraint, ...]:
-    """The four limits of reference §4.5 for ``robot`` (tuned BaseBot by default), ``limits`` overriding."""
+def default_constraints(robot: RobotParams | None = None) -> tuple[PathConstraint, ...]:
+    """The four limits of reference §4.5 for ``robot`` (tuned BaseBot by default)."""
     robot = robot or RobotParams()
-    limits = limits or robot.limits
+    limits = robot.limits
     kinematics = MecanumKinematics.from_drive(robot.drive)
     return (
         WheelSpeed(limits.max_wheel_speed_in_per_s, kinematics),

@@ -30,7 +30,7 @@ import ruckig
 
 from .._checks import finite_array, finite_scalar, nonnegative_scalar, single_vector
 from ..errors import InfeasiblePathError, ParameterError
-from ..geometry import wrap_angle
+from ..geometry import rotate, wrap_angle
 from ..params import MotionLimits, RobotParams, ShooterParams
 from .trajectory import Trajectory, TrajectorySample
 
@@ -119,11 +119,11 @@ class RuckigSegment:
         """Local times (N,) -> pose_field, vel_field, acc_field (N, 3); clamped to [0, duration]."""
         t = np.clip(np.asarray(t_s, dtype=float), 0.0, self.duration)
         (pu, vu, au), (pn, vn, an), (ph, vh, ah) = (axis.evaluate(t) for axis in self.axes)
-        c, s = math.cos(self.frame_angle_rad), math.sin(self.frame_angle_rad)
-        x0, y0 = self.origin_xy_in
-        pose = np.stack([x0 + c * pu - s * pn, y0 + s * pu + c * pn, ph], axis=-1)
-        vel = np.stack([c * vu - s * vn, s * vu + c * vn, vh], axis=-1)
-        acc = np.stack([c * au - s * an, s * au + c * an, ah], axis=-1)
+        pose, vel, acc = (
+            rotate(np.stack(axes, axis=-1), self.frame_angle_rad)
+            for axes in ((pu, pn, ph), (vu, vn, vh), (au, an, ah))
+        )
+        pose[..., :2] += self.origin_xy_in
         return pose, vel, acc
 
 
@@ -155,7 +155,6 @@ def turn(
     pose_field: np.ndarray,
     target_heading_rad: float,
     *,
-    limits: MotionLimits | None = None,
     robot: RobotParams | None = None,
     current_omega_rad_per_s: float = 0.0,
     current_alpha_rad_per_s2: float = 0.0,
@@ -171,8 +170,7 @@ def turn(
     Args:
         pose_field: (3,) where the robot turns (x_in, y_in, heading_rad); x and y stay put.
         target_heading_rad: the heading to end at (rad, any range).
-        limits: the motion limits (``robot.limits`` by default).
-        robot: the drive (track width for the wheel bound); the tuned BaseBot by default.
+        robot: the drive (track width for the wheel bound) and its limits; the tuned BaseBot by default.
         current_omega_rad_per_s, current_alpha_rad_per_s2: the turn rate and angular acceleration now.
 
     Raises:
@@ -180,7 +178,7 @@ def turn(
         InfeasiblePathError: ruckig fails (with its ``Result``).
     """
     robot = robot or RobotParams()
-    limits = limits or robot.limits
+    limits = robot.limits
     pose = single_vector(pose_field, "pose_field")
     target = finite_scalar(target_heading_rad, "target_heading_rad")
     omega0 = finite_scalar(current_omega_rad_per_s, "current_omega_rad_per_s")
@@ -301,12 +299,6 @@ def move_limits(
     )
 
 
-def _rotate_into(vec: np.ndarray, angle: float) -> np.ndarray:
-    """Field (x, y, h) -> (u, n, h) for a frame rotated by ``angle``."""
-    c, s = math.cos(angle), math.sin(angle)
-    return np.array([c * vec[0] + s * vec[1], -s * vec[0] + c * vec[1], vec[2]])
-
-
 def _solve_move(
     start: np.ndarray,
     vel0: np.ndarray,
@@ -353,7 +345,6 @@ def move_to(
     current_vel_field: np.ndarray = (0.0, 0.0, 0.0),
     current_acc_field: np.ndarray = (0.0, 0.0, 0.0),
     target_vel_field: np.ndarray = (0.0, 0.0, 0.0),
-    limits: MotionLimits | None = None,
     robot: RobotParams | None = None,
 ) -> Trajectory:
     """Holonomic point-to-point move in the field frame from any state, x, y and heading synchronised.
@@ -370,14 +361,14 @@ def move_to(
         current_pose_field, target_pose_field: (3,) ``[x_in, y_in, heading_rad]``.
         current_vel_field, current_acc_field: (3,) field-frame velocity / acceleration now.
         target_vel_field: (3,) field-frame velocity at the target (rest by default).
-        limits: drive limits (``robot.limits`` by default); robot: the drive (tuned by default).
+        robot: the drive and its limits (the tuned BaseBot by default).
 
     Raises:
         ParameterError: a non-finite or wrongly shaped input.
         InfeasiblePathError: ruckig fails (e.g. a target velocity outside the box), with its Result.
     """
     robot = robot or RobotParams()
-    limits = limits or robot.limits
+    limits = robot.limits
     start = single_vector(current_pose_field, "current_pose_field")
     target = single_vector(target_pose_field, "target_pose_field")
     vel0_f = single_vector(current_vel_field, "current_vel_field")
@@ -391,7 +382,8 @@ def move_to(
         angle = math.atan2(vel0_f[1], vel0_f[0])
     else:
         angle = 0.0
-    vel0, acc0, velf = (_rotate_into(v, angle) for v in (vel0_f, acc0_f, velf_f))
+    # (u, n, heading): field vectors in the frame of the move's direction
+    vel0, acc0, velf = (rotate(v, -angle) for v in (vel0_f, acc0_f, velf_f))
     straight = max(abs(vel0[1]), abs(acc0[1]), abs(velf[1])) <= _LINE_TOL
     if straight:
         vel0[1] = acc0[1] = velf[1] = 0.0
@@ -426,7 +418,6 @@ def replan(
     target_pose_field: np.ndarray,
     *,
     target_vel_field: np.ndarray = (0.0, 0.0, 0.0),
-    limits: MotionLimits | None = None,
     robot: RobotParams | None = None,
 ) -> Trajectory:
     """A new move to ``target_pose_field`` from a state in the middle of a motion (online re-plan).
@@ -441,8 +432,7 @@ def replan(
         t_s: the time on ``trajectory_or_state`` to re-plan from (s), or ``None`` for a state.
         target_pose_field: (3,) where to go (x_in, y_in, heading_rad).
         target_vel_field: (3,) field velocity to arrive with (at rest by default).
-        limits: the motion limits (``robot.limits`` by default).
-        robot: the drive; the trajectory's robot, else the tuned BaseBot.
+        robot: the drive and its limits; the trajectory's robot, else the tuned BaseBot.
 
     Raises:
         ParameterError: bad input (``t_s`` missing for a trajectory, given for a state).
@@ -468,7 +458,6 @@ def replan(
         current_vel_field=state.vel_field,
         current_acc_field=state.acc_field,
         target_vel_field=target_vel_field,
-        limits=limits,
         robot=robot,
     )
 
@@ -495,12 +484,6 @@ class SpinUp:
         t = finite_array(t_s, "t_s")
         _, speed, _ = self._phases.evaluate(np.clip(t.reshape(-1), 0.0, self.duration_s))
         return float(speed[0]) if t.ndim == 0 else speed.reshape(t.shape)
-
-    def sample_accel(self, t_s: np.ndarray | float) -> np.ndarray | float:
-        """Flywheel acceleration (ticks/s^2) at times ``t_s`` (...); clamped to [0, duration_s]."""
-        t = finite_array(t_s, "t_s")
-        _, _, accel = self._phases.evaluate(np.clip(t.reshape(-1), 0.0, self.duration_s))
-        return float(accel[0]) if t.ndim == 0 else accel.reshape(t.shape)
 
 
 def flywheel_spinup(

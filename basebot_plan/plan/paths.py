@@ -8,8 +8,8 @@ on every segment. The ends are natural (p'' = 0) unless a start or end tangent d
 
 The heading is chosen per segment by a heading mode:
 
-- :class:`Tangent` (``offset_rad``): heading = atan2(y', x') + offset; :func:`reversed_tangent` is
-  offset pi (the robot drives backwards).
+- :class:`Tangent` (``offset_rad``): heading = atan2(y', x') + offset; ``Tangent(math.pi)``
+  drives the path backwards.
   heading' = (x'y'' - y'x'') / |p'|^2,
   heading'' = (x'y''' - y'x''') / |p'|^2 - 2 (x'y'' - y'x'')(x'x'' + y'y'') / |p'|^4.
 - :class:`Face` (``point_field``, ``offset_rad``): always toward a field point (the goal):
@@ -42,12 +42,12 @@ from scipy.interpolate import BSpline, CubicSpline, PPoly, make_interp_spline
 
 from .._checks import finite_array, finite_scalar
 from ..errors import InfeasiblePathError, ParameterError
+from ..geometry import turn_offset, wrap_angle_float
 
 FIELD_HALF_SIZE_IN = 72.0
 """The field's walls are at x, y = +-72 in (DESIGN.md section 1)."""
 
 _CUSP_ADVICE = "move or add waypoints (for a hairpin, stop there: plan two paths and join them with .then())"
-_TWO_PI = 2.0 * math.pi
 _GAUSS_NODES, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(16)
 _ARC_LENGTH_ITERATIONS = 12
 _ARC_LENGTH_RTOL = 1e-4
@@ -67,11 +67,6 @@ class Tangent:
     """Heading along the path's direction of travel, plus ``offset_rad`` (pi = driving backwards)."""
 
     offset_rad: float = 0.0
-
-
-def reversed_tangent() -> Tangent:
-    """The tangent heading turned by pi: the robot drives the path backwards."""
-    return Tangent(math.pi)
 
 
 @dataclass(frozen=True)
@@ -98,18 +93,9 @@ class Face:
 
 
 HeadingMode = Tangent | Constant | Linear | Spline | Face
-_MODE_NAMES = {
-    "tangent": Tangent(),
-    "reversed": reversed_tangent(),
-    "constant": Constant(),
-    "linear": Linear(),
-    "spline": Spline(),
-}
 
 
 def _as_mode(mode: object, name: str) -> HeadingMode:
-    if isinstance(mode, str) and mode in _MODE_NAMES:
-        return _MODE_NAMES[mode]
     if isinstance(mode, (Tangent, Constant, Linear, Spline)):
         if isinstance(mode, Tangent):
             finite_scalar(mode.offset_rad, f"{name}.offset_rad")
@@ -120,9 +106,10 @@ def _as_mode(mode: object, name: str) -> HeadingMode:
             raise ParameterError(f"{name}.point_field must be (x_in, y_in), got {mode.point_field!r}")
         finite_scalar(mode.offset_rad, f"{name}.offset_rad")
         return mode
+    hint = f"; write {mode.capitalize()}()" if isinstance(mode, str) and mode.isalpha() else ""
     raise ParameterError(
-        f"{name} must be a heading mode (Tangent, Constant, Linear, Spline, Face) or one "
-        f"of {sorted(_MODE_NAMES)}, got {mode!r}"
+        f"{name} must be a heading mode (Tangent(), Constant(), Linear(), Spline() or Face(point)), "
+        f"got {mode!r}{hint}"
     )
 
 
@@ -396,14 +383,14 @@ class GeometricPath:
         h2 = cross2 / n2 - 2.0 * cross1 * dot1 / n2**2
         raw = np.arctan2(d0[:, 1], d0[:, 0]) + offset
         ref = np.interp(s, self.unwrap_s, self.unwrap_heading)
-        h0 = raw + _TWO_PI * np.round((ref - raw) / _TWO_PI)
+        h0 = raw + turn_offset(raw, ref)
         return h0, h1, h2
 
 
 def make_path(
     waypoints: np.ndarray,
     *,
-    heading: object = "spline",
+    heading: object = Spline(),
     start_tangent_rad: float | None = None,
     end_tangent_rad: float | None = None,
     tangents_rad: Sequence[float | None] | None = None,
@@ -413,8 +400,8 @@ def make_path(
     Args:
         waypoints: (N, 3) waypoints inside the field (|x|, |y| <= 72 in), no two consecutive equal.
         heading: one heading mode for every segment, or a sequence of N - 1 (one per segment): a
-            :class:`Tangent`, :class:`Constant`, :class:`Linear`, :class:`Spline` or :class:`Face`, or
-            one of the names "tangent", "reversed", "constant", "linear", "spline".
+            :class:`Tangent` (``Tangent(math.pi)`` drives backwards), :class:`Constant`, :class:`Linear`,
+            :class:`Spline` or :class:`Face`.
         start_tangent_rad: direction of travel at the first waypoint (None: natural end, p'' = 0).
         end_tangent_rad: direction of travel at the last waypoint (None: natural end).
         tangents_rad: direction of travel at every waypoint, N entries, ``None`` (or NaN) where the
@@ -520,7 +507,7 @@ def _with_headings(
         s = np.linspace(knots[i], knots[i + 1], _SAMPLES_PER_SEGMENT)
         p = [translation(s, k) for k in range(4)]
         h0, h1, _ = probe._derived_heading(s, np.full(s.shape, i), p)
-        raw = np.unwrap(h0 - _TWO_PI * np.round(h0 / _TWO_PI))
+        raw = np.unwrap(h0 + turn_offset(h0, 0.0))
         return raw, h1
 
     start_h = np.zeros(n_seg)
@@ -534,7 +521,7 @@ def _with_headings(
         if derived[i]:
             raw, h1 = derived_ends(i)
             anchor = wp[i, 2] if previous_end is None else previous_end
-            shift = _TWO_PI * round((anchor - raw[0]) / _TWO_PI)
+            shift = turn_offset(raw[0], anchor)
             if previous_end is not None and abs(raw[0] + shift - previous_end) > 1e-6:
                 raise ParameterError(
                     f"heading jumps at waypoints[{i}]: segment {i - 1} ends at {previous_end:.6f} rad but "
@@ -571,11 +558,12 @@ def _with_headings(
         start = wp[i, 2] if previous_end is None else previous_end
         if j_next_derived := (i + 1 < n_seg and derived[i + 1]):
             end_value = derived_ends(i + 1)[0][0]
-            end_value += _TWO_PI * round((wp[i + 1, 2] - end_value) / _TWO_PI)
+            end_value += turn_offset(end_value, wp[i + 1, 2])
         else:
             end_value = wp[i + 1, 2]
-        end = start if isinstance(modes[i], Constant) else start + _wrap(end_value - start)
-        if isinstance(modes[i], Constant) and j_next_derived and abs(_wrap(end_value - start)) > 1e-6:
+        turn = wrap_angle_float(end_value - start)
+        end = start if isinstance(modes[i], Constant) else start + turn
+        if isinstance(modes[i], Constant) and j_next_derived and abs(turn) > 1e-6:
             raise ParameterError(
                 f"heading jumps at waypoints[{i + 1}]: constant segment {i} holds {start:.6f} rad but "
                 f"segment {i + 1} ({type(modes[i + 1]).__name__}) starts at {end_value:.6f} rad"
@@ -601,10 +589,6 @@ def _with_headings(
     return GeometricPath(wp, knots, modes, translation, heading_poly, table_s, table_h, breaks)
 
 
-def _wrap(angle: float) -> float:
-    return (angle + math.pi) % _TWO_PI - math.pi
-
-
 def _spline_run(
     i: int,
     j: int,
@@ -625,11 +609,11 @@ def _spline_run(
     if j < len(modes):
         if derived_next is not None:
             raw, h1 = derived_next
-            values[-1] = raw[0] + _TWO_PI * round((values[-1] - raw[0]) / _TWO_PI)
+            values[-1] = raw[0] + turn_offset(raw[0], values[-1])
             end_bc = (1, float(h1[0]))
         elif isinstance(modes[j], Constant):
             end_bc = (1, 0.0)
     for k in range(1, values.size):
-        values[k] = values[k - 1] + _wrap(values[k] - values[k - 1])
+        values[k] = values[k - 1] + wrap_angle_float(values[k] - values[k - 1])
     spline = CubicSpline(knots[i : j + 1], values, bc_type=(start_bc, end_bc))
     coeffs[:, i:j] = spline.c

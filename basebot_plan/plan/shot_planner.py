@@ -21,13 +21,19 @@ from .._checks import finite_array, nonnegative_scalar, positive_scalar, single_
 from ..errors import InfeasibleShotError, ParameterError, SolverError
 from ..field import Field, Goal, LaunchZone, load_field
 from ..params import RobotParams, ShooterParams
+from ..robot.ballistics import (
+    IN_PER_FT,
+    drop_coefficient_ft_per_s2,
+    launch_speed_squared_expr,
+    target_slope_expr,
+    ticks_per_ft_s,
+    validity_margin_expr,
+)
 from .shots import (
     DEFAULT_MARGIN_FT,
-    IN_PER_FT,
     DistanceInterval,
     KeepOut,
     _keep_outs,
-    _ticks_per_ft_s,
     _zone_rule,
     _zones,
     feasible_distance_interval,
@@ -187,9 +193,8 @@ def miss_in(distance_ft, height_ft, weights_range_error_in, speed_error_fraction
     The range part vanishes at d* = 2y/tan(theta) (the ball is at its apex there); the speed part grows
     with distance. Works on casadi symbols too.
     """
-    t = math.tan(shooter.launch_angle_rad)
-    rng = weights_range_error_in * (2.0 * height_ft / distance_ft - t)
-    spd = 2.0 * speed_error_fraction * (distance_ft * t - height_ft) * IN_PER_FT
+    rng = weights_range_error_in * target_slope_expr(distance_ft, height_ft, shooter)
+    spd = 2.0 * speed_error_fraction * validity_margin_expr(distance_ft, height_ft, shooter) * IN_PER_FT
     return (rng * rng + spd * spd) ** 0.5
 
 
@@ -268,9 +273,7 @@ class ShotPlanner:
     # The problem for one zone piece (None = no zone constraint).
     def _build(self, zone: LaunchZone | None, n_seeds: int) -> dict:
         robot, shooter, field = self.robot, self.robot.shooter, self.field
-        t = math.tan(shooter.launch_angle_rad)
-        k = _ticks_per_ft_s(shooter)
-        g2c2 = shooter.gravity_ft_per_s2 / (2.0 * math.cos(shooter.launch_angle_rad) ** 2)
+        k = ticks_per_ft_s(shooter)
         c = ca.SX.sym("c", 2)
         extra = []
         q = ca.SX.sym("q", 2) if zone is not None and self.zone_rule == "footprint" else None
@@ -285,8 +288,8 @@ class ShotPlanner:
         dist_in = ca.sqrt(ca.sumsqr(off))
         d = dist_in / IN_PER_FT
         y = self.height_ft
-        m = d * t - y
-        ticks = k * ca.sqrt(g2c2 * d * d / ca.fmax(m, 1e-6))
+        m = validity_margin_expr(d, y, shooter)
+        ticks = k * ca.sqrt(launch_speed_squared_expr(d, ca.fmax(m, 1e-6), shooter))
         travel = _travel_time_from_squared(ca.sumsqr(c - start), robot, ca.sqrt, ca.if_else)
         miss = miss_in(d, y, w[3], w[4], shooter)
         spin = (
@@ -301,7 +304,7 @@ class ShotPlanner:
             ubg.append(hi)
 
         add(m - margin_req, 0.0, ca.inf)
-        speed2 = k * k * g2c2 * d * d
+        speed2 = k * k * drop_coefficient_ft_per_s2(shooter) * d * d  # K^2 v0^2 m (eq. 8 times m)
         add(shooter.usable_max_flywheel_ticks_per_s**2 * m - speed2, 0.0, ca.inf)
         add(speed2 - shooter.min_flywheel_ticks_per_s**2 * m, 0.0, ca.inf)
         hl, hw = 0.5 * robot.footprint.length_in, 0.5 * robot.footprint.width_in

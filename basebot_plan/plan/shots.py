@@ -30,9 +30,15 @@ from ..errors import InfeasibleShotError, ParameterError
 from ..field import Field, Goal, LaunchZone, load_field
 from ..geometry import wrap_angle
 from ..params import RobotParams, ShooterParams
-from ..robot.ballistics import launch_solution, min_speed_distance_ft
+from ..robot.ballistics import (
+    IN_PER_FT,
+    drop_coefficient_ft_per_s2,
+    launch_solution,
+    min_speed_distance_ft,
+    ticks_expr,
+    ticks_per_ft_s,
+)
 
-IN_PER_FT = 12.0
 ZONE_RULES = ("center", "footprint")
 
 DEFAULT_MARGIN_FT = 0.25
@@ -41,35 +47,6 @@ DEFAULT_HEADING_TOLERANCE_RAD = math.radians(2.0)
 """Default heading tolerance for "facing the goal"."""
 
 _BOUNDARY_TOL_IN = 1e-6  # a centre this close to a zone edge, wall or keep-out counts as on the line
-
-
-# --- ballistic formulas as expressions (numpy floats/arrays or casadi symbols) ---------------------
-
-
-def _ticks_per_ft_s(shooter: ShooterParams) -> float:
-    """K of eq. 13-15: ticks/s per ft/s of launch speed."""
-    return (
-        shooter.gearing_constant
-        * shooter.empirical_factor
-        * shooter.ticks_per_rev
-        / (60.0 * math.pi * shooter.wheel_diameter_ft)
-    )
-
-
-def launch_speed_expr(distance_ft, height_ft, shooter: ShooterParams):
-    """v0 = sqrt(g d^2 / (2 cos^2(theta) (d tan(theta) - y))) (eq. 9) for casadi symbols or numbers.
-
-    The same formula as :func:`basebot_plan.robot.ballistics.launch_speed_ft_s`, written with
-    operators only so that casadi can differentiate it; no checks (the NLP keeps d tan(theta) > y).
-    """
-    theta = shooter.launch_angle_rad
-    g2c2 = shooter.gravity_ft_per_s2 / (2.0 * math.cos(theta) ** 2)
-    return (g2c2 * distance_ft * distance_ft / (distance_ft * math.tan(theta) - height_ft)) ** 0.5
-
-
-def ticks_expr(distance_ft, height_ft, shooter: ShooterParams):
-    """Flywheel ticks/s K v0(d) (eq. 9, 13-15) for casadi symbols or numbers."""
-    return _ticks_per_ft_s(shooter) * launch_speed_expr(distance_ft, height_ft, shooter)
 
 
 # --- feasible distance interval ---------------------------------------------------------------------
@@ -109,17 +86,24 @@ class DistanceInterval:
         return inside
 
 
+def _crossings(a, height_ft, shooter: ShooterParams):
+    """Where the ball passes height y (ft): the roots of a x^2 - T x + y = 0 (eq. 5), near one first.
+
+    ``a`` is :func:`~basebot_plan.robot.ballistics.drop_coefficient_ft_per_s2` / V^2 for launch speed V;
+    NaN where the ball never gets that high. Arrays broadcast (...).
+    """
+    t = math.tan(shooter.launch_angle_rad)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        root = np.sqrt(t * t - 4.0 * a * height_ft)
+        # Stable forms of (t -+ root) / (2a): the small root as 2y / (t + root).
+        return 2.0 * height_ft / (t + root), (t + root) / (2.0 * a)
+
+
 def _speed_roots(height_ft: float, speed_ft_s: float, shooter: ShooterParams) -> tuple[float, float] | None:
-    """Distances where v0(d) = V: a d^2 - T d + y = 0 with a = g / (2 c^2 V^2), or None if none."""
-    theta = shooter.launch_angle_rad
-    t = math.tan(theta)
-    a = shooter.gravity_ft_per_s2 / (2.0 * math.cos(theta) ** 2 * speed_ft_s**2)
-    disc = t * t - 4.0 * a * height_ft
-    if disc < 0.0:
-        return None
-    root = math.sqrt(disc)
-    # Stable forms of (t -+ root) / (2a): the small root as 2y / (t + root).
-    return 2.0 * height_ft / (t + root), (t + root) / (2.0 * a)
+    """Distances where v0(d) = V (eq. 8 solved for d, see :func:`_crossings`), or None if none."""
+    a = drop_coefficient_ft_per_s2(shooter) / (speed_ft_s * speed_ft_s)
+    near, far = _crossings(a, height_ft, shooter)
+    return None if np.isnan(far) else (float(near), float(far))
 
 
 def feasible_distance_interval(
@@ -148,7 +132,7 @@ def feasible_distance_interval(
     shooter = shooter or ShooterParams()
     y = positive_scalar(shooter.target_height_ft if height_ft is None else height_ft, "height_ft")
     margin = nonnegative_scalar(margin_ft, "margin_ft")
-    k = _ticks_per_ft_s(shooter)
+    k = ticks_per_ft_s(shooter)
     d_star = float(min_speed_distance_ft(y, shooter=shooter))
     ticks_star = float(ticks_expr(d_star, y, shooter))
     usable = shooter.usable_max_flywheel_ticks_per_s
@@ -230,7 +214,7 @@ def scoring_window(
     shooter = shooter or ShooterParams()
     tol = _tolerance_ft(goal, height_tolerance_ft)
     y = shooter.target_height_ft if height_ft is None else finite_scalar(height_ft, "height_ft")
-    k = _ticks_per_ft_s(shooter)
+    k = ticks_per_ft_s(shooter)
     nominal = launch_solution(distance_ft, y, shooter=shooter)
     low = launch_solution(distance_ft, y - tol, shooter=shooter)
     high = launch_solution(distance_ft, y + tol, shooter=shooter)
@@ -287,23 +271,18 @@ def range_tolerance(
     tol = _tolerance_ft(goal, height_tolerance_ft)
     y = shooter.target_height_ft if height_ft is None else finite_scalar(height_ft, "height_ft")
     d = finite_array(distance_ft, "distance_ft")
+    k = ticks_per_ft_s(shooter)
     if ticks_per_s is None:
-        ticks = _ticks_per_ft_s(shooter) * launch_solution(d, y, shooter=shooter).speed_ft_s
+        ticks = k * launch_solution(d, y, shooter=shooter).speed_ft_s
     else:
         ticks = finite_array(ticks_per_s, "ticks_per_s") + 0.0 * d
-    v = ticks / _ticks_per_ft_s(shooter)
-    theta = shooter.launch_angle_rad
-    t = math.tan(theta)
+    v = ticks / k
+    t = math.tan(shooter.launch_angle_rad)
     with np.errstate(divide="ignore", invalid="ignore"):
-        a = shooter.gravity_ft_per_s2 / (2.0 * math.cos(theta) ** 2 * v * v)
+        a = drop_coefficient_ft_per_s2(shooter) / (v * v)
         apex_x, apex_y = t / (2.0 * a), t * t / (4.0 * a)
-
-        def roots(level: float) -> tuple[np.ndarray, np.ndarray]:
-            root = np.sqrt(t * t - 4.0 * a * level)
-            return (t - root) / (2.0 * a), (t + root) / (2.0 * a)
-
-        x1, x2 = roots(y - tol)
-        x3, x4 = roots(y + tol)
+        x1, x2 = _crossings(a, y - tol, shooter)
+        x3, x4 = _crossings(a, y + tol, shooter)
         whole = apex_y <= y + tol
         lo = np.where(whole | (d > apex_x), np.where(whole, x1, x4), x1)
         hi = np.where(whole | (d > apex_x), x2, x3)
@@ -474,7 +453,7 @@ def shot_feasibility(
     d = dist_in / IN_PER_FT
     sol = launch_solution(d, y, shooter=shooter)
     margin = float(sol.margin_ft)
-    ticks = float(_ticks_per_ft_s(shooter) * sol.speed_ft_s)
+    ticks = float(ticks_per_ft_s(shooter) * sol.speed_ft_s)
     failures: list[ShotFailure] = []
     if margin < margin_req:
         failures.append(
@@ -637,7 +616,7 @@ def feasibility_map(
     dist_in = np.maximum(np.hypot(offset[..., 0], offset[..., 1]), 1e-9)
     heading = np.arctan2(offset[..., 1], offset[..., 0])
     sol = launch_solution(dist_in / IN_PER_FT, y, shooter=shooter)
-    ticks = _ticks_per_ft_s(shooter) * sol.speed_ft_s
+    ticks = ticks_per_ft_s(shooter) * sol.speed_ft_s
     with np.errstate(invalid="ignore"):
         flywheel_ok = (ticks <= shooter.usable_max_flywheel_ticks_per_s) & (
             ticks >= shooter.min_flywheel_ticks_per_s

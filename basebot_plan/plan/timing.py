@@ -29,9 +29,9 @@ import toppra.algorithm as toppra_algorithm
 
 from .._checks import nonnegative_scalar, positive_scalar
 from ..errors import InfeasiblePathError, ParameterError
-from ..params import MotionLimits, RobotParams
+from ..params import RobotParams
 from .constraints import PathConstraint, SpeedCap, default_constraints, to_toppra, worst_ratio
-from .paths import GeometricPath, make_path
+from .paths import GeometricPath, Spline, make_path
 from .trajectory import Trajectory
 
 _KNOT_GAP_IN = 1e-4
@@ -303,9 +303,8 @@ def time_path(
 def plan_path(
     waypoints: np.ndarray,
     *,
-    heading: object = "spline",
+    heading: object = Spline(),
     robot: RobotParams | None = None,
-    limits: MotionLimits | None = None,
     start_speed_in_per_s: float = 0.0,
     end_speed_in_per_s: float = 0.0,
     speed_caps: Sequence[SpeedCap] = (),
@@ -322,7 +321,6 @@ def plan_path(
         heading: heading mode(s): one for all segments or one per segment; by default a C2 spline
             through the waypoints' headings.
         robot: the robot (drive geometry and limits); the reference's tuned BaseBot by default.
-        limits: the motion limits (``robot.limits`` by default).
         start_speed_in_per_s, end_speed_in_per_s: speed along the path at the ends (0 = rest).
         speed_caps: :class:`~.constraints.SpeedCap` stretches (slow while intaking).
         extra_constraints: more limits, e.g. :class:`~.constraints.WheelAccel`,
@@ -349,7 +347,7 @@ def plan_path(
     for i, cap in enumerate(speed_caps):
         if not isinstance(cap, SpeedCap):
             raise ParameterError(f"speed_caps[{i}] must be a SpeedCap, got {cap!r}")
-    constraints = (*default_constraints(robot, limits), *speed_caps, *extra_constraints)
+    constraints = (*default_constraints(robot), *speed_caps, *extra_constraints)
     pieces = time_path(
         path,
         constraints,

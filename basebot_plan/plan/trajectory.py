@@ -17,7 +17,6 @@ where it happens; it also checks position and velocity continuity where segments
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Protocol
@@ -26,10 +25,9 @@ import numpy as np
 
 from .._checks import finite_array, nonnegative_scalar, positive_scalar, single_vector
 from ..errors import ParameterError
-from ..params import MotionLimits, RobotParams
+from ..geometry import rotate, turn_offset, wrap_angle_float
+from ..params import RobotParams
 from ..robot.kinematics import MecanumKinematics
-
-_TWO_PI = 2.0 * math.pi
 
 
 class Segment(Protocol):
@@ -94,14 +92,11 @@ def robot_twist(
     acc_robot = B(theta) a + theta_dot * dB/dtheta v = B a + omega * (v_y, -v_x, 0) in robot
     coordinates (DESIGN.md section 6).
     """
-    c, s = np.cos(pose_field[..., 2]), np.sin(pose_field[..., 2])
-    vx = c * vel_field[..., 0] + s * vel_field[..., 1]
-    vy = -s * vel_field[..., 0] + c * vel_field[..., 1]
+    vel_robot = rotate(vel_field, -pose_field[..., 2])
     omega = vel_field[..., 2]
-    ax = c * acc_field[..., 0] + s * acc_field[..., 1] + omega * vy
-    ay = -s * acc_field[..., 0] + c * acc_field[..., 1] - omega * vx
-    vel_robot = np.stack([vx, vy, omega], axis=-1)
-    acc_robot = np.stack([ax, ay, acc_field[..., 2]], axis=-1)
+    acc_robot = rotate(acc_field, -pose_field[..., 2])
+    acc_robot[..., 0] += omega * vel_robot[..., 1]
+    acc_robot[..., 1] -= omega * vel_robot[..., 0]
     return vel_robot, acc_robot
 
 
@@ -139,7 +134,7 @@ class Trajectory:
         for i in range(1, len(segments)):
             prev_end = segments[i - 1].sample_field(np.array([durations[i - 1]]))[0][0, 2] + offsets[i - 1]
             start = segments[i].sample_field(np.array([0.0]))[0][0, 2]
-            offsets[i] = _TWO_PI * round((prev_end - start) / _TWO_PI)
+            offsets[i] = turn_offset(start, prev_end)
         self._heading_offsets = offsets
 
     # --- construction -------------------------------------------------------------------------
@@ -149,23 +144,15 @@ class Trajectory:
         pose = single_vector(pose_field, "pose_field")
         return cls([_HoldSegment(pose.copy(), nonnegative_scalar(duration_s, "duration_s"))], robot)
 
-    @classmethod
-    def concatenate(cls, trajectories: Sequence[Trajectory]) -> Trajectory:
-        """One trajectory that runs ``trajectories`` one after another (robot of the first).
+    def then(self, *others: Trajectory) -> Trajectory:
+        """This trajectory followed by ``others``, one after another (with this one's robot).
 
         Continuity at the joins is not enforced here: :func:`validate` reports any gap.
         """
-        trajectories = list(trajectories)
-        if not trajectories:
-            raise ParameterError("trajectories must hold at least one Trajectory, got none")
-        for i, traj in enumerate(trajectories):
+        for i, traj in enumerate(others):
             if not isinstance(traj, Trajectory):
-                raise ParameterError(f"trajectories[{i}] must be a Trajectory, got {type(traj).__name__}")
-        return cls([seg for traj in trajectories for seg in traj.segments], trajectories[0].robot)
-
-    def then(self, other: Trajectory) -> Trajectory:
-        """This trajectory followed by ``other``."""
-        return Trajectory.concatenate([self, other])
+                raise ParameterError(f"others[{i}] must be a Trajectory, got {type(traj).__name__}")
+        return Trajectory([seg for traj in (self, *others) for seg in traj.segments], self._robot)
 
     # --- properties ---------------------------------------------------------------------------
     @property
@@ -250,11 +237,6 @@ class Trajectory:
     def __repr__(self) -> str:
         kinds = ", ".join(type(seg).__name__.lstrip("_") for seg in self._segments)
         return f"Trajectory(duration={self.duration:.4f} s, segments=[{kinds}])"
-
-
-def concatenate(trajectories: Sequence[Trajectory]) -> Trajectory:
-    """Alias of :meth:`Trajectory.concatenate`."""
-    return Trajectory.concatenate(trajectories)
 
 
 # --- validation -------------------------------------------------------------------------------
@@ -385,7 +367,6 @@ def _worst(
 
 def validate(
     trajectory: Trajectory,
-    limits: MotionLimits | None = None,
     *,
     robot: RobotParams | None = None,
     dt_s: float = 1e-3,
@@ -409,8 +390,7 @@ def validate(
 
     Args:
         trajectory: what to check.
-        limits: the limits (``robot.limits`` by default).
-        robot: the drive for the kinematics (the trajectory's robot by default).
+        robot: the drive for the kinematics and its limits (the trajectory's robot by default).
         dt_s: sampling step (s), 1 ms by default.
         join_tol: largest gap at a join counted as continuous.
         speed_eps_in_per_s: below this speed the tangential acceleration is not defined.
@@ -419,7 +399,7 @@ def validate(
     if not isinstance(trajectory, Trajectory):
         raise ParameterError(f"trajectory must be a Trajectory, got {type(trajectory).__name__}")
     robot = robot or trajectory.robot
-    limits = limits or robot.limits
+    limits = robot.limits
     dt_s = positive_scalar(dt_s, "dt_s")
     join_tol = positive_scalar(join_tol, "join_tol")
     speed_eps = positive_scalar(speed_eps_in_per_s, "speed_eps_in_per_s")
@@ -472,7 +452,7 @@ def validate(
     for i in range(n_seg - 1):
         (p0, v0), (p1, v1) = ends[i], ends[i + 1]
         dpos = float(np.hypot(*(p1[0, :2] - p0[1, :2])))
-        dhead = float(abs((p1[0, 2] - p0[1, 2] + math.pi) % _TWO_PI - math.pi))
+        dhead = abs(wrap_angle_float(p1[0, 2] - p0[1, 2]))
         dvel = float(np.hypot(*(v1[0, :2] - v0[1, :2])))
         domega = float(abs(v1[0, 2] - v0[1, 2]))
         joins.append(

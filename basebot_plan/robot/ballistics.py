@@ -9,7 +9,13 @@ as the reference works; DESIGN.md section 1). With T = tan(theta) and c = cos(th
     n_motor    = k_magic * v0 / (pi d_wheel) * k_emp   (eq. 13, rpm)
     ticks/s    = n_motor * T_rev / 60,  T_rev = C_motor * G_r   (eq. 14-15)
 
-Every function takes scalars or arrays that broadcast against each other (samples first) and returns a
+Each formula is written once, in an ``*_expr`` function (or a constant of the shooter) made of operators
+only, so the same code evaluates numpy arrays, floats and casadi symbols (SX/MX): the checked functions
+below call them, and :mod:`basebot_plan.plan.shots` and :mod:`basebot_plan.plan.shot_planner` build their
+closed forms and the casadi NLP from them. The ``*_expr`` functions check nothing (a Python float with a
+margin m <= 0 gives a complex or infinite v0).
+
+The checked functions take scalars or arrays that broadcast against each other (samples first) and return a
 float for scalar input, else an array of the broadcast shape. ``shooter`` defaults to the reference's
 tuned :class:`~basebot_plan.params.ShooterParams`; ``height_ft`` defaults to its ``target_height_ft``.
 Functions that need v0 raise :class:`~basebot_plan.errors.InfeasibleShotError` (reason
@@ -28,7 +34,73 @@ from .._checks import finite_array, params_or_default, positive_array, scalar_or
 from ..errors import InfeasibleShotError, ParameterError
 from ..params import ShooterParams
 
-_IN_PER_FT = 12.0
+IN_PER_FT = 12.0
+"""Inches per foot: field positions are inches, the ballistic model works in feet (DESIGN.md section 1)."""
+
+
+# --- the formulas, once each: operators only (numpy, floats, casadi SX/MX); no checks ---------------------
+
+
+def validity_margin_expr(distance_ft, height_ft, shooter: ShooterParams):
+    """m = d tan(theta) - y (ft), eq. 10: how far below the launch line the target is; a shot needs m > 0.
+
+    Args:
+        distance_ft: d (ft); height_ft: y above the launcher (ft); numpy arrays, floats or casadi symbols.
+        shooter: the launch angle theta.
+    """
+    return distance_ft * math.tan(shooter.launch_angle_rad) - height_ft
+
+
+def drop_coefficient_ft_per_s2(shooter: ShooterParams) -> float:
+    """a = g / (2 cos^2(theta)) in ft/s^2: eq. 5 reads y(x) = x tan(theta) - (a / v0^2) x^2.
+
+    Eq. 8 is v0^2 = a d^2 / m; the inverse (the distances where a launch at speed V reaches height y) are
+    the roots of (a / V^2) d^2 - tan(theta) d + y = 0.
+    """
+    return shooter.gravity_ft_per_s2 / (2.0 * math.cos(shooter.launch_angle_rad) ** 2)
+
+
+def launch_speed_squared_expr(distance_ft, margin_ft, shooter: ShooterParams):
+    """v0^2 = a d^2 / m in ft^2/s^2 (eq. 8), a = :func:`drop_coefficient_ft_per_s2`, m = the margin (> 0).
+
+    Takes the margin rather than the height so that a caller can guard it (the NLP bounds it away from 0).
+    """
+    return drop_coefficient_ft_per_s2(shooter) * (distance_ft * distance_ft) / margin_ft
+
+
+def launch_speed_expr(distance_ft, height_ft, shooter: ShooterParams):
+    """v0 = sqrt(g d^2 / (2 cos^2(theta) (d tan(theta) - y))) in ft/s (eq. 9), unchecked.
+
+    The checked form is :func:`launch_speed_ft_s`.
+    """
+    margin = validity_margin_expr(distance_ft, height_ft, shooter)
+    return launch_speed_squared_expr(distance_ft, margin, shooter) ** 0.5
+
+
+def target_slope_expr(distance_ft, height_ft, shooter: ShooterParams):
+    """dy/dx = 2y/d - tan(theta) at the target on the eq. 9 trajectory through it (slope of eq. 5 at x = d).
+
+    Negative when the ball is descending there; zero at :func:`min_speed_distance_ft` (the apex).
+    """
+    return 2.0 * height_ft / distance_ft - math.tan(shooter.launch_angle_rad)
+
+
+def rpm_per_ft_s(shooter: ShooterParams) -> float:
+    """k_magic k_emp / (pi d_wheel): motor rpm per ft/s of launch speed (eq. 13)."""
+    return shooter.gearing_constant * shooter.empirical_factor / (math.pi * shooter.wheel_diameter_ft)
+
+
+def ticks_per_ft_s(shooter: ShooterParams) -> float:
+    """K = k_magic k_emp T_rev / (60 pi d_wheel): flywheel ticks/s per ft/s of launch speed (eq. 13-15)."""
+    return rpm_per_ft_s(shooter) * (shooter.ticks_per_rev / 60.0)
+
+
+def ticks_expr(distance_ft, height_ft, shooter: ShooterParams):
+    """Flywheel ticks/s K v0(d) (eq. 9, 13-15); unchecked form of :func:`ticks_per_s_for_distance`."""
+    return ticks_per_ft_s(shooter) * launch_speed_expr(distance_ft, height_ft, shooter)
+
+
+# --- checked functions -------------------------------------------------------------------------------------
 
 
 @dataclass(frozen=True)
@@ -69,16 +141,6 @@ def _target(
     return d, y
 
 
-def _margin(d: np.ndarray, y: np.ndarray | float, shooter: ShooterParams) -> np.ndarray:
-    return d * math.tan(shooter.launch_angle_rad) - y
-
-
-def _speed_squared(d: np.ndarray, margin: np.ndarray, shooter: ShooterParams) -> np.ndarray:
-    """v0^2 = g d^2 / (2 cos^2(theta) m) (eq. 8)."""
-    scale = shooter.gravity_ft_per_s2 / (2.0 * math.cos(shooter.launch_angle_rad) ** 2)
-    return scale * (d * d) / margin
-
-
 def _require_below_launch_line(
     d: np.ndarray, y: np.ndarray | float, margin: np.ndarray, shooter: ShooterParams
 ) -> None:
@@ -106,9 +168,9 @@ def _checked_speed(
     """``(d, y, v0, shooter)`` with every target checked feasible."""
     shooter = _shooter(shooter)
     d, y = _target(distance_ft, height_ft, shooter)
-    margin = _margin(d, y, shooter)
+    margin = validity_margin_expr(d, y, shooter)
     _require_below_launch_line(d, y, margin, shooter)
-    return d, y, np.sqrt(_speed_squared(d, margin, shooter)), shooter
+    return d, y, np.sqrt(launch_speed_squared_expr(d, margin, shooter)), shooter
 
 
 def _launch_speed_array(speed: object, name: str) -> np.ndarray:
@@ -133,7 +195,7 @@ def validity_margin_ft(
     """
     shooter = _shooter(shooter)
     d, y = _target(distance_ft, height_ft, shooter)
-    return scalar_or_array(_margin(d, y, shooter))
+    return scalar_or_array(validity_margin_expr(d, y, shooter))
 
 
 def launch_solution(
@@ -153,10 +215,10 @@ def launch_solution(
     """
     shooter = _shooter(shooter)
     d, y = _target(distance_ft, height_ft, shooter)
-    margin = np.asarray(_margin(d, y, shooter), dtype=float)
+    margin = np.asarray(validity_margin_expr(d, y, shooter), dtype=float)
     feasible = margin > 0.0
     with np.errstate(divide="ignore", invalid="ignore"):
-        speed = np.where(feasible, np.sqrt(_speed_squared(d, margin, shooter)), np.nan)
+        speed = np.where(feasible, np.sqrt(launch_speed_squared_expr(d, margin, shooter)), np.nan)
     return LaunchSolution(speed_ft_s=speed, feasible=feasible, margin_ft=margin)
 
 
@@ -192,8 +254,7 @@ def motor_rpm(
     """
     shooter = _shooter(shooter)
     v = _launch_speed_array(launch_speed_ft_s, "launch_speed_ft_s")
-    scale = shooter.gearing_constant * shooter.empirical_factor / (math.pi * shooter.wheel_diameter_ft)
-    return scalar_or_array(scale * v)
+    return scalar_or_array(rpm_per_ft_s(shooter) * v)
 
 
 def flywheel_ticks_per_s(
@@ -206,7 +267,8 @@ def flywheel_ticks_per_s(
         shooter: the eq. 13 constants and T_rev; the tuned shooter by default.
     """
     shooter = _shooter(shooter)
-    return motor_rpm(launch_speed_ft_s, shooter=shooter) * (shooter.ticks_per_rev / 60.0)
+    v = _launch_speed_array(launch_speed_ft_s, "launch_speed_ft_s")
+    return scalar_or_array(ticks_per_ft_s(shooter) * v)
 
 
 def ticks_per_s_for_distance(
@@ -261,7 +323,7 @@ def ticks_per_s_from_positions(
         raise ParameterError(
             f"tower_xy_in must broadcast against robot_xy_in {robot.shape}, got shape {tower.shape}"
         ) from exc
-    distance_ft = np.hypot(offset[..., 0], offset[..., 1]) / _IN_PER_FT
+    distance_ft = np.hypot(offset[..., 0], offset[..., 1]) / IN_PER_FT
     if np.any(distance_ft <= 0.0):
         raise ParameterError("robot_xy_in must differ from tower_xy_in, got the same position")
     return ticks_per_s_for_distance(distance_ft, height_ft, shooter=shooter)
@@ -310,7 +372,7 @@ def descent_angle_rad(
     Raises as :func:`launch_speed_ft_s`.
     """
     d, y, _, shooter = _checked_speed(distance_ft, height_ft, shooter)
-    return scalar_or_array(np.arctan(math.tan(shooter.launch_angle_rad) - 2.0 * y / d))
+    return scalar_or_array(np.arctan(-target_slope_expr(d, y, shooter)))
 
 
 def launch_speed_sensitivity(
@@ -321,12 +383,13 @@ def launch_speed_sensitivity(
 ) -> float | np.ndarray:
     """dv0/dd = v0 (d tan(theta) - 2y) / (2 d (d tan(theta) - y)) in (ft/s)/ft (derivative of eq. 9).
 
-    From d(ln v0)/dd = 1/d - tan(theta) / (2 m). Zero at :func:`min_speed_distance_ft`.
+    From d(ln v0)/dd = 1/d - tan(theta) / (2 m), i.e. -v0 s / (2 m) with s the target slope
+    (:func:`target_slope_expr`). Zero at :func:`min_speed_distance_ft`.
     Raises as :func:`launch_speed_ft_s`.
     """
     d, y, v0, shooter = _checked_speed(distance_ft, height_ft, shooter)
-    dt = d * math.tan(shooter.launch_angle_rad)
-    return scalar_or_array(v0 * (dt - 2.0 * y) / (2.0 * d * (dt - y)))
+    m = validity_margin_expr(d, y, shooter)
+    return scalar_or_array(-v0 * target_slope_expr(d, y, shooter) / (2.0 * m))
 
 
 def min_speed_distance_ft(

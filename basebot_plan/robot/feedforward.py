@@ -12,6 +12,7 @@ has; :class:`WheelPowers` reports which wheels were clipped.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -82,6 +83,24 @@ class MotorFeedforward:
 
     def _volts(self, v: np.ndarray, a: np.ndarray) -> np.ndarray:
         return self.ks_volts * np.sign(v) + self.kv_volts_per_in_per_s * v + self.ka_volts_per_in_per_s2 * a
+
+    def step(
+        self,
+        wheel_vel_in_per_s: Sequence[float],
+        wheel_accel_in_per_s2: Sequence[float],
+        battery_volts: float,
+    ) -> list[float]:
+        """:meth:`powers`' ``unclipped`` for one control loop, on Python floats and unchecked.
+
+        The four wheels' speeds (in/s) and accelerations (in/s^2), FL, BL, BR, FR, and the battery
+        voltage (V, > 0, checked by the caller); returns the four powers before clipping. The follower
+        calls it every loop; a property test keeps it equal to :meth:`powers`.
+        """
+        ks, kv, ka = self.ks_volts, self.kv_volts_per_in_per_s, self.ka_volts_per_in_per_s2
+        return [
+            (ks * ((v > 0.0) - (v < 0.0)) + kv * v + ka * a) / battery_volts
+            for v, a in zip(wheel_vel_in_per_s, wheel_accel_in_per_s2, strict=True)
+        ]
 
     def powers(
         self,

@@ -11,6 +11,14 @@ theta_ff is the actual heading by default: the target's field velocity expressed
 command acts in. RoadRunner uses the target heading instead (it adds the target's own-frame velocity
 without re-rotating it); ``rotate_feedforward=False`` reproduces that. The two agree when the actual
 and target headings agree.
+
+Aim override: with ``heading_feedback_rad_per_s`` given (the follower's Limelight aim assist, reference
+§2.2), that heading rate replaces the heading term of the pose feedback, K_pos[2] * e[2], so the camera
+rather than the odometry closes the heading loop; the feedforward and velocity feedback stay.
+
+:meth:`HolonomicController.command` works on arrays (many steps at once, checked);
+:meth:`HolonomicController.step` is the same arithmetic on Python floats for one control loop, unchecked,
+which the follower calls every loop (a property test keeps the two equal).
 """
 
 from __future__ import annotations
@@ -21,7 +29,7 @@ import numpy as np
 
 from .._checks import finite_array
 from ..errors import ParameterError
-from ..geometry import relative, rotate
+from ..geometry import relative, rotate, rotate_float, wrap_angle_float
 from ..params import ControllerGains
 
 
@@ -63,6 +71,9 @@ class HolonomicController:
             raise ParameterError(f"gains must be a ControllerGains or None, got {self.gains!r}")
         if not isinstance(self.rotate_feedforward, bool):
             raise ParameterError(f"rotate_feedforward must be True or False, got {self.rotate_feedforward!r}")
+        # the gains as floats, for step()
+        object.__setattr__(self, "_kp", tuple(self.position_gains_per_s.tolist()))
+        object.__setattr__(self, "_kv", tuple(self.velocity_gains.tolist()))
 
     @property
     def position_gains_per_s(self) -> np.ndarray:
@@ -82,6 +93,7 @@ class HolonomicController:
         target_vel_field: np.ndarray,
         actual_pose_field: np.ndarray,
         actual_vel_robot: np.ndarray | None = None,
+        heading_feedback_rad_per_s: np.ndarray | float | None = None,
     ) -> HolonomicCommand:
         """The robot-frame velocity command for one (or many) control steps.
 
@@ -90,6 +102,8 @@ class HolonomicController:
             target_vel_field: (..., 3) target velocity (in/s, in/s, rad/s), field frame.
             actual_pose_field: (..., 3) localizer pose (in, in, rad), field frame.
             actual_vel_robot: (..., 3) measured robot-frame twist, or ``None`` (treated as zero).
+            heading_feedback_rad_per_s: (...) a heading rate (rad/s) that replaces the heading term of
+                the pose feedback (the aim override, module doc), or ``None`` for K_pos[2] * e[2].
 
         All arrays broadcast against each other; the result has their broadcast shape.
         """
@@ -114,5 +128,36 @@ class HolonomicController:
         ff_heading = actual[..., 2] if self.rotate_feedforward else target[..., 2]
         feedforward = rotate(target_vel, -ff_heading)
         vel_error = feedforward - actual_vel
-        vel = feedforward + self.position_gains_per_s * pose_error + self.velocity_gains * vel_error
+        feedback = self.position_gains_per_s * pose_error
+        if heading_feedback_rad_per_s is not None:
+            aim = finite_array(heading_feedback_rad_per_s, "heading_feedback_rad_per_s")
+            feedback[..., 2] = aim
+        vel = feedforward + feedback + self.velocity_gains * vel_error
         return HolonomicCommand(vel, pose_error, vel_error, feedforward)
+
+    def step(
+        self,
+        target_pose_field: tuple[float, float, float],
+        target_vel_field: tuple[float, float, float],
+        actual_pose_field: tuple[float, float, float],
+        actual_vel_robot: tuple[float, float, float],
+        heading_feedback_rad_per_s: float | None = None,
+    ) -> tuple[float, float, float]:
+        """:meth:`command`'s ``vel_robot`` for one control loop, on Python floats and unchecked.
+
+        Each argument is three floats (a tuple, list or (3,) array) in the units of :meth:`command`;
+        the caller has checked them. Returns v_cmd (in/s, in/s, rad/s), robot frame.
+        """
+        xt, yt, tht = target_pose_field
+        xa, ya, tha = actual_pose_field
+        ex, ey = rotate_float(xt - xa, yt - ya, -tha)
+        eh = wrap_angle_float(tht - tha)
+        vx, vy, omega = target_vel_field
+        ffx, ffy = rotate_float(vx, vy, -(tha if self.rotate_feedforward else tht))
+        kp, kv = self._kp, self._kv
+        heading_feedback = kp[2] * eh if heading_feedback_rad_per_s is None else heading_feedback_rad_per_s
+        return (
+            ffx + kp[0] * ex + kv[0] * (ffx - actual_vel_robot[0]),
+            ffy + kp[1] * ey + kv[1] * (ffy - actual_vel_robot[1]),
+            omega + heading_feedback + kv[2] * (omega - actual_vel_robot[2]),
+        )

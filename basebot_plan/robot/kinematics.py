@@ -58,6 +58,17 @@ class MecanumKinematics:
         vel_robot = finite_array(vel_robot, "vel_robot", last_dim=3)
         return vel_robot @ self.matrix.T
 
+    def inverse_float(self, vx: float, vy: float, omega: float) -> tuple[float, float, float, float]:
+        """:meth:`inverse` of one twist on Python floats, for per-loop code (a property test keeps them
+        equal): wheel speeds FL, BL, BR, FR (in/s)."""
+        m, w = self.lateral_multiplier, self.track_width_in
+        return (
+            vx - m * vy - w * omega,
+            vx + m * vy - w * omega,
+            vx - m * vy + w * omega,
+            vx + m * vy + w * omega,
+        )
+
     def forward(self, wheel_speeds: np.ndarray) -> np.ndarray:
         """Robot twist (..., 3) from wheel speeds (..., 4), the least-squares inverse of :meth:`inverse`."""
         v = finite_array(wheel_speeds, "wheel_speeds", last_dim=4)

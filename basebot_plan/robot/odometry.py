@@ -23,7 +23,7 @@ import numpy as np
 
 from .._checks import finite_scalar, params_or_default, single_vector
 from ..errors import ParameterError
-from ..geometry import SMALL_ANGLE_RAD
+from ..geometry import compose_exp_float, wrap_angle_float
 from ..params import RobotParams
 
 
@@ -65,7 +65,7 @@ class TwoDeadWheelLocalizer:
 
     def _set_pose(self, pose_field: np.ndarray, name: str) -> None:
         pose = single_vector(pose_field, name)
-        self._pose = (float(pose[0]), float(pose[1]), _wrap(float(pose[2])))
+        self._pose = (float(pose[0]), float(pose[1]), wrap_angle_float(float(pose[2])))
         self._vel = (0.0, 0.0, 0.0)
 
     @property
@@ -124,9 +124,9 @@ class TwoDeadWheelLocalizer:
             if rates is not None:
                 self._vel = self._twist(*rates)
             return self.pose_field
-        d_heading = _wrap(reading[2] - self._last[2])
+        d_heading = wrap_angle_float(reading[2] - self._last[2])
         twist = self._twist(reading[0] - self._last[0], reading[1] - self._last[1], d_heading)
-        self._pose = _compose_exp(self._pose, twist)
+        self._pose = compose_exp_float(self._pose, twist)
         if rates is not None:
             self._vel = self._twist(*rates)
         elif now is not None and self._last_time_s is not None:
@@ -150,22 +150,3 @@ class TwoDeadWheelLocalizer:
                 f"{', '.join(missing)} must be given together with the other encoder velocities, got None"
             )
         return tuple(finite_scalar(value, name) for name, value in given.items())  # type: ignore[return-value]
-
-
-def _wrap(angle_rad: float) -> float:
-    return (angle_rad + math.pi) % (2.0 * math.pi) - math.pi
-
-
-def _compose_exp(
-    pose: tuple[float, float, float], twist: tuple[float, float, float]
-) -> tuple[float, float, float]:
-    """``pose * exp(twist)`` on floats: :func:`basebot_plan.geometry.exp` then ``compose``."""
-    dx, dy, dh = twist
-    if abs(dh) < SMALL_ANGLE_RAD:
-        a, b = 1.0 - dh * dh / 6.0, dh / 2.0 - dh * dh * dh / 24.0
-    else:
-        a, b = math.sin(dh) / dh, (1.0 - math.cos(dh)) / dh
-    lx, ly = a * dx - b * dy, b * dx + a * dy
-    x, y, h = pose
-    c, s = math.cos(h), math.sin(h)
-    return (x + c * lx - s * ly, y + s * lx + c * ly, _wrap(h + dh))
