@@ -31,7 +31,6 @@ from basebot_plan.robot.ballistics import (
     ticks_expr,
     ticks_per_ft_s,
     ticks_per_s_for_distance,
-    ticks_per_s_from_positions,
     time_of_flight_s,
     validity_margin_expr,
     validity_margin_ft,
@@ -98,15 +97,6 @@ def test_custom_shooter_is_used():
     expected = hand_v0(5.0, y=2.0, theta=math.radians(60.0), g=9.81 / 0.3048)
     assert launch_speed_ft_s(5.0, shooter=shooter) == pytest.approx(expected, rel=1e-12)
     assert min_speed_distance_ft(shooter=shooter) == pytest.approx(2 * 2.0 / math.tan(math.radians(60)))
-
-
-def test_positions_algorithm_15():
-    # robot at the origin, tower at (96, 72) in: 120 in = 10 ft (a 3-4-5 triangle).
-    assert ticks_per_s_from_positions([0.0, 0.0], [96.0, 72.0]) == pytest.approx(hand_ticks(hand_v0(10.0)))
-    robots = np.array([[0.0, 0.0], [24.0, 72.0], [96.0, -24.0]])  # 10 ft, 6 ft, 8 ft from the tower
-    out = ticks_per_s_from_positions(robots, np.array([96.0, 72.0]))
-    assert out.shape == (3,)
-    np.testing.assert_allclose(out, [hand_ticks(hand_v0(x)) for x in (10.0, 6.0, 8.0)], rtol=1e-12)
 
 
 def test_min_speed_distance_value():
@@ -287,8 +277,6 @@ def test_infeasible_error_says_by_how_much_and_where():
     assert "distance_ft=3" in str(err) and "0.5432 ft" in str(err)
     with pytest.raises(InfeasibleShotError):
         ticks_per_s_for_distance(Y / math.tan(THETA))  # exactly on the line
-    with pytest.raises(InfeasibleShotError):
-        ticks_per_s_from_positions([0.0, 0.0], [24.0, 0.0])  # 2 ft
     for fn in (time_of_flight_s, apex_height_ft, descent_angle_rad, launch_speed_sensitivity):
         with pytest.raises(InfeasibleShotError):
             fn(2.0)
@@ -336,22 +324,6 @@ def test_min_speed_distance_needs_positive_height():
 def test_bad_launch_speed(fn, bad):
     with pytest.raises(ParameterError, match="launch_speed_ft_s"):
         fn(bad)
-
-
-@pytest.mark.parametrize(
-    ("robot", "tower", "name"),
-    [
-        (np.zeros(3), np.zeros(2), "robot_xy_in"),
-        (np.zeros((4, 2)), np.zeros((4, 3)), "tower_xy_in"),
-        (np.zeros((4, 2)), np.ones((3, 2)), "tower_xy_in"),
-        (np.array([0.0, math.nan]), np.zeros(2), "robot_xy_in"),
-        (np.zeros(2), np.array([math.inf, 0.0]), "tower_xy_in"),
-        (np.ones(2), np.ones(2), "robot_xy_in"),
-    ],
-)
-def test_bad_positions(robot, tower, name):
-    with pytest.raises(ParameterError, match=name):
-        ticks_per_s_from_positions(robot, tower)
 
 
 @pytest.mark.parametrize("angle", [0.0, 90.0, -10.0, 120.0, math.nan])

@@ -279,6 +279,9 @@ def ticks_per_s_for_distance(
 ) -> float | np.ndarray:
     """Flywheel ticks/s to hit a target at ``distance_ft``: eq. 9 then eq. 13-15.
 
+    This is the reference's Algorithm 1.5 once the distance is known (x_dist = |robot - tower| / 12,
+    ``np.hypot(*(robot_xy_in - goal_xy_in)) / IN_PER_FT``).
+
     Args:
         distance_ft: horizontal distance d to the target (ft), > 0; shape (...).
         height_ft: target height y above the launcher (ft); broadcasts against ``distance_ft``.
@@ -289,44 +292,6 @@ def ticks_per_s_for_distance(
     shooter = _shooter(shooter)
     speed = _checked_speed(distance_ft, height_ft, shooter)[2]
     return flywheel_ticks_per_s(scalar_or_array(speed), shooter=shooter)
-
-
-def ticks_per_s_from_positions(
-    robot_xy_in: np.ndarray,
-    tower_xy_in: np.ndarray,
-    *,
-    height_ft: float | np.ndarray | None = None,
-    shooter: ShooterParams | None = None,
-) -> float | np.ndarray:
-    """The reference's Algorithm 1.5: field positions (in) -> flywheel ticks/s.
-
-    x_dist = |robot - tower| / 12 (ft), then eq. 9 and eq. 13-15.
-
-    Args:
-        robot_xy_in: robot positions (..., 2), inches, field frame.
-        tower_xy_in: tower (goal) positions (..., 2), inches; broadcasts against ``robot_xy_in``.
-        height_ft: target height above the launcher (ft); broadcasts against the distances (...).
-        shooter: the tuned shooter by default.
-
-    Returns:
-        ticks/s, shape (...) (a float for single (2,) positions).
-
-    Raises:
-        ParameterError: wrong shapes, non-finite values, or a robot standing on the tower.
-        InfeasibleShotError: as :func:`launch_speed_ft_s`.
-    """
-    robot = finite_array(robot_xy_in, "robot_xy_in", last_dim=2)
-    tower = finite_array(tower_xy_in, "tower_xy_in", last_dim=2)
-    try:
-        offset = robot - tower
-    except ValueError as exc:
-        raise ParameterError(
-            f"tower_xy_in must broadcast against robot_xy_in {robot.shape}, got shape {tower.shape}"
-        ) from exc
-    distance_ft = np.hypot(offset[..., 0], offset[..., 1]) / IN_PER_FT
-    if np.any(distance_ft <= 0.0):
-        raise ParameterError("robot_xy_in must differ from tower_xy_in, got the same position")
-    return ticks_per_s_for_distance(distance_ft, height_ft, shooter=shooter)
 
 
 def time_of_flight_s(
