@@ -21,6 +21,7 @@ import numpy as np
 from ._checks import finite_array, finite_scalar, positive_scalar
 from ._files import default_problem_file, read_toml
 from .errors import ParameterError, ProblemFileError
+from .geometry import rotate
 
 STATUSES = ("confirmed", "corroborated", "estimated", "tuned")
 """How sure a value is: an official source; several team sources agree; one source or a derivation;
@@ -134,8 +135,7 @@ class ConvexPolygon:
         """
         c = finite_array(center_in, "center_in", last_dim=2)
         h = np.broadcast_to(finite_array(heading_rad, "heading_rad"), c.shape[:-1])
-        u = np.stack([np.cos(h), np.sin(h)], axis=-1)
-        w = np.stack([-np.sin(h), np.cos(h)], axis=-1)
+        u, w = rotate(np.array([1.0, 0.0]), h), rotate(np.array([0.0, 1.0]), h)  # the rectangle's axes
         normals, offsets = self.halfplanes
         # Polygon edge normals: the rectangle's lowest point along n must not be beyond the edge.
         support = half_length_in * np.abs(u @ normals.T) + half_width_in * np.abs(w @ normals.T)

@@ -46,24 +46,40 @@ def _wrapped(angle_rad: np.ndarray) -> np.ndarray:
     return np.asarray(wrap_angle(angle_rad))[..., None]
 
 
-def rotate(vec: np.ndarray, angle_rad: np.ndarray | float) -> np.ndarray:
-    """Rotate the x, y part of ``vec`` (..., 2 or 3) by ``angle_rad`` (...,) CCW; a third entry is kept.
+def rotate_cos_sin(x, y, cos_a, sin_a):
+    """(x, y) rotated CCW by the angle whose cosine and sine are given: (c x - s y, s x + c y).
 
-    ``rotate(v_field, -heading)`` is the field-to-robot rotation B(heading) of a twist.
+    The rotation's one formula; :func:`rotate_xy`, :func:`rotate` and :func:`rotate_float` call it, and
+    so does code that rotates several vectors by one angle (cos and sin taken once). Floats and arrays
+    (broadcasting) alike.
     """
+    return cos_a * x - sin_a * y, sin_a * x + cos_a * y
+
+
+def rotate_xy(
+    x: np.ndarray | float, y: np.ndarray | float, angle_rad: np.ndarray | float
+) -> tuple[np.ndarray, np.ndarray]:
+    """The vectors (x, y) rotated CCW by ``angle_rad``, components kept apart: arrays broadcast.
+
+    ``rotate_xy(vx, vy, -heading)`` is the field-to-robot rotation B(heading) of a velocity.
+    """
+    return rotate_cos_sin(x, y, np.cos(angle_rad), np.sin(angle_rad))
+
+
+def rotate(vec: np.ndarray, angle_rad: np.ndarray | float) -> np.ndarray:
+    """Rotate the x, y part of ``vec`` (..., 2 or 3) by ``angle_rad`` (...,) CCW; a third entry is kept
+    (:func:`rotate_xy` on the first two components)."""
     vec = np.asarray(vec, dtype=float)
-    c, s = np.cos(angle_rad), np.sin(angle_rad)
-    shape = np.broadcast_shapes(vec.shape[:-1], np.shape(angle_rad)) + vec.shape[-1:]
-    out = np.broadcast_to(vec, shape).copy()
-    out[..., 0] = c * vec[..., 0] - s * vec[..., 1]
-    out[..., 1] = s * vec[..., 0] + c * vec[..., 1]
+    x, y = rotate_xy(vec[..., 0], vec[..., 1], angle_rad)
+    out = np.empty(x.shape + vec.shape[-1:])
+    out[..., 0], out[..., 1] = x, y
+    out[..., 2:] = vec[..., 2:]
     return out
 
 
 def rotate_float(x: float, y: float, angle_rad: float) -> tuple[float, float]:
-    """:func:`rotate` of one vector ``(x, y)`` on Python floats (a property test keeps them equal)."""
-    c, s = math.cos(angle_rad), math.sin(angle_rad)
-    return c * x - s * y, s * x + c * y
+    """:func:`rotate_xy` of one vector on Python floats (math.cos and math.sin: faster per call)."""
+    return rotate_cos_sin(x, y, math.cos(angle_rad), math.sin(angle_rad))
 
 
 def compose(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -90,12 +106,16 @@ def exp_coefficients(theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """A = sin(t)/t and B = (1 - cos t)/t for rotations ``theta`` (...,), series below
     :data:`SERIES_ANGLE_RAD`."""
     theta = np.asarray(theta, dtype=float)
-    small = np.abs(theta) < SERIES_ANGLE_RAD
-    safe = np.where(small, 1.0, theta)
     t2 = theta * theta
-    a = np.where(small, 1.0 - t2 / 6.0 + t2 * t2 / 120.0, np.sin(safe) / safe)
-    b = np.where(small, theta * (0.5 - t2 / 24.0 + t2 * t2 / 720.0), (1.0 - np.cos(safe)) / safe)
-    return a, b
+    series_a = 1.0 - t2 / 6.0 + t2 * t2 / 120.0
+    series_b = theta * (0.5 - t2 / 24.0 + t2 * t2 / 720.0)
+    small = np.abs(theta) < SERIES_ANGLE_RAD
+    if small.all():  # the common case in per-step integration: no trigonometry needed
+        return series_a, series_b
+    safe = np.where(small, 1.0, theta)
+    return np.where(small, series_a, np.sin(safe) / safe), np.where(
+        small, series_b, (1.0 - np.cos(safe)) / safe
+    )
 
 
 def exp_coefficients_float(theta: float) -> tuple[float, float]:
@@ -106,17 +126,35 @@ def exp_coefficients_float(theta: float) -> tuple[float, float]:
     return math.sin(theta) / theta, (1.0 - math.cos(theta)) / theta
 
 
+def _exp_xy(twist: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The position part (x, y) of :func:`exp`, unchecked."""
+    a, b = exp_coefficients(twist[..., 2])
+    return a * twist[..., 0] - b * twist[..., 1], b * twist[..., 0] + a * twist[..., 1]
+
+
 def exp(twist: np.ndarray) -> np.ndarray:
     """SE(2) exponential: the pose reached by moving along ``twist`` (..., 3) for unit time.
 
     With A = sin(t)/t and B = (1 - cos t)/t: x = A dx - B dy, y = B dx + A dy, heading = t.
     """
     twist = finite_array(twist, "twist", last_dim=3)
-    theta = twist[..., 2]
-    a, b = exp_coefficients(theta)
-    x = a * twist[..., 0] - b * twist[..., 1]
-    y = b * twist[..., 0] + a * twist[..., 1]
-    return np.stack([x, y, wrap_angle(theta)], axis=-1)
+    x, y = _exp_xy(twist)
+    out = np.empty(twist.shape)
+    out[..., 0], out[..., 1] = x, y
+    out[..., 2] = wrap_angle(twist[..., 2])
+    return out
+
+
+def compose_exp_chain(pose: np.ndarray, twists: np.ndarray) -> np.ndarray:
+    """``pose * exp(twists[0]) * exp(twists[1]) * ...``: the pose (3,) after moving along each twist
+    (K, 3) in turn, each in the frame the one before it reached. Unchecked (an inner loop's: the
+    simulator's sub-steps). Heading wrapped to [-pi, pi).
+    """
+    lx, ly = _exp_xy(twists)
+    turned = np.cumsum(twists[:, 2])
+    start_heading = pose[2] + np.concatenate([[0.0], turned[:-1]])  # each step's starting heading
+    dx, dy = rotate_cos_sin(lx, ly, np.cos(start_heading), np.sin(start_heading))
+    return np.array([pose[0] + dx.sum(), pose[1] + dy.sum(), wrap_angle_float(pose[2] + turned[-1])])
 
 
 def log(pose: np.ndarray) -> np.ndarray:

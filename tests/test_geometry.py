@@ -11,6 +11,7 @@ from hypothesis.extra.numpy import arrays
 from basebot_plan import ParameterError
 from basebot_plan.geometry import (
     compose,
+    compose_exp_chain,
     compose_exp_float,
     exp,
     exp_coefficients,
@@ -215,3 +216,13 @@ def test_turn_offset_by_hand():
     assert turn_offset(0.1, -4 * math.pi + 0.3) == pytest.approx(-4 * math.pi)
     assert turn_offset(3.0, -3.0) == pytest.approx(-2 * math.pi)  # 3 rad is nearest -3 rad one turn down
     np.testing.assert_allclose(turn_offset(np.array([0.0, 7.0]), 0.0), [0.0, -2 * math.pi])
+
+
+@given(pose, arrays(float, (7, 3), elements=st.floats(-0.5, 0.5)))
+def test_compose_exp_chain_equals_composing_one_step_at_a_time(p, twists):
+    expected = p
+    for t in twists:
+        expected = compose(expected, exp(t))
+    out = compose_exp_chain(p, twists)
+    np.testing.assert_allclose(out[:2], expected[:2], atol=1e-9)
+    assert angle_close(out[2], expected[2])

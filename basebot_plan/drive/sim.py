@@ -32,7 +32,7 @@ import numpy as np
 
 from .._checks import finite_array, finite_scalar, nonnegative_scalar, positive_scalar, single_vector
 from ..errors import ParameterError
-from ..geometry import exp, rotate, wrap_angle, wrap_angle_float
+from ..geometry import compose_exp_chain, wrap_angle, wrap_angle_float
 from ..params import RobotParams, VisionParams
 from ..robot.ballistics import IN_PER_FT
 from ..robot.kinematics import MecanumKinematics
@@ -196,12 +196,10 @@ class SimDrive:
             self._wheel_v, self.battery_volts * self._powers, t, self._ks, self._kv, self._tau
         )
         # cumulative robot-frame motion (substeps + 1, 3); each sub-step moves along the arc of its
-        # mean twist (the SE(2) exponential), from the heading it starts at
+        # mean twist (the SE(2) exponential), from where the one before it ended
         motion = x @ self._twist_from_wheels.T
-        local = exp(np.diff(motion, axis=0))
         total = motion[-1]
-        self._pose[:2] += rotate(local[:, :2], self._pose[2] + motion[:-1, 2]).sum(axis=0)
-        self._pose[2] = wrap_angle_float(self._pose[2] + total[2])
+        self._pose = compose_exp_chain(self._pose, np.diff(motion, axis=0))
         self._heading_unwrapped += float(total[2])
         self._encoders = self._encoders + self._ticks_from_twist @ total
         self._wheel_v = v_end

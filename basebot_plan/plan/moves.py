@@ -30,7 +30,7 @@ import ruckig
 
 from .._checks import finite_array, finite_scalar, nonnegative_scalar, single_vector
 from ..errors import InfeasiblePathError, ParameterError
-from ..geometry import rotate, wrap_angle
+from ..geometry import rotate_cos_sin, rotate_float, wrap_angle
 from ..params import MotionLimits, RobotParams, ShooterParams
 from .trajectory import Trajectory, TrajectorySample
 
@@ -119,11 +119,12 @@ class RuckigSegment:
         """Local times (N,) -> pose_field, vel_field, acc_field (N, 3); clamped to [0, duration]."""
         t = np.clip(np.asarray(t_s, dtype=float), 0.0, self.duration)
         (pu, vu, au), (pn, vn, an), (ph, vh, ah) = (axis.evaluate(t) for axis in self.axes)
-        pose, vel, acc = (
-            rotate(np.stack(axes, axis=-1), self.frame_angle_rad)
-            for axes in ((pu, pn, ph), (vu, vn, vh), (au, an, ah))
-        )
-        pose[..., :2] += self.origin_xy_in
+        c, s = math.cos(self.frame_angle_rad), math.sin(self.frame_angle_rad)
+        x0, y0 = self.origin_xy_in
+        px, py = rotate_cos_sin(pu, pn, c, s)
+        pose = np.stack([x0 + px, y0 + py, ph], axis=-1)
+        vel = np.stack([*rotate_cos_sin(vu, vn, c, s), vh], axis=-1)
+        acc = np.stack([*rotate_cos_sin(au, an, c, s), ah], axis=-1)
         return pose, vel, acc
 
 
@@ -383,7 +384,7 @@ def move_to(
     else:
         angle = 0.0
     # (u, n, heading): field vectors in the frame of the move's direction
-    vel0, acc0, velf = (rotate(v, -angle) for v in (vel0_f, acc0_f, velf_f))
+    vel0, acc0, velf = (np.array([*rotate_float(v[0], v[1], -angle), v[2]]) for v in (vel0_f, acc0_f, velf_f))
     straight = max(abs(vel0[1]), abs(acc0[1]), abs(velf[1])) <= _LINE_TOL
     if straight:
         vel0[1] = acc0[1] = velf[1] = 0.0

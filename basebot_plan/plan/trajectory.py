@@ -25,7 +25,7 @@ import numpy as np
 
 from .._checks import finite_array, nonnegative_scalar, positive_scalar, single_vector
 from ..errors import ParameterError
-from ..geometry import rotate, turn_offset, wrap_angle_float
+from ..geometry import rotate_cos_sin, turn_offset, wrap_angle_float
 from ..params import RobotParams
 from ..robot.kinematics import MecanumKinematics
 
@@ -92,11 +92,12 @@ def robot_twist(
     acc_robot = B(theta) a + theta_dot * dB/dtheta v = B a + omega * (v_y, -v_x, 0) in robot
     coordinates (DESIGN.md section 6).
     """
-    vel_robot = rotate(vel_field, -pose_field[..., 2])
+    c, s = np.cos(pose_field[..., 2]), np.sin(pose_field[..., 2])  # B(theta) rotates by -theta
+    vx, vy = rotate_cos_sin(vel_field[..., 0], vel_field[..., 1], c, -s)
+    ax, ay = rotate_cos_sin(acc_field[..., 0], acc_field[..., 1], c, -s)
     omega = vel_field[..., 2]
-    acc_robot = rotate(acc_field, -pose_field[..., 2])
-    acc_robot[..., 0] += omega * vel_robot[..., 1]
-    acc_robot[..., 1] -= omega * vel_robot[..., 0]
+    vel_robot = np.stack([vx, vy, omega], axis=-1)
+    acc_robot = np.stack([ax + omega * vy, ay - omega * vx, acc_field[..., 2]], axis=-1)
     return vel_robot, acc_robot
 
 
