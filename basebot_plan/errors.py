@@ -1,4 +1,4 @@
-"""Errors a user can cause, all under one base class (DESIGN.md section 7).
+"""Errors a user can cause, all under one base class (docs/design.md §7).
 
 Every message names the input, its value and what was expected, so a student reading a traceback in
 a notebook knows which argument to change.
@@ -65,7 +65,7 @@ class InfeasibleShotError(BasebotError):
     """No launch can reach the target from here.
 
     Attributes:
-        reason: a short machine-readable reason, e.g. ``"below_launch_line"``, ``"flywheel_above_max"``,
+        reason: a short machine-readable reason, e.g. ``"not_below_launch_line"``, ``"flywheel_above_max"``,
             ``"outside_launch_zone"``.
         amount: by how much the condition is missed, in the unit the message names (or ``None``).
     """

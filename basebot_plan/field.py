@@ -6,7 +6,7 @@ every table with the ``status`` of its values (:data:`STATUSES`). :func:`load_fi
 rejecting unknown keys, missing keys, wrong types, bad statuses and polygons that are not convex
 with a :class:`~basebot_plan.errors.ProblemFileError` naming the key path.
 
-Points are ``(..., 2)`` arrays of ``[x_in, y_in]`` in the field frame (DESIGN.md section 1).
+Points are ``(..., 2)`` arrays of ``[x_in, y_in]`` in the field frame (docs/design.md §1).
 """
 
 from __future__ import annotations
@@ -172,7 +172,7 @@ class Goal:
         alliance: ``"red"`` or ``"blue"``.
         aim_xy_in: the point the shot aims at, ``(x_in, y_in)``.
         target_height_above_launcher_ft: the aim point's height above the launcher (ft), the
-            quantity the reference's tuned 3.875 ft is (DESIGN.md section 3).
+            quantity the reference's tuned 3.875 ft is (docs/design.md §3).
         lip_height_in: the opening's lip above the field floor (in), a different quantity.
         opening_width_in, opening_depth_in: the roughly triangular opening's size (in).
         opening_height_tolerance_in: how far above or below the aim point a ball may pass and still

@@ -2,7 +2,7 @@
 
 Defaults are the reference's tuned values (section numbers in each class). Anything the reference
 does not give is a named field whose docstring line starts with "ASSUMPTION". Units are in field
-names: inches, seconds and radians unless the name says otherwise (DESIGN.md section 1).
+names: inches, seconds and radians unless the name says otherwise (docs/design.md §1).
 
 A robot file (TOML, see ``problems/robots/basebot.toml``) overrides any field; :func:`load_robot`
 reads one, rejecting unknown keys, wrong types and out-of-range values with the key path.
@@ -60,7 +60,7 @@ class ShooterParams(_Params):
 
     Fields:
         launch_angle_deg: theta, fixed launch angle above horizontal (48 deg; the reference's
-            "0.838 rad" is this value rounded, DESIGN.md section 3).
+            "0.838 rad" is this value rounded, docs/design.md §3).
         target_height_ft: y_target, height of the aim point above the launcher (3.875 ft).
         gravity_ft_per_s2: g (32.2 ft/s^2).
         wheel_diameter_ft: d_wheel, shooter wheel diameter (0.315 ft).
@@ -68,7 +68,7 @@ class ShooterParams(_Params):
         gearing_constant: k_magic, gearing/conversion constant of eq. 13 (120.0).
         counts_per_motor_rev: C_motor, encoder counts per motor revolution (28).
         gear_ratio: G_r = 30/24 (1.25).
-        max_flywheel_ticks_per_s: ASSUMPTION (DESIGN.md section 3): top flywheel speed of a
+        max_flywheel_ticks_per_s: ASSUMPTION (docs/design.md §3): top flywheel speed of a
             6000 rpm motor at 28 counts/rev, about 2800 ticks/s.
         min_flywheel_ticks_per_s: ASSUMPTION: slowest flywheel speed that launches reliably (0 = none).
         flywheel_headroom_fraction: ASSUMPTION: fraction of the maximum kept in reserve when
@@ -197,7 +197,7 @@ class MotionLimits(_Params):
 
 @dataclass(frozen=True)
 class DriveModel(_Params):
-    """Drive geometry in encoder ticks (reference §4.6) and its derived inch values (DESIGN.md 3).
+    """Drive geometry in encoder ticks (reference §4.6) and its derived inch values (docs/design.md §3).
 
     Fields:
         in_per_tick: inches per encoder tick (0.002958762251124946).
@@ -211,7 +211,7 @@ class DriveModel(_Params):
 
     @property
     def track_width_in(self) -> float:
-        """w of eq. 38: inPerTick * trackWidthTicks (about 10.80 in; DESIGN.md section 3)."""
+        """w of eq. 38: inPerTick * trackWidthTicks (about 10.80 in; docs/design.md §3)."""
         return self.in_per_tick * self.track_width_ticks
 
     @property
@@ -226,7 +226,7 @@ class OdometryParams(_Params):
 
     Fields:
         par_y_ticks: parallel wheel's fitted y position (-953.3323765076996 ticks; minus the wheel's
-            left-positive y, DESIGN.md section 3).
+            left-positive y, docs/design.md §3).
         perp_x_ticks: perpendicular wheel's x position (-580.0203235462603 ticks).
     """
 

@@ -1,5 +1,5 @@
 """Figures, written atomically: a temp file in the target folder, then ``os.replace``, so an interrupted
-run never leaves half a file (DESIGN.md section 7).
+run never leaves half a file (docs/design.md §7).
 
 Figures are plain :class:`matplotlib.figure.Figure` objects, not pyplot figures: the library never
 chooses a backend (a notebook shows them inline; the command line only writes files) and nothing

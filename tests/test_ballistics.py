@@ -100,7 +100,7 @@ def test_custom_shooter_is_used():
 
 
 def test_min_speed_distance_value():
-    # DESIGN.md section 5: 2 * 3.875 / tan 48 = 7.75 / 1.110613 = 6.978 ft
+    # docs/design.md §5: 2 * 3.875 / tan 48 = 7.75 / 1.110613 = 6.978 ft
     assert min_speed_distance_ft() == pytest.approx(6.978, abs=1e-3)
     assert min_speed_distance_ft() == pytest.approx(2 * Y / math.tan(THETA), rel=1e-12)
 

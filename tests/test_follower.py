@@ -171,7 +171,8 @@ def test_bad_arguments_raise_parameter_error(line_48):
 
 
 def test_at_rest_on_the_target_commands_zero_power():
-    # zero error, zero target velocity and acceleration: every wheel speed is 0 and sign(0) = 0 (eq. 28)
+    # zero error, zero target velocity and acceleration: every wheel speed is 0, and sign(0) = 0
+    # (docs/design.md §3)
     drive = StillDrive()
     log = follow(Trajectory.hold(np.zeros(3), 0.1), drive, timeout_after_end_s=0.0)
     np.testing.assert_array_equal(log.unclipped_powers, 0.0)

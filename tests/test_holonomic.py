@@ -1,4 +1,4 @@
-"""Holonomic controller (reference eq. 34, Algorithm 4.8 step 4; DESIGN.md section 3), worked by hand.
+"""Holonomic controller (reference eq. 34, Algorithm 4.8 step 4; docs/design.md §3), worked by hand.
 
 Tuned gains (§4.3.4): K_axial = 5, K_lateral = 7, K_heading = 6 (1/s), velocity gains 0.
 """
@@ -18,7 +18,7 @@ ZERO = np.zeros(3)
 
 
 def b_matrix(theta):
-    """Field -> robot rotation, DESIGN.md section 4: B = [[c, s, 0], [-s, c, 0], [0, 0, 1]]."""
+    """Field -> robot rotation, docs/design.md §4: B = [[c, s, 0], [-s, c, 0], [0, 0, 1]]."""
     c, s = math.cos(theta), math.sin(theta)
     return np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
 

@@ -1,4 +1,4 @@
-"""Mecanum kinematics (reference §4.4 eq. 38; DESIGN.md section 3): worked by hand and round trips."""
+"""Mecanum kinematics (reference §4.4 eq. 38; docs/design.md §3): worked by hand and round trips."""
 
 import math
 
@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from basebot_plan import ParameterError
 from basebot_plan.robot import DriveModel, MecanumKinematics
 
-# §4.6 tuned values, and the DESIGN.md section 3 derived quantities worked here
+# §4.6 tuned values, and the docs/design.md §3 derived quantities worked here
 IN_PER_TICK = 0.002958762251124946
 LATERAL_IN_PER_TICK = 0.00237698919596079
 TRACK_WIDTH_TICKS = 3651.249759136032

@@ -16,7 +16,7 @@ from basebot_plan.plan.moves import _Phases, move_limits
 from basebot_plan.robot import MecanumKinematics
 
 IN_PER_TICK = 0.002958762251124946
-W = IN_PER_TICK * 3651.249759136032  # ~10.80 in (DESIGN.md section 3)
+W = IN_PER_TICK * 3651.249759136032  # ~10.80 in (docs/design.md §3)
 M = IN_PER_TICK / 0.00237698919596079  # ~1.245
 K = math.hypot(1.0, M)
 

@@ -1,4 +1,4 @@
-"""Two-dead-wheel + IMU localizer (reference §4.7; DESIGN.md section 3) against an independent wheel model.
+"""Two-dead-wheel + IMU localizer (reference §4.7; docs/design.md §3) against an independent wheel model.
 
 Inverse model, written here from rigid-body kinematics (not from the code under test): a robot moving
 with robot-frame twist (vx, vy, omega) moves a point at robot-frame position (px, py) with robot-frame
@@ -269,7 +269,7 @@ def test_bad_robot():
 
 def test_update_is_the_geometry_modules_pose_times_exp_twist():
     # The localizer does its per-loop arithmetic on floats; it must agree with the vectorised SE(2)
-    # functions applied to the DESIGN.md section 3 twist, including across the +-pi heading wrap.
+    # functions applied to the docs/design.md §3 twist, including across the +-pi heading wrap.
     from basebot_plan.geometry import compose, exp, wrap_angle
 
     robot = RobotParams()

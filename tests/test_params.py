@@ -56,7 +56,7 @@ def test_derived_values():
     assert robot.shooter.ticks_per_rev == 35.0  # 28 * 30/24
     assert robot.shooter.launch_angle_rad == pytest.approx(48 * math.pi / 180, rel=1e-15)
     assert abs(robot.shooter.launch_angle_rad - 0.838) < 5e-4  # the reference's rounded radians
-    # w = inPerTick * trackWidthTicks, about 10.80 in (DESIGN.md section 3)
+    # w = inPerTick * trackWidthTicks, about 10.80 in (docs/design.md §3)
     assert robot.drive.track_width_in == pytest.approx(0.002958762251124946 * 3651.249759136032, rel=1e-15)
     assert robot.drive.track_width_in == pytest.approx(10.803, abs=1e-3)
     assert robot.drive.lateral_multiplier == pytest.approx(0.002958762251124946 / 0.00237698919596079)

@@ -9,7 +9,7 @@ import pytest
 from basebot_plan import ParameterError, Trajectory, validate
 from basebot_plan.params import MotionLimits, RobotParams
 
-# Reference §4.6 drive values, worked by hand here (DESIGN.md section 3: w = inPerTick * trackWidthTicks).
+# Reference §4.6 drive values, worked by hand here (docs/design.md §3: w = inPerTick * trackWidthTicks).
 IN_PER_TICK = 0.002958762251124946
 W = IN_PER_TICK * 3651.249759136032  # ~10.80 in
 M = IN_PER_TICK / 0.00237698919596079  # ~1.245

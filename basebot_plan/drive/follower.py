@@ -1,6 +1,6 @@
 """The reference's closed loop (Algorithm 4.8) following a Trajectory on any Drive, and its log.
 
-Each loop k, at t_k = k / loop_hz on the drive's clock (DESIGN.md section 6):
+Each loop k, at t_k = k / loop_hz on the drive's clock (docs/design.md §6):
 
 1. target pose, field velocity and robot-frame acceleration from the trajectory at t_k (step 1);
 2. pose from the localizer, fed with the drive's reading (step 2; reference §4.7);

@@ -1,4 +1,4 @@
-"""The Drive protocol: what the follower needs from a drive, and nothing else (DESIGN.md section 6).
+"""The Drive protocol: what the follower needs from a drive, and nothing else (docs/design.md §6).
 
 A drive is read (time, the two dead wheels, the IMU, the battery) and written (four motor powers,
 FL, BL, BR, FR, each in [-1, 1]). Its clock is its own: :meth:`Drive.wait_until` lets time pass until

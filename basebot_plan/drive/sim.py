@@ -1,6 +1,6 @@
 """SimDrive, the plant that the reference's feedforward model identifies, and SimLimelight.
 
-Plant (DESIGN.md section 6; reference §4.2 eq. 28-30, §4.4 eq. 38, §4.7). Each wheel i (FL, BL, BR, FR)
+Plant (docs/design.md §6; reference §4.2 eq. 28-30, §4.4 eq. 38, §4.7). Each wheel i (FL, BL, BR, FR)
 obeys the feedforward model run backwards::
 
     k'_A * dv_i/dt = V * p_i - k_S * sign(v_i) - k'_V * v_i        (v in in/s, V in volts)
@@ -16,7 +16,8 @@ switching to the static-friction branch at the instant a decelerating wheel reac
 to the robot twist by forward kinematics (the least-squares inverse of eq. 38); the pose is integrated
 by the SE(2) exponential over physics sub-steps of at most ``physics_dt_s`` (1 ms), each with the exact
 mean twist of that sub-step. Dead-wheel encoders integrate the robot-frame motion at their offsets
-(§4.7: d_par = dx / inPerTick + parYTicks d_heading, d_perp = dy / inPerTick + perpXTicks d_heading),
+(the model of docs/design.md §3, reference §4.7: d_par = dx / inPerTick + parYTicks d_heading,
+d_perp = dy / inPerTick + perpXTicks d_heading),
 exactly, and are read rounded to integer ticks.
 
 Randomness (encoder noise, IMU noise) comes from one seeded ``numpy.random.Generator``: the same seed and

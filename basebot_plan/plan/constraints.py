@@ -1,8 +1,8 @@
-"""The drive's limits as constraints linear in toppra's variables (DESIGN.md section 4, reference §4.5).
+"""The drive's limits as constraints linear in toppra's variables (docs/design.md §4, reference §4.5).
 
 Along a path q(s) = (x, y, heading), toppra's variables are u = s_ddot and x = s_dot^2. With
 p = (x, y), B = [[c, s, 0], [-s, c, 0], [0, 0, 1]] (c, s of the heading) and M the 4 x 3 mecanum
-matrix (reference eq. 38 with w and the lateral multiplier m, DESIGN.md 3), every limit is a set of
+matrix (reference eq. 38 with w and the lateral multiplier m, docs/design.md §3), every limit is a set of
 rows ``lo <= a u + b x <= hi``:
 
 ====================  ============================================================  ===============
@@ -18,7 +18,7 @@ speed cap (opt.)      b = |p'|^2 on [s_start, s_end], else 0; a = 0             
 ====================  ============================================================  ===============
 
 with (B q')_perp = ((B q')_y, -(B q')_x, 0): d/dt B = heading_dot dB/dheading and dB/dheading v =
-(v_y, -v_x, 0) in robot coordinates (DESIGN.md 6). Rows with a = 0 bound x alone and become toppra
+(v_y, -v_x, 0) in robot coordinates (docs/design.md §6). Rows with a = 0 bound x alone and become toppra
 ``xbound``; the others become a canonical :class:`toppra.constraint.LinearConstraint` with
 ``F = [I; -I]`` and ``g = [hi; -lo]``, interpolated (each stage's u is also checked at the next grid
 point with x_{k+1} = x_k + 2 delta u_k). The tangential row is collocated instead: with s = arc length

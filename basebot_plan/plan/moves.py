@@ -3,7 +3,7 @@
 Every move is one ruckig calculation, wrapped in a :class:`RuckigSegment` (a
 :class:`~basebot_plan.plan.trajectory.Segment`) that evaluates ruckig's piecewise-cubic profiles
 vectorised with numpy. A failed calculation raises :class:`InfeasiblePathError` carrying ruckig's
-``Result`` (DESIGN.md section 9).
+``Result`` (docs/design.md §9).
 
 Limits (reference §4.5, eq. 38; w = track width, m = lateral multiplier, v_max = 50 in/s):
 

@@ -1,4 +1,4 @@
-"""Geometric paths q(s) = (x(s), y(s), heading(s)) through waypoints, with heading modes (DESIGN.md 4).
+"""Geometric paths q(s) = (x(s), y(s), heading(s)) through waypoints, with heading modes (docs/design.md §4).
 
 Translation is a C2 cubic spline through the waypoints' (x, y), one cubic per segment, in a parameter
 s (in) that is close to translational arc length: the knots are refitted until every segment's arc
@@ -45,7 +45,7 @@ from ..errors import InfeasiblePathError, ParameterError
 from ..geometry import turn_offset, wrap_angle_float
 
 FIELD_HALF_SIZE_IN = 72.0
-"""The field's walls are at x, y = +-72 in (DESIGN.md section 1)."""
+"""The field's walls are at x, y = +-72 in (docs/design.md §1)."""
 
 _CUSP_ADVICE = "move or add waypoints (for a hairpin, stop there: plan two paths and join them with .then())"
 _GAUSS_NODES, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(16)

@@ -1,4 +1,4 @@
-"""Shot pose optimisation: DESIGN.md section 5's NLP in casadi.
+"""Shot pose optimisation: docs/design.md §5's NLP in casadi.
 
 Decision: the shot position (the heading faces the aim point). Objective: weighted travel time from the
 current pose, the shot's sensitivity to range and flywheel-speed error, and the flywheel speed change.
@@ -199,14 +199,14 @@ def miss_in(distance_ft, height_ft, weights_range_error_in, speed_error_fraction
 
 
 class ShotPlanner:
-    """The shot-pose NLP (DESIGN.md section 5), built once per field, robot, goal and zone rule.
+    """The shot-pose NLP (docs/design.md §5), built once per field, robot, goal and zone rule.
 
     Decision: the robot centre c = (x, y) in inches; the heading faces the aim point g. With
     D = |c - start|, d = |g - c| / 12 and the terms of :func:`travel_time_s` and :func:`miss_in`::
 
         min   w_t T_travel(D) + w_m miss(d)^2 + w_s |ticks(d) - current| / flywheel_max_accel
         s.t.  d tan(theta) - y >= margin_ft                           (eq. 10)
-              min_ticks^2 m <= K^2 g d^2 / (2 c^2) <= usable_max^2 m  (flywheel range, eq. 9 times m)
+              min_ticks^2 m <= K^2 g d^2 / (2 c^2) <= usable_max^2 m  (flywheel range, eq. 8 times m)
               c in the zone piece (center rule: A c <= b; footprint rule: a point q of the piece within
               the footprint's inscribed radius of c, a sufficient condition for overlap)
               walls: c -+ rotated half extent inside the walls (smooth |.| from above)
@@ -571,7 +571,7 @@ def plan_shot(
     planner: ShotPlanner | None = None,
     warm_start: ShotPlan | None = None,
 ) -> ShotPlan:
-    """The best shot pose from ``start_pose_field`` (DESIGN.md section 5; the NLP of :class:`ShotPlanner`).
+    """The best shot pose from ``start_pose_field`` (docs/design.md §5; the NLP of :class:`ShotPlanner`).
 
     Building the casadi problems costs far more than a solve: pass ``planner=`` (built once with
     ``ShotPlanner(field, robot, goal, zone_rule=..., zones=...)``) to reuse them; then ``goal``,

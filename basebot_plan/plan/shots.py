@@ -12,7 +12,7 @@ A shot is feasible when the margin holds, ``min_flywheel_ticks_per_s <= ticks(d)
 (the maximum less the headroom fraction), the robot is in a launch zone (``zone_rule``: its centre, or
 any part of its footprint) and its heading faces the aim point. The launcher fires along the robot's
 +x axis (ASSUMPTION: the BaseBot's shooter faces forward). Field positions are inches; ballistic
-quantities are feet as in the reference (DESIGN.md section 1).
+quantities are feet as in the reference (docs/design.md §1).
 
 The shot planner that chooses where to shoot from is in :mod:`basebot_plan.plan.shot_planner`.
 """

@@ -1,4 +1,4 @@
-"""Time-optimal timing of a geometric path with toppra (DESIGN.md sections 4 and 9).
+"""Time-optimal timing of a geometric path with toppra (docs/design.md §4 and §9).
 
 toppra (TOPP-RA, reachability analysis) finds, on a grid s_0 < ... < s_K of the path, the fastest
 path speeds s_dot_k such that every constraint of :mod:`.constraints` holds; between grid points the

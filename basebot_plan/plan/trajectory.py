@@ -4,7 +4,7 @@ A :class:`Trajectory` is a sequence of segments (toppra paths, ruckig moves, hol
 in time. Each segment implements the :class:`Segment` protocol: a duration and a vectorised
 ``sample_field(t_s)`` giving pose, velocity and acceleration in the field frame at local times.
 :meth:`Trajectory.sample` adds the robot-frame twist, its time derivative and the wheel speeds
-(reference §4.4, eq. 38; DESIGN.md sections 4 and 6):
+(reference §4.4, eq. 38; docs/design.md §4 and §6):
 
     vel_robot = B(heading) vel_field,   B = [[c, s, 0], [-s, c, 0], [0, 0, 1]]
     acc_robot = d/dt vel_robot = B acc_field + omega * (v_y, -v_x, 0)     (v_x, v_y = vel_robot[:2])
@@ -57,7 +57,7 @@ class TrajectorySample:
         vel_field: (..., 3) ``[in/s, in/s, rad/s]`` in the field frame.
         acc_field: (..., 3) ``[in/s^2, in/s^2, rad/s^2]`` in the field frame.
         vel_robot: (..., 3) robot twist ``B(heading) vel_field`` (+x forward, +y left).
-        acc_robot: (..., 3) ``d/dt vel_robot = B acc_field + omega * (v_y, -v_x, 0)`` (DESIGN.md 6).
+        acc_robot: (..., 3) ``d/dt vel_robot = B acc_field + omega * (v_y, -v_x, 0)`` (docs/design.md §6).
         wheel_speeds: (..., 4) in/s, FL BL BR FR (eq. 38 with w and m of the drive).
     """
 
@@ -90,7 +90,7 @@ def robot_twist(
 
     vel_robot = B(theta) v with B = [[c, s, 0], [-s, c, 0], [0, 0, 1]];
     acc_robot = B(theta) a + theta_dot * dB/dtheta v = B a + omega * (v_y, -v_x, 0) in robot
-    coordinates (DESIGN.md section 6).
+    coordinates (docs/design.md §6).
     """
     c, s = np.cos(pose_field[..., 2]), np.sin(pose_field[..., 2])  # B(theta) rotates by -theta
     vx, vy = rotate_cos_sin(vel_field[..., 0], vel_field[..., 1], c, -s)

@@ -2,7 +2,7 @@
 
 A point mass leaves the launcher at the fixed angle theta with speed v0 and flies without drag under
 gravity g. The target is ``distance_ft`` away horizontally and ``height_ft`` above the launcher (feet,
-as the reference works; DESIGN.md section 1). With T = tan(theta) and c = cos(theta)::
+as the reference works; docs/design.md §1). With T = tan(theta) and c = cos(theta)::
 
     margin  m  = d*T - y                          (eq. 10: the shot exists iff m > 0)
     v0         = sqrt(g d^2 / (2 c^2 m))          (eq. 9)
@@ -35,7 +35,7 @@ from ..errors import InfeasibleShotError, ParameterError
 from ..params import ShooterParams
 
 IN_PER_FT = 12.0
-"""Inches per foot: field positions are inches, the ballistic model works in feet (DESIGN.md section 1)."""
+"""Inches per foot: field positions are inches, the ballistic model works in feet (docs/design.md §1)."""
 
 
 # --- the formulas, once each: operators only (numpy, floats, casadi SX/MX); no checks ---------------------
@@ -360,7 +360,7 @@ def launch_speed_sensitivity(
 def min_speed_distance_ft(
     height_ft: float | np.ndarray | None = None, *, shooter: ShooterParams | None = None
 ) -> float | np.ndarray:
-    """The distance where v0(d) is least and dv0/dd = 0: d* = 2y / tan(theta) in ft (DESIGN.md section 5).
+    """The distance where v0(d) is least and dv0/dd = 0: d* = 2y / tan(theta) in ft (docs/design.md §5).
 
     About 6.98 ft for the tuned values. There the ball is at its apex as it reaches the target.
 

@@ -1,6 +1,6 @@
 """Motor feedforward in inch units, with battery-voltage compensation (reference §3.3 eq. 26, §4.2 eq. 28-30).
 
-Per wheel, with v in in/s and a in in/s^2 (DESIGN.md section 3)::
+Per wheel, with v in in/s and a in in/s^2 (docs/design.md §3)::
 
     volts = kS * sign(v) + kV' * v + kA' * a          sign(0) = 0          (eq. 26, 28 numerator)
     kV' = kV / inPerTick,  kA' = kA / inPerTick                              (eq. 29, 30)

@@ -1,4 +1,4 @@
-"""Holonomic position controller (reference §4.3 eq. 34, Algorithm 4.8 step 4; DESIGN.md section 3).
+"""Holonomic position controller (reference §4.3 eq. 34, Algorithm 4.8 step 4; docs/design.md §3).
 
 All vectors are (x, y, heading) and the command is in the ACTUAL robot frame::
 

@@ -1,4 +1,4 @@
-"""Mecanum kinematics (reference §4.4, eq. 38; DESIGN.md section 3).
+"""Mecanum kinematics (reference §4.4, eq. 38; docs/design.md §3).
 
 Wheel order is always FL, BL, BR, FR. With w = inPerTick * trackWidthTicks and RoadRunner's lateral
 multiplier m = inPerTick / lateralInPerTick::

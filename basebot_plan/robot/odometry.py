@@ -1,4 +1,4 @@
-"""Two-dead-wheel + IMU localizer (reference §4.7; DESIGN.md section 3).
+"""Two-dead-wheel + IMU localizer (reference §4.7; docs/design.md §3).
 
 One parallel wheel (reads robot-x motion) and one perpendicular wheel (reads robot-y motion); heading
 comes from the IMU alone. Per update, with tick deltas d_par, d_perp and the wrapped IMU delta
