@@ -26,6 +26,7 @@ __getattr__, __dir__, __all__ = lazy_exports(
         **dict.fromkeys(
             [
                 "BasebotError",
+                "DriveFaultError",
                 "InfeasiblePathError",
                 "InfeasibleShotError",
                 "LogFormatError",

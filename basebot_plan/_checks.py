@@ -93,3 +93,12 @@ def single_vector(value: object, name: str, size: int = 3) -> np.ndarray:
     if arr.shape != (size,):
         raise ParameterError(f"{name} must have shape ({size},), got shape {arr.shape}")
     return arr
+
+
+def in_range(value: object, name: str, low: float, high: float, unit: str = "") -> float:
+    """``value`` as a finite float in [low, high] (a documented range, checked before allocating)."""
+    number = finite_scalar(value, name)
+    if not low <= number <= high:
+        unit = f" {unit}" if unit else ""
+        raise ParameterError(f"{name} must be in [{low:g}, {high:g}]{unit}, got {number}")
+    return number

@@ -102,3 +102,24 @@ class SolverError(BasebotError):
         super().__init__(f"{message} (solver status: {status})")
         self.status = status
         self.last_iterate = last_iterate
+
+
+class DriveFaultError(BasebotError):
+    """The drive reported something no working robot can: the follower stopped it (zero power).
+
+    Raised by :func:`~basebot_plan.drive.follower.follow` after it has written zero power, for a
+    reading that is not finite, a battery voltage outside the robot file's plausible range, an encoder
+    or heading that jumped further in one loop than the robot can move, or a drive that failed to
+    return a reading.
+
+    Attributes:
+        reading: the name of the bad reading (``"battery_volts"``, ``"par_ticks"``, ...).
+        value: what the drive reported.
+        loop: the control loop (0-based) at which the fault was found.
+    """
+
+    def __init__(self, message: str, reading: str, value: object, loop: int):
+        super().__init__(message)
+        self.reading = reading
+        self.value = value
+        self.loop = loop

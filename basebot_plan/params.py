@@ -19,6 +19,9 @@ from typing import Any
 from ._files import default_problem_file, read_toml
 from .errors import ParameterError, ProblemFileError
 
+IN_PER_FT = 12.0
+"""Inches per foot: field positions are inches, the ballistic model works in feet (docs/design.md §1)."""
+
 
 def _num(
     default: float,
@@ -149,11 +152,15 @@ class FeedforwardParams(_Params):
         ks_volts: k_S, static friction (0.7277143118850069 V).
         kv_volts_per_tick_per_s: k_V (0.0005548815688021238 V per tick/s).
         ka_volts_per_tick_per_s2: k_A (0.000055 V per tick/s^2).
+        nominal_battery_volts: ASSUMPTION: the battery voltage plans are made for (12 V, a charged
+            FTC 12 V pack under load): the feedforward power limit of the planner, the simulator's
+            resting voltage and exported powers use it.
     """
 
     ks_volts: float = _num(0.7277143118850069, ge=0.0)
     kv_volts_per_tick_per_s: float = _num(0.0005548815688021238, gt=0.0)
     ka_volts_per_tick_per_s2: float = _num(0.000055, ge=0.0)
+    nominal_battery_volts: float = _num(12.0, gt=0.0)
 
 
 @dataclass(frozen=True)
@@ -184,6 +191,11 @@ class MotionLimits(_Params):
         max_angular_accel_rad_per_s2: alpha_max (pi rad/s^2).
         max_angular_jerk_rad_per_s3: ASSUMPTION: jerk limit for ruckig turns (RoadRunner has none).
         max_jerk_in_per_s3: ASSUMPTION: translational jerk limit for ruckig moves.
+        feedforward_power_margin: ASSUMPTION: every wheel's feedforward power (kS sign(v) + kV' v +
+            kA' a) / V at the nominal battery voltage stays within 1 - margin, leaving the rest for
+            feedback (0.05: the reference's own straight-line profile needs at most 0.92).
+        traction_coefficient: ASSUMPTION: mu of the tyres on the tiles; the total horizontal
+            acceleration stays within mu g (0.7: about 270 in/s^2).
     """
 
     max_wheel_speed_in_per_s: float = _num(50.0, gt=0.0)
@@ -193,6 +205,8 @@ class MotionLimits(_Params):
     max_angular_accel_rad_per_s2: float = _num(math.pi, gt=0.0)
     max_angular_jerk_rad_per_s3: float = _num(4 * math.pi, gt=0.0)
     max_jerk_in_per_s3: float = _num(400.0, gt=0.0)
+    feedforward_power_margin: float = _num(0.05, ge=0.0, lt=1.0)
+    traction_coefficient: float = _num(0.7, gt=0.0)
 
 
 @dataclass(frozen=True)
@@ -253,6 +267,37 @@ class Footprint(_Params):
 
 
 @dataclass(frozen=True)
+class SafetyParams(_Params):
+    """What a plausible sensor reading is, for the follower's fault checks (docs/design.md §6).
+
+    A reading outside these bounds stops the drive with a DriveFaultError.
+
+    Fields:
+        min_battery_volts: ASSUMPTION: lowest plausible battery reading (7 V; a 12 V pack browns
+            out the Control Hub near there).
+        max_battery_volts: ASSUMPTION: highest plausible battery reading (15 V; a full pack is about
+            14 V).
+        max_dead_wheel_speed_in_per_s: ASSUMPTION: fastest a dead wheel can plausibly turn (150 in/s;
+            the drive's free speed is about 64 in/s at 12 V): a larger count jump in one loop is a fault.
+        max_heading_rate_rad_per_s: ASSUMPTION: fastest plausible IMU heading change (15 rad/s; the
+            drive spins freely at about 6 rad/s).
+    """
+
+    min_battery_volts: float = _num(7.0, gt=0.0)
+    max_battery_volts: float = _num(15.0, gt=0.0)
+    max_dead_wheel_speed_in_per_s: float = _num(150.0, gt=0.0)
+    max_heading_rate_rad_per_s: float = _num(15.0, gt=0.0)
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.min_battery_volts >= self.max_battery_volts:
+            raise ParameterError(
+                f"SafetyParams.min_battery_volts must be below max_battery_volts "
+                f"({self.max_battery_volts}), got {self.min_battery_volts}"
+            )
+
+
+@dataclass(frozen=True)
 class RobotParams:
     """Everything that describes one robot. Defaults are the reference's tuned BaseBot."""
 
@@ -264,6 +309,12 @@ class RobotParams:
     drive: DriveModel = field(default_factory=DriveModel)
     odometry: OdometryParams = field(default_factory=OdometryParams)
     footprint: Footprint = field(default_factory=Footprint)
+    safety: SafetyParams = field(default_factory=SafetyParams)
+
+    @property
+    def max_traction_accel_in_per_s2(self) -> float:
+        """mu g in in/s^2: the traction limit on the total horizontal acceleration (about 270)."""
+        return self.limits.traction_coefficient * self.shooter.gravity_ft_per_s2 * IN_PER_FT
 
     @property
     def kv_volts_per_in_per_s(self) -> float:
@@ -285,6 +336,7 @@ _SECTION_CLASSES = {
     "drive": DriveModel,
     "odometry": OdometryParams,
     "footprint": Footprint,
+    "safety": SafetyParams,
 }
 
 

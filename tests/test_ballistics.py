@@ -11,9 +11,9 @@ from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
 from basebot_plan import InfeasibleShotError, ParameterError
+from basebot_plan.params import IN_PER_FT
 from basebot_plan.robot import ShooterParams
 from basebot_plan.robot.ballistics import (
-    IN_PER_FT,
     LaunchSolution,
     apex_height_ft,
     descent_angle_rad,

@@ -1,17 +1,19 @@
 """The closed loop (reference Algorithm 4.8) on SimDrive: tracking, robustness, convergence, settling."""
 
+import dataclasses
 import math
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from basebot_plan import ParameterError, RobotParams, Trajectory
+from basebot_plan import DriveFaultError, ParameterError, RobotParams, Trajectory
 from basebot_plan.drive import Drive
 from basebot_plan.drive.follower import AimAssist, follow
 from basebot_plan.drive.interface import DriveReading
 from basebot_plan.drive.replay import ReplayDrive
 from basebot_plan.drive.sim import SimDrive, SimLimelight
+from basebot_plan.geometry import wrap_angle
 from basebot_plan.params import ControllerGains, FeedforwardParams
 from basebot_plan.plan.timing import plan_path
 from basebot_plan.robot import HolonomicController, MecanumKinematics, MotorFeedforward
@@ -98,7 +100,8 @@ def test_starting_three_inches_off_the_path_converges(line_48):
 
 
 def test_a_drive_that_cannot_move_times_out(line_48):
-    dead = SimDrive(battery_volts=0.5)  # 0.5 V can never overcome kS = 0.73 V
+    stuck = RobotParams(feedforward=FeedforwardParams(ks_volts=13.0))  # 12 V never overcomes 13 V
+    dead = SimDrive(stuck)
     log = follow(line_48, dead, timeout_after_end_s=0.5)
     assert not log.settled and log.metrics.settle_time_s is None
     assert log.time_s[-1] == pytest.approx(line_48.duration + 0.5, abs=0.02)
@@ -131,8 +134,10 @@ def test_powers_from_loop_k_are_written_at_loop_k_plus_delay(line_48, delay):
     assert len(writes) == len(log.time_s)
     if delay:
         assert np.all(writes[0] == 0.0)
-    assert writes[delay:] == pytest.approx(log.powers[: len(log.powers) - delay], abs=1e-12)
-    assert np.any(log.powers != 0.0)
+    computed = np.clip(log.unclipped_powers, -1.0, 1.0)
+    assert writes[delay:] == pytest.approx(computed[: len(computed) - delay], abs=1e-12)
+    assert np.any(computed != 0.0)
+    np.testing.assert_array_equal(log.powers, writes)  # the log holds what was written
 
 
 def test_aim_assist_turns_toward_the_goal():
@@ -208,3 +213,161 @@ def test_settle_needs_position_heading_and_speed(offset, vel, settles):
         assert log.metrics.settle_time_s == pytest.approx(0.1)  # the first loop at the end, 5 / 50 Hz
     else:
         assert log.metrics.settle_time_s is None
+
+
+# --- faults: every way out of follow() leaves the motors at zero power ---------------------------
+
+
+class RecordingSim(SimDrive):
+    """A SimDrive that records every write and can be told to misbehave at one read."""
+
+    def __init__(self, fault_at_read=None, fault=None, **kwargs):
+        super().__init__(**kwargs)
+        self.writes, self.reads, self.fault_at_read, self.fault = [], 0, fault_at_read, fault
+
+    def read(self):
+        reading = super().read()
+        self.reads += 1
+        if self.reads - 1 == self.fault_at_read:
+            return self.fault(reading)
+        return reading
+
+    def write(self, powers):
+        self.writes.append(np.array(powers, dtype=float))
+        super().write(powers)
+
+
+def _replace(**changes):
+    return lambda reading: dataclasses.replace(reading, **changes)
+
+
+def _raise(exc):
+    def fault(reading):
+        raise exc
+
+    return fault
+
+
+# read 0 latches the clock; read k + 1 belongs to loop k
+FAULTS = [
+    ("battery_volts", _replace(battery_volts=math.nan)),
+    ("battery_volts", _replace(battery_volts=-12.0)),
+    ("battery_volts", _replace(battery_volts=0.0)),
+    ("battery_volts", _replace(battery_volts=40.0)),
+    ("par_ticks", _replace(par_ticks=math.nan)),
+    ("perp_ticks", _replace(perp_ticks=math.inf)),
+    ("heading_rad", _replace(heading_rad=math.nan)),
+    ("heading_rate_rad_per_s", _replace(heading_rate_rad_per_s=math.nan)),
+    ("par_vel_ticks_per_s", _replace(par_vel_ticks_per_s=math.nan)),
+    ("time_s", _replace(time_s=math.nan)),
+    ("par_ticks", lambda r: dataclasses.replace(r, par_ticks=r.par_ticks + 100_000)),  # 300 in in 20 ms
+    ("heading_rad", lambda r: dataclasses.replace(r, heading_rad=wrap_angle(r.heading_rad + 1.0))),
+    ("time_s", lambda r: dataclasses.replace(r, time_s=r.time_s - 1.0)),
+    ("reading", lambda r: None),
+]
+
+
+@pytest.mark.parametrize(
+    ("reading", "fault"), FAULTS, ids=[f"{name}-{i}" for i, (name, _) in enumerate(FAULTS)]
+)
+def test_a_bad_reading_stops_the_drive_and_raises(line_48, reading, fault):
+    drive = RecordingSim(fault_at_read=11, fault=fault, initial_pose_field=line_48.start_pose_field)
+    with pytest.raises(DriveFaultError) as info:
+        follow(line_48, drive)
+    assert info.value.reading == reading and info.value.loop == 10
+    assert "loop 10" in str(info.value) and reading in str(info.value)
+    assert np.all(drive.writes[-1] == 0.0)  # stopped
+    assert len(drive.writes) == 11  # loops 0-9 wrote, then the stop; the bad reading reached no power
+    assert all(np.all(np.isfinite(w)) for w in drive.writes)
+    assert np.any(np.abs(drive.writes[5]) > 0.05)  # it was driving before the fault
+
+
+@pytest.mark.parametrize("exc", [RuntimeError("USB disconnected"), KeyboardInterrupt()])
+def test_an_exception_from_the_drive_leaves_it_at_zero_power(line_48, exc):
+    drive = RecordingSim(fault_at_read=11, fault=_raise(exc), initial_pose_field=line_48.start_pose_field)
+    with pytest.raises(type(exc)):
+        follow(line_48, drive)
+    assert np.any(np.abs(drive.writes[-2]) > 0.05) and np.all(drive.writes[-1] == 0.0)
+    assert np.all(drive.powers == 0.0)  # the simulated motors are off
+
+
+def test_an_exception_from_the_localizer_leaves_the_drive_at_zero_power(line_48):
+    class BrokenLocalizer:
+        vel_robot = np.zeros(3)
+
+        def __init__(self):
+            self.calls = 0
+
+        def update(self, *args, **kwargs):
+            self.calls += 1
+            if self.calls > 5:
+                raise ZeroDivisionError("broken")
+            return line_48.start_pose_field
+
+    drive = RecordingSim(initial_pose_field=line_48.start_pose_field)
+    with pytest.raises(ZeroDivisionError):
+        follow(line_48, drive, localizer=BrokenLocalizer())
+    assert np.all(drive.writes[-1] == 0.0)
+
+
+def test_non_finite_powers_from_a_nan_velocity_estimate_are_a_fault(line_48):
+    class NanVelocity:
+        vel_robot = np.array([math.nan, 0.0, 0.0])
+
+        def update(self, *args, **kwargs):
+            return line_48.start_pose_field
+
+    gains = ControllerGains(axial_vel_gain=0.5)
+    drive = RecordingSim(initial_pose_field=line_48.start_pose_field)
+    with pytest.raises(DriveFaultError) as info:
+        follow(line_48, drive, localizer=NanVelocity(), controller=HolonomicController(gains))
+    assert info.value.reading == "powers" and info.value.loop == 0
+    assert len(drive.writes) == 1 and np.all(drive.writes[0] == 0.0)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [
+        ({"loop_hz": 1e9}, "loop_hz"),
+        ({"loop_hz": 0.0}, "loop_hz"),
+        ({"timeout_after_end_s": 1e12}, "timeout_after_end_s"),
+        ({"delay_loops": 10**12}, "delay_loops"),
+        ({"controller": "x"}, "controller"),
+        ({"localizer": object()}, "localizer"),
+        ({"aim": 5}, "aim"),
+        ({"robot": "x"}, "robot"),
+    ],
+)
+def test_bad_follow_arguments_are_refused_before_the_drive_is_touched(line_48, kwargs, name):
+    drive = RecordingSim()
+    with pytest.raises(ParameterError, match=name):
+        follow(line_48, drive, **kwargs)
+    assert drive.writes == [] and drive.reads == 0
+
+
+def test_too_many_loops_are_refused(line_48):
+    long = Trajectory.hold(np.zeros(3), 3000.0)
+    with pytest.raises(ParameterError, match="loops"):
+        follow(long, RecordingSim(), loop_hz=1000.0)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [
+        ({"camera": None}, "camera"),
+        ({"windows_s": 5}, "windows_s"),
+        ({"windows_s": [(2.0, 1.0)]}, r"windows_s\[0\]"),
+        ({"windows_s": [(0.0, math.nan)]}, r"windows_s\[0\]"),
+        ({"mode": "triple"}, "mode"),
+    ],
+)
+def test_bad_aim_assist(kwargs, name):
+    args = {"camera": SimLimelight((0.0, 0.0)), **kwargs}
+    with pytest.raises(ParameterError, match=name):
+        AimAssist(**args)
+
+
+def test_aim_assist_windows_accept_any_iterable_of_pairs():
+    aim = AimAssist(SimLimelight((0.0, 0.0)), windows_s=(w for w in [[1, 2], (3.0, 4.0)]))
+    assert aim.windows_s == ((1.0, 2.0), (3.0, 4.0))
+    assert aim.active(1.5) and not aim.active(2.5)

@@ -216,3 +216,28 @@ def test_steady_arc_matches_the_circle_by_hand(physics_dt_s):
     r, h1 = vx / omega, h0 + omega * 1.0
     expected = [x0 + r * (math.sin(h1) - math.sin(h0)), y0 - r * (math.cos(h1) - math.cos(h0))]
     np.testing.assert_allclose(sim.true_pose_field[:2], expected, atol=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("make", "name"),
+    [
+        (lambda: SimDrive(true_robot="x"), "true_robot"),
+        (lambda: SimDrive(physics_dt_s=1e-9), "physics_dt_s"),
+        (lambda: SimDrive(physics_dt_s=1.0), "physics_dt_s"),
+        (lambda: SimDrive().wait_until(1e12), "time_s"),
+        (lambda: SimDrive().wait_until(math.nan), "time_s"),
+        (lambda: SimDrive().wait_until("1"), "time_s"),
+        (lambda: SimLimelight((0.0, 0.0)).observe([math.nan, 0.0, 0.0]), "pose_field"),
+        (lambda: SimLimelight((0.0, 0.0)).observe([1.0, 2.0]), "pose_field"),
+    ],
+)
+def test_bad_simulator_arguments(make, name):
+    with pytest.raises(ParameterError, match=name):
+        make()
+
+
+def test_the_simulated_battery_rests_at_the_robot_files_nominal_voltage():
+    robot = RobotParams(feedforward=FeedforwardParams(nominal_battery_volts=13.2))
+    assert SimDrive(robot).read().battery_volts == 13.2
+    assert SimDrive().read().battery_volts == 12.0  # the default robot file's ASSUMPTION
+    assert SimDrive(robot, battery_volts=11.0).read().battery_volts == 11.0

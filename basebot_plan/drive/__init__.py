@@ -12,6 +12,7 @@ __getattr__, __dir__, __all__ = lazy_exports(
     {
         **dict.fromkeys(["AimAssist", "FollowLog", "FollowMetrics", "follow"], ".follower"),
         **dict.fromkeys(["Drive", "DriveReading"], ".interface"),
+        "ReadingMonitor": ".monitor",
         **dict.fromkeys(["LimelightReading", "SimDrive", "SimLimelight"], ".sim"),
         **dict.fromkeys(["FlightRecorderLog", "read_flight_recorder_log"], ".flight_recorder"),
         **dict.fromkeys(["DriveLog", "drive_log_from_flight_log", "read_drive_csv"], ".drive_log"),

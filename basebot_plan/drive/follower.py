@@ -35,12 +35,13 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._checks import nonnegative_scalar, positive_scalar
-from ..errors import ParameterError
+from .._checks import finite_array, in_range, params_or_default, positive_scalar
+from ..errors import DriveFaultError, ParameterError
 from ..geometry import wrap_angle, wrap_angle_float
 from ..params import RobotParams
 from ..plan.trajectory import Trajectory
@@ -50,6 +51,19 @@ from ..robot.kinematics import MecanumKinematics
 from ..robot.odometry import TwoDeadWheelLocalizer
 from ..robot.vision import steering_assist
 from .interface import Drive
+from .monitor import ReadingMonitor
+
+MIN_LOOP_HZ, MAX_LOOP_HZ = 1.0, 1000.0
+"""The control loop rates :func:`follow` accepts (Hz); a Control Hub runs 25-100 Hz."""
+
+MAX_TIMEOUT_AFTER_END_S = 60.0
+"""The longest :func:`follow` waits after the trajectory's end for the robot to settle (s)."""
+
+MAX_DELAY_LOOPS = 100
+"""The largest read-to-write delay :func:`follow` models (loops)."""
+
+MAX_LOOPS = 2_000_000
+"""The most control loops one :func:`follow` runs (its log is allocated up front)."""
 
 
 @dataclass(frozen=True)
@@ -68,9 +82,33 @@ class AimAssist:
     windows_s: tuple[tuple[float, float], ...] = ()
     mode: str = "single"
 
+    def __post_init__(self) -> None:
+        if not callable(getattr(self.camera, "read", None)):
+            raise ParameterError(
+                f"camera must have a read(drive) method (e.g. SimLimelight), got {type(self.camera).__name__}"
+            )
+        if self.mode not in ("single", "dual"):
+            raise ParameterError(f"mode must be 'single' or 'dual', got {self.mode!r}")
+        object.__setattr__(self, "windows_s", _windows(self.windows_s))
+
     def active(self, t_s: float) -> bool:
         """Whether the assist acts at trajectory time ``t_s``."""
         return not self.windows_s or any(a <= t_s <= b for a, b in self.windows_s)
+
+
+def _windows(windows_s: object) -> tuple[tuple[float, float], ...]:
+    """``windows_s`` as a tuple of (start, end) pairs, start <= end, finite (any iterable of pairs)."""
+    if isinstance(windows_s, str) or not isinstance(windows_s, Iterable):
+        raise ParameterError(f"windows_s must be an iterable of (start_s, end_s) pairs, got {windows_s!r}")
+    out = []
+    for i, window in enumerate(windows_s):
+        pair = finite_array(window, f"windows_s[{i}]")
+        if pair.shape != (2,) or pair[0] > pair[1]:
+            raise ParameterError(
+                f"windows_s[{i}] must be a (start_s, end_s) pair with start <= end, got {window!r}"
+            )
+        out.append((float(pair[0]), float(pair[1])))
+    return tuple(out)
 
 
 @dataclass(frozen=True)
@@ -111,9 +149,10 @@ class FollowLog:
         estimated_pose_field: (K, 3) localizer pose.
         true_pose_field: (K, 3) the drive's true pose at the reading, or ``None`` (not a simulator).
         command_vel_robot: (K, 3) holonomic command (in/s, in/s, rad/s).
-        powers: (K, 4) clipped powers computed at each loop (they act from the next loop on).
-        unclipped_powers: (K, 4) before clipping.
-        clipped: (K, 4) bool, where clipping happened.
+        powers: (K, 4) the powers written to the drive at each loop (clipped to [-1, 1]; with
+            ``delay_loops`` = 1 those computed at the loop before, zero at the first).
+        unclipped_powers: (K, 4) the powers computed at each loop, before clipping.
+        clipped: (K, 4) bool, where the computed powers were clipped.
         battery_volts: (K,) the battery voltage read.
         tx_deg: (K,) Limelight t_x with aim assist (NaN without a target or outside the windows), else
             ``None``.
@@ -175,10 +214,20 @@ def follow(
         controller: the holonomic controller (the robot's tuned gains by default).
         initial_pose_field: (3,) where the default localizer starts (the trajectory's start by default);
             ignored when ``localizer`` is given.
-        delay_loops: loops between a reading and the powers computed from it acting (1 default, >= 0).
+        delay_loops: loops between a reading and the powers computed from it acting (1 default,
+            0 to :data:`MAX_DELAY_LOOPS`).
 
     Returns:
         A :class:`FollowLog` with its :class:`FollowMetrics`.
+
+    Raises:
+        ParameterError: a bad argument (checked before the drive is touched).
+        DriveFaultError: a reading that no working robot can give (not finite, a battery voltage
+            outside ``robot.safety``'s range, an encoder or heading jump faster than the robot moves:
+            :class:`~basebot_plan.drive.monitor.ReadingMonitor`), or powers that came out non-finite.
+
+    Every way out (the end, a fault, an exception from the drive or the localizer, KeyboardInterrupt)
+    writes zero power to the drive first.
     """
     if not isinstance(trajectory, Trajectory):
         raise ParameterError(f"trajectory must be a Trajectory, got {type(trajectory).__name__}")
@@ -188,22 +237,43 @@ def follow(
                 f"drive must implement Drive (read, write, wait_until), got "
                 f"{type(drive).__name__} without {method}()"
             )
-    robot = robot or trajectory.robot
-    dt = 1.0 / positive_scalar(loop_hz, "loop_hz")
-    timeout = nonnegative_scalar(timeout_after_end_s, "timeout_after_end_s")
+    robot = trajectory.robot if robot is None else params_or_default(robot, RobotParams, "robot")
+    dt = 1.0 / in_range(loop_hz, "loop_hz", MIN_LOOP_HZ, MAX_LOOP_HZ, "Hz")
+    timeout = in_range(timeout_after_end_s, "timeout_after_end_s", 0.0, MAX_TIMEOUT_AFTER_END_S, "s")
     pos_tol = positive_scalar(position_tol_in, "position_tol_in")
     heading_tol = positive_scalar(heading_tol_rad, "heading_tol_rad")
     speed_tol = positive_scalar(speed_tol_in_per_s, "speed_tol_in_per_s")
-    if isinstance(delay_loops, bool) or not isinstance(delay_loops, int) or delay_loops < 0:
-        raise ParameterError(f"delay_loops must be an integer >= 0, got {delay_loops!r}")
-    controller = controller or HolonomicController(robot.gains)
+    if (
+        isinstance(delay_loops, bool)
+        or not isinstance(delay_loops, int)
+        or not 0 <= delay_loops <= MAX_DELAY_LOOPS
+    ):
+        raise ParameterError(f"delay_loops must be an integer in [0, {MAX_DELAY_LOOPS}], got {delay_loops!r}")
+    if aim is not None and not isinstance(aim, AimAssist):
+        raise ParameterError(f"aim must be an AimAssist or None, got {type(aim).__name__}")
+    if controller is None:
+        controller = HolonomicController(robot.gains)
+    elif not isinstance(controller, HolonomicController):
+        raise ParameterError(
+            f"controller must be a HolonomicController or None, got {type(controller).__name__}"
+        )
     if localizer is None:
         # the localizer checks the pose (and names it initial_pose_field)
         start = trajectory.start_pose_field if initial_pose_field is None else initial_pose_field
         localizer = TwoDeadWheelLocalizer(robot, start)
+    elif not callable(getattr(localizer, "update", None)) or not hasattr(localizer, "vel_robot"):
+        raise ParameterError(
+            f"localizer must have update(...) and vel_robot (like TwoDeadWheelLocalizer), got "
+            f"{type(localizer).__name__}"
+        )
 
     duration = trajectory.duration
     n_max = int(math.floor((duration + timeout) / dt + 1e-9)) + 1
+    if n_max > MAX_LOOPS:
+        raise ParameterError(
+            f"loop_hz * (trajectory duration + timeout_after_end_s) must be at most {MAX_LOOPS} loops, got "
+            f"{n_max} ({loop_hz} Hz for {duration + timeout:.1f} s)"
+        )
     times = np.arange(n_max) * dt
     sample = trajectory.sample(times)
     target_pose = sample.pose_field
@@ -220,49 +290,64 @@ def follow(
     cmd = np.zeros((n_max, 3))
     unclipped = np.zeros((n_max, 4))
     volts = np.zeros(n_max)
+    written = np.zeros((n_max, 4))
     tx_log = np.full(n_max, np.nan) if aim is not None else None
     pending: deque[list[float]] = deque([[0.0] * 4] * delay_loops)
-    t0 = drive.read().time_s
+    monitor = ReadingMonitor(robot)
     settle_time = None
     k = 0
-    for k in range(n_max):
-        drive.wait_until(t0 + times[k])
-        reading = drive.read()
-        pose = localizer.update(
-            reading.par_ticks,
-            reading.perp_ticks,
-            reading.heading_rad,
-            par_vel_ticks_per_s=reading.par_vel_ticks_per_s,
-            perp_vel_ticks_per_s=reading.perp_vel_ticks_per_s,
-            heading_rate_rad_per_s=(
-                None if reading.par_vel_ticks_per_s is None else reading.heading_rate_rad_per_s
-            ),
-            time_s=reading.time_s,
-        )
-        vel = localizer.vel_robot
-        est[k] = pose
-        if truth is not None:
-            truth[k] = drive.true_pose_field
-        omega_aim = None
-        if aim is not None and aim.active(times[k]):
-            seen = aim.camera.read(drive)
-            if seen.has_target:
-                tx_log[k] = seen.tx_deg
-                omega_aim = -float(steering_assist(seen.tx_deg, mode=aim.mode)) * omega_max
-        command = controller.step(target_pose_rows[k], target_vel[k], pose.tolist(), vel.tolist(), omega_aim)
-        wheel_vel = kinematics.inverse_float(*command)
-        powers = feedforward.step(wheel_vel, wheel_acc[k], reading.battery_volts)
-        cmd[k], unclipped[k], volts[k] = command, powers, reading.battery_volts
-        pending.append([min(1.0, max(-1.0, p)) for p in powers])
-        drive.write(np.array(pending.popleft()))
-        if (
-            times[k] >= duration - 1e-9
-            and settle_time is None
-            and _settled(pose, vel, end_pose, pos_tol, heading_tol, speed_tol)
-        ):
-            settle_time = float(times[k])
-            break
-    drive.write(np.zeros(4))
+    try:
+        t0 = monitor.check(drive.read(), 0).time_s
+        for k in range(n_max):
+            drive.wait_until(t0 + times[k])
+            reading = monitor.check(drive.read(), k)
+            pose = localizer.update(
+                reading.par_ticks,
+                reading.perp_ticks,
+                reading.heading_rad,
+                par_vel_ticks_per_s=reading.par_vel_ticks_per_s,
+                perp_vel_ticks_per_s=reading.perp_vel_ticks_per_s,
+                heading_rate_rad_per_s=(
+                    None if reading.par_vel_ticks_per_s is None else reading.heading_rate_rad_per_s
+                ),
+                time_s=reading.time_s,
+            )
+            vel = localizer.vel_robot
+            est[k] = pose
+            if truth is not None:
+                truth[k] = drive.true_pose_field
+            omega_aim = None
+            if aim is not None and aim.active(times[k]):
+                seen = aim.camera.read(drive)
+                if seen.has_target:
+                    tx_log[k] = seen.tx_deg
+                    omega_aim = -float(steering_assist(seen.tx_deg, mode=aim.mode)) * omega_max
+            command = controller.step(
+                target_pose_rows[k], target_vel[k], pose.tolist(), vel.tolist(), omega_aim
+            )
+            wheel_vel = kinematics.inverse_float(*command)
+            powers = feedforward.step(wheel_vel, wheel_acc[k], reading.battery_volts)
+            cmd[k], unclipped[k], volts[k] = command, powers, reading.battery_volts
+            if not all(math.isfinite(p) for p in powers):
+                raise DriveFaultError(
+                    f"loop {k}: the computed powers {powers} are not finite (localizer pose "
+                    f"{pose.tolist()}, velocity {vel.tolist()})",
+                    "powers",
+                    powers,
+                    k,
+                )
+            pending.append([min(1.0, max(-1.0, p)) for p in powers])
+            written[k] = pending.popleft()
+            drive.write(written[k].copy())
+            if (
+                times[k] >= duration - 1e-9
+                and settle_time is None
+                and _settled(pose, vel, end_pose, pos_tol, heading_tol, speed_tol)
+            ):
+                settle_time = float(times[k])
+                break
+    finally:
+        drive.write(np.zeros(4))
     n = k + 1
     clipped = np.abs(unclipped[:n]) > 1.0
     log_truth = None if truth is None else truth[:n]
@@ -272,7 +357,7 @@ def follow(
         estimated_pose_field=est[:n],
         true_pose_field=log_truth,
         command_vel_robot=cmd[:n],
-        powers=np.clip(unclipped[:n], -1.0, 1.0),
+        powers=written[:n],
         unclipped_powers=unclipped[:n],
         clipped=clipped,
         battery_volts=volts[:n],

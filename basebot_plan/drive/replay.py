@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._checks import finite_scalar, single_vector
 from ..errors import ParameterError
 from ..geometry import wrap_angle
 from ..params import RobotParams
@@ -70,12 +71,12 @@ class ReplayDrive:
     def write(self, powers: np.ndarray) -> None:
         """Record the powers (4,) at the current clock."""
         self._written_t.append(self.time_s)
-        self._written.append(np.clip(np.asarray(powers, dtype=float), -1.0, 1.0))
+        self._written.append(np.clip(single_vector(powers, "powers", size=4), -1.0, 1.0))
 
     def wait_until(self, time_s: float) -> None:
         """Move the clock to ``time_s`` (s); a sample logged up to 1 us after it counts as at it (the
         nanosecond timestamps and a loop's k / loop_hz differ by rounding)."""
-        self.time_s = max(self.time_s, float(time_s))
+        self.time_s = max(self.time_s, finite_scalar(time_s, "time_s"))
         index = int(np.searchsorted(self.log.time_s, self.time_s + _CLOCK_TOL_S, side="right")) - 1
         self._index = max(0, index)
 

@@ -31,13 +31,26 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._checks import finite_array, finite_scalar, nonnegative_scalar, positive_scalar, single_vector
+from .._checks import (
+    finite_array,
+    finite_scalar,
+    in_range,
+    nonnegative_scalar,
+    params_or_default,
+    positive_scalar,
+    single_vector,
+)
 from ..errors import ParameterError
 from ..geometry import compose_exp_chain, wrap_angle, wrap_angle_float
-from ..params import RobotParams, VisionParams
-from ..robot.ballistics import IN_PER_FT
+from ..params import IN_PER_FT, RobotParams, VisionParams
 from ..robot.kinematics import MecanumKinematics
 from .interface import DriveReading
+
+MIN_PHYSICS_DT_S, MAX_PHYSICS_DT_S = 1e-5, 0.05
+"""The pose-integration sub-steps :class:`SimDrive` accepts (s)."""
+
+MAX_WAIT_S = 600.0
+"""The longest one :meth:`SimDrive.wait_until` may advance the simulation (s)."""
 
 
 class SimDrive:
@@ -47,7 +60,8 @@ class SimDrive:
         true_robot: the robot as it really is (default: the reference's tuned values). Give different
             feedforward or drive values to test the follower against model mismatch.
         initial_pose_field: true starting pose (3,) [in, in, rad].
-        battery_volts: ASSUMPTION: resting battery voltage (12.0 V; the reference gives none).
+        battery_volts: resting battery voltage (V); the robot file's ``nominal_battery_volts`` (an
+            ASSUMPTION, 12 V) by default.
         battery_sag_volts_per_power: ASSUMPTION model of sag under load: the battery reads
             ``battery_volts - battery_sag_volts_per_power * sum_i |p_i|`` (V per unit of summed power;
             0 = a stiff battery).
@@ -57,7 +71,8 @@ class SimDrive:
             heading-rate reading (rad/s).
         imu_drift_rad_per_s: gyro bias: the heading reading drifts by this much per second, and the rate
             reading is offset by it.
-        physics_dt_s: longest pose-integration sub-step (s).
+        physics_dt_s: longest pose-integration sub-step (s), in [:data:`MIN_PHYSICS_DT_S`,
+            :data:`MAX_PHYSICS_DT_S`].
         seed: seed of the noise generator.
 
     Attributes:
@@ -69,7 +84,7 @@ class SimDrive:
         true_robot: RobotParams | None = None,
         *,
         initial_pose_field=(0.0, 0.0, 0.0),
-        battery_volts: float = 12.0,
+        battery_volts: float | None = None,
         battery_sag_volts_per_power: float = 0.0,
         encoder_noise_ticks: float = 0.0,
         imu_noise_rad: float = 0.0,
@@ -77,19 +92,22 @@ class SimDrive:
         physics_dt_s: float = 0.001,
         seed: int = 0,
     ):
-        robot = true_robot or RobotParams()
+        robot = params_or_default(true_robot, RobotParams, "true_robot")
         if robot.feedforward.ka_volts_per_tick_per_s2 <= 0.0:
             raise ParameterError(
                 "true_robot.feedforward.ka_volts_per_tick_per_s2 must be > 0 for a plant with inertia, "
                 f"got {robot.feedforward.ka_volts_per_tick_per_s2}"
             )
         self.true_robot = robot
-        self._battery_volts = positive_scalar(battery_volts, "battery_volts")
+        self._battery_volts = positive_scalar(
+            robot.feedforward.nominal_battery_volts if battery_volts is None else battery_volts,
+            "battery_volts",
+        )
         self._sag = nonnegative_scalar(battery_sag_volts_per_power, "battery_sag_volts_per_power")
         self._enc_noise = nonnegative_scalar(encoder_noise_ticks, "encoder_noise_ticks")
         self._imu_noise = nonnegative_scalar(imu_noise_rad, "imu_noise_rad")
         self._imu_drift = finite_scalar(imu_drift_rad_per_s, "imu_drift_rad_per_s")
-        self._physics_dt = positive_scalar(physics_dt_s, "physics_dt_s")
+        self._physics_dt = in_range(physics_dt_s, "physics_dt_s", MIN_PHYSICS_DT_S, MAX_PHYSICS_DT_S, "s")
         self._rng = np.random.default_rng(seed)
 
         self._ks = robot.feedforward.ks_volts
@@ -181,10 +199,14 @@ class SimDrive:
         self._powers = np.clip(p, -1.0, 1.0)
 
     def wait_until(self, time_s: float) -> None:
-        """Integrate the plant from :attr:`time_s` to ``time_s`` with the powers last written."""
-        duration = time_s - self.time_s
-        if duration < 0.0:
-            raise ParameterError(f"time_s must be >= the simulation time {self.time_s}, got {time_s}")
+        """Integrate the plant from :attr:`time_s` to ``time_s`` with the powers last written (at most
+        :data:`MAX_WAIT_S` ahead per call)."""
+        duration = finite_scalar(time_s, "time_s") - self.time_s
+        if not 0.0 <= duration <= MAX_WAIT_S:
+            raise ParameterError(
+                f"time_s must be within [{self.time_s}, {self.time_s + MAX_WAIT_S}] s (the simulation time "
+                f"and at most {MAX_WAIT_S:g} s ahead), got {time_s}"
+            )
         if duration > 0.0:
             self._advance(duration)
 
@@ -317,7 +339,7 @@ class SimLimelight:
 
     def observe(self, pose_field) -> LimelightReading:
         """The Limelight's reading from the robot at ``pose_field`` (3,)."""
-        x, y, heading = (float(v) for v in pose_field)
+        x, y, heading = single_vector(pose_field, "pose_field").tolist()
         dx, dy = self.goal_xy_field[0] - x, self.goal_xy_field[1] - y
         distance = math.hypot(dx, dy)
         bearing = wrap_angle_float(math.atan2(dy, dx) - heading)

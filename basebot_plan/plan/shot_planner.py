@@ -20,9 +20,8 @@ import numpy as np
 from .._checks import finite_array, nonnegative_scalar, positive_scalar, single_vector
 from ..errors import InfeasibleShotError, ParameterError, SolverError
 from ..field import Field, Goal, LaunchZone, load_field
-from ..params import RobotParams, ShooterParams
+from ..params import IN_PER_FT, RobotParams, ShooterParams
 from ..robot.ballistics import (
-    IN_PER_FT,
     drop_coefficient_ft_per_s2,
     launch_speed_squared_expr,
     target_slope_expr,

@@ -29,9 +29,8 @@ from .._checks import finite_array, finite_scalar, nonnegative_scalar, positive_
 from ..errors import InfeasibleShotError, ParameterError
 from ..field import Field, Goal, LaunchZone, load_field
 from ..geometry import wrap_angle
-from ..params import RobotParams, ShooterParams
+from ..params import IN_PER_FT, RobotParams, ShooterParams
 from ..robot.ballistics import (
-    IN_PER_FT,
     drop_coefficient_ft_per_s2,
     launch_solution,
     min_speed_distance_ft,

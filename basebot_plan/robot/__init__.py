@@ -16,10 +16,12 @@ __getattr__, __dir__, __all__ = lazy_exports(
                 "ControllerGains",
                 "DriveModel",
                 "FeedforwardParams",
+                "IN_PER_FT",
                 "Footprint",
                 "MotionLimits",
                 "OdometryParams",
                 "RobotParams",
+                "SafetyParams",
                 "ShooterParams",
                 "VisionParams",
             ],
@@ -27,7 +29,6 @@ __getattr__, __dir__, __all__ = lazy_exports(
         ),
         **dict.fromkeys(
             [
-                "IN_PER_FT",
                 "LaunchSolution",
                 "apex_height_ft",
                 "descent_angle_rad",

@@ -34,10 +34,6 @@ from .._checks import finite_array, params_or_default, positive_array, scalar_or
 from ..errors import InfeasibleShotError, ParameterError
 from ..params import ShooterParams
 
-IN_PER_FT = 12.0
-"""Inches per foot: field positions are inches, the ballistic model works in feet (docs/design.md §1)."""
-
-
 # --- the formulas, once each: operators only (numpy, floats, casadi SX/MX); no checks ---------------------
 
 
