@@ -1,16 +1,19 @@
-"""Reading problem files: one place that turns I/O and TOML syntax errors into ProblemFileError,
-and one that finds the problem files shipped with the package."""
+"""Reading problem files: one place that turns I/O, encoding and TOML syntax errors into
+ProblemFileError, one that finds the problem files shipped with the package, and the checks every file
+reader shares (a path argument's type, a UTF-8 error's position)."""
 
 from __future__ import annotations
 
+import os
 import re
+import reprlib
 import tomllib
 from importlib.resources import files
 from importlib.resources.abc import Traversable
 from pathlib import Path
 from typing import Any
 
-from .errors import ProblemFileError
+from .errors import ParameterError, ProblemFileError
 
 # The repository's problems/ folder, mapped onto this package name by pyproject.toml
 # ([tool.setuptools] package-dir): an editable install reads the folder itself, a wheel holds a copy.
@@ -36,18 +39,64 @@ def default_problem_file(relative: str) -> Traversable:
     return resource
 
 
-def read_toml(path: str | Path | Traversable, kind: str) -> dict[str, Any]:
-    """The parsed TOML of ``path``; ``kind`` ("robot file", "field file") names it in errors.
+def check_path(path: object, name: str, *, or_else: str = "") -> Path:
+    """``path`` as a :class:`~pathlib.Path`: a ``str`` or an :class:`os.PathLike` (whose
+    :func:`os.fspath` is a ``str``).
+
+    Args:
+        path: the argument to check.
+        name: its name, for the error.
+        or_else: what else the caller accepts (checked before), for the error: ``"the log's bytes"``.
 
     Raises:
-        ProblemFileError: the file cannot be read, or is not valid TOML (with its line).
+        ParameterError: anything else (an int, ``None``, a list, bytes), naming ``name``.
     """
-    if isinstance(path, str):
-        path = Path(path)
+    if isinstance(path, str | os.PathLike):
+        fspath = os.fspath(path)
+        if isinstance(fspath, str):
+            return Path(fspath)
+    expected = "a str or an os.PathLike giving a str" + (f", or {or_else}" if or_else else "")
+    raise ParameterError(f"{name} must be {expected}, got {reprlib.repr(path)} ({type(path).__name__})")
+
+
+def utf8_error(data: bytes, exc: UnicodeDecodeError) -> tuple[str, int]:
+    """What ``exc``, raised decoding ``data`` as UTF-8, says in this project's words, and the line
+    (1-based, as :meth:`str.splitlines` counts them) of the first bad byte."""
+    line = len((data[: exc.start].decode("utf-8") + "x").splitlines())
+    bad = data[exc.start : exc.end]
+    what = ("byte " if len(bad) == 1 else "bytes ") + " ".join(f"0x{b:02x}" for b in bad)
+    return f"not UTF-8 text: {what} at byte offset {exc.start} ({exc.reason}); expected UTF-8", line
+
+
+def read_error(exc: OSError | ValueError) -> str:
+    """Why a file could not be opened or read: the OS's reason (``"No such file or directory"``), or a
+    path :func:`open` refuses (``"embedded null byte"``)."""
+    return (exc.strerror if isinstance(exc, OSError) else None) or str(exc)
+
+
+def read_toml(path: str | os.PathLike | Traversable, kind: str) -> dict[str, Any]:
+    """The parsed TOML of ``path``; ``kind`` ("robot file", "field file") names it in errors.
+
+    The file must be UTF-8 (as TOML requires); line ends are read as :meth:`pathlib.Path.read_text`
+    reads them (CR LF and a lone CR become LF).
+
+    Raises:
+        ParameterError: ``path`` is not a str, an os.PathLike or a Traversable.
+        ProblemFileError: the file is missing, a folder or unreadable, is not UTF-8 (with the byte offset
+            and line), or is not valid TOML (with its line).
+    """
+    if not isinstance(path, Traversable):
+        path = check_path(path, "path")
     try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ProblemFileError(str(path), "", f"cannot read {kind}: {exc.strerror}") from exc
+        data = path.read_bytes()
+    except (OSError, ValueError) as exc:
+        raise ProblemFileError(str(path), "", f"cannot read {kind}: {read_error(exc)}") from exc
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        message, line = utf8_error(data, exc)
+        raise ProblemFileError(str(path), "", f"{kind} is {message}", line=line) from exc
+    text = text.replace("\r\n", "\n").replace("\r", "\n")
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

@@ -1,5 +1,6 @@
 """FlightRecorder logs decoded: upstream's own bytes, bytes worked by hand, and tests/rrlog_writer.py's."""
 
+import re
 import struct
 
 import pytest
@@ -7,7 +8,7 @@ from rrlog_writer import RRLogWriter, quickstart_log
 
 from basebot_plan.drive.drive_log import drive_log_from_flight_log
 from basebot_plan.drive.flight_recorder import ArraySchema, EnumSchema, StructSchema, read_flight_recorder_log
-from basebot_plan.errors import LogFormatError
+from basebot_plan.errors import LogFormatError, ParameterError
 
 NESTED = {
     "name": "string",
@@ -225,3 +226,123 @@ def test_joined_logs_restart_channel_indices(tmp_path):
     path.write_bytes(first.bytes() + second.bytes())
     log = read_flight_recorder_log(path)
     assert log.messages == {"A": [1, 3], "B": [2.0]}
+
+
+# Hostile counts, built by hand from the module doc's grammar. Channel "A" is an array of empty structs:
+# "RR", revision 1 (offset 0); definition (offset 4): int32 0, string "A" (int32 1, "A"), schema int32 7
+# (array) then int32 0, int32 0 (struct of no fields); message (offset 25): int32 1, int32 0 (channel
+# 0), then the array's int32 count at offset 33, and nothing after it.
+def _empty_struct_array_log(*counts: int) -> bytes:
+    definition = struct.pack(">ii", 0, 1) + b"A" + struct.pack(">iii", 7, 0, 0)
+    return b"RR" + struct.pack(">h", 1) + definition + b"".join(struct.pack(">iii", 1, 0, n) for n in counts)
+
+
+@pytest.mark.parametrize("count", [1, 10**6, 2**31 - 1])
+def test_an_array_count_that_cannot_fit_in_the_bytes_left_is_rejected_at_once(count):
+    # the 37-byte file of issue 11 with 2**31 - 1 asked for 200 GB of empty dicts; 0 bytes are left after
+    # the count, and no array holds more elements than the bytes left, even of zero-size elements
+    raw = _empty_struct_array_log(count)
+    assert len(raw) == 37
+    with pytest.raises(LogFormatError) as info:
+        read_flight_recorder_log(raw)
+    err = info.value
+    assert err.offset == 25 and err.entry_index == 1  # the message entry
+    assert f"array length {count} at offset 33" in str(err) and "0 bytes left" in str(err)
+    assert err.partial.schemas == {"A": ArraySchema(StructSchema(()))} and err.partial.messages == {"A": []}
+
+
+def test_the_hostile_log_with_strict_false_warns_and_returns_the_definition():
+    raw = _empty_struct_array_log(2**31 - 1)
+    with pytest.warns(UserWarning, match="array length 2147483647 at offset 33"):
+        log = read_flight_recorder_log(raw, strict=False)
+    assert not log.complete and "byte offset 25" in log.error
+    assert log.schemas == {"A": ArraySchema(StructSchema(()))} and log.messages == {"A": []}
+
+
+# (bytes after the header, offset of the entry, offset of the count, its name): the grammar's other counts
+_HOSTILE_COUNTS = [
+    (struct.pack(">ii", 0, 2**31 - 1), 4, 8, "string length"),  # the channel name's length
+    (struct.pack(">ii", 0, 1) + b"A" + struct.pack(">ii", 0, 2**31 - 1), 4, 17, "struct field count"),
+    # a struct of 2 fields needs 16 bytes at least (name length and tag of each); 12 are left
+    (struct.pack(">ii", 0, 1) + b"A" + struct.pack(">ii", 0, 2) + bytes(12), 4, 17, "struct field count"),
+    (struct.pack(">ii", 0, 1) + b"A" + struct.pack(">ii", 6, 2**31 - 1), 4, 17, "enum constant count"),
+    # channel "A" an array of doubles (tags 7, 3); a message (offset 21) of 3 of them needs 24 bytes, 16 left
+    (
+        struct.pack(">ii", 0, 1) + b"A" + struct.pack(">iiiii", 7, 3, 1, 0, 3) + bytes(16),
+        21,
+        29,
+        "array length",
+    ),
+]
+
+
+@pytest.mark.parametrize(
+    ("body", "entry_at", "count_at", "what"),
+    _HOSTILE_COUNTS,
+    ids=["string", "struct", "struct-of-2", "enum", "array-of-doubles"],
+)
+def test_every_count_is_checked_against_the_bytes_left(body, entry_at, count_at, what):
+    with pytest.raises(LogFormatError, match=f"{what} \\d+ at offset {count_at} needs at least") as info:
+        read_flight_recorder_log(b"RR" + struct.pack(">h", 1) + body)
+    assert info.value.offset == entry_at and f"byte offset {entry_at}" in str(info.value)
+
+
+def test_empty_structs_draw_on_an_allowance_of_one_struct_per_byte_of_the_file():
+    # ten messages, each asking for as many empty structs as there are bytes after its count (allowed
+    # one by one): 12 * (9 + 8 + ... + 0) = 540 structs from a 145-byte file. The first message takes 108
+    # of the 145; the second, at offset 37 with its count at 45, asks for 96 more than the 37 left.
+    raw = _empty_struct_array_log(*(12 * k for k in range(9, -1, -1)))
+    assert len(raw) == 145
+    with pytest.raises(LogFormatError, match="96 more struct values at offset 45 .* allowance") as info:
+        read_flight_recorder_log(raw)
+    assert info.value.offset == 37 and info.value.entry_index == 2
+    assert info.value.partial.messages == {"A": [[{}] * 108]}
+
+
+def test_honest_large_arrays_and_empty_structs_still_decode():
+    big = {"flags": ("array", "boolean"), "xs": ("array", "double"), "names": ("array", "string")}
+    value = {"flags": [k % 3 == 0 for k in range(100_000)], "xs": [0.5 * k for k in range(50_000)]}
+    value["names"] = [f"n{k}" for k in range(10_000)]
+    for revision in (0, 1):
+        w = RRLogWriter(revision)
+        w.write("BIG", big, value)
+        w.write("MARK", {}, {})  # an empty struct per message: one struct per 8 bytes
+        w.write("MARK", {}, {})
+        w.write("EMPTIES", ("array", {}), [{}, {}, {}])
+        # the last array's count equals the bytes left exactly
+        w.write("LAST", ("array", "boolean"), [True] * 1000)
+        log = read_flight_recorder_log(w.bytes())
+        assert log.complete
+        assert log.messages == {
+            "BIG": [value],
+            "MARK": [{}, {}],
+            "EMPTIES": [[{}, {}, {}]],
+            "LAST": [[True] * 1000],
+        }
+
+
+class _PathLike:
+    def __init__(self, path):
+        self.path = path
+
+    def __fspath__(self):
+        return self.path
+
+
+@pytest.mark.parametrize("source", [5, None, 2.5, ["a.log"], {"path": "a.log"}, _PathLike(b"a.log")])
+def test_a_source_that_is_neither_a_path_nor_bytes_is_a_parameter_error(source):
+    with pytest.raises(ParameterError, match="source must be a str or an os.PathLike .* got ") as info:
+        read_flight_recorder_log(source)
+    assert type(source).__name__ in str(info.value)
+
+
+def test_paths_of_every_kind_and_bytes_are_read_and_missing_files_and_folders_are_log_format_errors(tmp_path):
+    raw = quickstart_log()
+    path = tmp_path / "run.log"
+    path.write_bytes(raw)
+    expected = read_flight_recorder_log(raw).messages
+    for source in (path, str(path), _PathLike(str(path)), bytearray(raw)):
+        assert read_flight_recorder_log(source).messages == expected
+    for bad, reason in ((tmp_path / "missing.log", "No such file"), (tmp_path, "directory")):
+        with pytest.raises(LogFormatError, match=f"{re.escape(str(bad))}: cannot read log file: .*{reason}"):
+            read_flight_recorder_log(bad)

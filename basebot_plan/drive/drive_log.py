@@ -13,21 +13,29 @@ writes through ``DownsampledWriter(channel, 50_000_000)``: at most one message p
 CSV for teams that log their own way (:func:`read_drive_csv`): lines starting with ``#`` are comments,
 then a header row naming at least ``time_s, fl_power, bl_power, br_power, fr_power, battery_volts,
 par_ticks, perp_ticks, heading_rad`` (any order), optionally ``heading_rate_rad_per_s``,
-``par_vel_ticks_per_s`` and ``perp_vel_ticks_per_s``, then one row per control loop.
+``par_vel_ticks_per_s`` and ``perp_vel_ticks_per_s``, each once, then one row per control loop. The
+file is UTF-8.
+
+Both readers refuse a battery voltage that is not finite and > 0 V, and times that run backwards: the
+sensor samples' times (``time_s``, TWO_DEAD_WHEEL_INPUTS) must increase, and the other channels' never
+decrease.
 """
 
 from __future__ import annotations
 
 import csv
 import math
+import os
+import reprlib
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from ..errors import LogFormatError
+from .._checks import positive_scalar
+from .._files import check_path, read_error, utf8_error
+from ..errors import LogFormatError, ParameterError
 from .flight_recorder import FlightRecorderLog
 
 
@@ -79,15 +87,48 @@ def _field(message: dict, names: Sequence[str], channel: str, i: int) -> Any:
     return value
 
 
+def _number(message: dict, names: Sequence[str], channel: str, i: int) -> float:
+    value = _field(message, names, channel, i)
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise LogFormatError(
+            f"{channel} message {i}: field '{'.'.join(names)}' must be a number, got {value!r}", entry_index=i
+        )
+    return value
+
+
 def _column(messages: list, names: Sequence[str], channel: str) -> np.ndarray:
-    return np.array([float(_field(m, names, channel, i)) for i, m in enumerate(messages)])
+    return np.array([float(_number(m, names, channel, i)) for i, m in enumerate(messages)])
+
+
+def _timestamps(messages: list, channel: str, *, increasing: bool) -> list[int]:
+    """The ``timestamp`` fields (ns, exact ints), checked to increase (or, else, never to decrease)."""
+    stamps: list[int] = []
+    for i, m in enumerate(messages):
+        stamp = _number(m, ["timestamp"], channel, i)
+        if not (isinstance(stamp, int) or stamp.is_integer()):
+            raise LogFormatError(
+                f"{channel} message {i}: timestamp must be a whole number of ns, got {stamp!r}", entry_index=i
+            )
+        if stamps and (stamp <= stamps[-1] if increasing else stamp < stamps[-1]):
+            raise LogFormatError(
+                f"{channel} message {i}: timestamp must {'increase' if increasing else 'never decrease'}, "
+                f"got {int(stamp)} ns after {stamps[-1]} ns",
+                entry_index=i,
+            )
+        stamps.append(int(stamp))
+    return stamps
+
+
+def _seconds(stamps_ns: list[int], t0_ns: int) -> np.ndarray:
+    """(N,) times (s) from ``t0_ns``; the difference is taken in exact ints (no int64 overflow)."""
+    return np.array([stamp - t0_ns for stamp in stamps_ns], dtype=float) * 1e-9
 
 
 def _poses(log: FlightRecorderLog, channel: str, t0_ns: int) -> tuple[np.ndarray, np.ndarray]:
     msgs = log.messages.get(channel, [])
     if not msgs:
         return np.zeros(0), np.zeros((0, 3))
-    times = (_column(msgs, ["timestamp"], channel) - t0_ns) * 1e-9
+    times = _seconds(_timestamps(msgs, channel, increasing=False), t0_ns)
     pose = np.stack([_column(msgs, [k], channel) for k in ("x", "y", "heading")], axis=-1)
     return times, pose
 
@@ -97,23 +138,33 @@ def drive_log_from_flight_log(log: FlightRecorderLog, *, battery_volts: float | 
 
     Args:
         log: a decoded log (complete or partial).
-        battery_volts: voltage to use when the log has no ``MECANUM_COMMAND`` (V); ``None`` = required.
+        battery_volts: voltage to use when the log has no ``MECANUM_COMMAND`` (V, > 0); ``None`` =
+            required.
 
     Raises:
-        LogFormatError: no ``TWO_DEAD_WHEEL_INPUTS`` messages, a message without an expected field, or no
-            voltage at all.
+        ParameterError: ``log`` is not a FlightRecorderLog, or ``battery_volts`` not a finite number > 0.
+        LogFormatError: no ``TWO_DEAD_WHEEL_INPUTS`` messages, a message without an expected field or
+            with a non-numeric one, a voltage that is not finite and > 0, times that run backwards
+            (module doc), or no voltage at all; the message names the channel, the message's index in it
+            and the value.
     """
+    if not isinstance(log, FlightRecorderLog):
+        raise ParameterError(
+            f"log must be a FlightRecorderLog (from read_flight_recorder_log), got {reprlib.repr(log)}"
+        )
+    if battery_volts is not None:
+        battery_volts = positive_scalar(battery_volts, "battery_volts")
     inputs = log.messages.get("TWO_DEAD_WHEEL_INPUTS", [])
     if not inputs:
         raise LogFormatError(f"log has no TWO_DEAD_WHEEL_INPUTS messages; channels: {sorted(log.messages)}")
     ch = "TWO_DEAD_WHEEL_INPUTS"
-    stamps = np.array([int(_field(m, ["timestamp"], ch, i)) for i, m in enumerate(inputs)], dtype=np.int64)
-    t0 = int(stamps[0])
-    time_s = (stamps - t0) * 1e-9
+    stamps = _timestamps(inputs, ch, increasing=True)
+    t0 = stamps[0]
+    time_s = _seconds(stamps, t0)
     commands = log.messages.get("MECANUM_COMMAND", [])
     cmd_ch = "MECANUM_COMMAND"
     if commands:
-        command_time = (_column(commands, ["timestamp"], cmd_ch) - t0) * 1e-9
+        command_time = _seconds(_timestamps(commands, cmd_ch, increasing=False), t0)
         powers = np.stack(
             [
                 _column(commands, [k], cmd_ch)
@@ -122,11 +173,18 @@ def drive_log_from_flight_log(log: FlightRecorderLog, *, battery_volts: float | 
             axis=-1,
         )
         volts = _column(commands, ["voltage"], cmd_ch)
+        bad = ~(np.isfinite(volts) & (volts > 0.0))
+        if np.any(bad):
+            i = int(np.argmax(bad))
+            raise LogFormatError(
+                f"{cmd_ch} message {i}: voltage must be a finite battery voltage > 0 V, got {volts[i]}",
+                entry_index=i,
+            )
         last = np.clip(np.searchsorted(command_time, time_s, side="right") - 1, 0, None)
         battery = volts[last]
     elif battery_volts is not None:
         command_time, powers = np.zeros(0), np.zeros((0, 4))
-        battery = np.full(len(inputs), float(battery_volts))
+        battery = np.full(len(inputs), battery_volts)
     else:
         raise LogFormatError(
             "log has no MECANUM_COMMAND messages to take the battery voltage from; pass battery_volts"
@@ -166,24 +224,32 @@ CSV_REQUIRED = (
 CSV_OPTIONAL = ("heading_rate_rad_per_s", "par_vel_ticks_per_s", "perp_vel_ticks_per_s")
 
 
-def read_drive_csv(path: str | Path) -> DriveLog:
+def read_drive_csv(path: str | os.PathLike) -> DriveLog:
     """Read the documented drive CSV (module doc) into a :class:`DriveLog`.
 
     Without ``heading_rate_rad_per_s`` the rate is the central difference of the unwrapped heading
     (``numpy.gradient``). Times must increase. Powers are the command of each row's loop.
 
     Args:
-        path: the CSV file.
+        path: the CSV file (str or os.PathLike).
 
     Raises:
-        LogFormatError: unreadable file, missing or unknown columns, a non-numeric or non-finite cell
-            (with its line number), fewer than two rows, or times that do not increase.
+        ParameterError: ``path`` is not a str or os.PathLike.
+        LogFormatError: a missing, folder or unreadable file, one that is not UTF-8 (with the byte offset
+            and line), missing, unknown or repeated columns, a non-numeric or non-finite cell, a battery
+            voltage that is not > 0 (with the line and column), fewer than two rows, or times that do not
+            increase.
     """
-    path = Path(path)
+    path = check_path(path, "path")
     try:
-        lines = path.read_text(encoding="utf-8").splitlines()
-    except OSError as exc:
-        raise LogFormatError(f"{path}: cannot read CSV: {exc.strerror}") from exc
+        data = path.read_bytes()
+    except (OSError, ValueError) as exc:
+        raise LogFormatError(f"{path}: cannot read CSV: {read_error(exc)}") from exc
+    try:
+        lines = data.decode("utf-8").splitlines()
+    except UnicodeDecodeError as exc:
+        message, line = utf8_error(data, exc)
+        raise LogFormatError(f"{path}, line {line}: CSV is {message}", offset=line) from exc
     numbered = [
         (n, line) for n, line in enumerate(lines, start=1) if line.strip() and not line.startswith("#")
     ]
@@ -203,6 +269,14 @@ def read_drive_csv(path: str | Path) -> DriveLog:
             f"{list(CSV_REQUIRED)}, optionally {list(CSV_OPTIONAL)}",
             offset=header_line,
         )
+    repeated = next((c for c in header if header.count(c) > 1), None)
+    if repeated is not None:
+        places = [j + 1 for j, c in enumerate(header) if c == repeated]
+        raise LogFormatError(
+            f"{path}, line {header_line}: column '{repeated}' appears {len(places)} times (cells {places}); "
+            "each column may appear once",
+            offset=header_line,
+        )
     rows = []
     for n, line in numbered[1:]:
         cells = next(csv.reader([line]))
@@ -210,12 +284,19 @@ def read_drive_csv(path: str | Path) -> DriveLog:
             raise LogFormatError(
                 f"{path}, line {n}: expected {len(header)} cells, got {len(cells)}", offset=n
             )
-        try:
-            values = [float(c) for c in cells]
-        except ValueError as exc:
-            raise LogFormatError(f"{path}, line {n}: not a number: {exc}", offset=n) from exc
-        if not all(math.isfinite(v) for v in values):
-            raise LogFormatError(f"{path}, line {n}: non-finite value in {cells}", offset=n)
+        values = []
+        for name, cell in zip(header, cells, strict=True):
+            try:
+                value = float(cell)
+            except ValueError as exc:
+                raise LogFormatError(
+                    f"{path}, line {n}: column '{name}' must be a number, got {cell!r}", offset=n
+                ) from exc
+            if not math.isfinite(value):
+                raise LogFormatError(
+                    f"{path}, line {n}: column '{name}' must be finite, got {cell!r}", offset=n
+                )
+            values.append(value)
         rows.append(values)
     if len(rows) < 2:
         raise LogFormatError(f"{path}: needs at least two data rows, got {len(rows)}")
@@ -227,6 +308,13 @@ def read_drive_csv(path: str | Path) -> DriveLog:
         raise LogFormatError(
             f"{path}, line {numbered[1 + bad][0]}: time_s must increase, got {time_s[bad]} "
             f"after {time_s[bad - 1]}",
+            offset=numbered[1 + bad][0],
+        )
+    if np.any(col["battery_volts"] <= 0.0):
+        bad = int(np.argmax(col["battery_volts"] <= 0.0))
+        raise LogFormatError(
+            f"{path}, line {numbered[1 + bad][0]}: column 'battery_volts' must be a battery voltage > 0 V, "
+            f"got {col['battery_volts'][bad]}",
             offset=numbered[1 + bad][0],
         )
     rate = col.get("heading_rate_rad_per_s")

@@ -33,16 +33,34 @@ bytes per array schema it contains (nested ones included). Revision 1 sizes arra
 checks the buffer is full: no padding; tags, entries and values are otherwise the same. A second "RR"
 header where an entry would start (entries start with a 0x00 byte) begins a new log (files joined end to
 end, as AdvantageScope allows); channel indices restart there.
+
+Bounds on hostile input: time and memory grow with the file's size, whatever its counts say.
+
+- Every count is checked against the bytes left after it before anything is read or allocated: a string
+  of n bytes needs n; a struct of n fields at least 8 n (each field's name length and schema tag); an
+  enum of n constants 4 n; an array of n elements n max(1, s), where s is the least encoded size of one
+  element (0 for a struct without fields, or with only such structs). So no array has more elements
+  than the bytes left, even of elements that take no bytes. A count that does not fit is a truncated
+  entry, reported at once with the count's byte offset.
+- An empty struct takes no bytes, so a file could still ask for an array of them as long as the bytes
+  left in every one of many messages. Each struct value (a ``dict``) decoded therefore spends one unit of
+  an allowance of as many structs as the file has bytes, and an array of zero-size elements is checked
+  against what is left of it before its elements are made. A real log spends bytes on every struct (the
+  quickstart's TWO_DEAD_WHEEL_INPUTS: 3 structs in 80 bytes), so it never comes near the allowance.
+
+Every other value takes at least one byte, so a file of N bytes decodes to at most N dicts and N other
+values.
 """
 
 from __future__ import annotations
 
+import os
 import struct
 import warnings
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
+from .._files import check_path, read_error
 from ..errors import LogFormatError
 
 _MAGIC = b"RR"
@@ -83,12 +101,26 @@ class _Truncated(Exception):
     pass
 
 
+# Least encoded size (bytes) of a primitive; an enum (its int32 ordinal) and an array (its int32 length,
+# it may be empty) take 4.
+_LEAST_SIZE = {"int": 4, "long": 8, "double": 8, "string": 4, "boolean": 1}
+
+
 class _Reader:
-    """Big-endian reads over a bytes object; raises _Truncated / ValueError on bad data."""
+    """Big-endian reads over a bytes object; raises _Truncated / ValueError on bad data.
+
+    Holds the file's struct allowance and what it has measured of each struct schema (module doc).
+    """
 
     def __init__(self, data: bytes, offset: int):
         self.data = data
         self.offset = offset
+        self.structs_left = len(data)
+        # id(schema) -> (schema, least size, structs per value): keeping the schema keeps its id unique
+        self._measured: dict[int, tuple[object, int, int]] = {}
+
+    def left(self) -> int:
+        return len(self.data) - self.offset
 
     def take(self, fmt: str, size: int) -> Any:
         if self.offset + size > len(self.data):
@@ -97,18 +129,43 @@ class _Reader:
         self.offset += size
         return value
 
-    def count(self, what: str) -> int:
+    def count(self, what: str, least_bytes_each: int) -> int:
+        """An int32 count of things that take at least ``least_bytes_each`` bytes, checked to fit."""
+        start = self.offset
         n = self.take(">i", 4)
         if n < 0:
-            raise ValueError(f"negative {what} {n} at offset {self.offset - 4}")
+            raise ValueError(f"negative {what} {n} at offset {start}")
+        if n * least_bytes_each > self.left():
+            raise _Truncated(
+                f"{what} {n} at offset {start} needs at least {n * least_bytes_each} more bytes, but the "
+                f"file ends at {len(self.data)} ({self.left()} bytes left)"
+            )
         return n
 
-    def string(self) -> str:
-        n = self.count("string length")
-        if self.offset + n > len(self.data):
-            raise _Truncated(
-                f"a string of {n} bytes at offset {self.offset} runs past the end ({len(self.data)})"
+    def measure(self, schema: object) -> tuple[int, int]:
+        """The fewest bytes a value of ``schema`` can take, and how many struct values (dicts) one
+        decodes to outside its arrays."""
+        if isinstance(schema, str):
+            return _LEAST_SIZE[schema], 0
+        if not isinstance(schema, StructSchema):
+            return 4, 0
+        known = self._measured.get(id(schema))
+        if known is None:
+            parts = [self.measure(s) for _, s in schema.fields]
+            known = (schema, sum(p[0] for p in parts), 1 + sum(p[1] for p in parts))
+            self._measured[id(schema)] = known
+        return known[1], known[2]
+
+    def afford_structs(self, n: int, start: int) -> None:
+        """Raise unless ``n`` more struct values fit in the allowance."""
+        if n > self.structs_left:
+            raise ValueError(
+                f"{n} more struct values at offset {start} would exceed the file's allowance of one per "
+                f"byte ({len(self.data)}, {self.structs_left} left): a log spends bytes on every struct"
             )
+
+    def string(self) -> str:
+        n = self.count("string length", 1)
         raw = self.data[self.offset : self.offset + n]
         self.offset += n
         return raw.decode("utf-8")
@@ -118,12 +175,12 @@ class _Reader:
             raise ValueError("schemas nested deeper than 64 levels")
         tag = self.take(">i", 4)
         if tag == 0:
-            n = self.count("struct field count")
+            n = self.count("struct field count", 8)
             return StructSchema(tuple((self.string(), self.schema(depth + 1)) for _ in range(n)))
         if tag in _PRIMITIVES:
             return _PRIMITIVES[tag]
         if tag == 6:
-            n = self.count("enum constant count")
+            n = self.count("enum constant count", 4)
             return EnumSchema(tuple(self.string() for _ in range(n)))
         if tag == 7:
             return ArraySchema(self.schema(depth + 1))
@@ -131,6 +188,8 @@ class _Reader:
 
     def value(self, schema: object) -> Any:
         if isinstance(schema, StructSchema):
+            self.afford_structs(1, self.offset)
+            self.structs_left -= 1
             return {name: self.value(s) for name, s in schema.fields}
         if schema == "double":
             return self.take(">d", 8)
@@ -148,7 +207,12 @@ class _Reader:
                 raise ValueError(f"enum ordinal {ordinal} outside 0..{len(schema.constants) - 1}")
             return schema.constants[ordinal]
         if isinstance(schema, ArraySchema):
-            return [self.value(schema.element) for _ in range(self.count("array length"))]
+            start = self.offset
+            least, structs = self.measure(schema.element)
+            n = self.count("array length", max(1, least))
+            if least == 0:
+                self.afford_structs(n * structs, start)
+            return [self.value(schema.element) for _ in range(n)]
         raise ValueError(f"unknown schema {schema!r}")
 
 
@@ -178,26 +242,31 @@ class FlightRecorderLog:
         return self.error is None
 
 
-def read_flight_recorder_log(source: str | Path | bytes, *, strict: bool = True) -> FlightRecorderLog:
+def read_flight_recorder_log(source: str | os.PathLike | bytes, *, strict: bool = True) -> FlightRecorderLog:
     """Decode a RoadRunner FlightRecorder ``.log`` file (path) or its bytes (format in the module doc).
 
+    Time and memory are bounded by the file's size, whatever its counts say (module doc).
+
     Args:
-        source: a path, or the file's bytes.
+        source: a path (str or os.PathLike), or the file's bytes (bytes or bytearray).
         strict: raise on a truncated or corrupt file (default); with False, return what was read before
             the failure with :attr:`FlightRecorderLog.error` set, and warn.
 
     Raises:
-        LogFormatError: not a FlightRecorder log (no "RR" magic, unknown revision), or (strict) truncated
-            or corrupt; the error says at which byte offset and entry, and carries the partial log.
+        ParameterError: ``source`` is neither a path nor bytes.
+        LogFormatError: the file is missing, a folder or unreadable; not a FlightRecorder log (no "RR"
+            magic, unknown revision); or (strict) truncated or corrupt, including a count that cannot fit
+            in the bytes left: the error says at which byte offset and entry, and carries the partial log.
     """
-    if isinstance(source, (bytes, bytearray)):
+    if isinstance(source, bytes | bytearray):
         data, name = bytes(source), "<bytes>"
     else:
-        name = str(source)
+        path = check_path(source, "source", or_else="the log's bytes (bytes or bytearray)")
+        name = str(path)
         try:
-            data = Path(source).read_bytes()
-        except OSError as exc:
-            raise LogFormatError(f"{name}: cannot read log file: {exc.strerror}") from exc
+            data = path.read_bytes()
+        except (OSError, ValueError) as exc:
+            raise LogFormatError(f"{name}: cannot read log file: {read_error(exc)}") from exc
     if data[:2] != _MAGIC:
         raise LogFormatError(
             f"{name}: not a FlightRecorder log: expected magic b'RR' and a 16-bit revision, got {data[:4]!r}",

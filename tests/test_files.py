@@ -1,0 +1,115 @@
+"""Reading problem files (``_files.read_toml``): path types, unreadable files, encodings, line ends;
+through ``load_robot``, ``load_field`` and the CLI as well."""
+
+import re
+import tomllib
+
+import pytest
+
+from basebot_plan import ParameterError, ProblemFileError, RobotParams, load_robot
+from basebot_plan._files import default_problem_file, read_toml
+from basebot_plan.cli import main
+from basebot_plan.field import DEFAULT_FIELD_PATH, load_field
+
+NOT_PATHS = [5, 2.5, ["robot.toml"], b"robot.toml"]
+# a robot file that loads to the defaults, with a byte that is not UTF-8 in the comment of line 3
+ROBOT_TEXT = b"# robot\n[shooter]\n# tuned \xff by hand\n"
+BAD_OFFSET = ROBOT_TEXT.index(b"\xff")
+
+
+class _PathLike:
+    def __init__(self, path):
+        self.path = path
+
+    def __fspath__(self):
+        return self.path
+
+    def __repr__(self):
+        return f"_PathLike({self.path!r})"
+
+
+@pytest.mark.parametrize("path", [*NOT_PATHS, None, _PathLike(b"robot.toml")], ids=repr)
+@pytest.mark.parametrize(
+    "reader", [lambda p: read_toml(p, "robot file"), load_robot], ids=["read_toml", "load_robot"]
+)
+def test_a_path_that_is_not_a_str_or_path_like_is_a_parameter_error(reader, path):
+    with pytest.raises(
+        ParameterError, match="path must be a str or an os.PathLike giving a str, got "
+    ) as info:
+        reader(path)
+    assert f"({type(path).__name__})" in str(info.value)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    raises=TypeError,
+    reason="field.load_field converts with Path(path) before read_toml sees it (field.py is not ours)",
+)
+@pytest.mark.parametrize("path", NOT_PATHS, ids=repr)
+def test_load_field_with_a_path_that_is_not_a_path_is_a_parameter_error(path):
+    with pytest.raises(ParameterError, match="path must be a str or an os.PathLike"):
+        load_field(path)
+
+
+def test_str_path_like_and_traversable_paths_are_read(tmp_path):
+    robot = tmp_path / "robot.toml"
+    robot.write_bytes(b"[shooter]\n")
+    for path in (robot, str(robot), _PathLike(str(robot))):
+        assert load_robot(path) == RobotParams()
+    shipped = default_problem_file("fields/decode.toml")
+    assert read_toml(shipped, "field file") == read_toml(str(DEFAULT_FIELD_PATH), "field file")
+
+
+@pytest.mark.parametrize("loader", [load_robot, load_field], ids=["load_robot", "load_field"])
+def test_missing_files_folders_and_impossible_paths_are_problem_file_errors(tmp_path, loader):
+    kind = "robot file" if loader is load_robot else "field file"
+    for path, reason in (
+        (tmp_path / "missing.toml", "No such file"),
+        (tmp_path, "directory"),
+        (f"{tmp_path}/a\0b.toml", "null byte"),
+    ):
+        with pytest.raises(ProblemFileError, match=f"cannot read {kind}: .*{reason}") as info:
+            loader(path)
+        assert info.value.path == str(path)
+
+
+@pytest.mark.parametrize("loader", [load_robot, load_field], ids=["load_robot", "load_field"])
+def test_a_file_that_is_not_utf8_names_the_file_byte_offset_and_line(tmp_path, loader):
+    kind = "robot file" if loader is load_robot else "field file"
+    path = tmp_path / "latin.toml"
+    text = (
+        ROBOT_TEXT if loader is load_robot else DEFAULT_FIELD_PATH.read_bytes().replace(b"\n", b" \xff\n", 1)
+    )
+    offset = BAD_OFFSET if loader is load_robot else text.index(b"\xff")
+    path.write_bytes(text)
+    with pytest.raises(ProblemFileError) as info:
+        loader(path)
+    err = info.value
+    assert err.path == str(path) and err.line == (3 if loader is load_robot else 1)
+    assert f"{kind} is not UTF-8 text: byte 0xff at byte offset {offset}" in str(err)
+    assert str(err).startswith(f"{path}, line {err.line}: ")
+
+
+def test_a_cut_multibyte_character_names_its_bytes(tmp_path):
+    path = tmp_path / "cut.toml"
+    path.write_bytes(b'name = "\xe2\x82"\n')  # the first two of the three bytes of "€"
+    with pytest.raises(ProblemFileError, match=re.escape("bytes 0xe2 0x82 at byte offset 8")):
+        read_toml(path, "field file")
+
+
+def test_line_ends_are_read_as_read_text_reads_them(tmp_path):
+    # CR LF and a lone CR become LF, as Path.read_text gave before the file was read as bytes
+    text = 'a = 1\r\nb = """x\r\ny"""\rc = "z"\n'
+    path = tmp_path / "ends.toml"
+    path.write_bytes(text.encode())
+    data = read_toml(path, "robot file")
+    assert data == tomllib.loads(path.read_text(encoding="utf-8")) == {"a": 1, "b": "x\ny", "c": "z"}
+
+
+def test_the_cli_reports_a_file_that_is_not_utf8_in_one_line(tmp_path, capsys):
+    path = tmp_path / "robot.toml"
+    path.write_bytes(ROBOT_TEXT)
+    assert main(["shot", "--distance-ft", "8", "--robot", str(path)]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert err.startswith(f"basebot-plan: error: {path}, line 3: robot file is not UTF-8 text: byte 0xff")
