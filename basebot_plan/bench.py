@@ -15,6 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .errors import ParameterError
+
 
 @dataclass(frozen=True)
 class BenchCase:
@@ -386,7 +388,27 @@ CASES: list[BenchCase] = [
 ]
 
 
+MAX_REPEATS = 10_000
+"""Most timed repeats :func:`run_all` takes per case."""
+
+
 def run_all(names: list[str] | None = None, repeats: int = 20) -> list[BenchRow]:
-    """Run every case (or those whose name contains one of ``names``)."""
+    """Run every case (or those whose name contains one of ``names``, case-insensitively).
+
+    Raises:
+        ParameterError: ``repeats`` not an integer in [1, MAX_REPEATS], ``names`` not a list of strings,
+            or no case matching ``names`` (the message lists the case names).
+    """
+    from ._checks import integer_in, items
+
+    repeats = integer_in(repeats, "repeats", 1, MAX_REPEATS)
+    if names is not None:
+        names = list(items(names, "names", "strings"))
+        if not all(isinstance(n, str) for n in names):
+            raise ParameterError(f"names must be strings, got {names!r}")
     chosen = [c for c in CASES if not names or any(n.lower() in c.name.lower() for n in names)]
+    if not chosen:
+        raise ParameterError(
+            f"no benchmark case matches {names!r}; the cases are: {'; '.join(c.name for c in CASES)}"
+        )
     return [run_case(c, repeats=repeats) for c in chosen]

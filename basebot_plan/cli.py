@@ -2,20 +2,47 @@
 
 Subcommands print plain text by default and JSON with ``--json``. Exit status: 0 on success, 1 when
 the answer is "infeasible" or an input is bad (a one-line ``basebot-plan: error: ...`` on stderr),
-2 for a malformed command line (argparse's convention).
+2 for a malformed command line (argparse's convention). Bad input is every
+:class:`~basebot_plan.errors.BasebotError`, an output file that cannot be written (``-o`` with a
+format matplotlib does not write, a missing folder, no permission) and a numerical overflow from the
+values of a robot or field file; none of them prints a traceback. When stdout is closed early
+(``basebot-plan path ... | head``) the command stops quietly, as Python's documentation of SIGPIPE
+recommends, with status 1.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Callable, Sequence
 
 from . import __version__
-from .errors import BasebotError
+from .errors import BasebotError, ParameterError
 
 Handler = Callable[[argparse.Namespace], int]
+
+
+def _check_output(path: str | None) -> None:
+    """Refuse an ``-o`` path before any work: its suffix must be a format matplotlib writes and its
+    folder must exist."""
+    if path is None:
+        return
+    from pathlib import Path
+
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    formats = sorted(FigureCanvasBase.get_supported_filetypes())
+    suffix = Path(path).suffix.lstrip(".").lower()
+    if suffix not in formats:
+        raise ParameterError(
+            f"-o/--output {path!r} must end in an image format ({', '.join('.' + f for f in formats)}), "
+            f"got {('.' + suffix) if suffix else 'no suffix'}"
+        )
+    folder = Path(path).resolve().parent
+    if not folder.is_dir():
+        raise ParameterError(f"-o/--output {path!r}: folder {str(folder)!r} does not exist")
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
@@ -38,7 +65,7 @@ def _add_bench(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--case", action="append", metavar="TEXT", help="run only cases whose name contains TEXT (repeatable)"
     )
-    p.add_argument("--repeats", type=int, default=20, help="timed repeats per case (default 20)")
+    p.add_argument("--repeats", type=int, default=20, help="timed repeats per case, 1 to 10000 (default 20)")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.set_defaults(handler=_cmd_bench)
 
@@ -116,6 +143,7 @@ def _cmd_feasibility(args: argparse.Namespace) -> int:
     from .plan.shots import feasibility_map, feasible_distance_interval
     from .plots import plot_feasibility_map
 
+    _check_output(args.output)
     field = load_field(args.field)
     robot = load_robot(args.robot) if args.robot else None
     fmap = feasibility_map(field, field.goal(args.alliance), robot)
@@ -168,6 +196,28 @@ def _waypoint(text: str) -> tuple[float, float, float, float | None]:
     return numbers[0], numbers[1], math.radians(numbers[2]), tangent
 
 
+def _check_waypoint(index: int, waypoint: tuple[float, float, float, float | None]) -> None:
+    """A parsed waypoint's numbers: finite, |x|, |y| <= 1e6 in, |angles| <= MAX_HEADING_RAD (1e3 rad)."""
+    import math
+
+    from ._checks import MAX_HEADING_RAD, MAX_POSITION_IN, finite_scalar
+
+    x, y, heading, tangent = waypoint
+    where = f"waypoint {index + 1}"
+    for name, value in (("x_in", x), ("y_in", y)):
+        finite_scalar(value, f"{where} {name}", max_abs=MAX_POSITION_IN)
+    for name, value in (("heading_deg", heading), ("tangent_deg", tangent)):
+        if value is None:
+            continue
+        finite_scalar(value, f"{where} {name}")
+        if abs(value) > MAX_HEADING_RAD:
+            bound = math.degrees(MAX_HEADING_RAD)
+            raise ParameterError(
+                f"{where} {name} must be within [-{bound:.1f}, {bound:.1f}] ({MAX_HEADING_RAD:g} rad), "
+                f"got {math.degrees(value):g}"
+            )
+
+
 _HEADING_CHOICES = ("spline", "tangent", "reversed", "constant", "linear", "face-red", "face-blue")
 
 
@@ -183,6 +233,9 @@ def _cmd_path(args: argparse.Namespace) -> int:
     from .plan.trajectory import validate
     from .plots import plot_trajectory
 
+    _check_output(args.output)
+    for i, w in enumerate(args.waypoint):
+        _check_waypoint(i, w)
     field = load_field(args.field)
     robot = load_robot(args.robot) if args.robot else None
     modes = {
@@ -244,7 +297,8 @@ def _add_path(sub: argparse._SubParsersAction) -> None:
         required=True,
         metavar="X,Y,DEG[,TAN]",
         help="a waypoint: x_in,y_in,heading_deg and optionally the direction of travel there, "
-        "tangent_deg (two or more, in order; write -w=-12,-63,90 when x is negative)",
+        "tangent_deg (two or more, in order; write -w=-12,-63,90 when x is negative; |x|, |y| <= 1e6 in, "
+        "|angles| <= 57295.8 deg = 1e3 rad)",
     )
     p.add_argument(
         "--heading",
@@ -281,15 +335,42 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _error(message: object) -> int:
+    print(f"basebot-plan: error: {' '.join(str(message).split())}", file=sys.stderr)
+    return 1
+
+
+def _stdout_closed() -> int:
+    """stdout's reader went away (``| head``): point stdout at devnull so that the interpreter's final
+    flush does not fail again, and stop quietly (Python's documentation, "Note on SIGPIPE")."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):  # a stdout without a file descriptor (a test's capture)
+        pass
+    return 1
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``basebot-plan`` console script; returns the exit status."""
     args = build_parser().parse_args(argv)
     handler: Handler = args.handler
     try:
-        return handler(args)
+        status = handler(args)
+        sys.stdout.flush()  # a closed pipe shows up here, not at interpreter exit
+        return status
+    except BrokenPipeError:
+        return _stdout_closed()
     except BasebotError as exc:
-        print(f"basebot-plan: error: {exc}", file=sys.stderr)
-        return 1
+        return _error(exc)
+    except OSError as exc:  # writing an output file: no permission, disk full, a folder in the way
+        where = exc.filename2 or exc.filename  # os.replace(temp, output): the output is filename2
+        return _error(f"cannot write {where}: {exc.strerror}" if where and exc.strerror else exc)
+    except ArithmeticError as exc:  # an overflow from huge values in a robot or field file
+        return _error(
+            f"numerical {type(exc).__name__} ({exc}): a value of --robot, --field or an argument is too "
+            "large or too small for the computation"
+        )
 
 
 if __name__ == "__main__":

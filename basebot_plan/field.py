@@ -6,7 +6,9 @@ every table with the ``status`` of its values (:data:`STATUSES`). :func:`load_fi
 rejecting unknown keys, missing keys, wrong types, bad statuses and polygons that are not convex
 with a :class:`~basebot_plan.errors.ProblemFileError` naming the key path.
 
-Points are ``(..., 2)`` arrays of ``[x_in, y_in]`` in the field frame (docs/design.md §1).
+Points are ``(..., 2)`` arrays of ``[x_in, y_in]`` in the field frame (docs/design.md §1), each
+coordinate within +-:data:`~basebot_plan._checks.MAX_POSITION_IN`; the geometry methods and the
+constructors raise :class:`~basebot_plan.errors.ParameterError` naming the argument for anything else.
 """
 
 from __future__ import annotations
@@ -18,8 +20,16 @@ from typing import Any
 
 import numpy as np
 
-from ._checks import finite_array, finite_scalar, positive_scalar
-from ._files import default_problem_file, read_toml
+from ._checks import (
+    MAX_POSITION_IN,
+    finite_array,
+    finite_scalar,
+    instance_of,
+    items,
+    nonnegative_scalar,
+    positive_scalar,
+)
+from ._files import check_path, default_problem_file, read_toml
 from .errors import ParameterError, ProblemFileError
 from .geometry import rotate
 
@@ -46,14 +56,14 @@ class ConvexPolygon:
     vertices_in: tuple[tuple[float, float], ...]
 
     def __post_init__(self) -> None:
-        problem = _convexity_problem(np.asarray(self.vertices_in, dtype=float))
+        problem = _convexity_problem(finite_array(self.vertices_in, "ConvexPolygon.vertices_in"))
         if problem:
             raise ParameterError(f"ConvexPolygon.vertices_in {self.vertices_in!r}: {problem}")
 
     @classmethod
     def from_points(cls, points: object, name: str = "points") -> ConvexPolygon:
         """A polygon from a ``(N, 2)`` array in either orientation; clockwise input is reversed."""
-        arr = finite_array(points, name, last_dim=2)
+        arr = finite_array(points, name, last_dim=2, max_abs=MAX_POSITION_IN)
         if arr.ndim != 2:
             raise ParameterError(f"{name} must have shape (N, 2), got {arr.shape}")
         if _signed_area(arr) < 0.0:
@@ -88,13 +98,14 @@ class ConvexPolygon:
 
     def contains(self, points_in: np.ndarray, tol_in: float = 0.0) -> np.ndarray:
         """True where a point (..., 2) is inside or within ``tol_in`` of the boundary; shape (...)."""
-        p = finite_array(points_in, "points_in", last_dim=2)
+        p = finite_array(points_in, "points_in", last_dim=2, max_abs=MAX_POSITION_IN)
+        tol_in = finite_scalar(tol_in, "tol_in", max_abs=MAX_POSITION_IN)
         normals, offsets = self.halfplanes
         return np.all(p @ normals.T - offsets <= tol_in, axis=-1)
 
     def closest_boundary_point_in(self, points_in: np.ndarray) -> np.ndarray:
         """The nearest point on the boundary (..., 2) to each point (..., 2), by projection on each edge."""
-        p = finite_array(points_in, "points_in", last_dim=2)
+        p = finite_array(points_in, "points_in", last_dim=2, max_abs=MAX_POSITION_IN)
         a = self.vertices
         ab = np.roll(a, -1, axis=0) - a
         ap = p[..., None, :] - a
@@ -109,7 +120,7 @@ class ConvexPolygon:
         Inside, a convex polygon's distance is -min over edges of (offset - n.p) = max_i (n_i.p - b_i);
         outside, it is the distance to the nearest edge segment.
         """
-        p = finite_array(points_in, "points_in", last_dim=2)
+        p = finite_array(points_in, "points_in", last_dim=2, max_abs=MAX_POSITION_IN)
         normals, offsets = self.halfplanes
         inside_depth = np.max(p @ normals.T - offsets, axis=-1)
         outside = np.linalg.norm(p - self.closest_boundary_point_in(p), axis=-1)
@@ -128,13 +139,21 @@ class ConvexPolygon:
         Args:
             center_in: rectangle centres (..., 2), in.
             heading_rad: rectangle headings (...), rad; the length runs along the heading.
-            half_length_in, half_width_in: half sizes (in).
+            half_length_in, half_width_in: half sizes (in), >= 0.
 
         Returns:
             bool array (...). Touching counts as overlapping.
         """
-        c = finite_array(center_in, "center_in", last_dim=2)
-        h = np.broadcast_to(finite_array(heading_rad, "heading_rad"), c.shape[:-1])
+        c = finite_array(center_in, "center_in", last_dim=2, max_abs=MAX_POSITION_IN)
+        half_length_in = nonnegative_scalar(half_length_in, "half_length_in", max_abs=MAX_POSITION_IN)
+        half_width_in = nonnegative_scalar(half_width_in, "half_width_in", max_abs=MAX_POSITION_IN)
+        heading = finite_array(heading_rad, "heading_rad")
+        try:
+            h = np.broadcast_to(heading, c.shape[:-1])
+        except ValueError as exc:
+            raise ParameterError(
+                f"heading_rad must broadcast against center_in's {c.shape[:-1]}, got shape {heading.shape}"
+            ) from exc
         u, w = rotate(np.array([1.0, 0.0]), h), rotate(np.array([0.0, 1.0]), h)  # the rectangle's axes
         normals, offsets = self.halfplanes
         # Polygon edge normals: the rectangle's lowest point along n must not be beyond the edge.
@@ -162,6 +181,19 @@ class LaunchZone:
     name: str
     polygon: ConvexPolygon
     status: str
+
+    def __post_init__(self) -> None:
+        instance_of(self.name, str, "LaunchZone.name")
+        instance_of(
+            self.polygon, ConvexPolygon, "LaunchZone.polygon", "build one with ConvexPolygon.from_points"
+        )
+        _status(self.status, "LaunchZone.status")
+
+
+def _status(value: object, name: str) -> str:
+    if not isinstance(value, str) or value not in STATUSES:
+        raise ParameterError(f"{name} must be one of {list(STATUSES)}, got {value!r}")
+    return value
 
 
 @dataclass(frozen=True)
@@ -195,6 +227,23 @@ class Goal:
     footprint: ConvexPolygon
     status: dict[str, str]
 
+    def __post_init__(self) -> None:
+        if not isinstance(self.alliance, str) or self.alliance not in ALLIANCES:
+            raise ParameterError(f"Goal.alliance must be one of {list(ALLIANCES)}, got {self.alliance!r}")
+        if finite_array(self.aim_xy_in, "Goal.aim_xy_in").shape != (2,):
+            raise ParameterError(f"Goal.aim_xy_in must be (x_in, y_in), got {self.aim_xy_in!r}")
+        finite_scalar(self.target_height_above_launcher_ft, "Goal.target_height_above_launcher_ft")
+        for name in ("lip_height_in", "opening_width_in", "opening_depth_in", "opening_height_tolerance_in"):
+            positive_scalar(getattr(self, name), f"Goal.{name}")
+        if isinstance(self.tag_id, bool) or not isinstance(self.tag_id, int):
+            raise ParameterError(f"Goal.tag_id must be an integer, got {self.tag_id!r}")
+        if finite_array(self.tag_position_in, "Goal.tag_position_in").shape != (3,):
+            raise ParameterError(
+                f"Goal.tag_position_in must be (x_in, y_in, z_in), got {self.tag_position_in!r}"
+            )
+        instance_of(self.footprint, ConvexPolygon, "Goal.footprint")
+        instance_of(self.status, dict, "Goal.status")
+
     @property
     def aim(self) -> np.ndarray:
         """The aim point (2,), in."""
@@ -224,15 +273,33 @@ class Field:
     status: dict[str, str]
     source: str = ""
 
+    def __post_init__(self) -> None:
+        instance_of(self.name, str, "Field.name")
+        walls = [
+            finite_scalar(getattr(self, k), f"Field.{k}")
+            for k in ("x_min_in", "x_max_in", "y_min_in", "y_max_in")
+        ]
+        if not (walls[0] < walls[1] and walls[2] < walls[3]):
+            raise ParameterError(
+                f"Field walls must have x_min_in < x_max_in and y_min_in < y_max_in, got {walls}"
+            )
+        instance_of(self.goals, dict, "Field.goals")
+        for key, goal in self.goals.items():
+            instance_of(goal, Goal, f"Field.goals[{key!r}]")
+        zones = items(self.launch_zones, "Field.launch_zones", "LaunchZone objects")
+        for i, zone in enumerate(zones):
+            instance_of(zone, LaunchZone, f"Field.launch_zones[{i}]")
+        object.__setattr__(self, "launch_zones", zones)  # any iterable in, a tuple kept
+
     def goal(self, alliance: str = "red") -> Goal:
         """The goal of ``alliance`` (``"red"`` or ``"blue"``)."""
-        if alliance not in self.goals:
+        if not isinstance(alliance, str) or alliance not in self.goals:
             raise ParameterError(f"alliance must be one of {sorted(self.goals)}, got {alliance!r}")
         return self.goals[alliance]
 
     def zone(self, name: str) -> LaunchZone:
         """The launch zone called ``name``."""
-        for zone in self.launch_zones:
+        for zone in self.launch_zones if isinstance(name, str) else ():
             if zone.name == name:
                 return zone
         raise ParameterError(f"zone must be one of {[z.name for z in self.launch_zones]}, got {name!r}")
@@ -249,6 +316,8 @@ def _convexity_problem(v: np.ndarray) -> str:
         return f"needs at least 3 points [x, y], got shape {v.shape}"
     if not np.all(np.isfinite(v)):
         return "vertices must be finite"
+    if np.any(np.abs(v) > MAX_POSITION_IN):
+        return f"vertices must be within +-{MAX_POSITION_IN:g} in"
     edge = np.roll(v, -1, axis=0) - v
     nxt = np.roll(edge, -1, axis=0)
     cross = edge[:, 0] * nxt[:, 1] - edge[:, 1] * nxt[:, 0]
@@ -419,6 +488,6 @@ def load_field(path: str | Path | None = None) -> Field:
         ProblemFileError: the file is missing or not TOML (with its line), or its content is wrong
             (with the key path; see :func:`field_from_mapping`).
     """
-    path = DEFAULT_FIELD_PATH if path is None else Path(path)
+    path = DEFAULT_FIELD_PATH if path is None else check_path(path, "path")
     data = read_toml(path, "field file")
     return field_from_mapping(data, source=str(path))

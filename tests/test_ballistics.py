@@ -14,6 +14,9 @@ from basebot_plan import InfeasibleShotError, ParameterError
 from basebot_plan.params import IN_PER_FT
 from basebot_plan.robot import ShooterParams
 from basebot_plan.robot.ballistics import (
+    MAX_LENGTH_FT,
+    MAX_SPEED_FT_S,
+    MIN_DISTANCE_FT,
     LaunchSolution,
     apex_height_ft,
     descent_angle_rad,
@@ -330,6 +333,108 @@ def test_bad_launch_speed(fn, bad):
 def test_launch_angle_outside_open_interval_is_rejected(angle):
     with pytest.raises(ParameterError, match="launch_angle_deg"):
         ShooterParams(launch_angle_deg=angle)
+
+
+DISTANCE_FUNCTIONS = [
+    launch_speed_ft_s,
+    ticks_per_s_for_distance,
+    validity_margin_ft,
+    launch_solution,
+    time_of_flight_s,
+    apex_height_ft,
+    descent_angle_rad,
+    launch_speed_sensitivity,
+]
+
+# Issue 11: before, "10" gave 22.30 ft/s, [1, [2, 3]] crashed in the error formatter, 1e200 gave inf (and
+# launch_solution an infinite speed with feasible=True), True was read as 1 ft.
+NOT_A_DISTANCE = [
+    ("numeric string", "10", "numeric"),
+    ("bytes", b"10", "numeric"),
+    ("bool", True, "bool"),
+    ("bool array", np.array([True, True]), "bool"),
+    ("complex", 10 + 0j, "complex"),
+    ("ragged", [1, [2, 3]], "rectangular"),
+    ("object", object(), "numeric"),
+    ("above MAX_LENGTH_FT", 1e200, "<= 1e+06"),
+    ("just above MAX_LENGTH_FT", MAX_LENGTH_FT * (1 + 1e-12), "<= 1e+06"),
+    ("below MIN_DISTANCE_FT", 1e-7, ">= 1e-06"),
+    ("subnormal", 5e-324, ">= 1e-06"),
+]
+
+
+@pytest.mark.parametrize(("case", "bad", "word"), NOT_A_DISTANCE, ids=[c[0] for c in NOT_A_DISTANCE])
+@pytest.mark.parametrize("fn", DISTANCE_FUNCTIONS)
+def test_what_is_not_a_distance_is_a_parameter_error(fn, case, bad, word):
+    with pytest.raises(ParameterError, match="^distance_ft must be ") as info:
+        fn(bad)
+    assert word in str(info.value)
+
+
+@pytest.mark.parametrize("bad", ["3", True, 1j, 2e6, -2e6])
+def test_what_is_not_a_height_is_a_parameter_error(bad):
+    with pytest.raises(ParameterError, match="^height_ft must be "):
+        launch_speed_ft_s(10.0, bad)
+    with pytest.raises(ParameterError, match="^height_ft must be "):
+        launch_solution(10.0, bad)
+
+
+@pytest.mark.parametrize("bad", ["10", True, [1, [2]], 1e300, 2e6])
+@pytest.mark.parametrize("fn", [motor_rpm, flywheel_ticks_per_s])
+def test_what_is_not_a_launch_speed_is_a_parameter_error(fn, bad):
+    with pytest.raises(ParameterError, match="^launch_speed_ft_s must be "):
+        fn(bad)
+
+
+def test_min_speed_distance_height_is_bounded():
+    with pytest.raises(ParameterError, match="^height_ft must be <= 1e\\+06"):
+        min_speed_distance_ft(1e300)
+
+
+@pytest.mark.parametrize("fn", DISTANCE_FUNCTIONS)
+def test_integers_of_every_kind_are_distances(fn):
+    def values(x):
+        return x.speed_ft_s if isinstance(x, LaunchSolution) else x
+
+    want = values(fn(np.array([8.0, 12.0])))
+    for d in ([8, 12], np.array([8, 12], dtype=np.int64), np.array([8, 12], dtype=np.uint16)):
+        np.testing.assert_array_equal(values(fn(d)), want)
+    assert values(fn(8)) == values(fn(8.0)) == values(fn(np.int32(8)))
+
+
+def test_the_valid_range_ends_are_accepted_and_finite():
+    far = launch_solution(MAX_LENGTH_FT)
+    assert bool(far.feasible) and math.isfinite(float(far.speed_ft_s))
+    assert math.isfinite(launch_speed_ft_s(MIN_DISTANCE_FT, -1.0))
+    assert math.isfinite(time_of_flight_s(MIN_DISTANCE_FT, -1.0))
+    assert math.isfinite(motor_rpm(MAX_SPEED_FT_S))
+
+
+# A shooter's derived constants out of [1e-100, 1e100]: before, inf, 0 or ZeroDivisionError downstream.
+BAD_SHOOTERS = [
+    ({"gravity_ft_per_s2": 1e308}, "a = g / (2 cos^2(theta))", "gravity_ft_per_s2=1e+308"),
+    ({"launch_angle_deg": 1e-300}, "tan(theta)", "launch_angle_deg=1e-300"),
+    ({"wheel_diameter_ft": 1e308}, "K = k_magic", "wheel_diameter_ft=1e+308"),
+    ({"gearing_constant": 1e308}, "K = k_magic", "gearing_constant=1e+308"),
+    ({"max_flywheel_ticks_per_s": 1e308}, "the usable maximum", "max_flywheel_ticks_per_s=1e+308"),
+    ({"min_flywheel_ticks_per_s": 1e-300}, "the minimum", "min_flywheel_ticks_per_s=1e-300"),
+]
+
+
+@pytest.mark.parametrize(("fields", "what", "given"), BAD_SHOOTERS)
+@pytest.mark.parametrize("fn", [launch_speed_ft_s, motor_rpm, launch_solution, min_speed_distance_ft])
+def test_a_shooter_the_model_cannot_evaluate_is_named(fn, fields, what, given):
+    with pytest.raises(ParameterError) as info:
+        fn(8.0, shooter=ShooterParams(**fields))
+    assert str(info.value).startswith(f"shooter gives {what}") and given in str(info.value)
+
+
+def test_a_result_that_overflows_is_an_error_naming_the_input():
+    # K = k_magic k_emp T_rev / (60 pi d_wheel) = 2.5 is in range, but rpm per ft/s = 60 K / T_rev = 1.2e303
+    shooter = ShooterParams(gearing_constant=1e303, counts_per_motor_rev=1e-301)
+    assert math.isfinite(motor_rpm(1.0, shooter=shooter))
+    with pytest.raises(ParameterError, match="^the motor rpm is not finite at launch_speed_ft_s=1e\\+06"):
+        motor_rpm(np.array([1.0, 1e6]), shooter=shooter)
 
 
 def test_shooter_must_be_shooter_params():

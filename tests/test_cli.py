@@ -145,3 +145,127 @@ def test_path_command_takes_a_tangent_per_waypoint(capsys):
         tangents_rad=[None, math.radians(60.0), None],
     )
     assert result["duration_s"] == pytest.approx(expected.duration, rel=1e-12)
+
+
+# --- no input prints a traceback (issue 11) -------------------------------------------------------------
+
+
+def _one_line_error(err):
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("basebot-plan: error: "), err
+    assert "Traceback" not in err and "Warning" not in err
+    return lines[0]
+
+
+@pytest.fixture
+def files(tmp_path):
+    """Robot and field files that load but break the computation, and files that are not UTF-8."""
+    paths = {
+        "wheel_1e308": "[limits]\nmax_wheel_speed_in_per_s = 1e308\n",
+        "flywheel_1e308": "[shooter]\nmax_flywheel_ticks_per_s = 1e308\n",
+    }
+    out = {}
+    for name, text in paths.items():
+        out[name] = tmp_path / f"{name}.toml"
+        out[name].write_text(text)
+    out["latin1"] = tmp_path / "latin1.toml"
+    out["latin1"].write_bytes("[shooter]\n# angle in \u00b0\nlaunch_angle_deg = 48\n".encode("latin-1"))
+    out["dir_png"] = tmp_path / "map.png"
+    out["dir_png"].mkdir()  # a folder where the image should go: writing it fails with an OSError
+    out["missing"] = tmp_path / "missing" / "map.png"
+    return out
+
+
+# (argv with {file} placeholders, words the one error line must hold); before: a traceback, a
+# RuntimeWarning, or exit 0 with a meaningless answer.
+BAD_INPUT = [
+    (["feasibility", "-o", "map.xyz"], ["-o/--output 'map.xyz'", "got .xyz", ".png"]),
+    (["path", "-w=0,0,0", "-w=30,0,0", "-o", "map"], ["-o/--output 'map'", "got no suffix"]),
+    (["feasibility", "-o", "{missing}"], ["does not exist"]),
+    (["feasibility", "-o", "{dir_png}"], ["cannot write", "map.png"]),
+    (["path", "-w=0,0,0", "-w=30,0,0", "--robot", "{wheel_1e308}"], []),
+    (["shot", "--distance-ft", "10", "--robot", "{flywheel_1e308}"], ["max_flywheel_ticks_per_s=1e+308"]),
+    (["feasibility", "--robot", "{flywheel_1e308}"], ["max_flywheel_ticks_per_s=1e+308"]),
+    (["shot", "--distance-ft", "10", "--robot", "{latin1}"], ["latin1.toml", "not UTF-8"]),
+    (["feasibility", "--field", "{latin1}"], ["latin1.toml", "not UTF-8"]),
+    (["path", "-w=0,0,0", "-w=30,0,0", "--field", "{latin1}"], ["latin1.toml", "not UTF-8"]),
+    (["shot", "--distance-ft", "1e200"], ["distance_ft must be <= 1e+06, got 1e+200"]),
+    (["shot", "--distance-ft", "10", "--height-ft=-1e200"], ["height_ft must be within"]),
+    (
+        ["path", "-w=0,0,1e300", "-w=30,0,0"],
+        ["waypoint 1 heading_deg must be within [-57295.8, 57295.8] (1000 rad), got 1e+300"],
+    ),
+    (["path", "-w=0,0,0", "-w=30,0,0,-1e6"], ["waypoint 2 tangent_deg must be within"]),
+    (["path", "-w=0,0,0", "-w=1e300,0,0"], ["waypoint 2 x_in must be within"]),
+    (["path", "-w=0,0,0", "-w=nan,0,0"], ["waypoint 2 x_in must be finite"]),
+    (["bench", "--repeats", "0"], ["repeats must be an integer in [1, 10000], got 0"]),
+    (["bench", "--repeats", "-5", "--case", "feasib"], ["repeats must be an integer in [1, 10000], got -5"]),
+]
+
+
+@pytest.mark.parametrize(("argv", "words"), BAD_INPUT, ids=[" ".join(a) for a, _ in BAD_INPUT])
+def test_bad_input_is_one_error_line_and_exit_1(argv, words, files, capsys, monkeypatch, tmp_path):
+    import warnings
+
+    monkeypatch.chdir(tmp_path)
+    argv = [a.format(**files) for a in argv]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        assert main(argv) == 1
+    captured = capsys.readouterr()
+    line = _one_line_error(captured.err)
+    for word in words:
+        assert word in line
+    assert not list(tmp_path.glob(".map*"))  # no temp file left behind
+
+
+def test_bench_with_no_matching_case_lists_the_cases(capsys):
+    from basebot_plan.bench import CASES
+
+    assert main(["bench", "--case", "no such case"]) == 1  # before: exit 0 and an empty table
+    line = _one_line_error(capsys.readouterr().err)
+    assert "no benchmark case matches ['no such case']" in line
+    for case in CASES:
+        assert case.name in line
+
+
+def test_valid_waypoint_bounds_are_accepted(capsys):
+    assert main(["path", "-w=0,0,57295.7", "-w=30,0,57295.7", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["ok"] is True
+
+
+def test_a_huge_distance_in_a_real_process_prints_no_warning():
+    bad = subprocess.run(
+        [sys.executable, "-m", "basebot_plan", "shot", "--distance-ft", "1e200"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert bad.returncode == 1
+    assert _one_line_error(bad.stderr) == "basebot-plan: error: distance_ft must be <= 1e+06, got 1e+200"
+
+
+def test_a_closed_stdout_ends_quietly():
+    # `basebot-plan path ... | head`: the reader goes away before the output is written
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "basebot_plan", "path", "-w=0,0,0", "-w=30,0,0"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    proc.stdout.close()
+    err = proc.stderr.read().decode()
+    assert proc.wait() == 1  # Python's own status for EPIPE, as its docs recommend
+    assert err == ""
+
+
+def test_a_broken_pipe_in_process_returns_1(monkeypatch, capsys):
+    class ClosedPipe:
+        def write(self, text):
+            raise BrokenPipeError(32, "Broken pipe")
+
+        def flush(self):
+            raise BrokenPipeError(32, "Broken pipe")
+
+    monkeypatch.setattr(sys, "stdout", ClosedPipe())
+    assert main(["shot", "--distance-ft", "8"]) == 1
+    assert capsys.readouterr().err == ""

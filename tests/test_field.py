@@ -1,12 +1,19 @@
 """Field file and polygon helpers: values from decode-field.md, brute-force geometry, precise errors."""
 
+import dataclasses
 import tomllib
 
 import numpy as np
 import pytest
 
 from basebot_plan.errors import ParameterError, ProblemFileError
-from basebot_plan.field import DEFAULT_FIELD_PATH, ConvexPolygon, field_from_mapping, load_field
+from basebot_plan.field import (
+    DEFAULT_FIELD_PATH,
+    ConvexPolygon,
+    LaunchZone,
+    field_from_mapping,
+    load_field,
+)
 from basebot_plan.params import ShooterParams
 
 
@@ -121,3 +128,57 @@ def test_polygon_from_points_accepts_either_orientation():
     assert ConvexPolygon.from_points(cw).area_in2 == pytest.approx(0.5)
     with pytest.raises(ParameterError):
         ConvexPolygon(((0.0, 0.0), (0.0, 1.0), (1.0, 0.0)))
+
+
+# --- bad arguments (issue 11) ---------------------------------------------------------------------------
+
+FIELD = load_field()
+NEAR = FIELD.zone("near").polygon
+
+BAD_CALLS = [
+    # before: ValueError from numpy, TypeError (unhashable), OverflowError, or a NaN answer
+    (lambda: ConvexPolygon("abc"), "ConvexPolygon.vertices_in"),
+    (lambda: ConvexPolygon(((0, 0), (1,), (0, 1))), "ConvexPolygon.vertices_in"),
+    (lambda: ConvexPolygon.from_points([[0, 0], [1e308, 0], [0, 1e308]]), "points"),
+    (lambda: ConvexPolygon(((0, 0), (1e308, 0), (0, 1e308))), "ConvexPolygon.vertices_in"),
+    (lambda: FIELD.goal(["red"]), "alliance"),
+    (lambda: FIELD.goal(np.array([])), "alliance"),
+    (lambda: FIELD.zone(np.array([])), "zone"),
+    (lambda: NEAR.contains([0.0, 0.0], tol_in="x"), "tol_in"),
+    (lambda: NEAR.contains([1e308, 0.0]), "points_in"),
+    (lambda: NEAR.signed_distance_in([1e308, 1e308]), "points_in"),
+    (lambda: NEAR.closest_boundary_point_in([1e308, 1e308]), "points_in"),
+    (lambda: NEAR.intersects_rectangles([0.0, 0.0], 0.0, "9", 9.0), "half_length_in"),
+    (lambda: NEAR.intersects_rectangles([0.0, 0.0], 0.0, 9.0, -1.0), "half_width_in"),
+    (lambda: NEAR.intersects_rectangles([[0.0, 0.0], [1.0, 1.0]], [0.0, 1.0, 2.0], 9.0, 9.0), "heading_rad"),
+    (lambda: LaunchZone("x", "poly", "estimated"), "LaunchZone.polygon"),
+    (lambda: LaunchZone("x", NEAR, "sure"), "LaunchZone.status"),
+    (lambda: LaunchZone(3, NEAR, "estimated"), "LaunchZone.name"),
+    (lambda: dataclasses.replace(FIELD.goal("red"), alliance="green"), "Goal.alliance"),
+    (lambda: dataclasses.replace(FIELD.goal("red"), aim_xy_in="here"), "Goal.aim_xy_in"),
+    (lambda: dataclasses.replace(FIELD.goal("red"), footprint=None), "Goal.footprint"),
+    (lambda: dataclasses.replace(FIELD, goals={"red": "goal"}), "Field.goals['red']"),
+    (lambda: dataclasses.replace(FIELD, launch_zones=None), "Field.launch_zones"),
+    (lambda: dataclasses.replace(FIELD, launch_zones=["near"]), "Field.launch_zones[0]"),
+    (lambda: dataclasses.replace(FIELD, x_min_in=100.0), "Field walls"),
+]
+
+
+@pytest.mark.parametrize(("call", "name"), BAD_CALLS)
+def test_bad_arguments_name_the_argument(call, name):
+    with pytest.raises(ParameterError) as info:
+        call()
+    assert str(info.value).startswith(f"{name} ")
+
+
+def test_launch_zones_may_be_any_iterable():
+    field = dataclasses.replace(FIELD, launch_zones=[z for z in FIELD.launch_zones])
+    assert field.launch_zones == FIELD.launch_zones
+
+
+def test_a_vertex_beyond_the_bound_in_a_field_file_names_the_key():
+    data = _data()
+    data["launch_zones"]["near"]["vertices_in"][0] = [1e308, 0.0]
+    with pytest.raises(ProblemFileError) as info:  # before: OverflowError
+        field_from_mapping(data, source="f.toml")
+    assert info.value.key_path == "launch_zones.near.vertices_in"

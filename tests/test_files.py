@@ -40,11 +40,6 @@ def test_a_path_that_is_not_a_str_or_path_like_is_a_parameter_error(reader, path
     assert f"({type(path).__name__})" in str(info.value)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=TypeError,
-    reason="field.load_field converts with Path(path) before read_toml sees it (field.py is not ours)",
-)
 @pytest.mark.parametrize("path", NOT_PATHS, ids=repr)
 def test_load_field_with_a_path_that_is_not_a_path_is_a_parameter_error(path):
     with pytest.raises(ParameterError, match="path must be a str or an os.PathLike"):

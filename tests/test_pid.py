@@ -172,3 +172,44 @@ def test_integral_grows_only_up_to_the_output_limit():
     assert pid.integral == pytest.approx(1.0)
     # the error reverses: I = 1.0 - 0.6 = 0.4 at once (a wound-up 1.8 would still give 1.2 -> 1)
     assert pid.update(-1.0, 0.6) == pytest.approx(0.4)
+
+
+# --- bad arguments and overflow (issue 11) --------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [({"kp": "1"}, "kp"), ({"kp": 1.0, "ki": True}, "ki"), ({"kp": 1.0, "output_max": "1"}, "output_max")],
+)
+def test_strings_and_bools_are_not_gains_or_limits(kwargs, name):
+    with pytest.raises(ParameterError, match=f"^{name} must be"):
+        PID(**kwargs)
+
+
+def test_numpy_numbers_are_limits():
+    import numpy as np
+
+    pid = PID(1.0, output_min=np.float32(-2.0), output_max=np.int64(2))
+    assert pid.update(5.0, 0.1) == 2.0
+
+
+@pytest.mark.parametrize(
+    ("pid", "error", "dt"),
+    [
+        (PID(1e308), 1e308, 0.02),  # kp * e overflows (before: returned inf)
+        (PID(1.0, 1.0), 1e308, 1e10),  # the integral overflows
+        (PID(1.0, 0.0, 1.0), 1.0, 1e-320),  # the derivative overflows (before: returned inf)
+    ],
+)
+def test_an_update_that_overflows_raises_and_leaves_the_state(pid, error, dt):
+    pid.update(0.5, 0.02)
+    integral = pid.integral
+    with pytest.raises(ParameterError, match="overflows the controller"):
+        pid.update(error, dt)
+    assert pid.integral == integral
+    assert math.isfinite(pid.update(0.5, 0.02))
+
+
+def test_pidf_overflow_raises():
+    with pytest.raises(ParameterError, match="overflows the controller"):
+        PIDF(1.0, 0.0, 0.0, 1e308).update(1e308, 0.0, 0.02)

@@ -4,15 +4,22 @@ Oracles: a brute-force 0.5 in grid on an independently written objective, the cl
 distance, and :func:`~basebot_plan.plan.shots.shot_feasibility` for every returned pose.
 """
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
 
-from basebot_plan.errors import InfeasibleShotError, ParameterError
+from basebot_plan.errors import InfeasibleShotError, ParameterError, SolverError
 from basebot_plan.field import LaunchZone, load_field
 from basebot_plan.params import RobotParams, ShooterParams
-from basebot_plan.plan.shot_planner import ShotPlanner, ShotWeights, plan_shot, plan_shot_sequence
+from basebot_plan.plan.shot_planner import (
+    ShotPlanner,
+    ShotWeights,
+    plan_shot,
+    plan_shot_sequence,
+    travel_time_s,
+)
 from basebot_plan.plan.shots import shot_feasibility
 from basebot_plan.robot.ballistics import min_speed_distance_ft
 
@@ -179,3 +186,122 @@ def test_launch_zone_objects_are_usable_as_pieces():
     tri = LaunchZone("custom", FIELD.zone("near").polygon, "estimated")
     plan = plan_shot(np.array([-20.0, -10.0, 0.0]), zones=(tri,))
     assert plan.zone == "custom"
+
+
+# --- bad arguments (issue 11): each a ParameterError naming the argument ------------------------------
+
+PLANNER = ShotPlanner()
+START = np.array([0.0, 0.0, 0.0])
+
+WRONG_ARGUMENTS = [
+    # (call, argument named); before: AttributeError, TypeError, MemoryError or a raw casadi failure
+    (lambda: ShotPlanner(robot="x"), "robot"),
+    (lambda: ShotPlanner(goal="blue"), "goal"),
+    (lambda: ShotPlanner(field="decode.toml"), "field"),
+    (lambda: ShotPlanner(zones=["near"]), "zones[0]"),
+    (lambda: ShotPlanner(zones=None, zone_rule=["center"]), "zone_rule"),
+    (lambda: ShotPlanner(seeds_per_zone="x"), "seeds_per_zone"),
+    (lambda: ShotPlanner(seeds_per_zone=0), "seeds_per_zone"),
+    (lambda: ShotPlanner(seeds_per_zone=10**9), "seeds_per_zone"),
+    (lambda: ShotPlanner(max_keep_out=10**6), "max_keep_out"),
+    (lambda: ShotPlanner(height_ft=1e300), "height_ft"),
+    (lambda: ShotPlanner(solver=np.array(["ipopt"])), "solver"),
+    (lambda: PLANNER.plan(START, warm_start="x"), "warm_start"),
+    (
+        lambda: PLANNER.plan(START, warm_start=dataclasses.replace(PLANNER.plan(START), pose_field="x")),
+        "warm_start.pose_field",
+    ),
+    (lambda: PLANNER.plan(START, keep_out=None), "keep_out"),
+    (lambda: PLANNER.plan(START, weights={"miss_per_in2": 1.0}), "weights"),
+    (lambda: PLANNER.plan(START, current_ticks_per_s=1e308), "current_ticks_per_s"),
+    (lambda: PLANNER.plan([1e308, 0.0, 0.0]), "start_pose_field x_in, y_in"),
+    (lambda: PLANNER.plan([0.0, 0.0, 1e300]), "start_pose_field heading_rad"),
+    (lambda: PLANNER.plan(START, margin_ft=1e300), "margin_ft"),
+    (lambda: ShotWeights(travel_time_per_s=1e308), "ShotWeights.travel_time_per_s"),
+    (lambda: plan_shot(START, planner="x"), "planner"),
+    (lambda: plan_shot(START, keep_out=None), "keep_out"),
+    (lambda: plan_shot(START, planner=PLANNER, zone_rule=np.array([])), "with planner="),
+    (lambda: plan_shot_sequence(START, 2.5, planner=PLANNER), "cycles"),
+    (lambda: plan_shot_sequence(START, None, planner=PLANNER), "cycles"),
+    (lambda: plan_shot_sequence(START, True, planner=PLANNER), "cycles"),
+    (lambda: plan_shot_sequence(START, 0, planner=PLANNER), "cycles"),
+    (lambda: plan_shot_sequence(START, 10**9, planner=PLANNER), "cycles"),
+    (lambda: plan_shot_sequence(START, [[0.0, 0.0]], planner=PLANNER), "cycles[0]"),
+    (lambda: plan_shot_sequence(START, 1, planner="x"), "planner"),
+    (lambda: plan_shot_sequence(START, 1, planner=PLANNER, keep_out=3), "keep_out"),
+    (lambda: travel_time_s(10.0, robot="x"), "robot"),
+    (lambda: travel_time_s("10"), "distance_in"),
+]
+
+
+@pytest.mark.parametrize(("call", "name"), WRONG_ARGUMENTS)
+def test_bad_arguments_are_parameter_errors_naming_the_argument(call, name):
+    with pytest.raises(ParameterError) as info:
+        call()
+    assert str(info.value).startswith(f"{name} ") or str(info.value).startswith(name)
+
+
+def _robot(**sections):
+    robot = RobotParams()
+    return dataclasses.replace(
+        robot, **{k: dataclasses.replace(getattr(robot, k), **v) for k, v in sections.items()}
+    )
+
+
+# Robot values the NLP cannot evaluate: before, OverflowError (1e308 ** 2 in the build), ZeroDivisionError
+# or a SolverError naming an internal status.
+BAD_ROBOTS = [
+    ({"shooter": {"max_flywheel_ticks_per_s": 1e308}}, "shooter gives the usable maximum"),
+    ({"shooter": {"wheel_diameter_ft": 1e-300}}, "shooter gives K"),
+    ({"shooter": {"min_flywheel_ticks_per_s": 1e-300}}, "shooter gives the minimum"),
+    ({"shooter": {"flywheel_max_accel_ticks_per_s2": 1e-300}}, "robot.shooter.flywheel_max_accel"),
+    ({"limits": {"max_wheel_speed_in_per_s": 1e-300}}, "robot.limits.max_wheel_speed_in_per_s"),
+    ({"limits": {"max_accel_in_per_s2": 1e300}}, "robot.limits.max_accel_in_per_s2"),
+    ({"footprint": {"length_in": 1e308}}, "robot.footprint"),
+]
+
+
+@pytest.mark.parametrize(("sections", "start"), BAD_ROBOTS)
+def test_robot_values_the_planner_cannot_evaluate_are_named(sections, start):
+    with pytest.raises(ParameterError) as info:
+        plan_shot(START, robot=_robot(**sections))
+    assert str(info.value).startswith(start)
+
+
+def test_iterables_are_read_once_and_give_the_same_plans():
+    circles = [(-38.0, -30.0, 9.0)]
+    intakes = [np.array([-12.0, -48.0, -1.57])]
+    by_list = plan_shot_sequence(START, intakes, planner=PLANNER, keep_out=circles)
+    by_generator = plan_shot_sequence(
+        START, (p for p in intakes), planner=PLANNER, keep_out=(c for c in circles)
+    )
+    assert len(by_generator.plans) == 2
+    for a, b in zip(by_list.plans, by_generator.plans, strict=True):
+        np.testing.assert_array_equal(a.pose_field, b.pose_field)
+    planned = plan_shot(START, keep_out=(c for c in circles), zones=(z for z in FIELD.launch_zones))
+    np.testing.assert_array_equal(planned.pose_field, plan_shot(START, keep_out=circles).pose_field)
+
+
+def test_a_casadi_exception_in_a_solve_is_a_solver_error(monkeypatch):
+    planner = ShotPlanner()
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("Error in Function::call for 'shot' [IpoptInterface] at .../casadi/core/...")
+
+    prob = planner._problems[0]
+    monkeypatch.setitem(prob, "solvers", [broken])
+    with pytest.raises(SolverError) as info:
+        planner.plan(START)
+    assert info.value.status == "exception"
+    assert "RuntimeError" in str(info.value) and "zone piece 'near'" in str(info.value)
+
+
+def test_a_casadi_exception_while_building_is_a_parameter_error(monkeypatch):
+    import casadi as ca
+
+    def broken(*args, **kwargs):
+        raise RuntimeError(".../casadi/core/nlpsol.cpp: something went wrong")
+
+    monkeypatch.setattr(ca, "nlpsol", broken)
+    with pytest.raises(ParameterError, match="^the shot NLP cannot be built for field 'DECODE"):
+        ShotPlanner()

@@ -12,10 +12,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from basebot_plan import cli
-from basebot_plan.errors import InfeasibleShotError
+from basebot_plan.errors import InfeasibleShotError, ParameterError
 from basebot_plan.field import load_field
 from basebot_plan.params import RobotParams, ShooterParams
 from basebot_plan.plan.shots import (
+    MAX_GRID_CELLS,
+    KeepOut,
     feasibility_map,
     feasible_distance_interval,
     range_tolerance,
@@ -248,3 +250,107 @@ def test_scoring_window_is_open_above_when_every_faster_shot_passes_below():
     assert 3.5 * T < Y + 0.5 and 3.5 * T > Y - 0.5
     assert float(window.ticks_hi_per_s) == math.inf
     assert math.isfinite(float(window.ticks_lo_per_s))
+
+
+# --- bad arguments (issue 11): each a ParameterError naming the argument, never an AttributeError ---------
+
+WRONG_OBJECTS = [
+    # (call, argument named); before: AttributeError or TypeError from inside the function
+    (lambda: shot_feasibility(_facing_pose(6.0), robot="x"), "robot"),
+    (lambda: shot_feasibility(_facing_pose(6.0), goal="blue"), "goal"),
+    (lambda: shot_feasibility(_facing_pose(6.0), field="x"), "field"),
+    (lambda: shot_feasibility(_facing_pose(6.0), zones=["near"]), "zones[0]"),
+    (lambda: shot_feasibility(_facing_pose(6.0), zones=5), "zones"),
+    (lambda: shot_feasibility(_facing_pose(6.0), zones="near"), "zones"),
+    (lambda: shot_feasibility(_facing_pose(6.0), keep_out=None), "keep_out"),
+    (lambda: shot_feasibility(_facing_pose(6.0), keep_out=2.5), "keep_out"),
+    (lambda: shot_feasibility(_facing_pose(6.0), zone_rule=np.array([])), "zone_rule"),
+    (lambda: shot_feasibility([1e308, 0.0, 0.0]), "pose_field x_in, y_in"),
+    (lambda: shot_feasibility([0.0, 0.0, 1e300]), "pose_field heading_rad"),
+    (lambda: shot_feasibility(_facing_pose(6.0), height_ft=1e300), "height_ft"),
+    (lambda: shot_feasibility(_facing_pose(6.0), margin_ft=1e300), "margin_ft"),
+    (lambda: feasibility_map(robot="x"), "robot"),
+    (lambda: feasibility_map(goal="blue"), "goal"),
+    (lambda: feasibility_map("decode.toml"), "field"),
+    (lambda: feasibility_map(nx=2.5), "nx"),
+    (lambda: feasibility_map(ny=True), "ny"),
+    (lambda: feasible_distance_interval(shooter="x"), "shooter"),
+    (lambda: feasible_distance_interval(1e300), "height_ft"),
+    (lambda: feasible_distance_interval(margin_ft="0.1"), "margin_ft"),
+    (lambda: scoring_window(8.0, goal="blue"), "goal"),
+    (lambda: scoring_window(8.0, shooter="x"), "shooter"),
+    (lambda: scoring_window("8"), "distance_ft"),
+    (lambda: range_tolerance(8.0, goal="blue"), "goal"),
+    (lambda: range_tolerance(8.0, shooter=ROBOT), "shooter"),
+    (lambda: range_tolerance(8.0, "1800"), "ticks_per_s"),
+    # before: NaN fields for a zero or negative distance or speed
+    (lambda: range_tolerance(0.0, 1800.0), "distance_ft"),
+    (lambda: range_tolerance(-8.0, 1800.0), "distance_ft"),
+    (lambda: range_tolerance(8.0, 0.0), "ticks_per_s"),
+    (lambda: range_tolerance(8.0, -5.0), "ticks_per_s"),
+    (lambda: range_tolerance(8.0, 1e300), "ticks_per_s"),
+    (lambda: range_tolerance(np.ones(3) * 8.0, np.ones(2) * 1800.0), "ticks_per_s"),
+    (lambda: FIELD_INTERVAL.contains("8"), "distance_ft"),
+]
+FIELD_INTERVAL = feasible_distance_interval()
+
+
+@pytest.mark.parametrize(("call", "name"), WRONG_OBJECTS)
+def test_bad_arguments_are_parameter_errors_naming_the_argument(call, name):
+    with pytest.raises(ParameterError) as info:
+        call()
+    assert str(info.value).startswith(f"{name} must ")
+
+
+def test_a_goal_name_instead_of_a_goal_says_how_to_get_one():
+    with pytest.raises(
+        ParameterError, match=r"got str 'blue'; pass field.goal\('red'\) or field.goal\('blue'\)"
+    ):
+        shot_feasibility(_facing_pose(6.0), goal="blue")
+    with pytest.raises(ParameterError, match=r"field.zone\('near'\)"):
+        shot_feasibility(_facing_pose(6.0), zones=["near"])
+
+
+def test_map_size_is_checked_before_anything_is_allocated():
+    # 10**5 x 10**5 cells would need about 74 GiB; the check must come first
+    for nx, ny in ((10**5, 10**5), (1, 200), (200, MAX_GRID_CELLS + 1)):
+        with pytest.raises(ParameterError, match=r"must be an integer in \[2, 2000\]"):
+            feasibility_map(nx=nx, ny=ny)
+    assert feasibility_map(nx=np.int64(2), ny=2).feasible.shape == (2, 2)
+
+
+def test_keep_outs_and_zones_take_any_iterable_read_once():
+    pose = _facing_pose(6.0)
+    circles = [(pose[0] + 10.0, pose[1], 5.0)]
+    by_list = shot_feasibility(pose, keep_out=circles, zones=list(FIELD.launch_zones))
+    by_generator = shot_feasibility(
+        pose, keep_out=(c for c in circles), zones=(z for z in FIELD.launch_zones)
+    )
+    by_array = shot_feasibility(pose, keep_out=np.array(circles), zones=tuple(FIELD.launch_zones))
+    assert by_list == by_generator == by_array
+    assert "in_keep_out" in [f.reason for f in by_list.failures]
+
+
+def test_keep_out_circles_are_bounded():
+    with pytest.raises(ParameterError, match="^KeepOut.x_in must be within"):
+        KeepOut(1e300, 0.0, 1.0)
+    with pytest.raises(ParameterError, match="^KeepOut.radius_in must be <="):
+        shot_feasibility(_facing_pose(6.0), keep_out=[(0.0, 0.0, 1e300)])
+
+
+def test_a_field_or_goal_beyond_the_bounds_is_refused():
+    import dataclasses
+
+    huge = dataclasses.replace(FIELD, x_min_in=-1e308)
+    with pytest.raises(ParameterError, match="walls must be within"):
+        feasibility_map(huge, nx=10, ny=10)
+    far_goal = dataclasses.replace(RED, aim_xy_in=(1e308, 0.0))
+    with pytest.raises(ParameterError, match="^goal aim_xy_in must be within"):
+        shot_feasibility(_facing_pose(6.0), goal=far_goal)
+
+
+def test_range_tolerance_takes_integers_as_numbers():
+    tol = range_tolerance(np.array([5.0, 8.0, 12.0]), 1800.0)
+    by_int = range_tolerance(np.array([5, 8, 12]), 1800)
+    np.testing.assert_array_equal(by_int.d_lo_ft, tol.d_lo_ft)
+    np.testing.assert_array_equal(by_int.d_hi_ft, tol.d_hi_ft)

@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 from basebot_plan import ParameterError, SolverError
 from basebot_plan.robot import VisionParams
 from basebot_plan.robot.vision import (
+    MAX_FIT_SAMPLES,
     CurveFit,
     combined_rotation,
     empirical_motor_speed,
@@ -185,3 +186,50 @@ def test_fit_solver_failure_raises_with_status(monkeypatch):
         fit_empirical_curve(ta, speed)
     assert info.value.status == "Maximum_Iterations_Exceeded"
     assert set(info.value.last_iterate) == {"a", "b", "c"}
+
+
+# --- bad arguments (issue 11) ---------------------------------------------------------------------------
+
+BAD_CALLS = [
+    # before: '10' was read as ten, the ragged list crashed inside the error formatter
+    (lambda: steering_assist("10"), "tx_deg"),
+    (lambda: steering_assist([1, [2, 3]]), "tx_deg"),
+    (lambda: steering_assist(True), "tx_deg"),
+    (lambda: steering_assist(1.0, vision="x"), "vision"),
+    (lambda: steering_assist(1.0, mode=np.array(["single", "dual"])), "mode"),
+    (lambda: combined_rotation("0.5"), "right_stick_x"),
+    (lambda: combined_rotation(0.5, 1j), "tx_deg"),
+    (lambda: empirical_motor_speed("50"), "ta_percent"),
+    (lambda: empirical_motor_speed(50.0, a="1"), "a"),
+    # before: inf with a RuntimeWarning
+    (lambda: empirical_motor_speed(50.0, a=1e308, b=1.0), "v_motor"),
+    (lambda: empirical_motor_speed(np.array([1.0, 100.0]), b=10.0), "v_motor"),
+    (lambda: fit_empirical_curve([1, [2, 3]], [1.0, 2.0]), "ta_percent"),
+    (lambda: fit_empirical_curve([1.0, 2.0, 3.0], ["1", "2", "3"]), "speed"),
+    # before: overflow warnings in the initial grid, then a meaningless fit
+    (lambda: fit_empirical_curve([1.0, 2.0, 3.0], [1e308, 0.0, 1.0]), "speed"),
+    (
+        lambda: fit_empirical_curve(
+            np.linspace(0.0, 100.0, MAX_FIT_SAMPLES + 1), np.zeros(MAX_FIT_SAMPLES + 1)
+        ),
+        "ta_percent",
+    ),
+]
+
+
+@pytest.mark.parametrize(("call", "name"), BAD_CALLS)
+def test_bad_arguments_name_the_argument(call, name):
+    with pytest.raises(ParameterError) as info:
+        call()
+    assert str(info.value).startswith(f"{name} ")
+
+
+def test_an_overflowing_curve_names_the_coefficients_and_the_area():
+    with pytest.raises(ParameterError) as info:
+        empirical_motor_speed(np.array([1.0, 100.0]), b=10.0)
+    assert "b=10" in str(info.value) and "ta_percent=100" in str(info.value)
+
+
+def test_integer_inputs_are_numbers():
+    assert steering_assist(10) == steering_assist(10.0)
+    np.testing.assert_array_equal(empirical_motor_speed(np.array([1, 5])), empirical_motor_speed([1.0, 5.0]))

@@ -6,22 +6,40 @@ Constraints: a launch zone (convex pieces, each solved, the best kept), the fiel
 half-size, keep-out circles, the validity margin (eq. 10) and the flywheel range. The problem is built
 once per zone (:class:`ShotPlanner`) and re-solved with parameters; launch feasibility itself lives in
 :mod:`basebot_plan.plan.shots`, and every answer is re-checked there.
+
+Arguments are checked as in :mod:`basebot_plan.plan.shots` (types, iterables read once, positions and
+headings bounded); sizes have documented ranges (``seeds_per_zone`` in [1, :data:`MAX_SEEDS_PER_ZONE`],
+``max_keep_out`` in [0, :data:`MAX_KEEP_OUT`], ``cycles`` in [1, :data:`MAX_CYCLES`]), and
+``current_ticks_per_s`` is at most :data:`MAX_TICKS_FACTOR` times the flywheel's maximum. An exception
+casadi raises while building or solving becomes a :class:`~basebot_plan.errors.ParameterError` (build)
+or :class:`~basebot_plan.errors.SolverError` (solve) that names the inputs.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
 
-from .._checks import finite_array, nonnegative_scalar, positive_scalar, single_vector
+from .._checks import (
+    MAX_POSITION_IN,
+    finite_array,
+    integer_in,
+    items,
+    nonnegative_scalar,
+    optional_instance,
+    params_or_default,
+    pose_vector,
+    positive_scalar,
+)
 from ..errors import InfeasibleShotError, ParameterError, SolverError
-from ..field import Field, Goal, LaunchZone, load_field
+from ..field import Field, Goal, LaunchZone
 from ..params import IN_PER_FT, RobotParams, ShooterParams
 from ..robot.ballistics import (
+    MAX_LENGTH_FT,
     drop_coefficient_ft_per_s2,
     launch_speed_squared_expr,
     target_slope_expr,
@@ -32,12 +50,26 @@ from .shots import (
     DEFAULT_MARGIN_FT,
     DistanceInterval,
     KeepOut,
+    _field,
+    _goal,
     _keep_outs,
+    _robot,
     _zone_rule,
     _zones,
     feasible_distance_interval,
     shot_feasibility,
 )
+
+MAX_SEEDS_PER_ZONE = 4096
+"""Largest ``seeds_per_zone`` of :class:`ShotPlanner` (each seed is one column of a mapped evaluation)."""
+MAX_KEEP_OUT = 64
+"""Largest ``max_keep_out`` of :class:`ShotPlanner` (each circle adds a constraint and 3 parameters)."""
+MAX_CYCLES = 1000
+"""Largest integer ``cycles`` of :func:`plan_shot_sequence`."""
+MAX_WEIGHT = 1e6
+"""Largest value of each :class:`ShotWeights` field."""
+MAX_TICKS_FACTOR = 10.0
+"""``current_ticks_per_s`` may be at most this times ``max_flywheel_ticks_per_s`` (a measured speed)."""
 
 _SMOOTH_DIST_IN = 0.25  # smoothing of the travel distance at zero (in)
 _SMOOTH_TICKS = 1.0  # smoothing of |ticks change| at zero (ticks/s)
@@ -76,12 +108,12 @@ class ShotWeights:
     :class:`ShotPlanner`). Defaults: one second of driving costs 1; a 2 in RMS miss costs 0.2 (as much as
     0.2 s of driving); one second of spin-up costs 0.5 (it overlaps the drive, so it counts for less).
 
-    Fields:
-        travel_time_per_s: weight of the travel-time estimate (1/s), >= 0.
-        miss_per_in2: weight of the squared vertical miss at the target (1/in^2), >= 0.
-        spin_up_per_s: weight of the flywheel spin-up time (1/s), >= 0.
-        range_error_in: sigma_d, the robot's position error along the range (in), >= 0.
-        speed_error_fraction: sigma_v / v0, the flywheel's relative speed error, >= 0.
+    Fields (each in [0, MAX_WEIGHT]; only their ratios matter, and larger ones overflow the objective):
+        travel_time_per_s: weight of the travel-time estimate (1/s).
+        miss_per_in2: weight of the squared vertical miss at the target (1/in^2).
+        spin_up_per_s: weight of the flywheel spin-up time (1/s).
+        range_error_in: sigma_d, the robot's position error along the range (in).
+        speed_error_fraction: sigma_v / v0, the flywheel's relative speed error.
     """
 
     travel_time_per_s: float = 1.0
@@ -98,7 +130,7 @@ class ShotWeights:
             "range_error_in",
             "speed_error_fraction",
         ):
-            nonnegative_scalar(getattr(self, name), f"ShotWeights.{name}")
+            nonnegative_scalar(getattr(self, name), f"ShotWeights.{name}", max_abs=MAX_WEIGHT)
 
     def as_vector(self) -> list[float]:
         return [
@@ -154,6 +186,32 @@ class ShotPlan:
     current_ticks_per_s: float
 
 
+_PLANNER_RANGE = (1e-100, 1e100)  # the drive and flywheel values the NLP divides by or squares
+
+
+def _planner_robot(robot: object) -> RobotParams:
+    """The robot (the tuned BaseBot if None) with the values the NLP uses in a range it can evaluate."""
+    robot = _robot(robot)
+    lo, hi = _PLANNER_RANGE
+    values = {
+        "robot.limits.max_wheel_speed_in_per_s": robot.limits.max_wheel_speed_in_per_s,
+        "robot.limits.max_accel_in_per_s2": robot.limits.max_accel_in_per_s2,
+        "robot.limits.min_accel_in_per_s2": -robot.limits.min_accel_in_per_s2,
+        "robot.shooter.flywheel_max_accel_ticks_per_s2": robot.shooter.flywheel_max_accel_ticks_per_s2,
+    }
+    for name, value in values.items():
+        if not lo <= value <= hi:
+            raise ParameterError(
+                f"{name} must be within [{lo:g}, {hi:g}] in magnitude for the shot planner, got {value:g}"
+            )
+    if robot.footprint.half_diagonal_in > MAX_POSITION_IN:
+        raise ParameterError(
+            f"robot.footprint must fit within {MAX_POSITION_IN:g} in of its centre, got "
+            f"{robot.footprint.length_in:g} x {robot.footprint.width_in:g} in"
+        )
+    return robot
+
+
 def travel_time_s(distance_in: np.ndarray | float, robot: RobotParams | None = None) -> np.ndarray | float:
     """Smooth trapezoid-profile time (s) for straight moves of ``distance_in`` (...) from rest to rest.
 
@@ -164,8 +222,8 @@ def travel_time_s(distance_in: np.ndarray | float, robot: RobotParams | None = N
     2 sqrt(k eps) (about 0.16 s) of P(D). The straight-line v is optimistic for strafing (mecanum wheels
     spin faster per in/s sideways) and the turn is assumed to overlap the drive.
     """
-    d = finite_array(distance_in, "distance_in")
-    out = _travel_time_from_squared(d * d, robot or RobotParams(), np.sqrt, np.where)
+    d = finite_array(distance_in, "distance_in", max_abs=MAX_LENGTH_FT * IN_PER_FT)
+    out = _travel_time_from_squared(d * d, _planner_robot(robot), np.sqrt, np.where)
     return float(out) if np.ndim(out) == 0 else out
 
 
@@ -222,11 +280,25 @@ class ShotPlanner:
     Goal bases that cannot come near a feasible shot (within d_lo of their own aim point even with the
     robot's radius added) are left out of the problem.
 
+    Args:
+        field: a :class:`Field` (the default DECODE field if None).
+        robot: a :class:`~basebot_plan.params.RobotParams` (the tuned BaseBot if None).
+        goal: a :class:`Goal` of the field, e.g. ``field.goal("blue")`` (the red goal if None).
+        zone_rule: ``"center"`` or ``"footprint"``.
+        zones: any iterable of :class:`LaunchZone` (the field's if None; ``()`` = anywhere).
+        max_keep_out: keep-out circles a solve may take, an integer in [0, MAX_KEEP_OUT].
+        height_ft: the aim height above the launcher (ft), in (0, 1e6]; the shooter's if None.
+        seeds_per_zone: an integer in [1, MAX_SEEDS_PER_ZONE].
+        solver: ``"sqpmethod"`` or ``"ipopt"``.
+
     Attributes:
         field, robot, goal, zone_rule, max_keep_out, height_ft: as built.
         zones: the zone pieces (``()`` = anywhere on the field).
         solver: ``"sqpmethod"`` or ``"ipopt"``.
         seeds_per_zone: how many seed points per zone piece the initial guess is chosen from.
+
+    Raises:
+        ParameterError: a bad argument, or casadi failing to build the problem for these values.
     """
 
     def __init__(
@@ -236,26 +308,27 @@ class ShotPlanner:
         goal: Goal | None = None,
         *,
         zone_rule: str = "center",
-        zones: Sequence[LaunchZone] | None = None,
+        zones: Iterable[LaunchZone] | None = None,
         max_keep_out: int = 4,
         height_ft: float | None = None,
         seeds_per_zone: int = 64,
         solver: str = "sqpmethod",
     ):
-        self.field = field or load_field()
-        self.robot = robot or RobotParams()
-        self.goal = goal or self.field.goal("red")
+        self.field = _field(field)
+        self.robot = _planner_robot(robot)
+        self.goal = _goal(goal, self.field)
         self.zone_rule = _zone_rule(zone_rule)
         self.zones = _zones(self.field, zones)
-        if solver not in _SOLVER_OPTIONS:
+        if not isinstance(solver, str) or solver not in _SOLVER_OPTIONS:
             raise ParameterError(f"solver must be one of {sorted(_SOLVER_OPTIONS)}, got {solver!r}")
         self.solver = solver
-        if isinstance(max_keep_out, bool) or not isinstance(max_keep_out, int) or max_keep_out < 0:
-            raise ParameterError(f"max_keep_out must be an integer >= 0, got {max_keep_out!r}")
-        self.max_keep_out = max_keep_out
+        self.max_keep_out = integer_in(max_keep_out, "max_keep_out", 0, MAX_KEEP_OUT)
+        seeds_per_zone = integer_in(seeds_per_zone, "seeds_per_zone", 1, MAX_SEEDS_PER_ZONE)
         shooter = self.robot.shooter
         self.height_ft = (
-            shooter.target_height_ft if height_ft is None else positive_scalar(height_ft, "height_ft")
+            shooter.target_height_ft
+            if height_ft is None
+            else positive_scalar(height_ft, "height_ft", max_abs=MAX_LENGTH_FT)
         )
         self._interval0 = feasible_distance_interval(self.height_ft, shooter=shooter, margin_ft=0.0)
         reach_in = self._interval0.d_lo_ft * IN_PER_FT
@@ -267,7 +340,14 @@ class ShotPlanner:
             or float(np.max(np.linalg.norm(g.footprint.vertices - self.goal.aim, axis=1))) + radius > reach_in
         )
         pieces = self.zones or (None,)
-        self._problems = tuple(self._build(piece, seeds_per_zone) for piece in pieces)
+        try:
+            self._problems = tuple(self._build(piece, seeds_per_zone) for piece in pieces)
+        except (RuntimeError, ArithmeticError) as exc:
+            raise ParameterError(
+                f"the shot NLP cannot be built for field {self.field.name!r}, the {self.goal.alliance} "
+                f"goal and this robot ({type(exc).__name__}: {exc}); check the robot's footprint, "
+                f"limits and shooter values"
+            ) from exc
 
     # The problem for one zone piece (None = no zone constraint).
     def _build(self, zone: LaunchZone | None, n_seeds: int) -> dict:
@@ -406,8 +486,10 @@ class ShotPlanner:
         return np.concatenate([start_xy, [current_ticks], weights.as_vector(), [margin_ft], *slots])
 
     def _violation(self, prob: dict, g: np.ndarray) -> np.ndarray:
+        """Worst constraint violation per column of ``g``; NaN (never feasible) where g has NaN."""
         lbg, ubg = prob["lbg"][:, None], prob["ubg"][:, None]
-        return np.max(np.maximum(lbg - g, 0.0) + np.maximum(g - ubg, 0.0), axis=0)
+        with np.errstate(invalid="ignore"):
+            return np.max(np.maximum(lbg - g, 0.0) + np.maximum(g - ubg, 0.0), axis=0)
 
     def plan(
         self,
@@ -415,19 +497,23 @@ class ShotPlanner:
         *,
         current_ticks_per_s: float = 0.0,
         weights: ShotWeights | None = None,
-        keep_out: Sequence[KeepOut | tuple[float, float, float]] = (),
+        keep_out: Iterable[KeepOut | tuple[float, float, float]] = (),
         margin_ft: float = DEFAULT_MARGIN_FT,
         warm_start: ShotPlan | None = None,
     ) -> ShotPlan:
         """Solve for the best shot pose from ``start_pose_field`` (3,); the arguments are those of
         :func:`plan_shot` (``current_ticks_per_s``: the flywheel's speed now; ``keep_out``: circles
         ``(x_in, y_in, radius_in)`` or :class:`KeepOut`, at most ``max_keep_out``)."""
-        start = single_vector(start_pose_field, "start_pose_field")
-        current = nonnegative_scalar(current_ticks_per_s, "current_ticks_per_s")
-        weights = weights or ShotWeights()
-        if not isinstance(weights, ShotWeights):
-            raise ParameterError(f"weights must be a ShotWeights, got {type(weights).__name__}")
-        margin = nonnegative_scalar(margin_ft, "margin_ft")
+        start = pose_vector(start_pose_field, "start_pose_field")
+        max_ticks = MAX_TICKS_FACTOR * self.robot.shooter.max_flywheel_ticks_per_s
+        current = nonnegative_scalar(current_ticks_per_s, "current_ticks_per_s", max_abs=max_ticks)
+        weights = params_or_default(weights, ShotWeights, "weights")
+        margin = nonnegative_scalar(margin_ft, "margin_ft", max_abs=MAX_LENGTH_FT)
+        warm_start = optional_instance(
+            warm_start, ShotPlan, "warm_start", "pass a plan this planner returned"
+        )
+        if warm_start is not None:
+            pose_vector(warm_start.pose_field, "warm_start.pose_field")
         circles = _keep_outs(keep_out)
         params = self._params(start[:2], current, weights, margin, circles)
         interval = feasible_distance_interval(self.height_ft, shooter=self.robot.shooter, margin_ft=margin)
@@ -441,8 +527,7 @@ class ShotPlanner:
                 continue
             x0, seed_ok = self._initial_guess(prob, params, start[:2], warm_start)
             for solver in prob["solvers"]:
-                sol = solver(x0=x0, p=params, lbg=prob["lbg"], ubg=prob["ubg"])
-                stats = solver.stats()
+                sol, stats = self._solve(solver, prob, x0, params, name)
                 z = np.asarray(sol["x"]).ravel()
                 viol = float(self._violation(prob, np.asarray(sol["g"]))[0])
                 solved = bool(stats["success"]) and viol <= _FEAS_TOL
@@ -463,6 +548,19 @@ class ShotPlanner:
         if best is None:
             raise self._infeasible(attempts, interval)
         return self._result(best, params, start, current, attempts, circles, margin)
+
+    def _solve(self, solver: ca.Function, prob: dict, x0: np.ndarray, params: np.ndarray, name: str):
+        """One casadi solve, its exceptions (a RuntimeError from a failing plugin) as a SolverError."""
+        try:
+            sol = solver(x0=x0, p=params, lbg=prob["lbg"], ubg=prob["ubg"])
+        except (RuntimeError, ArithmeticError) as exc:
+            raise SolverError(
+                f"the shot NLP for zone piece {name!r} raised {type(exc).__name__}: {exc}; solver "
+                f"parameters (start, current_ticks_per_s, weights, margin_ft, keep-outs) {params.tolist()}",
+                "exception",
+                x0,
+            ) from exc
+        return sol, solver.stats()
 
     def _zone_in_reach(self, zone: LaunchZone | None, interval: DistanceInterval) -> bool:
         """Whether some point of the piece is at a feasible distance from the aim point (a necessary test)."""
@@ -563,9 +661,9 @@ def plan_shot(
     robot: RobotParams | None = None,
     current_ticks_per_s: float = 0.0,
     weights: ShotWeights | None = None,
-    keep_out: Sequence[KeepOut | tuple[float, float, float]] = (),
+    keep_out: Iterable[KeepOut | tuple[float, float, float]] = (),
     zone_rule: str = "center",
-    zones: Sequence[LaunchZone] | None = None,
+    zones: Iterable[LaunchZone] | None = None,
     margin_ft: float = DEFAULT_MARGIN_FT,
     planner: ShotPlanner | None = None,
     warm_start: ShotPlan | None = None,
@@ -577,31 +675,41 @@ def plan_shot(
     ``field``, ``robot``, ``zone_rule`` and ``zones`` are the planner's and must not be given.
 
     Args:
-        start_pose_field: (3,) where the robot is now, ``[x_in, y_in, heading_rad]``.
-        goal: the goal aimed at (the field's red goal by default).
+        start_pose_field: (3,) where the robot is now, ``[x_in, y_in, heading_rad]``; positions within
+            +-1e6 in, heading within +-1e3 rad.
+        goal: the goal aimed at, a :class:`Goal` such as ``field.goal("blue")`` (the field's red goal by
+            default).
         field: the default DECODE field if None; its launch zones are the pieces.
         robot: the tuned BaseBot if None.
-        current_ticks_per_s: the flywheel's speed now (ticks/s), >= 0.
+        current_ticks_per_s: the flywheel's speed now (ticks/s), in [0, MAX_TICKS_FACTOR * maximum].
         weights: the objective's weights (:class:`ShotWeights` defaults).
-        keep_out: circles (other robots): ``KeepOut`` or ``(x_in, y_in, radius_in)``.
+        keep_out: circles (other robots), any iterable of ``KeepOut`` or ``(x_in, y_in, radius_in)``.
         zone_rule: ``"center"`` or ``"footprint"`` (see :class:`ShotPlanner`).
-        zones: zone pieces instead of the field's; ``()`` = anywhere on the field.
-        margin_ft: validity margin (ft).
-        planner: a built planner to reuse.
-        warm_start: a previous plan whose pose joins the seed points.
+        zones: zone pieces instead of the field's, any iterable of :class:`LaunchZone`; ``()`` =
+            anywhere on the field.
+        margin_ft: validity margin (ft), in [0, 1e6].
+        planner: a built :class:`ShotPlanner` to reuse.
+        warm_start: a previous :class:`ShotPlan` whose pose joins the seed points.
 
     Returns:
         The :class:`ShotPlan`; it passes :func:`shot_feasibility` with the same settings.
 
     Raises:
+        ParameterError: a bad argument (named).
         InfeasibleShotError: no zone piece has a feasible pose (the reason says why).
         SolverError: IPOPT failed for another reason (its ``return_status`` and last iterate).
     """
+    planner = optional_instance(
+        planner, ShotPlanner, "planner", "build one with ShotPlanner(field, robot, goal)"
+    )
+    keep_out = _keep_outs(keep_out)
     if planner is None:
         planner = ShotPlanner(
             field, robot, goal, zone_rule=zone_rule, zones=zones, max_keep_out=max(4, len(keep_out))
         )
-    elif any(v is not None for v in (goal, field, robot, zones)) or zone_rule != "center":
+    elif any(v is not None for v in (goal, field, robot, zones)) or not (
+        isinstance(zone_rule, str) and zone_rule == "center"
+    ):
         raise ParameterError(
             "with planner= given, goal, field, robot, zone_rule and zones come from the "
             "planner; do not pass them"
@@ -631,12 +739,12 @@ class ShotSequence:
 
 def plan_shot_sequence(
     start_pose_field: np.ndarray,
-    cycles: int | Sequence[np.ndarray],
+    cycles: int | Iterable[np.ndarray],
     *,
     planner: ShotPlanner | None = None,
     current_ticks_per_s: float = 0.0,
     weights: ShotWeights | None = None,
-    keep_out: Sequence[KeepOut | tuple[float, float, float]] = (),
+    keep_out: Iterable[KeepOut | tuple[float, float, float]] = (),
     margin_ft: float = DEFAULT_MARGIN_FT,
 ) -> ShotSequence:
     """Shot poses for several cycles, each starting where the last action ends.
@@ -648,20 +756,23 @@ def plan_shot_sequence(
 
     Args:
         start_pose_field: (3,) the robot's pose now.
-        cycles: n >= 1, or intake poses, each (3,).
+        cycles: an integer n in [1, MAX_CYCLES], or intake poses: any iterable of (3,) poses (read once).
         planner: a built :class:`ShotPlanner` (the default field, robot and red goal if None).
         current_ticks_per_s, weights, keep_out, margin_ft: as :func:`plan_shot`.
     """
-    planner = planner or ShotPlanner(max_keep_out=max(4, len(keep_out)))
-    if isinstance(cycles, bool):
-        raise ParameterError(f"cycles must be an integer >= 1 or a list of intake poses, got {cycles!r}")
-    if isinstance(cycles, (int, np.integer)):
-        if cycles < 1:
-            raise ParameterError(f"cycles must be >= 1, got {cycles}")
-        intakes: list[np.ndarray | None] = [None] * (int(cycles) - 1)
+    planner = optional_instance(
+        planner, ShotPlanner, "planner", "build one with ShotPlanner(field, robot, goal)"
+    )
+    keep_out = _keep_outs(keep_out)
+    if isinstance(cycles, (int, np.integer)) and not isinstance(cycles, (bool, np.bool_)):
+        intakes: list[np.ndarray | None] = [None] * (integer_in(cycles, "cycles", 1, MAX_CYCLES) - 1)
     else:
-        intakes = [finite_array(p, f"cycles[{i}]", last_dim=3) for i, p in enumerate(cycles)]
-    pose = finite_array(start_pose_field, "start_pose_field", last_dim=3)
+        poses = items(
+            cycles, "cycles", f"intake poses (x_in, y_in, heading_rad), or an integer in [1, {MAX_CYCLES}]"
+        )
+        intakes = [pose_vector(p, f"cycles[{i}]") for i, p in enumerate(poses)]
+    pose = pose_vector(start_pose_field, "start_pose_field")
+    planner = planner or ShotPlanner(max_keep_out=max(4, len(keep_out)))
     ticks = current_ticks_per_s
     plans: list[ShotPlan] = []
     for intake in [None, *intakes]:

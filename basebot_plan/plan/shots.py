@@ -14,23 +14,48 @@ any part of its footprint) and its heading faces the aim point. The launcher fir
 +x axis (ASSUMPTION: the BaseBot's shooter faces forward). Field positions are inches; ballistic
 quantities are feet as in the reference (docs/design.md §1).
 
+Arguments are checked on entry (a :class:`~basebot_plan.errors.ParameterError` naming the argument):
+``field``, ``goal`` and ``robot`` must be a :class:`Field`, a :class:`Goal` and a
+:class:`~basebot_plan.params.RobotParams` (or ``None`` for the defaults); ``zones`` and ``keep_out`` any
+iterable of their items, read once; positions within +-1e6 in and headings within +-1e3 rad
+(:func:`~basebot_plan._checks.pose_vector`); distances, heights and margins within the ballistic model's
+ranges (:mod:`basebot_plan.robot.ballistics`); map sizes ``nx``, ``ny`` in [2, :data:`MAX_GRID_CELLS`].
+
 The shot planner that chooses where to shoot from is in :mod:`basebot_plan.plan.shot_planner`.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
 
-from .._checks import finite_array, finite_scalar, nonnegative_scalar, positive_scalar, single_vector
+from .._checks import (
+    MAX_POSITION_IN,
+    finite_array,
+    finite_scalar,
+    instance_of,
+    integer_in,
+    items,
+    nonnegative_scalar,
+    optional_instance,
+    params_or_default,
+    pose_vector,
+    positive_array,
+    positive_scalar,
+)
 from ..errors import InfeasibleShotError, ParameterError
 from ..field import Field, Goal, LaunchZone, load_field
 from ..geometry import wrap_angle
 from ..params import IN_PER_FT, RobotParams, ShooterParams
 from ..robot.ballistics import (
+    MAX_LENGTH_FT,
+    MAX_SPEED_FT_S,
+    MIN_DISTANCE_FT,
+    checked_distance_ft,
+    checked_shooter,
     drop_coefficient_ft_per_s2,
     launch_solution,
     min_speed_distance_ft,
@@ -45,7 +70,43 @@ DEFAULT_MARGIN_FT = 0.25
 DEFAULT_HEADING_TOLERANCE_RAD = math.radians(2.0)
 """Default heading tolerance for "facing the goal"."""
 
+MAX_GRID_CELLS = 2000
+"""Largest ``nx`` or ``ny`` of :func:`feasibility_map` (2000 x 2000 cells: about 0.9 GB at the peak, 7 s)."""
+
 _BOUNDARY_TOL_IN = 1e-6  # a centre this close to a zone edge, wall or keep-out counts as on the line
+
+
+# --- the arguments every shot function shares ----------------------------------------------------------
+
+
+def _field(field: object) -> Field:
+    """``field`` (the default DECODE field if None), its walls within +-MAX_POSITION_IN."""
+    field = optional_instance(field, Field, "field", "read one with load_field(path)")
+    if field is None:
+        return load_field()
+    walls = (field.x_min_in, field.x_max_in, field.y_min_in, field.y_max_in)
+    if not all(abs(w) <= MAX_POSITION_IN for w in walls):
+        raise ParameterError(
+            f"field {field.name!r} walls must be within +-{MAX_POSITION_IN:g} in, got {walls}"
+        )
+    return field
+
+
+def _goal(goal: object, field: Field) -> Goal:
+    """``goal``, or the field's red goal if None."""
+    goal = optional_instance(goal, Goal, "goal", "pass field.goal('red') or field.goal('blue')")
+    if goal is None:
+        return field.goal("red")
+    if not all(abs(c) <= MAX_POSITION_IN for c in goal.aim_xy_in):
+        raise ParameterError(f"goal aim_xy_in must be within +-{MAX_POSITION_IN:g} in, got {goal.aim_xy_in}")
+    return goal
+
+
+def _robot(robot: object) -> RobotParams:
+    """``robot`` (the tuned BaseBot if None), its shooter checked as the ballistic model needs."""
+    robot = params_or_default(robot, RobotParams, "robot")
+    checked_shooter(robot.shooter)
+    return robot
 
 
 # --- feasible distance interval ---------------------------------------------------------------------
@@ -78,7 +139,7 @@ class DistanceInterval:
 
     def contains(self, distance_ft: np.ndarray | float) -> np.ndarray:
         """True where a distance (...) is feasible; shape (...)."""
-        d = np.asarray(distance_ft, dtype=float)
+        d = finite_array(distance_ft, "distance_ft")
         inside = (d >= self.d_lo_ft) & (d <= self.d_hi_ft)
         if self.excluded_ft is not None:
             inside &= ~((d > self.excluded_ft[0]) & (d < self.excluded_ft[1]))
@@ -119,18 +180,19 @@ def feasible_distance_interval(
     The minimum flywheel speed excludes the roots' interval of its own quadratic, if any.
 
     Args:
-        height_ft: y, the target's height above the launcher (ft), > 0; the shooter's by default.
+        height_ft: y, the target's height above the launcher (ft), in (0, 1e6]; the shooter's by default.
         shooter: the tuned shooter by default.
-        margin_ft: required d tan(theta) - y (ft), >= 0.
+        margin_ft: required d tan(theta) - y (ft), in [0, 1e6].
 
     Raises:
         ParameterError: bad arguments.
         InfeasibleShotError: no distance works (reason ``"flywheel_above_max"``: even d* needs more
             than the usable maximum, or the margin pushes d_lo beyond d_hi).
     """
-    shooter = shooter or ShooterParams()
-    y = positive_scalar(shooter.target_height_ft if height_ft is None else height_ft, "height_ft")
-    margin = nonnegative_scalar(margin_ft, "margin_ft")
+    shooter = checked_shooter(shooter)
+    height = shooter.target_height_ft if height_ft is None else height_ft
+    y = positive_scalar(height, "height_ft", max_abs=MAX_LENGTH_FT)
+    margin = nonnegative_scalar(margin_ft, "margin_ft", max_abs=MAX_LENGTH_FT)
     k = ticks_per_ft_s(shooter)
     d_star = float(min_speed_distance_ft(y, shooter=shooter))
     ticks_star = float(ticks_expr(d_star, y, shooter))
@@ -186,11 +248,18 @@ class ScoringWindow:
     height_tolerance_ft: float
 
 
-def _tolerance_ft(goal: Goal | None, height_tolerance_ft: float | None) -> float:
+def _tolerance_ft(goal: object, height_tolerance_ft: float | None) -> float:
+    goal = optional_instance(goal, Goal, "goal", "pass field.goal('red') or field.goal('blue')")
     if height_tolerance_ft is not None:
-        return positive_scalar(height_tolerance_ft, "height_tolerance_ft")
+        return positive_scalar(height_tolerance_ft, "height_tolerance_ft", max_abs=MAX_LENGTH_FT)
     goal = goal or load_field().goal("red")
     return goal.opening_height_tolerance_in / IN_PER_FT
+
+
+def _height_ft(height_ft: object, shooter: ShooterParams) -> float:
+    if height_ft is None:
+        return shooter.target_height_ft
+    return finite_scalar(height_ft, "height_ft", max_abs=MAX_LENGTH_FT)
 
 
 def scoring_window(
@@ -204,15 +273,15 @@ def scoring_window(
     """The band of flywheel ticks/s that scores at each distance (eq. 5 and 9).
 
     Args:
-        distance_ft: d (ft), > 0; shape (...).
+        distance_ft: d (ft), in [1e-6, 1e6]; shape (...).
         goal: supplies ``opening_height_tolerance_in`` (the default field's red goal by default).
-        height_tolerance_ft: overrides the goal's tolerance (ft).
-        height_ft: y above the launcher (ft); the shooter's by default.
+        height_tolerance_ft: overrides the goal's tolerance (ft), in (0, 1e6].
+        height_ft: y above the launcher (ft), within +-1e6; the shooter's by default.
         shooter: the tuned shooter by default.
     """
-    shooter = shooter or ShooterParams()
+    shooter = checked_shooter(shooter)
     tol = _tolerance_ft(goal, height_tolerance_ft)
-    y = shooter.target_height_ft if height_ft is None else finite_scalar(height_ft, "height_ft")
+    y = _height_ft(height_ft, shooter)
     k = ticks_per_ft_s(shooter)
     nominal = launch_solution(distance_ft, y, shooter=shooter)
     low = launch_solution(distance_ft, y - tol, shooter=shooter)
@@ -262,19 +331,26 @@ def range_tolerance(
     """The range window at a flywheel speed (the planned distance's ticks(d) by default), from eq. 5.
 
     Args:
-        distance_ft: planned d (ft), > 0; shape (...).
-        ticks_per_s: flywheel speed (ticks/s), > 0, broadcasting against ``distance_ft``; ticks(d) if None.
+        distance_ft: planned d (ft), in [1e-6, 1e6]; shape (...).
+        ticks_per_s: flywheel speed (ticks/s), > 0 and at most K * 1e6 (a launch speed of 1e6 ft/s),
+            broadcasting against ``distance_ft``; ticks(d) if None.
         goal, height_tolerance_ft, height_ft, shooter: as :func:`scoring_window`.
     """
-    shooter = shooter or ShooterParams()
+    shooter = checked_shooter(shooter)
     tol = _tolerance_ft(goal, height_tolerance_ft)
-    y = shooter.target_height_ft if height_ft is None else finite_scalar(height_ft, "height_ft")
-    d = finite_array(distance_ft, "distance_ft")
+    y = _height_ft(height_ft, shooter)
+    d = checked_distance_ft(distance_ft)
     k = ticks_per_ft_s(shooter)
     if ticks_per_s is None:
         ticks = k * launch_solution(d, y, shooter=shooter).speed_ft_s
     else:
-        ticks = finite_array(ticks_per_s, "ticks_per_s") + 0.0 * d
+        ticks = positive_array(ticks_per_s, "ticks_per_s", max_abs=k * MAX_SPEED_FT_S)
+        try:
+            ticks = ticks + 0.0 * d
+        except ValueError as exc:
+            raise ParameterError(
+                f"ticks_per_s must broadcast against distance_ft {d.shape}, got shape {ticks.shape}"
+            ) from exc
     v = ticks / k
     t = math.tan(shooter.launch_angle_rad)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -355,20 +431,21 @@ class KeepOut:
     radius_in: float
 
     def __post_init__(self) -> None:
-        finite_scalar(self.x_in, "KeepOut.x_in")
-        finite_scalar(self.y_in, "KeepOut.y_in")
-        nonnegative_scalar(self.radius_in, "KeepOut.radius_in")
+        finite_scalar(self.x_in, "KeepOut.x_in", max_abs=MAX_POSITION_IN)
+        finite_scalar(self.y_in, "KeepOut.y_in", max_abs=MAX_POSITION_IN)
+        nonnegative_scalar(self.radius_in, "KeepOut.radius_in", max_abs=MAX_POSITION_IN)
 
 
 def _zone_rule(zone_rule: str) -> str:
-    if zone_rule not in ZONE_RULES:
+    if not isinstance(zone_rule, str) or zone_rule not in ZONE_RULES:
         raise ParameterError(f"zone_rule must be one of {list(ZONE_RULES)}, got {zone_rule!r}")
     return zone_rule
 
 
-def _keep_outs(keep_out: Sequence[KeepOut | tuple[float, float, float]]) -> tuple[KeepOut, ...]:
+def _keep_outs(keep_out: Iterable[KeepOut | tuple[float, float, float]]) -> tuple[KeepOut, ...]:
+    """Any iterable of :class:`KeepOut` or ``(x_in, y_in, radius_in)``, read once, as KeepOuts."""
     out = []
-    for i, k in enumerate(keep_out):
+    for i, k in enumerate(items(keep_out, "keep_out", "KeepOut or (x_in, y_in, radius_in) circles")):
         if isinstance(k, KeepOut):
             out.append(k)
         else:
@@ -379,9 +456,14 @@ def _keep_outs(keep_out: Sequence[KeepOut | tuple[float, float, float]]) -> tupl
     return tuple(out)
 
 
-def _zones(field: Field, zones: Sequence[LaunchZone] | None) -> tuple[LaunchZone, ...]:
+def _zones(field: Field, zones: Iterable[LaunchZone] | None) -> tuple[LaunchZone, ...]:
     """The launch zones to use: the field's by default; ``()`` means anywhere on the field."""
-    return field.launch_zones if zones is None else tuple(zones)
+    if zones is None:
+        return field.launch_zones
+    return tuple(
+        instance_of(z, LaunchZone, f"zones[{i}]", "get one with field.zone(name), e.g. field.zone('near')")
+        for i, z in enumerate(items(zones, "zones", "LaunchZone objects"))
+    )
 
 
 def _footprint_extent_in(robot: RobotParams, heading: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -408,8 +490,8 @@ def shot_feasibility(
     field: Field | None = None,
     robot: RobotParams | None = None,
     zone_rule: str = "center",
-    zones: Sequence[LaunchZone] | None = None,
-    keep_out: Sequence[KeepOut | tuple[float, float, float]] = (),
+    zones: Iterable[LaunchZone] | None = None,
+    keep_out: Iterable[KeepOut | tuple[float, float, float]] = (),
     heading_tolerance_rad: float = DEFAULT_HEADING_TOLERANCE_RAD,
     margin_ft: float = DEFAULT_MARGIN_FT,
     height_ft: float | None = None,
@@ -423,31 +505,34 @@ def shot_feasibility(
     of the goals' footprints and of the ``keep_out`` circles.
 
     Args:
-        pose_field: (3,) ``[x_in, y_in, heading_rad]``.
-        goal: the goal aimed at; the field's red goal by default.
+        pose_field: (3,) ``[x_in, y_in, heading_rad]``, positions within +-1e6 in, heading within +-1e3 rad.
+        goal: the goal aimed at (a :class:`Goal`, e.g. ``field.goal("blue")``); the field's red goal by
+            default.
         field: the default DECODE field if None.
         robot: the tuned BaseBot if None.
         zone_rule: ``"center"`` or ``"footprint"``.
-        zones: launch zones to accept (the field's by default; ``()`` = anywhere).
-        keep_out: circles ``KeepOut`` or ``(x_in, y_in, radius_in)``.
+        zones: launch zones to accept, any iterable of :class:`LaunchZone` (the field's by default;
+            ``()`` = anywhere).
+        keep_out: circles, any iterable of ``KeepOut`` or ``(x_in, y_in, radius_in)``.
         heading_tolerance_rad: >= 0.
-        margin_ft: validity margin (ft), >= 0.
-        height_ft: aim height above the launcher (ft); the shooter's tuned value by default.
+        margin_ft: validity margin (ft), in [0, 1e6].
+        height_ft: aim height above the launcher (ft), within +-1e6; the shooter's tuned value by default.
     """
-    pose = single_vector(pose_field, "pose_field")
-    field = field or load_field()
-    goal = goal or field.goal("red")
-    robot = robot or RobotParams()
+    pose = pose_vector(pose_field, "pose_field")
+    field = _field(field)
+    goal = _goal(goal, field)
+    robot = _robot(robot)
     shooter = robot.shooter
     zone_rule = _zone_rule(zone_rule)
     tol = nonnegative_scalar(heading_tolerance_rad, "heading_tolerance_rad")
-    margin_req = nonnegative_scalar(margin_ft, "margin_ft")
-    y = shooter.target_height_ft if height_ft is None else finite_scalar(height_ft, "height_ft")
+    margin_req = nonnegative_scalar(margin_ft, "margin_ft", max_abs=MAX_LENGTH_FT)
+    y = _height_ft(height_ft, shooter)
     circles = _keep_outs(keep_out)
+    chosen = _zones(field, zones)
     xy, heading = pose[:2], pose[2]
     offset = goal.aim - xy
     dist_in = float(np.hypot(*offset))
-    if dist_in <= 0.0:
+    if dist_in < MIN_DISTANCE_FT * IN_PER_FT:
         raise ParameterError(f"pose_field {pose.tolist()} is on the aim point {goal.aim_xy_in}")
     d = dist_in / IN_PER_FT
     sol = launch_solution(d, y, shooter=shooter)
@@ -482,7 +567,6 @@ def shot_feasibility(
                 f"needs {ticks:.1f} ticks/s, below the minimum {shooter.min_flywheel_ticks_per_s:.1f}",
             )
         )
-    chosen = _zones(field, zones)
     inside = tuple(z.name for z in chosen if bool(_zone_mask(z, xy, np.asarray(heading), robot, zone_rule)))
     if chosen and not inside:
         gap = min(float(z.polygon.signed_distance_in(xy)) for z in chosen)
@@ -594,25 +678,25 @@ def feasibility_map(
         field: the default DECODE field if None.
         goal: the field's red goal if None.
         robot: the tuned BaseBot if None.
-        nx, ny: grid cells along x and y (>= 2); cell centres span the walls.
+        nx, ny: grid cells along x and y, integers in [2, MAX_GRID_CELLS] (checked before anything is
+            allocated); cell centres span the walls.
         zone_rule, margin_ft, height_ft: as :func:`shot_feasibility`.
     """
-    field = field or load_field()
-    goal = goal or field.goal("red")
-    robot = robot or RobotParams()
+    nx = integer_in(nx, "nx", 2, MAX_GRID_CELLS)
+    ny = integer_in(ny, "ny", 2, MAX_GRID_CELLS)
+    field = _field(field)
+    goal = _goal(goal, field)
+    robot = _robot(robot)
     shooter = robot.shooter
     zone_rule = _zone_rule(zone_rule)
-    margin_req = nonnegative_scalar(margin_ft, "margin_ft")
-    for name, n in (("nx", nx), ("ny", ny)):
-        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
-            raise ParameterError(f"{name} must be an integer >= 2, got {n!r}")
-    y = shooter.target_height_ft if height_ft is None else finite_scalar(height_ft, "height_ft")
+    margin_req = nonnegative_scalar(margin_ft, "margin_ft", max_abs=MAX_LENGTH_FT)
+    y = _height_ft(height_ft, shooter)
     dx, dy = (field.x_max_in - field.x_min_in) / nx, (field.y_max_in - field.y_min_in) / ny
     xs = field.x_min_in + dx * (np.arange(nx) + 0.5)
     ys = field.y_min_in + dy * (np.arange(ny) + 0.5)
     xy = np.stack(np.meshgrid(xs, ys), axis=-1)
     offset = goal.aim - xy
-    dist_in = np.maximum(np.hypot(offset[..., 0], offset[..., 1]), 1e-9)
+    dist_in = np.maximum(np.hypot(offset[..., 0], offset[..., 1]), MIN_DISTANCE_FT * IN_PER_FT)
     heading = np.arctan2(offset[..., 1], offset[..., 0])
     sol = launch_solution(dist_in / IN_PER_FT, y, shooter=shooter)
     ticks = ticks_per_ft_s(shooter) * sol.speed_ft_s

@@ -21,6 +21,13 @@ tuned :class:`~basebot_plan.params.ShooterParams`; ``height_ft`` defaults to its
 Functions that need v0 raise :class:`~basebot_plan.errors.InfeasibleShotError` (reason
 ``"not_below_launch_line"``) when any target is on or above the launch line; :func:`launch_solution`
 is the non-raising form that masks those targets instead.
+
+Valid ranges (a :class:`~basebot_plan.errors.ParameterError` outside them): distances in
+[:data:`MIN_DISTANCE_FT`, :data:`MAX_LENGTH_FT`] (1e-6 to 1e6 ft), heights within +-:data:`MAX_LENGTH_FT`,
+launch speeds in [0, :data:`MAX_SPEED_FT_S`], and a shooter whose derived constants (tan(theta), the
+drop coefficient a, the ticks per ft/s K and the usable maximum ticks/s) lie in [1e-100, 1e100]
+(:func:`checked_shooter`). A result that still comes out infinite or NaN is a ParameterError naming
+the target, never an answer.
 """
 
 from __future__ import annotations
@@ -33,6 +40,15 @@ import numpy as np
 from .._checks import finite_array, params_or_default, positive_array, scalar_or_array
 from ..errors import InfeasibleShotError, ParameterError
 from ..params import ShooterParams
+
+MIN_DISTANCE_FT = 1e-6
+"""Smallest distance (ft) the checked functions accept: below it d^2 loses its digits (or underflows)."""
+MAX_LENGTH_FT = 1e6
+"""Largest distance or |height| (ft) the checked functions accept; a field is 12 ft across."""
+MAX_SPEED_FT_S = 1e6
+"""Largest launch speed (ft/s) :func:`motor_rpm` and :func:`flywheel_ticks_per_s` accept."""
+_DERIVED_RANGE = (1e-100, 1e100)  # a shooter's derived constants: their squares and products stay finite
+
 
 # --- the formulas, once each: operators only (numpy, floats, casadi SX/MX); no checks ---------------------
 
@@ -116,18 +132,83 @@ class LaunchSolution:
     margin_ft: np.ndarray
 
 
-def _shooter(shooter: ShooterParams | None) -> ShooterParams:
-    return params_or_default(shooter, ShooterParams, "shooter")
+def checked_shooter(shooter: object) -> ShooterParams:
+    """``shooter`` (the tuned one if ``None``), checked to be a ShooterParams whose derived constants
+    tan(theta), a (:func:`drop_coefficient_ft_per_s2`), K (:func:`ticks_per_ft_s`), the usable maximum
+    ticks/s and a minimum ticks/s other than 0 are within [1e-100, 1e100], so that no formula here
+    overflows or divides by zero."""
+    shooter = params_or_default(shooter, ShooterParams, "shooter")
+    lo, hi = _DERIVED_RANGE
+    derived = [
+        ("tan(theta)", math.tan(shooter.launch_angle_rad), ("launch_angle_deg",)),
+        (
+            "a = g / (2 cos^2(theta))",
+            drop_coefficient_ft_per_s2(shooter),
+            ("gravity_ft_per_s2", "launch_angle_deg"),
+        ),
+        (
+            "K = k_magic k_emp T_rev / (60 pi d_wheel)",
+            ticks_per_ft_s(shooter),
+            (
+                "gearing_constant",
+                "empirical_factor",
+                "counts_per_motor_rev",
+                "gear_ratio",
+                "wheel_diameter_ft",
+            ),
+        ),
+        (
+            "the usable maximum ticks/s",
+            shooter.usable_max_flywheel_ticks_per_s,
+            ("max_flywheel_ticks_per_s", "flywheel_headroom_fraction"),
+        ),
+    ]
+    if shooter.min_flywheel_ticks_per_s > 0.0:  # 0 means "no minimum"
+        derived.append(
+            ("the minimum ticks/s", shooter.min_flywheel_ticks_per_s, ("min_flywheel_ticks_per_s",))
+        )
+    for what, value, fields in derived:
+        if not lo <= value <= hi:
+            given = ", ".join(f"{f}={getattr(shooter, f):g}" for f in fields)
+            raise ParameterError(
+                f"shooter gives {what} = {value:g} from {given}; the ballistic model needs it in "
+                f"[{lo:g}, {hi:g}]"
+            )
+    return shooter
+
+
+def _finite_result(value: object, what: str, **inputs: object) -> float | np.ndarray:
+    """``value`` (computed with numpy's warnings off) as a float or array, or a ParameterError naming
+    the inputs (``distance_ft=d, height_ft=y``) at the first element where it is not finite."""
+    arr = np.asarray(value, dtype=float)
+    ok = np.isfinite(arr)
+    if not np.all(ok):
+        index = tuple(int(i) for i in np.argwhere(~ok)[0]) if arr.ndim else ()
+        where = ", ".join(f"{k}={float(np.broadcast_to(v, arr.shape)[index]):g}" for k, v in inputs.items())
+        raise ParameterError(
+            f"{what} is not finite at {where}: outside the range the ballistic model can evaluate"
+        )
+    return scalar_or_array(arr)
+
+
+def checked_distance_ft(distance_ft: object, name: str = "distance_ft") -> np.ndarray:
+    """``distance_ft`` as a float array, every element in [MIN_DISTANCE_FT, MAX_LENGTH_FT]."""
+    d = positive_array(distance_ft, name, max_abs=MAX_LENGTH_FT)
+    if d.size and d.min() < MIN_DISTANCE_FT:
+        raise ParameterError(
+            f"{name} must be >= {MIN_DISTANCE_FT:g} everywhere, got {d[d < MIN_DISTANCE_FT].flat[0]:g}"
+        )
+    return d
 
 
 def _target(
     distance_ft: object, height_ft: object, shooter: ShooterParams
 ) -> tuple[np.ndarray, np.ndarray | float]:
-    """Checked ``(d, y)``: d finite and > 0, y finite and broadcastable against d."""
-    d = positive_array(distance_ft, "distance_ft")
+    """Checked ``(d, y)``: d in [MIN_DISTANCE_FT, MAX_LENGTH_FT], |y| <= MAX_LENGTH_FT, broadcasting."""
+    d = checked_distance_ft(distance_ft)
     if height_ft is None:
         return d, shooter.target_height_ft
-    y = finite_array(height_ft, "height_ft")
+    y = finite_array(height_ft, "height_ft", max_abs=MAX_LENGTH_FT)
     try:
         np.broadcast_shapes(d.shape, y.shape)
     except ValueError as exc:
@@ -161,18 +242,23 @@ def _require_below_launch_line(
 def _checked_speed(
     distance_ft: object, height_ft: object, shooter: ShooterParams | None
 ) -> tuple[np.ndarray, np.ndarray | float, np.ndarray, ShooterParams]:
-    """``(d, y, v0, shooter)`` with every target checked feasible."""
-    shooter = _shooter(shooter)
+    """``(d, y, v0, shooter)`` with every target checked feasible and v0 finite."""
+    shooter = checked_shooter(shooter)
     d, y = _target(distance_ft, height_ft, shooter)
     margin = validity_margin_expr(d, y, shooter)
     _require_below_launch_line(d, y, margin, shooter)
-    return d, y, np.sqrt(launch_speed_squared_expr(d, margin, shooter)), shooter
+    with np.errstate(all="ignore"):
+        v0 = np.sqrt(launch_speed_squared_expr(d, margin, shooter))
+    _finite_result(v0, "the launch speed", distance_ft=d, height_ft=y)
+    return d, y, v0, shooter
 
 
 def _launch_speed_array(speed: object, name: str) -> np.ndarray:
     v = finite_array(speed, name)
-    if np.any(v < 0.0):
+    if v.size and v.min() < 0.0:
         raise ParameterError(f"{name} must be >= 0 everywhere, got {v[v < 0.0].flat[0]}")
+    if v.size and v.max() > MAX_SPEED_FT_S:
+        raise ParameterError(f"{name} must be <= {MAX_SPEED_FT_S:g}, got {v[v > MAX_SPEED_FT_S].flat[0]:g}")
     return v
 
 
@@ -185,11 +271,12 @@ def validity_margin_ft(
     """m = d*tan(theta) - y (ft), eq. 10: positive iff the target is below the launch line.
 
     Args:
-        distance_ft: horizontal distance d to the target (ft), > 0; shape (...).
+        distance_ft: horizontal distance d to the target (ft), in [MIN_DISTANCE_FT,
+            MAX_LENGTH_FT]; shape (...).
         height_ft: target height y above the launcher (ft); broadcasts against ``distance_ft``.
         shooter: launch angle theta; the tuned shooter by default.
     """
-    shooter = _shooter(shooter)
+    shooter = checked_shooter(shooter)
     d, y = _target(distance_ft, height_ft, shooter)
     return scalar_or_array(validity_margin_expr(d, y, shooter))
 
@@ -203,18 +290,21 @@ def launch_solution(
     """v0 of eq. 9 for every target, NaN (and ``feasible`` False) where eq. 10 fails; never raises for that.
 
     Args:
-        distance_ft: horizontal distance d to each target (ft), > 0; shape (...).
+        distance_ft: horizontal distance d to each target (ft), in [MIN_DISTANCE_FT,
+            MAX_LENGTH_FT]; shape (...).
         height_ft: target height y above the launcher (ft); broadcasts against ``distance_ft``.
         shooter: theta and g; the tuned shooter by default.
 
-    Bad input (NaN, inf, distance <= 0) still raises ParameterError.
+    Bad input (NaN, inf, distance <= 0, outside the module's ranges) still raises ParameterError, and so
+    does a feasible target whose speed is not finite.
     """
-    shooter = _shooter(shooter)
+    shooter = checked_shooter(shooter)
     d, y = _target(distance_ft, height_ft, shooter)
     margin = np.asarray(validity_margin_expr(d, y, shooter), dtype=float)
     feasible = margin > 0.0
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(all="ignore"):
         speed = np.where(feasible, np.sqrt(launch_speed_squared_expr(d, margin, shooter)), np.nan)
+    _finite_result(np.where(feasible, speed, 0.0), "the launch speed", distance_ft=d, height_ft=y)
     return LaunchSolution(speed_ft_s=speed, feasible=feasible, margin_ft=margin)
 
 
@@ -227,12 +317,15 @@ def launch_speed_ft_s(
     """Launch speed v0 = sqrt(g d^2 / (2 cos^2(theta) (d tan(theta) - y))) in ft/s (eq. 9).
 
     Args:
-        distance_ft: horizontal distance d to the target (ft), > 0; shape (...).
-        height_ft: target height y above the launcher (ft); broadcasts against ``distance_ft``.
+        distance_ft: horizontal distance d to the target (ft), in [MIN_DISTANCE_FT, MAX_LENGTH_FT];
+            shape (...).
+        height_ft: target height y above the launcher (ft), |y| <= MAX_LENGTH_FT; broadcasts against
+            ``distance_ft``.
         shooter: theta and g; the tuned shooter by default.
 
     Raises:
-        ParameterError: a distance is not finite or not > 0 (or a height not finite).
+        ParameterError: a distance is not a finite number in [MIN_DISTANCE_FT, MAX_LENGTH_FT], a height
+            not a finite number within MAX_LENGTH_FT, or the shooter is not usable (:func:`checked_shooter`).
         InfeasibleShotError: reason ``"not_below_launch_line"`` if any target has d tan(theta) <= y;
             the message gives the worst distance and by how many feet it misses (also ``amount``).
     """
@@ -245,12 +338,14 @@ def motor_rpm(
     """n_motor = k_magic * v0 / (pi * d_wheel) * k_emp, in rpm (eq. 13).
 
     Args:
-        launch_speed_ft_s: v0 (ft/s), >= 0; shape (...).
+        launch_speed_ft_s: v0 (ft/s), in [0, MAX_SPEED_FT_S]; shape (...).
         shooter: k_magic, d_wheel, k_emp; the tuned shooter by default.
     """
-    shooter = _shooter(shooter)
+    shooter = checked_shooter(shooter)
     v = _launch_speed_array(launch_speed_ft_s, "launch_speed_ft_s")
-    return scalar_or_array(rpm_per_ft_s(shooter) * v)
+    with np.errstate(all="ignore"):
+        rpm = rpm_per_ft_s(shooter) * v
+    return _finite_result(rpm, "the motor rpm", launch_speed_ft_s=v)
 
 
 def flywheel_ticks_per_s(
@@ -259,12 +354,14 @@ def flywheel_ticks_per_s(
     """Flywheel encoder speed n_motor * T_rev / 60 in ticks/s, T_rev = C_motor * G_r (eq. 13-15).
 
     Args:
-        launch_speed_ft_s: v0 (ft/s), >= 0; shape (...).
+        launch_speed_ft_s: v0 (ft/s), in [0, MAX_SPEED_FT_S]; shape (...).
         shooter: the eq. 13 constants and T_rev; the tuned shooter by default.
     """
-    shooter = _shooter(shooter)
+    shooter = checked_shooter(shooter)
     v = _launch_speed_array(launch_speed_ft_s, "launch_speed_ft_s")
-    return scalar_or_array(ticks_per_ft_s(shooter) * v)
+    with np.errstate(all="ignore"):
+        ticks = ticks_per_ft_s(shooter) * v
+    return _finite_result(ticks, "the flywheel ticks/s", launch_speed_ft_s=v)
 
 
 def ticks_per_s_for_distance(
@@ -279,13 +376,14 @@ def ticks_per_s_for_distance(
     ``np.hypot(*(robot_xy_in - goal_xy_in)) / IN_PER_FT``).
 
     Args:
-        distance_ft: horizontal distance d to the target (ft), > 0; shape (...).
+        distance_ft: horizontal distance d to the target (ft), in [MIN_DISTANCE_FT,
+            MAX_LENGTH_FT]; shape (...).
         height_ft: target height y above the launcher (ft); broadcasts against ``distance_ft``.
         shooter: the ballistic and flywheel constants; the tuned shooter by default.
 
     Raises as :func:`launch_speed_ft_s`.
     """
-    shooter = _shooter(shooter)
+    shooter = checked_shooter(shooter)
     speed = _checked_speed(distance_ft, height_ft, shooter)[2]
     return flywheel_ticks_per_s(scalar_or_array(speed), shooter=shooter)
 
@@ -300,8 +398,10 @@ def time_of_flight_s(
 
     Raises as :func:`launch_speed_ft_s`.
     """
-    d, _, v0, shooter = _checked_speed(distance_ft, height_ft, shooter)
-    return scalar_or_array(d / (v0 * math.cos(shooter.launch_angle_rad)))
+    d, y, v0, shooter = _checked_speed(distance_ft, height_ft, shooter)
+    with np.errstate(all="ignore"):
+        t = d / (v0 * math.cos(shooter.launch_angle_rad))
+    return _finite_result(t, "the time of flight", distance_ft=d, height_ft=y)
 
 
 def apex_height_ft(
@@ -315,9 +415,11 @@ def apex_height_ft(
     The apex lies beyond the target when the ball is still rising there (d < 2y / tan(theta)).
     Raises as :func:`launch_speed_ft_s`.
     """
-    _, _, v0, shooter = _checked_speed(distance_ft, height_ft, shooter)
+    d, y, v0, shooter = _checked_speed(distance_ft, height_ft, shooter)
     vy = v0 * math.sin(shooter.launch_angle_rad)
-    return scalar_or_array(vy * vy / (2.0 * shooter.gravity_ft_per_s2))
+    with np.errstate(all="ignore"):
+        apex = vy * vy / (2.0 * shooter.gravity_ft_per_s2)
+    return _finite_result(apex, "the apex height", distance_ft=d, height_ft=y)
 
 
 def descent_angle_rad(
@@ -333,7 +435,9 @@ def descent_angle_rad(
     Raises as :func:`launch_speed_ft_s`.
     """
     d, y, _, shooter = _checked_speed(distance_ft, height_ft, shooter)
-    return scalar_or_array(np.arctan(-target_slope_expr(d, y, shooter)))
+    with np.errstate(all="ignore"):
+        angle = np.arctan(-target_slope_expr(d, y, shooter))
+    return _finite_result(angle, "the descent angle", distance_ft=d, height_ft=y)
 
 
 def launch_speed_sensitivity(
@@ -350,7 +454,9 @@ def launch_speed_sensitivity(
     """
     d, y, v0, shooter = _checked_speed(distance_ft, height_ft, shooter)
     m = validity_margin_expr(d, y, shooter)
-    return scalar_or_array(-v0 * target_slope_expr(d, y, shooter) / (2.0 * m))
+    with np.errstate(all="ignore"):
+        slope = -v0 * target_slope_expr(d, y, shooter) / (2.0 * m)
+    return _finite_result(slope, "dv0/dd", distance_ft=d, height_ft=y)
 
 
 def min_speed_distance_ft(
@@ -361,12 +467,15 @@ def min_speed_distance_ft(
     About 6.98 ft for the tuned values. There the ball is at its apex as it reaches the target.
 
     Args:
-        height_ft: target height y above the launcher (ft), > 0; the shooter's target height by default.
+        height_ft: target height y above the launcher (ft), in (0, MAX_LENGTH_FT]; the shooter's target
+            height by default.
         shooter: the launch angle theta; the tuned shooter by default.
 
     Raises:
-        ParameterError: ``height_ft`` not finite or not > 0 (for y <= 0, v0 grows with d everywhere).
+        ParameterError: ``height_ft`` not finite, not > 0 (for y <= 0, v0 grows with d everywhere) or
+            above MAX_LENGTH_FT.
     """
-    shooter = _shooter(shooter)
-    y = positive_array(shooter.target_height_ft if height_ft is None else height_ft, "height_ft")
+    shooter = checked_shooter(shooter)
+    height = shooter.target_height_ft if height_ft is None else height_ft
+    y = positive_array(height, "height_ft", max_abs=MAX_LENGTH_FT)
     return scalar_or_array(2.0 * y / math.tan(shooter.launch_angle_rad))

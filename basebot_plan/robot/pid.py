@@ -19,19 +19,25 @@ Anti-windup, two mechanisms:
 
 Optional derivative filter: a first-order low-pass with time constant tau (s), discretised by backward
 Euler, ``D[k] = a D[k-1] + (1 - a) raw[k]`` with ``a = tau / (tau + dt)``; tau = 0 is no filter.
+
+An update whose output, integral or derivative would overflow (a huge error or gain, a tiny ``dt_s``)
+raises :class:`~basebot_plan.errors.ParameterError` and leaves the state as it was.
 """
 
 from __future__ import annotations
 
 import math
+import numbers
+
+import numpy as np
 
 from .._checks import finite_scalar, nonnegative_scalar, positive_scalar
 from ..errors import ParameterError
 
 
 def _limit(value: object, name: str) -> float:
-    """An output limit: a number, possibly infinite, never NaN."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
+    """An output limit: a number (any real, numpy's too, not a bool), possibly infinite, never NaN."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
         raise ParameterError(f"{name} must be a number, got {value!r}")
     number = float(value)
     if math.isnan(number):
@@ -115,12 +121,20 @@ class PID:
             # between the old integral and the candidate (never past it, never undone)
             limit = self.output_max if pushes > 0.0 else self.output_min
             low, high = sorted((self._integral, candidate))
-            self._integral = min(max((limit - base) / self.ki, low), high)
+            integral = min(max((limit - base) / self.ki, low), high)
         else:
-            self._integral = candidate
+            integral = candidate
+        output = base + self.ki * integral
+        if not (math.isfinite(output) and math.isfinite(integral) and math.isfinite(derivative)):
+            # refuse before the state changes, so the controller stays usable
+            raise ParameterError(
+                f"error={error:g} with dt_s={dt_s:g} overflows the controller (output {output:g}, "
+                f"integral {integral:g}, derivative {derivative:g} with kp={self.kp:g}, ki={self.ki:g}, "
+                f"kd={self.kd:g}); the error is too large or dt_s too small"
+            )
+        self._integral = integral
         self._last_error = error
         self._derivative = derivative
-        output = base + self.ki * self._integral
         return min(max(output, self.output_min), self.output_max)
 
 

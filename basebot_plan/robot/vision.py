@@ -17,6 +17,10 @@ never reports such a value, so clipping changes nothing on camera data, while a 
 geometry (a simulated camera, a planned heading) keeps steering toward the target with the assist
 saturated at k_steer, and the command stays continuous in t_x. "No target" is said explicitly by
 passing ``tx_deg=None`` to :func:`combined_rotation`.
+
+Bad input is a :class:`~basebot_plan.errors.ParameterError` naming the argument: values that are not
+numbers (strings, bools, ragged lists), NaN or infinity, a curve whose value overflows, and fits with
+speeds beyond +-:data:`MAX_FIT_SPEED` or more than :data:`MAX_FIT_SAMPLES` samples.
 """
 
 from __future__ import annotations
@@ -34,6 +38,10 @@ from ..params import VisionParams
 _MODES = ("single", "dual")
 _TA_MAX_PERCENT = 100.0
 _MIN_FIT_SAMPLES = 3
+MAX_FIT_SAMPLES = 100_000
+"""Most samples :func:`fit_empirical_curve` takes (its initial grid holds 60 x N values)."""
+MAX_FIT_SPEED = 1e6
+"""Largest |speed| :func:`fit_empirical_curve` takes (a motor power is within 1, ticks/s within 1e4)."""
 # Initial guesses for the decay rate, as B * (span of t_a): a coarse grid wide enough for any curve
 # that changes over the sampled range. An even count keeps B = 0 (an unidentifiable constant) out.
 _DECAY_GRID = np.linspace(-15.0, 15.0, 60)
@@ -66,7 +74,7 @@ def _vision(vision: VisionParams | None) -> VisionParams:
 
 
 def _steer_gain(mode: str, vision: VisionParams) -> float:
-    if mode not in _MODES:
+    if not isinstance(mode, str) or mode not in _MODES:
         raise ParameterError(f"mode must be one of {_MODES}, got {mode!r}")
     return vision.steer_gain_single if mode == "single" else vision.steer_gain_dual
 
@@ -156,13 +164,25 @@ def empirical_motor_speed(
 
     Returns:
         v_motor (the robot code's speed units), shape (...).
+
+    Raises:
+        ParameterError: t_a outside [0, 100] or not finite, a, b or c not a finite number, or a v_motor
+            that overflows.
     """
     vision = _vision(vision)
     ta = _target_area(ta_percent)
     a = vision.curve_a if a is None else finite_scalar(a, "a")
     b = vision.curve_b if b is None else finite_scalar(b, "b")
     c = vision.curve_c if c is None else finite_scalar(c, "c")
-    return scalar_or_array(a * np.exp(b * ta) + c)
+    with np.errstate(all="ignore"):
+        speed = np.asarray(a * np.exp(b * ta) + c)
+    if not np.all(np.isfinite(speed)):
+        bad = np.broadcast_to(ta, speed.shape)[~np.isfinite(speed)].flat[0]
+        raise ParameterError(
+            f"v_motor = a exp(b t_a) + c is not finite for a={a:g}, b={b:g}, c={c:g} at ta_percent={bad:g}: "
+            f"a, b or c is too large"
+        )
+    return scalar_or_array(speed)
 
 
 def _initial_guess(t: np.ndarray, v: np.ndarray, span: float) -> tuple[float, float, float]:
@@ -187,22 +207,25 @@ def fit_empirical_curve(ta_percent: np.ndarray, speed: np.ndarray) -> CurveFit:
     over B, where A' and C follow by linear least squares.
 
     Args:
-        ta_percent: target areas (percent, 0-100), shape (N,), N >= 3, not all equal.
-        speed: the motor speed that scored from each, shape (N,).
+        ta_percent: target areas (percent, 0-100), shape (N,), 3 <= N <= MAX_FIT_SAMPLES, not all equal.
+        speed: the motor speed that scored from each, shape (N,), within +-MAX_FIT_SPEED.
 
     Raises:
-        ParameterError: fewer than 3 samples, mismatched or non-1-D shapes, NaN/inf, t_a out of range or
-            constant.
+        ParameterError: fewer than 3 or more than MAX_FIT_SAMPLES samples, mismatched or non-1-D shapes,
+            values that are not numbers, NaN/inf, t_a out of range or constant, a speed beyond
+            MAX_FIT_SPEED.
         SolverError: IPOPT did not converge (its return status; last iterate as {"a", "b", "c"}).
     """
     ta = _target_area(ta_percent)
-    v = finite_array(speed, "speed")
+    v = finite_array(speed, "speed", max_abs=MAX_FIT_SPEED)
     if ta.ndim != 1 or v.shape != ta.shape:
         raise ParameterError(
             f"ta_percent and speed must be 1-D of the same length, got shapes {ta.shape} and {v.shape}"
         )
     if ta.size < _MIN_FIT_SAMPLES:
         raise ParameterError(f"ta_percent must have at least {_MIN_FIT_SAMPLES} samples, got {ta.size}")
+    if ta.size > MAX_FIT_SAMPLES:
+        raise ParameterError(f"ta_percent must have at most {MAX_FIT_SAMPLES} samples, got {ta.size}")
     t0, span = float(ta.min()), float(np.ptp(ta))
     if span == 0.0:
         raise ParameterError(f"ta_percent must not be constant, got every sample = {t0}")
