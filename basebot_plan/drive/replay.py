@@ -140,6 +140,10 @@ def replay_localization(
         robot: the robot's odometry parameters (tuned BaseBot by default).
         initial_pose_field: (3,) starting pose; default the log's first estimated pose, else the origin.
     """
+    if not isinstance(log, DriveLog):
+        raise ParameterError(
+            f"log must be a DriveLog (read_drive_csv, drive_log_from_flight_log), got {type(log).__name__}"
+        )
     logged = _match(log.estimated_time_s, log.estimated_pose_field, log.time_s, after=True)
     target = _match(log.target_time_s, log.target_pose_field, log.time_s, after=False)
     if initial_pose_field is None:

@@ -108,6 +108,8 @@ class SimDrive:
         self._imu_noise = nonnegative_scalar(imu_noise_rad, "imu_noise_rad")
         self._imu_drift = finite_scalar(imu_drift_rad_per_s, "imu_drift_rad_per_s")
         self._physics_dt = in_range(physics_dt_s, "physics_dt_s", MIN_PHYSICS_DT_S, MAX_PHYSICS_DT_S, "s")
+        if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+            raise ParameterError(f"seed must be an integer >= 0, got {seed!r}")
         self._rng = np.random.default_rng(seed)
 
         self._ks = robot.feedforward.ks_volts
@@ -192,11 +194,7 @@ class SimDrive:
 
     def write(self, powers: np.ndarray) -> None:
         """Set the motor powers (4,) FL, BL, BR, FR; they saturate at +-1 and act until the next write."""
-        p = np.asarray(powers, dtype=float)
-        if p.shape != (4,) or not np.isfinite(p).all():
-            p = finite_array(powers, "powers", last_dim=4)
-            raise ParameterError(f"powers must have shape (4,), got shape {p.shape}")
-        self._powers = np.clip(p, -1.0, 1.0)
+        self._powers = np.clip(single_vector(powers, "powers", size=4), -1.0, 1.0)
 
     def wait_until(self, time_s: float) -> None:
         """Integrate the plant from :attr:`time_s` to ``time_s`` with the powers last written (at most

@@ -25,6 +25,7 @@ from .._checks import (
     positive_scalar,
     scalar_or_array,
 )
+from ..errors import ParameterError
 from ..params import RobotParams
 
 
@@ -79,6 +80,12 @@ class MotorFeedforward:
         """kS sign(v) + kV' v + kA' a in volts; v and a broadcast together, scalars in give a float out."""
         v = finite_array(vel_in_per_s, "vel_in_per_s")
         a = finite_array(accel_in_per_s2, "accel_in_per_s2")
+        try:
+            np.broadcast_shapes(v.shape, a.shape)
+        except ValueError as exc:
+            raise ParameterError(
+                f"vel_in_per_s {v.shape} and accel_in_per_s2 {a.shape} must broadcast together"
+            ) from exc
         return scalar_or_array(self._volts(v, a))
 
     def _volts(self, v: np.ndarray, a: np.ndarray) -> np.ndarray:
