@@ -1,0 +1,268 @@
+"""An autonomous routine: where the robot starts and the ordered actions it takes (docs/design.md §10).
+
+A :class:`Routine` is data: an alliance, a start pose (named in the field file or given), a time limit,
+the artifacts preloaded, and a tuple of actions. Each action is a small frozen object:
+
+- :class:`Shoot`: launch ``balls`` artifacts, from the best pose the shot planner finds (``pose=None``,
+  "auto") or from a given pose;
+- :class:`Intake`: drive through one of the alliance's spike rows, intake side leading, at a speed cap;
+- :class:`DriveTo`: drive through waypoints (or to a named pose) with a heading mode and a speed cap;
+- :class:`Turn`: turn in place to a heading;
+- :class:`Wait`: stand still;
+- :class:`Park`: end in a named place (``"base"``, ``"leave"``: off the launch line, or a launch zone).
+
+Names (start poses, spike rows, parking places) are looked up in the field file for the routine's
+alliance when it is planned, so one routine serves both alliances: :meth:`Routine.mirrored` maps the
+given coordinates (y -> -y, heading -> -heading) and swaps the alliance, never a second file.
+Angles are radians here; routine files give degrees (``_deg`` keys).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .._checks import finite_array, in_range, instance_of, positive_scalar
+from ..errors import ParameterError
+from ..field import ALLIANCES
+from .paths import Constant, Face, HeadingMode, Linear, Spline, Tangent
+
+MAX_TIME_LIMIT_S = 600.0
+"""The longest time limit a routine may have (s); a match's autonomous period is 30 s."""
+
+MAX_ACTIONS = 200
+"""The most actions one routine may hold."""
+
+MAX_ARTIFACTS = 10
+"""The most artifacts a routine may count (the robot holds 3)."""
+
+
+def _pose(value: object, name: str) -> tuple[float, float, float]:
+    pose = finite_array(value, name, max_abs=1e6)
+    if pose.shape != (3,):
+        raise ParameterError(f"{name} must be (x_in, y_in, heading_rad), got shape {pose.shape}")
+    return tuple(float(v) for v in pose)  # type: ignore[return-value]
+
+
+def _mirror_pose(pose: tuple[float, float, float]) -> tuple[float, float, float]:
+    return (pose[0], -pose[1], -pose[2])
+
+
+def _mirror_heading(mode: HeadingMode | None) -> HeadingMode | None:
+    if isinstance(mode, Face):
+        return Face((mode.point_field[0], -mode.point_field[1]), -mode.offset_rad)
+    if isinstance(mode, Tangent):
+        return Tangent(-mode.offset_rad)
+    return mode
+
+
+def _count(value: object, name: str, low: int, high: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or not low <= value <= high:
+        raise ParameterError(f"{name} must be an integer in [{low}, {high}], got {value!r}")
+    return int(value)
+
+
+def _speed(value: object, name: str) -> float | None:
+    return None if value is None else in_range(value, name, 1.0, 1000.0, "in/s")
+
+
+@dataclass(frozen=True)
+class Shoot:
+    """Launch ``balls`` artifacts (1 to 3).
+
+    Attributes:
+        balls: how many to launch (the robot must hold them).
+        pose_field: ``None`` ("auto"): the shot planner chooses the pose from where the robot is, in the
+            field's launch zones; or a given ``(x_in, y_in, heading_rad)``.
+    """
+
+    balls: int = 3
+    pose_field: tuple[float, float, float] | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "balls", _count(self.balls, "Shoot.balls", 1, MAX_ARTIFACTS))
+        if self.pose_field is not None:
+            object.__setattr__(self, "pose_field", _pose(self.pose_field, "Shoot.pose_field"))
+
+    def mirrored(self) -> Shoot:
+        return self if self.pose_field is None else replace(self, pose_field=_mirror_pose(self.pose_field))
+
+
+@dataclass(frozen=True)
+class Intake:
+    """Drive through a spike row of the routine's alliance, intake side leading, to pick it up.
+
+    Attributes:
+        row: the spike row's name in the field file (``"goal_side"``, ``"middle"``, ``"audience_side"``).
+        speed_in_per_s: the speed cap while driving through the row (in/s).
+    """
+
+    row: str
+    speed_in_per_s: float = 20.0
+
+    def __post_init__(self) -> None:
+        instance_of(self.row, str, "Intake.row")
+        object.__setattr__(self, "speed_in_per_s", _speed(self.speed_in_per_s, "Intake.speed_in_per_s"))
+
+    def mirrored(self) -> Intake:
+        return self
+
+
+@dataclass(frozen=True)
+class DriveTo:
+    """Drive through waypoints (or to a named pose of the field file).
+
+    Attributes:
+        waypoints_field: ``((x_in, y_in, heading_rad), ...)`` after the robot's current pose, or ``()``
+            with ``to`` given.
+        to: a named pose of the field file (a start pose name), instead of waypoints.
+        heading: the heading mode (``None``: a spline through the waypoints' headings).
+        speed_in_per_s: a speed cap over the whole drive, or ``None``.
+    """
+
+    waypoints_field: tuple[tuple[float, float, float], ...] = ()
+    to: str | None = None
+    heading: HeadingMode | None = None
+    speed_in_per_s: float | None = None
+
+    def __post_init__(self) -> None:
+        waypoints = tuple(
+            _pose(w, f"DriveTo.waypoints_field[{i}]") for i, w in enumerate(self.waypoints_field)
+        )
+        object.__setattr__(self, "waypoints_field", waypoints)
+        if (not waypoints) == (self.to is None):
+            raise ParameterError(
+                "DriveTo needs either waypoints_field or to (a named pose), not both or neither"
+            )
+        if self.to is not None:
+            instance_of(self.to, str, "DriveTo.to")
+        if self.heading is not None and not isinstance(
+            self.heading, Tangent | Constant | Linear | Spline | Face
+        ):
+            raise ParameterError(f"DriveTo.heading must be a heading mode or None, got {self.heading!r}")
+        object.__setattr__(self, "speed_in_per_s", _speed(self.speed_in_per_s, "DriveTo.speed_in_per_s"))
+
+    def mirrored(self) -> DriveTo:
+        return replace(
+            self,
+            waypoints_field=tuple(_mirror_pose(w) for w in self.waypoints_field),
+            heading=_mirror_heading(self.heading),
+        )
+
+
+@dataclass(frozen=True)
+class Turn:
+    """Turn in place to ``heading_rad`` (the shortest way round)."""
+
+    heading_rad: float
+
+    def __post_init__(self) -> None:
+        object.__setattr__(
+            self, "heading_rad", in_range(self.heading_rad, "Turn.heading_rad", -1e3, 1e3, "rad")
+        )
+
+    def mirrored(self) -> Turn:
+        return Turn(-self.heading_rad)
+
+
+@dataclass(frozen=True)
+class Wait:
+    """Stand still for ``duration_s`` seconds."""
+
+    duration_s: float
+
+    def __post_init__(self) -> None:
+        object.__setattr__(
+            self, "duration_s", in_range(self.duration_s, "Wait.duration_s", 0.0, MAX_TIME_LIMIT_S, "s")
+        )
+
+    def mirrored(self) -> Wait:
+        return self
+
+
+@dataclass(frozen=True)
+class Park:
+    """End the routine in a named place: ``"base"`` (the alliance's base), ``"leave"`` (off the launch
+    line: the robot's footprint outside every launch zone, for the LEAVE points) or a launch zone's name."""
+
+    where: str = "leave"
+
+    def __post_init__(self) -> None:
+        instance_of(self.where, str, "Park.where")
+
+    def mirrored(self) -> Park:
+        return self
+
+
+Action = Shoot | Intake | DriveTo | Turn | Wait | Park
+ACTIONS = (Shoot, Intake, DriveTo, Turn, Wait, Park)
+
+
+@dataclass(frozen=True)
+class Routine:
+    """A whole autonomous routine.
+
+    Attributes:
+        name: what the team calls it.
+        alliance: ``"red"`` or ``"blue"``.
+        start: a named start pose of the field file (``"goal_side"``, ``"audience_side"``) or
+            ``(x_in, y_in, heading_rad)``.
+        actions: the actions, in order.
+        time_limit_s: the time it must fit in (30 s, the autonomous period).
+        preloaded: artifacts held at the start (3).
+        capacity: the most artifacts the robot holds (3).
+        source: the file it was read from, ``""`` if built in code.
+    """
+
+    name: str
+    alliance: str
+    start: str | tuple[float, float, float]
+    actions: tuple[Action, ...]
+    time_limit_s: float = 30.0
+    preloaded: int = 3
+    capacity: int = 3
+    source: str = ""
+
+    def __post_init__(self) -> None:
+        instance_of(self.name, str, "Routine.name")
+        if self.alliance not in ALLIANCES:
+            raise ParameterError(f"Routine.alliance must be one of {ALLIANCES}, got {self.alliance!r}")
+        if not isinstance(self.start, str):
+            object.__setattr__(self, "start", _pose(self.start, "Routine.start"))
+        if isinstance(self.actions, str) or not hasattr(self.actions, "__iter__"):
+            raise ParameterError(f"Routine.actions must be a sequence of actions, got {self.actions!r}")
+        actions = tuple(self.actions)
+        if not 1 <= len(actions) <= MAX_ACTIONS:
+            raise ParameterError(f"Routine.actions must hold 1 to {MAX_ACTIONS} actions, got {len(actions)}")
+        for i, action in enumerate(actions):
+            if not isinstance(action, ACTIONS):
+                raise ParameterError(
+                    f"Routine.actions[{i}] must be one of {[a.__name__ for a in ACTIONS]}, got {action!r}"
+                )
+        object.__setattr__(self, "actions", actions)
+        positive_scalar(self.time_limit_s, "Routine.time_limit_s")
+        in_range(self.time_limit_s, "Routine.time_limit_s", 1.0, MAX_TIME_LIMIT_S, "s")
+        object.__setattr__(self, "capacity", _count(self.capacity, "Routine.capacity", 1, MAX_ARTIFACTS))
+        object.__setattr__(self, "preloaded", _count(self.preloaded, "Routine.preloaded", 0, self.capacity))
+
+    def mirrored(self) -> Routine:
+        """The same routine for the other alliance: given coordinates mapped y -> -y, heading -> -heading."""
+        return replace(
+            self,
+            alliance="blue" if self.alliance == "red" else "red",
+            start=self.start if isinstance(self.start, str) else _mirror_pose(self.start),
+            actions=tuple(a.mirrored() for a in self.actions),
+        )
+
+    def for_alliance(self, alliance: str) -> Routine:
+        """This routine as ``alliance`` runs it (mirrored when it is the other one)."""
+        if alliance not in ALLIANCES:
+            raise ParameterError(f"alliance must be one of {ALLIANCES}, got {alliance!r}")
+        return self if alliance == self.alliance else self.mirrored()
+
+
+def degrees_to_heading(heading_deg: float, name: str) -> float:
+    """A routine file's ``_deg`` angle in radians (checked finite and within +-1e5 degrees)."""
+    return math.radians(in_range(heading_deg, name, -1e5, 1e5, "deg"))
