@@ -236,6 +236,14 @@ def _shot_solve() -> tuple[Callable[[], object], Callable[[], object]]:
     return (lambda: planner.plan(start)), (lambda: ipopt.plan(start))
 
 
+def _plan_shot_default() -> tuple[Callable[[], object], Callable[[], object]]:
+    from .plan.shot_planner import ShotPlanner, plan_shot
+
+    start = np.array([-40.0, -40.0, 0.0])
+    planner = ShotPlanner()
+    return (lambda: plan_shot(start)), (lambda: planner.plan(start))
+
+
 def _feasibility_map_200() -> tuple[Callable[[], object], None]:
     from .field import load_field
     from .plan.shots import feasibility_map
@@ -362,6 +370,12 @@ CASES: list[BenchCase] = [
         _shot_solve,
         target_s=0.005,
         baseline_name="the same planner with IPOPT instead of sqpmethod/qrqp",
+    ),
+    BenchCase(
+        "plan_shot(pose) with default arguments, after the first call (cached planner)",
+        _plan_shot_default,
+        target_s=0.005,
+        baseline_name="ShotPlanner.plan on a planner the caller built and kept",
     ),
     BenchCase("feasibility map 200 x 200", _feasibility_map_200, target_s=0.050),
     BenchCase("feasible distance interval (closed form)", _feasible_interval, target_s=0.002),

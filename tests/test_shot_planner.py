@@ -13,6 +13,7 @@ import pytest
 from basebot_plan.errors import InfeasibleShotError, ParameterError, SolverError
 from basebot_plan.field import LaunchZone, load_field
 from basebot_plan.params import RobotParams, ShooterParams
+from basebot_plan.plan.moves import flywheel_spinup
 from basebot_plan.plan.shot_planner import (
     ShotPlanner,
     ShotWeights,
@@ -305,3 +306,28 @@ def test_a_casadi_exception_while_building_is_a_parameter_error(monkeypatch):
     monkeypatch.setattr(ca, "nlpsol", broken)
     with pytest.raises(ParameterError, match="^the shot NLP cannot be built for field 'DECODE"):
         ShotPlanner()
+
+
+def test_spin_up_time_is_the_jerk_limited_spin_up_of_the_moves_module():
+    # one spin-up time in the project: the ruckig profile, jerk included (not speed change / accel)
+    for current in (0.0, 1500.0):
+        plan = plan_shot([-40.0, -40.0, 0.0], current_ticks_per_s=current)
+        expected = flywheel_spinup(current, plan.ticks_per_s).duration_s
+        assert plan.spin_up_s == pytest.approx(expected, rel=1e-12)
+    shooter = ShooterParams()
+    dv = plan_shot([-40.0, -40.0, 0.0]).ticks_per_s
+    a, j = shooter.flywheel_max_accel_ticks_per_s2, shooter.flywheel_max_jerk_ticks_per_s3
+    # closed form from rest acceleration to rest acceleration (dv >= a^2 / j here): dv / a + a / j
+    assert plan_shot([-40.0, -40.0, 0.0]).spin_up_s == pytest.approx(dv / a + a / j, rel=1e-6)
+
+
+def test_plan_shot_with_default_arguments_reuses_one_built_planner():
+    from basebot_plan.plan import shot_planner
+
+    first = shot_planner._default_planner()
+    plan_shot([-40.0, -40.0, 0.0])
+    plan_shot([10.0, -30.0, 1.0])
+    assert shot_planner._default_planner() is first
+    # and gives what a freshly built planner gives
+    fresh = ShotPlanner().plan(np.array([10.0, -30.0, 1.0]))
+    np.testing.assert_allclose(plan_shot([10.0, -30.0, 1.0]).pose_field, fresh.pose_field, atol=1e-9)

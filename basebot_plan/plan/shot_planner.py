@@ -17,6 +17,7 @@ or :class:`~basebot_plan.errors.SolverError` (solve) that names the inputs.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
@@ -46,6 +47,7 @@ from ..robot.ballistics import (
     ticks_per_ft_s,
     validity_margin_expr,
 )
+from .moves import flywheel_spinup
 from .shots import (
     DEFAULT_MARGIN_FT,
     DistanceInterval,
@@ -162,7 +164,10 @@ class ShotPlan:
         ticks_per_s: flywheel speed ticks(d).
         margin_ft: d tan(theta) - y (ft).
         flywheel_headroom_ticks_per_s: usable maximum minus ``ticks_per_s``.
-        objective: J at the solution; travel_time_s, miss_in, spin_up_s: its terms (unweighted).
+        objective: J at the solution; travel_time_s, miss_in: its terms (unweighted).
+        spin_up_s: the flywheel's jerk-limited spin-up from the current speed to ``ticks_per_s``,
+            exactly :func:`~basebot_plan.plan.moves.flywheel_spinup`'s duration (the objective uses a
+            smooth speed-change / acceleration estimate of it, which the solver can differentiate).
         zone: the launch zone piece it lies in (``"anywhere"`` when planned without zones).
         status: the solver's return status for that zone; iterations: its iteration count.
         attempts: every zone piece tried.
@@ -643,7 +648,7 @@ class ShotPlanner:
             f,
             travel,
             miss,
-            spin,
+            flywheel_spinup(current, ticks, shooter=self.robot.shooter).duration_s,
             name,
             att.status,
             att.iterations,
@@ -703,7 +708,11 @@ def plan_shot(
         planner, ShotPlanner, "planner", "build one with ShotPlanner(field, robot, goal)"
     )
     keep_out = _keep_outs(keep_out)
-    if planner is None:
+    defaults = all(v is None for v in (goal, field, robot, zones)) and isinstance(zone_rule, str)
+    defaults = defaults and zone_rule == "center"
+    if planner is None and defaults and len(keep_out) <= _DEFAULT_MAX_KEEP_OUT:
+        planner = _default_planner()
+    elif planner is None:
         planner = ShotPlanner(
             field, robot, goal, zone_rule=zone_rule, zones=zones, max_keep_out=max(4, len(keep_out))
         )
@@ -722,6 +731,16 @@ def plan_shot(
         margin_ft=margin_ft,
         warm_start=warm_start,
     )
+
+
+_DEFAULT_MAX_KEEP_OUT = 4
+
+
+@functools.cache
+def _default_planner() -> ShotPlanner:
+    """The planner for the default field, robot and red goal, built once: ``plan_shot(pose)`` with
+    default arguments reuses it (a build costs 20-80 ms, a solve about 2 ms)."""
+    return ShotPlanner(max_keep_out=_DEFAULT_MAX_KEEP_OUT)
 
 
 @dataclass(frozen=True)
