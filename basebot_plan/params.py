@@ -78,6 +78,8 @@ class ShooterParams(_Params):
             deciding feasibility (0.05 = plan only up to 95 % of the maximum).
         flywheel_max_accel_ticks_per_s2: ASSUMPTION: flywheel spin-up acceleration limit.
         flywheel_max_jerk_ticks_per_s3: ASSUMPTION: flywheel spin-up jerk limit.
+        feed_time_per_artifact_s: ASSUMPTION: time the feeder takes to launch one artifact once the
+            flywheel is at speed (0.4 s), so a three-ball shot holds the robot 1.2 s.
     """
 
     launch_angle_deg: float = _num(48.0, gt=0.0, lt=90.0)
@@ -93,6 +95,7 @@ class ShooterParams(_Params):
     flywheel_headroom_fraction: float = _num(0.05, ge=0.0, lt=1.0)
     flywheel_max_accel_ticks_per_s2: float = _num(3000.0, gt=0.0)
     flywheel_max_jerk_ticks_per_s3: float = _num(15000.0, gt=0.0)
+    feed_time_per_artifact_s: float = _num(0.4, gt=0.0, le=10.0)
 
     def __post_init__(self) -> None:
         super().__post_init__()
