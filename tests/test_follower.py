@@ -371,3 +371,34 @@ def test_aim_assist_windows_accept_any_iterable_of_pairs():
     aim = AimAssist(SimLimelight((0.0, 0.0)), windows_s=(w for w in [[1, 2], (3.0, 4.0)]))
     assert aim.windows_s == ((1.0, 2.0), (3.0, 4.0))
     assert aim.active(1.5) and not aim.active(2.5)
+
+
+def test_a_simdrive_made_without_a_pose_starts_on_the_trajectory():
+    # the shortest call: follow(trajectory, SimDrive()) for a path that starts far from the origin
+    trajectory = plan_path(FACE_GOAL)
+    log = follow(trajectory, SimDrive())
+    np.testing.assert_allclose(log.true_pose_field[0], trajectory.start_pose_field, atol=1e-9)
+    assert log.metrics.max_position_error_in < 0.5 and log.settled
+
+
+def test_a_simdrive_placed_elsewhere_than_the_localizer_is_refused(line_48):
+    away = line_48.start_pose_field + np.array([30.0, 0.0, 0.0])
+    with pytest.raises(ParameterError, match=r"30.0 in, 0.0 deg apart"):
+        follow(line_48, SimDrive(initial_pose_field=away))
+    turned = line_48.start_pose_field + np.array([0.0, 0.0, math.radians(5.0)])
+    with pytest.raises(ParameterError, match="5.0 deg apart"):
+        follow(line_48, SimDrive(initial_pose_field=turned))
+    near = line_48.start_pose_field + np.array([0.5, 0.5, math.radians(1.0)])  # within 1 in and 2 deg
+    assert follow(line_48, SimDrive(initial_pose_field=near)).settled
+
+
+def test_place_is_only_for_an_unplaced_simulator_before_it_moves():
+    drive = SimDrive()
+    drive.place([1.0, 2.0, 0.5])
+    np.testing.assert_allclose(drive.true_pose_field, [1.0, 2.0, 0.5])
+    with pytest.raises(ParameterError, match="place"):
+        drive.place([0.0, 0.0, 0.0])
+    moved = SimDrive()
+    moved.wait_until(0.1)
+    with pytest.raises(ParameterError, match="place"):
+        moved.place([0.0, 0.0, 0.0])

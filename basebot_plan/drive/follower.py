@@ -257,10 +257,11 @@ def follow(
         raise ParameterError(
             f"controller must be a HolonomicController or None, got {type(controller).__name__}"
         )
+    start = trajectory.start_pose_field if initial_pose_field is None else initial_pose_field
     if localizer is None:
         # the localizer checks the pose (and names it initial_pose_field)
-        start = trajectory.start_pose_field if initial_pose_field is None else initial_pose_field
         localizer = TwoDeadWheelLocalizer(robot, start)
+        _check_start(drive, localizer.pose_field)
     elif not callable(getattr(localizer, "update", None)) or not hasattr(localizer, "vel_robot"):
         raise ParameterError(
             f"localizer must have update(...) and vel_robot (like TwoDeadWheelLocalizer), got "
@@ -367,6 +368,36 @@ def follow(
         settled=settle_time is not None,
         metrics=_metrics(target_pose[:n], est[:n], log_truth, end_pose, settle_time, clipped),
     )
+
+
+MAX_START_OFFSET_IN = 1.0
+MAX_START_OFFSET_RAD = math.radians(2.0)
+
+
+def _check_start(drive: Drive, start_pose_field: np.ndarray) -> None:
+    """Place a simulator made without a pose at the localizer's start; refuse one that is elsewhere.
+
+    A simulated robot far from where the localizer believes it starts makes every error in the log
+    meaningless (an 88 in "error" while the estimate says it is on the path), so more than
+    :data:`MAX_START_OFFSET_IN` or :data:`MAX_START_OFFSET_RAD` apart is a ParameterError.
+    """
+    if getattr(drive, "needs_placing", False):
+        drive.place(start_pose_field)
+        return
+    true_pose = getattr(drive, "true_pose_field", None)
+    if true_pose is None:
+        return
+    offset = float(np.hypot(*(np.asarray(true_pose)[:2] - start_pose_field[:2])))
+    turned = abs(wrap_angle_float(float(true_pose[2] - start_pose_field[2])))
+    if offset > MAX_START_OFFSET_IN or turned > MAX_START_OFFSET_RAD:
+        raise ParameterError(
+            f"the simulated robot is at {np.round(true_pose, 2).tolist()} but the localizer starts at "
+            f"{np.round(start_pose_field, 2).tolist()} ({offset:.1f} in, {math.degrees(turned):.1f} deg "
+            "apart; "
+            f"at most {MAX_START_OFFSET_IN:g} in and {math.degrees(MAX_START_OFFSET_RAD):g} deg): make the "
+            "SimDrive without initial_pose_field (it starts on the trajectory) or give follow() the same "
+            "initial_pose_field"
+        )
 
 
 def _settled(pose, vel, end_pose, pos_tol: float, heading_tol: float, speed_tol: float) -> bool:

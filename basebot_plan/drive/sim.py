@@ -59,7 +59,10 @@ class SimDrive:
     Args:
         true_robot: the robot as it really is (default: the reference's tuned values). Give different
             feedforward or drive values to test the follower against model mismatch.
-        initial_pose_field: true starting pose (3,) [in, in, rad].
+        initial_pose_field: true starting pose (3,) [in, in, rad]; ``None`` (the default): the robot
+            is placed where the first trajectory it follows starts (:meth:`place`, which
+            :func:`~basebot_plan.drive.follower.follow` calls), so ``follow(trajectory, SimDrive())`` starts
+            on the path.
         battery_volts: resting battery voltage (V); the robot file's ``nominal_battery_volts`` (an
             ASSUMPTION, 12 V) by default.
         battery_sag_volts_per_power: ASSUMPTION model of sag under load: the battery reads
@@ -83,7 +86,7 @@ class SimDrive:
         self,
         true_robot: RobotParams | None = None,
         *,
-        initial_pose_field=(0.0, 0.0, 0.0),
+        initial_pose_field=None,
         battery_volts: float | None = None,
         battery_sag_volts_per_power: float = 0.0,
         encoder_noise_ticks: float = 0.0,
@@ -126,7 +129,12 @@ class SimDrive:
             ]
         )
 
-        pose = single_vector(initial_pose_field, "initial_pose_field")
+        self.needs_placing = initial_pose_field is None
+        pose = (
+            np.zeros(3)
+            if initial_pose_field is None
+            else single_vector(initial_pose_field, "initial_pose_field")
+        )
         self._pose = pose.copy()
         self._pose[2] = wrap_angle(pose[2])
         self._heading_unwrapped = float(pose[2])
@@ -134,6 +142,15 @@ class SimDrive:
         self._encoders = np.zeros(2)
         self._powers = np.zeros(4)
         self.time_s = 0.0
+
+    def place(self, pose_field) -> None:
+        """Put the robot at ``pose_field`` (3,) before it has moved (a SimDrive made without a pose)."""
+        if not self.needs_placing:
+            raise ParameterError("place() is for a SimDrive made without initial_pose_field, before it moves")
+        pose = single_vector(pose_field, "pose_field")
+        self._pose = np.array([pose[0], pose[1], wrap_angle_float(float(pose[2]))])
+        self._heading_unwrapped = float(pose[2])
+        self.needs_placing = False
 
     # --- state exposed for logs and tests ---------------------------------------------------------
 
@@ -206,6 +223,7 @@ class SimDrive:
                 f"and at most {MAX_WAIT_S:g} s ahead), got {time_s}"
             )
         if duration > 0.0:
+            self.needs_placing = False
             self._advance(duration)
 
     # --- physics ----------------------------------------------------------------------------------
