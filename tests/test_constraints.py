@@ -7,20 +7,23 @@ import pytest
 from toppra.constraint import LinearConstraint
 
 from basebot_plan.errors import ParameterError
-from basebot_plan.params import DriveModel, MotionLimits, RobotParams
+from basebot_plan.params import DriveModel, FeedforwardParams, MotionLimits, RobotParams
 from basebot_plan.plan.constraints import (
     AngularAccel,
     AngularSpeed,
     LateralAccel,
     SpeedCap,
     TangentialAccel,
+    TractionAccel,
     WheelAccel,
     WheelSpeed,
+    WheelVoltage,
     default_constraints,
     to_toppra,
     worst_ratio,
 )
 from basebot_plan.plan.paths import Face, make_path
+from basebot_plan.robot.feedforward import MotorFeedforward
 from basebot_plan.robot.kinematics import MecanumKinematics
 
 KIN = MecanumKinematics.from_drive(DriveModel())
@@ -108,13 +111,28 @@ def test_to_toppra_gives_xbound_or_canonical_rows():
 
 
 def test_defaults_come_from_motion_limits_and_bad_values_are_rejected():
-    limits = MotionLimits(max_wheel_speed_in_per_s=40.0, min_accel_in_per_s2=-20.0)
-    wheel, tangential, angular, alpha = default_constraints(RobotParams(limits=limits))
+    limits = MotionLimits(
+        max_wheel_speed_in_per_s=40.0,
+        min_accel_in_per_s2=-20.0,
+        feedforward_power_margin=0.1,
+        traction_coefficient=0.5,
+    )
+    robot = RobotParams(limits=limits, feedforward=FeedforwardParams(nominal_battery_volts=11.0))
+    wheel, tangential, angular, alpha, voltage, traction = default_constraints(robot)
     assert wheel.max_speed_in_per_s == 40.0 and tangential.min_accel_in_per_s2 == -20.0
     assert tangential.max_accel_in_per_s2 == 50.0 and angular.max_speed_rad_per_s == math.pi
     assert alpha.max_accel_rad_per_s2 == math.pi
+    assert isinstance(voltage, WheelVoltage) and voltage.max_power == pytest.approx(0.9)
+    assert voltage.max_volts == pytest.approx(0.9 * 11.0) and voltage.max_wheel_speed_in_per_s == 40.0
+    assert voltage.feedforward == MotorFeedforward.from_params(robot)
+    assert isinstance(traction, TractionAccel)
+    assert traction.max_accel_in_per_s2 == pytest.approx(0.5 * 32.2 * 12.0)  # mu g in in/s^2
+    with pytest.raises(ParameterError, match="robot"):
+        default_constraints("x")
     with pytest.raises(ParameterError, match="min_accel_in_per_s2"):
         TangentialAccel(10.0, 50.0)
+    with pytest.raises(ParameterError, match="min_accel_in_per_s2"):
+        TangentialAccel(None, None)
     with pytest.raises(ParameterError, match="s_end_in"):
         SpeedCap(10.0, 5.0, 20.0)
     with pytest.raises(ParameterError, match="max_speed_in_per_s"):
@@ -148,3 +166,130 @@ def test_speed_ratios_are_linear_in_speed():
     x_omega = (math.pi / heading_rate) ** 2  # |heading' s_dot| = pi
     assert worst_ratio([angular], jet, np.zeros(1), np.array([x_omega]))[0] == pytest.approx(1.0)
     assert worst_ratio([angular], jet, np.zeros(1), np.array([x_omega / 4]))[0] == pytest.approx(0.5)
+
+
+# --- wheel voltage and traction -----------------------------------------------------------------
+
+ROBOT = RobotParams()
+FEEDFORWARD = MotorFeedforward.from_params(ROBOT)
+
+
+def _finite_difference_state(s0: float, sd0: float, sdd: float, h: float = 1e-5):
+    """Wheel speeds and accelerations (4,) and the field acceleration (2,) at s0 moving at (sd0, sdd),
+    from positions alone (central differences of the path sampled along s(t))."""
+    t = np.array([-h, 0.0, h])
+    q, v = _state(s0, sd0, sdd, t)
+    wheels = _wheels(q, v)
+    xy = PATH.eval(s0 + sd0 * t + 0.5 * sdd * t**2)[:, :2]
+    return wheels[1], (wheels[2] - wheels[0]) / (2 * h), (xy[2] - 2 * xy[1] + xy[0]) / h**2
+
+
+def _true_volts(wheel_v, wheel_a):
+    return np.asarray(FEEDFORWARD.volts(wheel_v, wheel_a))
+
+
+@pytest.mark.parametrize("s0", [5.0, 40.0, 70.0])
+def test_wheel_voltage_rows_bound_the_true_voltage_and_are_exact_at_the_reference(s0):
+    jet = PATH.jet(np.array([s0]))
+    v_max = ROBOT.limits.max_wheel_speed_in_per_s
+    x_max = v_max**2 / np.max(WheelSpeed(v_max, KIN).rows(jet).b)  # the wheel-speed bound
+    rng = np.random.default_rng(int(s0))
+    for x_ref in (0.3 * x_max, 0.8 * x_max, x_max):
+        constraint = WheelVoltage.from_robot(ROBOT).linearised_at(
+            np.array([0.0, 200.0]), np.array([x_ref, x_ref])
+        )
+        for x, u in [
+            (x_ref, 10.0),
+            *zip(rng.uniform(0.0, x_max, 20), rng.uniform(-300.0, 300.0, 20), strict=True),
+        ]:
+            wheel_v, wheel_a, _ = _finite_difference_state(s0, math.sqrt(x), u)
+            sigma = np.sign(wheel_v)
+            values = constraint.rows(jet).values(np.array([u]), np.array([x]))[0]
+            true = sigma * _true_volts(wheel_v, wheel_a)  # volts along the motion
+            # motoring row >= the true voltage along the motion, braking row <= it without kS
+            assert np.all(values[:4] >= true - 1e-6)
+            assert np.all(values[4:] <= true - sigma**2 * FEEDFORWARD.ks_volts + 1e-6)
+            if x == x_ref:  # the tangent touches: exact at the reference speed
+                np.testing.assert_allclose(values[:4], true, atol=1e-5)
+
+
+def test_wheel_voltage_default_reference_is_the_wheel_speed_bound_and_stops_at_rest():
+    s = np.array([40.0])
+    jet = PATH.jet(s)
+    v_max = ROBOT.limits.max_wheel_speed_in_per_s
+    x_max = v_max**2 / np.max(WheelSpeed(v_max, KIN).rows(jet).b)
+    default, drawn = (
+        WheelVoltage.from_robot(ROBOT),
+        WheelVoltage.from_robot(ROBOT).linearised_at(np.array([0.0, 200.0]), np.array([x_max, x_max])),
+    )
+    u, x = np.array([12.0]), np.array([0.4 * x_max])
+    np.testing.assert_allclose(default.rows(jet).values(u, x), drawn.rows(jet).values(u, x))
+    # at rest only kA' a counts on the braking side (sign(0) = 0), and kS on the motoring side
+    rows = default.rows(jet)
+    wheel_a = rows.a[0, :4] * 20.0  # sigma kA' c u at x = 0
+    np.testing.assert_allclose(rows.values(np.array([20.0]), np.zeros(1))[0, 4:], wheel_a)
+    assert np.all(rows.c[0, :4] > FEEDFORWARD.ks_volts)
+
+
+def test_wheel_voltage_linearisation_error_is_zero_at_the_reference_and_counts_binding_rows_only():
+    s = np.linspace(10.0, 70.0, 7)
+    jet = PATH.jet(s)
+    x_ref = np.full(s.size, 400.0)  # s_dot = 20: every wheel between 0.5 and 50 in/s, so no clipping
+    constraint = WheelVoltage.from_robot(ROBOT).linearised_at(s, x_ref)
+    u = np.full(s.size, 600.0)  # far more than the motors give: every motoring row binds
+    assert np.max(constraint.linearisation_error(jet, u, x_ref)) == pytest.approx(0.0, abs=1e-12)
+    below = constraint.linearisation_error(jet, u, 0.25 * x_ref)  # half the reference speed
+    kv = FEEDFORWARD.kv_volts_per_in_per_s
+    c = np.abs(WheelAccel(1.0, KIN).rows(jet).a)
+    expected = kv * (c * 20.0 - c * 10.0) ** 2 / (2 * c * 20.0) / constraint.max_volts
+    np.testing.assert_allclose(below, np.max(expected, axis=1), rtol=1e-9)
+    assert np.all(constraint.linearisation_error(jet, np.zeros(s.size), 0.25 * x_ref) == 0.0)  # nothing binds
+
+
+def test_wheel_voltage_rejects_bad_values():
+    ff = FEEDFORWARD
+    with pytest.raises(ParameterError, match="max_power"):
+        WheelVoltage(ff, 12.0, 1.5, 50.0, KIN)
+    with pytest.raises(ParameterError, match="feedforward"):
+        WheelVoltage("ff", 12.0, 0.9, 50.0, KIN)
+    with pytest.raises(ParameterError, match="reference_s_in"):
+        WheelVoltage(ff, 12.0, 0.9, 50.0, KIN, reference_s_in=np.array([0.0, 1.0]))
+    with pytest.raises(ParameterError, match="increase"):
+        WheelVoltage(ff, 12.0, 0.9, 50.0, KIN, np.array([1.0, 0.0]), np.array([1.0, 1.0]))
+
+
+@pytest.mark.parametrize("sides", [4, 8, 16])
+def test_traction_polygon_is_inside_the_circle_and_close_to_it(sides):
+    radius = 270.0
+    constraint = TractionAccel(radius, sides)
+    slack = math.cos(math.pi / (2 * sides))
+    rng = np.random.default_rng(sides)
+    for s0, u, x in zip(
+        rng.uniform(5.0, 80.0, 30), rng.uniform(-200, 200, 30), rng.uniform(0, 900, 30), strict=True
+    ):
+        _, _, acc = _finite_difference_state(s0, math.sqrt(x), u)
+        jet = PATH.jet(np.array([s0]))
+        polygon = worst_ratio([constraint], jet, np.array([u]), np.array([x]))[0]
+        # inner approximation: never below the true |a| / R, at most 1 / cos(pi / 2N) above it
+        assert polygon >= np.hypot(*acc) / radius * (1 - 1e-4)
+        assert polygon <= np.hypot(*acc) / radius / slack * (1 + 1e-4)
+    # exact for purely tangential acceleration: at rest, u = R / |p'| is |a| = R
+    jet = PATH.jet(np.array([40.0]))
+    speed = np.hypot(*jet.dq[0, :2])
+    assert worst_ratio([constraint], jet, np.array([radius / speed]), np.zeros(1))[0] == pytest.approx(1.0)
+    assert worst_ratio([constraint], jet, np.array([-radius / speed]), np.zeros(1))[0] == pytest.approx(1.0)
+    with pytest.raises(ParameterError, match="sides"):
+        TractionAccel(radius, 1)
+
+
+def test_canonical_rows_keep_only_finite_bounds_and_carry_the_constant_term():
+    grid = np.linspace(0.0, PATH.length_in, 11)
+    jet = PATH.jet(grid)
+    constraint = WheelVoltage.from_robot(ROBOT)
+    rows = constraint.rows(jet)
+    a, b, c, f, g, _, _ = to_toppra(constraint, jet).compute_constraint_params(None, grid)
+    assert f.shape == (16, 16) and np.all(np.isfinite(g))  # 8 one-sided rows, at both ends of each stage
+    np.testing.assert_allclose(c[:, :8], rows.c)
+    np.testing.assert_allclose(g[:8], np.concatenate([rows.hi[:4], -rows.lo[4:]]))
+    *_, f_t, g_t, _, _ = to_toppra(TractionAccel(270.0), jet).compute_constraint_params(None, grid)
+    assert f_t.shape == (16, 16) and np.allclose(g_t, 270.0 * math.cos(math.pi / 16))

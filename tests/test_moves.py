@@ -8,11 +8,11 @@ import ruckig
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from basebot_plan import InfeasiblePathError, ParameterError, move_to, turn, validate
+from basebot_plan import InfeasiblePathError, ParameterError, Trajectory, move_to, turn, validate
 from basebot_plan.geometry import rotate
-from basebot_plan.params import MotionLimits, RobotParams, ShooterParams
+from basebot_plan.params import FeedforwardParams, MotionLimits, RobotParams, ShooterParams
 from basebot_plan.plan import MotionState, flywheel_spinup, replan
-from basebot_plan.plan.moves import _Phases, move_limits
+from basebot_plan.plan.moves import _line_factor, _load, _load_bound, _Phases, move_limits
 from basebot_plan.robot import MecanumKinematics
 
 IN_PER_TICK = 0.002958762251124946
@@ -119,13 +119,14 @@ def test_turn_from_a_spinning_start():
 # --- move_to -------------------------------------------------------------------------------------
 
 field_xy = st.floats(-60.0, 60.0)
+start_xy = st.floats(-45.0, 45.0)  # far enough from the walls to stop from any speed drawn below
 heading = st.floats(-math.pi, math.pi)
 
 
 @settings(max_examples=25, deadline=None)
 @given(
-    x0=field_xy,
-    y0=field_xy,
+    x0=start_xy,
+    y0=start_xy,
     h0=heading,
     x1=field_xy,
     y1=field_xy,
@@ -281,3 +282,141 @@ def test_translational_jerk_magnitude_stays_within_the_limit_off_a_line():
     assert np.max(magnitude) <= limits.max_jerk_in_per_s3 * (1 + 1e-6)
     # and it is used: some stretch runs near the limit, so the bound is not met by being idle
     assert np.max(magnitude) >= 0.5 * limits.max_jerk_in_per_s3
+
+
+# --- feedforward power, traction, field and bad input ----------------------------------------------
+
+
+def test_turns_of_the_tuned_robot_never_come_near_the_power_limit():
+    # a turn in place spins every wheel at w omega <= 33.9 in/s and w alpha <= 33.9 in/s^2:
+    # (kS + kV' 33.9 + kA' 33.9) / 12 V = 0.64 of the battery at most
+    for dheading, omega0 in ((3.0, 0.0), (-3.1, 0.0), (1.0, 3.0)):
+        report = validate(turn([0.0, 0.0, 0.0], dheading, current_omega_rad_per_s=omega0))
+        assert report.ok(), str(report)
+        assert abs(report.check("wheel_power").worst_value) < 0.68
+
+
+@pytest.mark.parametrize("volts", [9.0, 5.0])
+def test_moves_and_turns_slow_down_to_the_motors_on_a_weak_battery(volts):
+    weak = RobotParams(feedforward=FeedforwardParams(nominal_battery_volts=volts))
+    start, target = np.array([-40.0, -40.0, 0.0]), np.array([40.0, 30.0, 1.0])
+    move = move_to(start, target, robot=weak)
+    report = validate(move)
+    assert report.ok(), str(report)
+    assert report.worst_ratio("wheel_power") > 0.98  # close to the limit: the bisection's 1 %
+    assert validate(move_to(start, target), robot=weak).worst_ratio("wheel_power") > 1.0  # unscaled: over
+    assert move.duration > move_to(start, target).duration
+    np.testing.assert_allclose(move.end_pose_field, target, atol=1e-9)
+    spin = turn([0.0, 0.0, 0.0], 3.0, robot=weak)
+    assert validate(spin).ok(), str(validate(spin))
+
+
+def test_moves_keep_the_traction_limit():
+    # with the reference's acceleration limits raised to 400 in/s^2, only traction (mu g = 116) holds them
+    grippy = MotionLimits(
+        max_accel_in_per_s2=400.0,
+        min_accel_in_per_s2=-400.0,
+        max_jerk_in_per_s3=20000.0,
+        traction_coefficient=0.3,
+    )
+    robot = RobotParams(limits=grippy)
+    move = move_to([-40.0, -40.0, 0.0], [40.0, 30.0, 0.0], robot=robot)
+    report = validate(move)
+    assert report.ok(), str(report)
+    assert report.worst_ratio("traction_accel") > 0.97
+
+
+def test_the_load_bound_is_an_upper_bound_of_the_sampled_load():
+    robot = RobotParams()
+    rng = np.random.default_rng(3)
+    for _ in range(40):
+        x0, y0, x1, y1 = rng.uniform(-40, 40, 4)
+        h0, h1, direction = rng.uniform(-math.pi, math.pi, 3)
+        vel = [15.0 * math.cos(direction), 15.0 * math.sin(direction), rng.uniform(-1.0, 1.0)]
+        segment = move_to([x0, y0, h0], [x1, y1, h1], current_vel_field=vel).segments[0]
+        bound, reach = _load_bound(segment, robot)
+        ratio, pose = _load(segment, robot)
+        assert bound >= ratio.max() - 1e-12
+        assert reach[0] >= np.abs(pose[:, 0]).max() - 1e-9 and reach[1] >= np.abs(pose[:, 1]).max() - 1e-9
+        dense = validate(Trajectory([segment], robot), dt_s=1e-4)
+        assert dense.worst_ratio("wheel_power") <= bound + 1e-9
+
+
+@pytest.mark.parametrize(("low", "high"), [(0.0, 0.0), (0.1, 0.2), (-1.0, 1.0), (2.0, 2.1), (4.0, 7.0)])
+def test_line_factor_is_the_largest_wheel_speed_per_unit_speed(low, high):
+    phi = np.linspace(low, high, 200001)
+    assert _line_factor(M, low, high) == pytest.approx(np.max(np.abs(np.cos(phi)) + M * np.abs(np.sin(phi))))
+
+
+def test_moves_and_turns_stay_on_the_field():
+    with pytest.raises(
+        InfeasiblePathError, match=r"target_pose_field = \[500.0, 500.0\] is outside the field"
+    ):
+        move_to([0.0, 0.0, 0.0], [500.0, 500.0, 0.0])
+    with pytest.raises(InfeasiblePathError, match="current_pose_field"):
+        move_to([-80.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+    with pytest.raises(InfeasiblePathError, match="pose_field"):
+        turn([0.0, 73.0, 0.0], 1.0)
+    with pytest.raises(InfeasiblePathError, match="leaves the field"):  # 40 in/s toward a wall 12 in away
+        move_to([60.0, 0.0, 0.0], [0.0, 0.0, 0.0], current_vel_field=[40.0, 0.0, 0.0])
+    with pytest.raises(InfeasiblePathError, match="leaves the field"):
+        replan(MotionState(np.array([60.0, 0.0, 0.0]), np.array([40.0, 0.0, 0.0])), None, [0.0, 0.0, 0.0])
+    assert validate(move_to([-72.0, -72.0, 0.0], [72.0, 72.0, 0.0])).ok()  # the walls themselves are allowed
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "names"),
+    [
+        ({"current_vel_field": [1e4, 0.0, 0.0]}, ("current_vel_field=[10000.0, 0.0, 0.0]", "-101")),
+        (
+            {"current_acc_field": [1e6, 0.0, 0.0]},
+            ("current_acc_field=[1000000.0, 0.0, 0.0]", "along the move"),
+        ),
+        (
+            {"target_vel_field": [200.0, 0.0, 0.0]},
+            ("target_vel_field=[200.0, 0.0, 0.0]", "target velocity 200"),
+        ),
+    ],
+)
+def test_ruckig_failures_are_one_line_and_name_the_input(kwargs, names):
+    with pytest.raises(InfeasiblePathError) as info:
+        move_to([0.0, 0.0, 0.0], [48.0, 0.0, 0.0], **kwargs)
+    message = str(info.value)
+    assert "\n" not in message and len(message) < 300, message
+    assert all(name in message for name in names), message
+    assert info.value.return_code is not None
+    with pytest.raises(InfeasiblePathError, match="current_omega_rad_per_s=100000.0.*the heading") as info:
+        turn([0.0, 0.0, 0.0], 1.0, current_omega_rad_per_s=1e5)
+    assert "\n" not in str(info.value)
+
+
+def test_robot_must_be_robot_params():
+    for call in (
+        lambda: move_to([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], robot="x"),
+        lambda: turn([0.0, 0.0, 0.0], 1.0, robot="x"),
+        lambda: replan(move_to([0.0, 0.0, 0.0], [10.0, 0.0, 0.0]), 0.5, [0.0, 0.0, 0.0], robot="x"),
+        lambda: replan(MotionState(np.zeros(3)), None, [10.0, 0.0, 0.0], robot="x"),
+    ):
+        with pytest.raises(ParameterError, match="robot"):
+            call()
+    with pytest.raises(ParameterError, match="shooter"):
+        flywheel_spinup(0.0, 1000.0, shooter="x")
+
+
+def test_phase_extremes_match_dense_sampling_where_ruckig_misses_a_turning_point():
+    # moving away from the target at 40 in/s: the along-move axis turns back inside a constant-acceleration
+    # phase, 28 in behind its start; ruckig's own position_extrema reports only 3 in (ruckig issue #215)
+    segments = [
+        move_to([30.0, 0.0, 0.0], [-20.0, 0.0, 0.0], current_vel_field=[40.0, 0.0, 0.0]).segments[0],
+        move_to([-40.0, -40.0, 0.0], [20.0, 30.0, 1.0], current_vel_field=[8.0, -5.0, 0.5]).segments[0],
+        turn([0.0, 0.0, 0.2], 2.0, current_omega_rad_per_s=-2.0).segments[0],
+    ]
+    for segment in segments:
+        t = np.linspace(0.0, segment.duration, 400001)
+        for axis in segment.axes:
+            p, v, a = axis.evaluate(t)
+            speed, accel, low, high = axis.extremes()
+            # exact: never below the samples, and above them by at most what one sample step can miss
+            assert -1e-12 <= speed - np.abs(v).max() <= 1e-6 and -1e-12 <= accel - np.abs(a).max() <= 1e-4
+            assert -1e-12 <= p.min() - low <= 1e-6 and -1e-12 <= high - p.max() <= 1e-6
+    assert segments[0].axes[0].extremes()[2] == pytest.approx(-28.16, abs=0.01)

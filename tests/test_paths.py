@@ -188,3 +188,9 @@ def test_tangents_rad_bad_input():
         make_path(INTERIOR_TANGENT_WPS, tangents_rad=[math.nan, 1.0, None]).eval(np.array([10.0])),
         make_path(INTERIOR_TANGENT_WPS, tangents_rad=[None, 1.0, None]).eval(np.array([10.0])),
     )
+
+
+def test_waypoints_that_are_not_numbers_are_a_parameter_error():
+    for junk in (b"", "abc", (row for row in WAYPOINTS), [[0.0, 0.0, 0.0], [1.0, 2.0]], None):
+        with pytest.raises(ParameterError, match="waypoints"):
+            make_path(junk)

@@ -1,6 +1,7 @@
 """toppra timing: limits hold between grid points, time optimality, grid accuracy, failures."""
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -8,11 +9,11 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from toppra.algorithm.algorithm import ParameterizationReturnCode
 
-from basebot_plan.errors import InfeasiblePathError
-from basebot_plan.params import DriveModel, MotionLimits
+from basebot_plan.errors import InfeasiblePathError, ParameterError
+from basebot_plan.params import DriveModel, MotionLimits, RobotParams
 from basebot_plan.plan.constraints import LateralAccel, SpeedCap, WheelAccel, default_constraints
 from basebot_plan.plan.paths import Constant, Face, Linear, Spline, Tangent, make_path
-from basebot_plan.plan.timing import PathSegment, plan_path, time_piece
+from basebot_plan.plan.timing import GridOptions, PathSegment, plan_path, time_path, time_piece
 from basebot_plan.plan.trajectory import Trajectory, validate
 from basebot_plan.robot.kinematics import MecanumKinematics
 
@@ -192,8 +193,11 @@ def test_optional_wheel_and_lateral_accel_limits_hold():
 def test_infeasible_timing_raises_with_return_code_and_place():
     # 12 in from rest can reach at most sqrt(2 * 50 * 12) = 34.6 in/s, not 49.
     waypoints = np.array([[0.0, 0.0, 0.0], [12.0, 0.0, 0.0]])
-    with pytest.raises(InfeasiblePathError) as info:
+    with pytest.raises(InfeasiblePathError, match=r"between about (\d+\.\d+) and 50.000 in/s") as info:
         plan_path(waypoints, heading=Tangent(), end_speed_in_per_s=49.0)
+    # the lowest start speed that still reaches 49 in/s accelerating at 50 in/s^2 over the 12 in
+    low = float(re.search(r"between about (\d+\.\d+)", str(info.value)).group(1))
+    assert low == pytest.approx(math.sqrt(49.0**2 - 2 * 50.0 * 12.0), rel=0.02)
     assert isinstance(info.value.return_code, ParameterizationReturnCode)
     assert info.value.s is not None and 0.0 <= info.value.s <= 12.0
 
@@ -238,3 +242,168 @@ def test_path_with_an_interior_tangent_is_within_every_limit():
     direction = np.degrees(np.arctan2(velocity[:, 1], velocity[:, 0]))
     # the direction of travel passes through the given 60 deg
     assert direction.min() < 60.0 < direction.max()
+
+
+# --- feedforward voltage and traction (docs/design.md §4) ----------------------------------------
+
+ZIGZAG_X = np.linspace(-60.0, 60.0, 101)  # 1.2 in apart
+
+
+def _zigzag(amplitude_in: float) -> np.ndarray:
+    y = np.where(np.arange(ZIGZAG_X.size) % 2 == 0, amplitude_in, -amplitude_in)
+    return np.column_stack([ZIGZAG_X, y, np.zeros(ZIGZAG_X.size)])
+
+
+def _straight_line_oracle(length_in: float, robot: RobotParams, n: int = 200_001) -> float:
+    """Time of the fastest 1D profile along a line driven forward (every wheel at the path speed v):
+    accelerate at min(a_max, (P - kS - kV' v) / kA') (the voltage limit), brake at a_min, v <= v_max;
+    integrated on a fine grid of v, independent of toppra and of the constraint rows."""
+    limits, ff = robot.limits, robot.feedforward
+    p_max = (1.0 - limits.feedforward_power_margin) * ff.nominal_battery_volts
+    kv, ka = robot.kv_volts_per_in_per_s, robot.ka_volts_per_in_per_s2
+    v_top = min(limits.max_wheel_speed_in_per_s, (p_max - ff.ks_volts) / kv) * (1 - 1e-9)
+    v = np.linspace(0.0, v_top, n)
+    accel = np.minimum(limits.max_accel_in_per_s2, (p_max - ff.ks_volts - kv * v) / ka)
+    s_up = np.concatenate([[0.0], np.cumsum(np.diff(v) * 0.5 * (v[1:] / accel[1:] + v[:-1] / accel[:-1]))])
+    s = np.linspace(0.0, length_in, n)
+    v_up = np.interp(s, s_up, v)  # v_top beyond the end of the table: the asymptote, never quite reached
+    v_down = np.sqrt(2.0 * -limits.min_accel_in_per_s2 * (length_in - s))
+    speed = np.minimum(v_up, v_down)
+    return float(np.sum(2.0 * np.diff(s) / (speed[1:] + speed[:-1])))
+
+
+def test_our_reachability_passes_equal_toppras_own():
+    # the same rows through toppra's TOPPRA.compute_parameterization and through timing._solve
+    import toppra.algorithm
+
+    from basebot_plan.plan.constraints import to_toppra
+    from basebot_plan.plan.timing import _solve, _ToppraPathInterval, make_grid
+
+    path = make_path(
+        np.array([[-12.0, -63.0, 1.6], [-30.0, -20.0, 2.0], [10.0, 0.0, -2.5], [-12.0, 12.0, 2.4]])
+    )
+    grid = make_grid(path, 0.0, path.length_in, GridOptions())
+    jet = path.jet(grid)
+    x_ref = np.full(grid.size, 900.0)
+    constraints = [
+        c.linearised_at(grid, x_ref) if hasattr(c, "linearised_at") else c for c in default_constraints()
+    ]
+    for sd_start, sd_end in ((0.0, 0.0), (10.0, 20.0)):
+        ours = _solve(constraints, jet, sd_start, sd_end)
+        instance = toppra.algorithm.TOPPRA(
+            [to_toppra(c, jet) for c in constraints],
+            _ToppraPathInterval(grid[0], grid[-1]),
+            gridpoints=grid,
+            solver_wrapper="seidel",
+        )
+        _, theirs, _ = instance.compute_parameterization(sd_start, sd_end)
+        np.testing.assert_allclose(ours, theirs, rtol=1e-9, atol=1e-9)
+
+
+def test_a_low_voltage_limit_slows_a_straight_line_exactly_as_the_motors_allow():
+    # margin 0.2: the motors give at most 9.6 V, so the robot accelerates at 50 in/s^2 only up to 42.4 in/s
+    # and tends to 47.3 in/s (not 50): toppra with the linearised voltage rows against a 1D integration
+    robot = RobotParams(limits=MotionLimits(feedforward_power_margin=0.2))
+    waypoints = np.array([[0.0, -60.0, math.pi / 2], [0.0, 60.0, math.pi / 2]])
+    trajectory = plan_path(waypoints, heading=Constant(), robot=robot)
+    # within 0.08 %: one tangent at 50 in/s alone would be 0.14 % slow (re-linearised at the solution)
+    assert trajectory.duration == pytest.approx(_straight_line_oracle(120.0, robot), rel=8e-4)
+    report = validate(trajectory)
+    assert report.ok(), str(report)
+    assert report.worst_ratio("wheel_power") == pytest.approx(1.0, abs=5e-3)  # on the limit
+    assert trajectory.duration > plan_path(waypoints, heading=Constant()).duration + 0.05
+
+
+@pytest.mark.parametrize(("margin", "slower"), [(0.05, False), (0.075, False), (0.15, True)])
+def test_the_default_margin_keeps_the_references_straight_line_profile(margin, slower):
+    # +50 in/s^2 up to 50 in/s needs (kS + kV' 50 + kA' 50) / 12 V = 0.9195 of the battery: any margin up
+    # to 0.08 keeps the closed-form time of the 120 in line (to the grid's 2e-5), a larger one slows it
+    robot = RobotParams(limits=MotionLimits(feedforward_power_margin=margin))
+    start = np.array([0.0, -60.0, math.pi / 2])
+    trajectory = plan_path(np.array([start, start + [0.0, 120.0, 0.0]]), heading=Constant(), robot=robot)
+    closed_form = 50.0 / 50.0 + 50.0 / 30.0 + (120.0 - 25.0 - 2500.0 / 60.0) / 50.0
+    assert (trajectory.duration > closed_form * (1 + 2e-4)) == slower
+    report = validate(trajectory)
+    assert report.ok(), str(report)
+    if not slower:  # the most it asks for, at the end of the +50 in/s^2 ramp
+        assert 0.90 < report.check("wheel_power").worst_value <= 0.9195 + 1e-4
+
+
+def test_a_slippery_floor_slows_a_curve_to_its_traction_limit():
+    waypoints = np.array([[0.0, -36.0, 0.0], [36.0, 0.0, math.pi / 2]])
+    kwargs = dict(start_tangent_rad=0.0, end_tangent_rad=math.pi / 2)
+    slippery = RobotParams(limits=MotionLimits(traction_coefficient=0.1))  # mu g = 38.6 in/s^2
+    trajectory = plan_path(waypoints, robot=slippery, **kwargs)
+    report = validate(trajectory)
+    assert report.ok(), str(report)
+    assert report.worst_ratio("traction_accel") == pytest.approx(1.0, abs=0.02)
+    assert validate(plan_path(waypoints, **kwargs), robot=slippery).worst_ratio("traction_accel") > 1.2
+
+
+def test_a_101_waypoint_zigzag_is_slowed_until_it_is_drivable():
+    # 1.2 in apart, +-5 in: with only the reference's limits it asked for 45,700 in/s^2 of wheel acceleration
+    trajectory = plan_path(_zigzag(5.0))
+    report = validate(trajectory)
+    assert report.ok(), str(report)
+    assert report.check("wheel_power").worst_value <= 0.95 * 1.005
+    assert report.check("traction_accel").worst_value <= trajectory.robot.max_traction_accel_in_per_s2 * 1.005
+    # +-6 in is a cusp for the spline: rejected with the waypoints named
+    with pytest.raises(InfeasiblePathError, match=r"cusp between waypoints\[0\] and waypoints\[1\]"):
+        plan_path(_zigzag(6.0))
+
+
+def test_random_paths_are_drivable():
+    rng = np.random.default_rng(11)
+    planned = 0
+    while planned < 6:
+        n = int(rng.integers(3, 6))
+        waypoints = np.column_stack([rng.uniform(-60, 60, (n, 2)), rng.uniform(-math.pi, math.pi, n)])
+        if np.min(np.hypot(*np.diff(waypoints[:, :2], axis=0).T)) < 12.0:
+            continue
+        try:
+            trajectory = plan_path(waypoints)
+        except InfeasiblePathError as exc:
+            assert exc.return_code is None  # geometry (a cusp, leaving the field), never the timing
+            continue
+        planned += 1
+        report = validate(trajectory)
+        assert report.ok(), str(report)
+
+
+def test_grid_options_are_bounded():
+    for kwargs, name in (
+        ({"min_points": 10**7}, "min_points"),
+        ({"min_points": 1}, "min_points"),
+        ({"min_points": 30.0}, "min_points"),
+        ({"max_spacing_in": 1e-9}, "max_spacing_in"),
+        ({"max_spacing_in": 100.0}, "max_spacing_in"),
+        ({"angle_step_rad": 1e-6}, "angle_step_rad"),
+        ({"slip_tol": 0.5}, "slip_tol"),
+    ):
+        with pytest.raises(ParameterError, match=name):
+            GridOptions(**kwargs)
+    assert GridOptions(min_points=10_000, max_spacing_in=0.05, angle_step_rad=0.005, slip_tol=0.1)
+
+
+def test_plan_path_and_time_path_check_their_arguments():
+    waypoints = np.array([[0.0, 0.0, 0.0], [30.0, 0.0, 0.0]])
+    cap = SpeedCap(5.0, 10.0, 10.0)
+    for kwargs, name in (
+        ({"extra_constraints": [1]}, r"extra_constraints\[0\]"),
+        ({"extra_constraints": WheelAccel(40.0, KINEMATICS)}, "extra_constraints"),
+        ({"speed_caps": cap}, "speed_caps"),
+        ({"speed_caps": [WheelAccel(40.0, KINEMATICS)]}, r"speed_caps\[0\]"),
+        ({"robot": "x"}, "robot"),
+    ):
+        with pytest.raises(ParameterError, match=name):
+            plan_path(waypoints, **kwargs)
+    capped = plan_path(waypoints, speed_caps=(c for c in [cap]), extra_constraints=iter([LateralAccel(20.0)]))
+    assert capped.duration > plan_path(waypoints).duration  # any iterable is taken
+    with pytest.raises(ParameterError, match="path"):
+        time_path("not a path")
+    with pytest.raises(ParameterError, match="robot"):
+        time_path(make_path(waypoints), robot="x")
+    with pytest.raises(ParameterError, match=r"constraints\[0\]"):
+        time_path(make_path(waypoints), [None])
+    with pytest.raises(ParameterError, match="options"):
+        time_path(make_path(waypoints), options={"min_points": 3})

@@ -8,6 +8,7 @@ import pytest
 
 from basebot_plan import ParameterError, Trajectory, validate
 from basebot_plan.params import MotionLimits, RobotParams
+from basebot_plan.plan.trajectory import wheel_powers
 
 # Reference §4.6 drive values, worked by hand here (docs/design.md §3: w = inPerTick * trackWidthTicks).
 IN_PER_TICK = 0.002958762251124946
@@ -223,3 +224,119 @@ def test_sample_at_a_join_time_is_the_next_segments_start():
     traj = Trajectory.hold(a, 1.0).then(Trajectory.hold(b, 1.0))
     np.testing.assert_array_equal(traj.sample(1.0).pose_field, b)
     np.testing.assert_array_equal(traj.sample(0.999).pose_field, a)
+
+
+# --- feedforward power and traction -------------------------------------------------------------
+
+KS, KV, KA = 0.7277143118850069, 0.0005548815688021238 / IN_PER_TICK, 0.000055 / IN_PER_TICK  # eq. 29-30
+
+
+@dataclass(frozen=True)
+class Broken:
+    """A segment whose samples are NaN past ``bad_from_s``."""
+
+    duration: float
+    bad_from_s: float
+
+    def sample_field(self, t):
+        t = np.asarray(t, dtype=float)
+        pose = np.stack([t, 0.0 * t, 0.0 * t], -1)
+        vel = np.stack([np.ones_like(t), 0.0 * t, 0.0 * t], -1)
+        pose[t >= self.bad_from_s] = np.nan
+        return pose, vel, np.zeros_like(pose)
+
+
+def test_wheel_power_and_traction_by_hand():
+    # along +x at heading 0 from 10 in/s, accelerating at 40 in/s^2 for 1 s: every wheel at v = 10 + 40 t,
+    # so the worst power is at the end: (kS + kV' 50 + kA' 40) / 12 V, and the traction |a| = 40 in/s^2
+    seg = Poly(((0.0, 10.0, 20.0), (0.0,), (0.0,)), 1.0)
+    report = validate(Trajectory([seg]))
+    power = (KS + KV * 50.0 + KA * 40.0) / 12.0
+    check = report.check("wheel_power")
+    assert check.worst_value == pytest.approx(power, rel=1e-9) and check.unit == "power"
+    assert check.limit == pytest.approx(0.95) and check.worst_ratio == pytest.approx(power / 0.95, rel=1e-9)
+    assert check.t_s == pytest.approx(1.0)
+    traction = report.check("traction_accel")
+    assert traction.worst_value == pytest.approx(40.0) and traction.limit == pytest.approx(0.7 * 32.2 * 12)
+    assert report.ok()
+    # braking backwards: v = -50 + 30 t: the worst wheel asks -(kS + kV' 50) + kA' 30 at the start
+    back = validate(Trajectory([Poly(((0.0, -50.0, 15.0), (0.0,), (0.0,)), 1.0)]))
+    assert back.check("wheel_power").worst_value == pytest.approx(
+        (-KS - KV * 50.0 + KA * 30.0) / 12.0, rel=1e-9
+    )
+
+
+def test_traction_counts_the_whole_horizontal_acceleration():
+    # a circle of radius 20 in at 60 in/s: 180 in/s^2 toward the centre, no tangential acceleration
+    radius, speed = 20.0, 60.0
+    w = speed / radius
+
+    @dataclass(frozen=True)
+    class Circle:
+        duration: float = 1.0
+
+        def sample_field(self, t):
+            t = np.asarray(t, dtype=float)
+            c, s = np.cos(w * t), np.sin(w * t)
+            zero = 0.0 * t
+            return (
+                np.stack([radius * c, radius * s, zero], -1),
+                np.stack([-speed * s, speed * c, zero], -1),
+                np.stack([-speed * w * c, -speed * w * s, zero], -1),
+            )
+
+    report = validate(Trajectory([Circle()]))
+    assert report.check("traction_accel").worst_value == pytest.approx(speed**2 / radius, rel=1e-9)
+    assert report.worst_ratio("tangential_accel") == pytest.approx(0.0, abs=1e-9)
+    slippery = RobotParams(limits=MotionLimits(traction_coefficient=0.3))  # mu g = 116 in/s^2 < 180
+    assert not validate(Trajectory([Circle()]), robot=slippery).ok()
+
+
+def test_wheel_powers_match_the_feedforward_and_drop_ks_at_rest():
+    robot = RobotParams()
+    vel_robot = np.array([[20.0, 0.0, 0.0], [0.0, 0.0, 0.0], [5.0, 3.0, 0.5]])
+    acc_robot = np.array([[10.0, 0.0, 0.0], [30.0, 0.0, 0.0], [-4.0, 2.0, 0.1]])
+    powers = wheel_powers(vel_robot, acc_robot, robot)
+    assert powers.shape == (3, 4)
+    np.testing.assert_allclose(powers[0], (KS + KV * 20.0 + KA * 10.0) / 12.0)
+    np.testing.assert_allclose(powers[1], KA * 30.0 / 12.0)  # at rest: sign(0) = 0, no kS
+    matrix = np.array([[1.0, -M, -W], [1.0, M, -W], [1.0, -M, W], [1.0, M, W]])
+    v, a = matrix @ vel_robot[2], matrix @ acc_robot[2]
+    np.testing.assert_allclose(powers[2], (KS * np.sign(v) + KV * v + KA * a) / 12.0, rtol=1e-12)
+
+
+def test_a_non_finite_sample_is_a_violation_of_every_limit():
+    report = validate(Trajectory([Broken(1.0, 0.5)]))
+    assert not report.ok()
+    assert all(c.worst_ratio == math.inf and math.isnan(c.worst_value) for c in report.checks)
+    assert all(c.t_s == pytest.approx(0.5) and np.isnan(c.pose_field).all() for c in report.checks)
+    joined = validate(Trajectory([Broken(1.0, 0.9), Poly(((1.0, 1.0), (0.0,), (0.0,)), 1.0)]))
+    assert not joined.joins[0].continuous
+    assert validate(Trajectory([Broken(1.0, 2.0)])).ok()  # finite everywhere
+
+
+def test_validate_bounds_its_sampling_before_sampling():
+    hold = Trajectory.hold([0.0, 0.0, 0.0], 1.0)
+    for dt in (1e-9, 5e-5, 0.2, 1e12):
+        with pytest.raises(ParameterError, match="dt_s"):
+            validate(hold, dt_s=dt)
+    assert validate(hold, dt_s=1e-4).n_samples == 10003 and validate(hold, dt_s=0.1).ok()
+    long = Trajectory.hold([0.0, 0.0, 0.0], 3600.0)
+    with pytest.raises(ParameterError, match="samples"):
+        validate(long)  # 3.6 million samples at 1 ms
+    assert validate(long, dt_s=0.01).ok()
+
+
+def test_hold_duration_and_robot_are_checked():
+    with pytest.raises(ParameterError, match="duration_s"):
+        Trajectory.hold([0.0, 0.0, 0.0], 1e12)
+    assert Trajectory.hold([0.0, 0.0, 0.0], 3600.0).duration == 3600.0
+    with pytest.raises(ParameterError, match="robot"):
+        Trajectory.hold([0.0, 0.0, 0.0], 1.0, robot="x")
+    with pytest.raises(ParameterError, match="robot"):
+        Trajectory([Poly(((0.0,), (0.0,), (0.0,)), 1.0)], robot="x")
+    with pytest.raises(ParameterError, match="robot"):
+        validate(Trajectory.hold([0.0, 0.0, 0.0], 1.0), robot="x")
+    with pytest.raises(ParameterError, match="segments"):
+        Trajectory(5)
+    assert Trajectory(seg for seg in [Poly(((0.0,), (0.0,), (0.0,)), 1.0)]).duration == 1.0  # any iterable

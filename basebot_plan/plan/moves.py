@@ -18,24 +18,43 @@ Limits (reference §4.5, eq. 38; w = track width, m = lateral multiplier, v_max 
   along-line axis gets [a_min, a_max] exactly, since a_t = a_u while v_u >= 0; if v_u changes sign
   somewhere, a_t = -a_u there and the line axis gets the symmetric min(a_max, -a_min). Off a line,
   |a_t| <= |a| <= A_s = min(a_max, -a_min), kept by a box (A_u, A_n) with A_u^2 + A_n^2 = A_s^2.
+- Feedforward power and traction (docs/design.md §4). The box says nothing of the motor voltage, so
+  every solved move and turn is checked: by a rigorous bound from its profiles' extremes where that
+  suffices (:func:`_load_bound`), else sampled every 10 ms and at every phase boundary of every axis
+  with the same formulas as :func:`~.trajectory.validate` (:func:`~.trajectory.wheel_powers` against
+  1 - ``feedforward_power_margin``, :func:`~.trajectory.horizontal_accel` against mu g). If
+  either is exceeded, the box's accelerations are scaled by one factor f and its velocities by
+  sqrt(f) (jerk kept; :meth:`MoveLimits.scaled`), f found by bisection (7 steps: within 1 % of the
+  largest that holds), and the move solved again. A start state that already asks for more is allowed
+  what it asks for, no more (no move can change it). Inside a constant-jerk phase the power is smooth,
+  so between samples it exceeds the sampled maximum by about p'' dt^2 / 8 < 2e-4
+  (p'' ~ kV' j_wheel / V < 12 /s^2), far below the validation's 0.5 % tolerance.
+- Field: the start, the target and every position on the way stay within |x|, |y| <= 72 in, as for a
+  path's waypoints (:data:`~.paths.FIELD_HALF_SIZE_IN`).
 """
 
 from __future__ import annotations
 
 import math
+import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 import ruckig
 
-from .._checks import finite_array, finite_scalar, nonnegative_scalar, single_vector
+from .._checks import finite_array, finite_scalar, nonnegative_scalar, params_or_default, single_vector
 from ..errors import InfeasiblePathError, ParameterError
 from ..geometry import rotate_cos_sin, rotate_float, wrap_angle
 from ..params import MotionLimits, RobotParams, ShooterParams
-from .trajectory import Trajectory, TrajectorySample
+from .paths import FIELD_HALF_SIZE_IN
+from .trajectory import Trajectory, TrajectorySample, horizontal_accel, robot_twist, wheel_powers
 
 _LINE_TOL = 1e-9  # in/s, in/s^2: a cross-line component below this counts as none
 _SPEED_HEADROOM = 0.8  # the current speed may use this fraction of the translational bound
+_LOAD_CHECK_DT_S = 0.01  # sampling step of the power and traction check
+_SCALE_BISECTIONS = 7
+_MOVE_AXES = ("the axis along the move", "the axis across the move", "the heading")
 
 
 @dataclass(frozen=True)
@@ -84,6 +103,31 @@ class _Phases:
         vel = v0 + dt * (a0 + 0.5 * dt * j)
         return pos, vel, a0 + dt * j
 
+    def extremes(self) -> tuple[float, float, float, float]:
+        """The largest |v| and |a| and the lowest and highest position over the profile, exactly.
+
+        a is linear within a phase, so it peaks at phase starts; v peaks there or where a = 0 inside a
+        phase (at v0 - a0^2 / (2 j)); p where v = 0 inside a phase (the roots of v0 + a0 t + j t^2 / 2).
+        Computed here, not taken from ruckig's ``position_extrema``, which can miss a turning point
+        inside a phase (ruckig issue #215). Plain floats: at most 15 phases, too few for numpy to pay.
+        """
+        p, v, a, j, starts = (x.tolist() for x in (self.p, self.v, self.a, self.j, self.starts))
+        speed, accel, low, high = max(map(abs, v)), max(map(abs, a)), min(p), max(p)
+        for k in range(len(starts) - 1):
+            p0, v0, a0, j0, d = p[k], v[k], a[k], j[k], starts[k + 1] - starts[k]
+            if j0 != 0.0 and 0.0 < -a0 / j0 < d:
+                speed = max(speed, abs(v0 - 0.5 * a0 * a0 / j0))
+            if j0 != 0.0:
+                disc = a0 * a0 - 2.0 * j0 * v0
+                roots = () if disc < 0.0 else ((-a0 + math.sqrt(disc)) / j0, (-a0 - math.sqrt(disc)) / j0)
+            else:
+                roots = (-v0 / a0,) if a0 != 0.0 else ()
+            for t in roots:
+                if 0.0 < t < d:
+                    turn_p = p0 + t * (v0 + t * (0.5 * a0 + t * j0 / 6.0))
+                    low, high = min(low, turn_p), max(high, turn_p)
+        return speed, accel, low, high
+
     def min_velocity(self) -> float:
         """The lowest velocity over the profile: at phase starts and where a = 0 inside a phase."""
         durations = np.diff(self.starts)
@@ -128,19 +172,157 @@ class RuckigSegment:
         return pose, vel, acc
 
 
-def _calculate(inp: ruckig.InputParameter, what: str) -> ruckig.Trajectory:
-    """Run ruckig; any error becomes :class:`InfeasiblePathError` with the ``Result``."""
+def _calculate(
+    inp: ruckig.InputParameter, what: str, inputs: Callable[[], str], axes: tuple[str, ...]
+) -> ruckig.Trajectory:
+    """Run ruckig; any failure becomes a one-line :class:`InfeasiblePathError` naming ``inputs()`` (the
+    caller's arguments, formatted) and the axis ruckig names (``axes``: one name per DoF), and
+    carrying ruckig's ``Result`` (or its integer code where the binding has no member for it, e.g. -101,
+    a duration beyond ruckig's numerical range)."""
     dofs = inp.degrees_of_freedom
     traj = ruckig.Trajectory(dofs)
     try:
         result = ruckig.Ruckig(dofs).calculate(inp, traj)
     except ruckig.RuckigError as exc:
+        reason = next((line.strip() for line in str(exc).splitlines() if line.strip()), "invalid input")
+        reason = reason.removeprefix("[ruckig] ").rstrip(":. ").removesuffix(" input")
+        dof = re.search(r"dof:? (\d+)", reason, re.IGNORECASE)
+        if dof and int(dof.group(1)) < len(axes):
+            reason += f"; DoF {dof.group(1)} is {axes[int(dof.group(1))]}"
         raise InfeasiblePathError(
-            f"{what}: ruckig rejected the input: {exc}", return_code=ruckig.Result.ErrorInvalidInput
-        ) from exc
+            f"{what} from {inputs()}: ruckig rejects it ({reason})",
+            return_code=ruckig.Result.ErrorInvalidInput,
+        ) from None
+    except ValueError as exc:  # a Result code the Python binding has no member for
+        code = str(exc).split()[0]
+        raise InfeasiblePathError(
+            f"{what} from {inputs()}: ruckig fails with code {code} (no trajectory within its numerical "
+            f"range; is a velocity or acceleration far beyond the limits?)",
+            return_code=int(code) if code.lstrip("-").isdigit() else None,
+        ) from None
     if result not in (ruckig.Result.Working, ruckig.Result.Finished):
-        raise InfeasiblePathError(f"{what}: ruckig failed with {result}", return_code=result)
+        raise InfeasiblePathError(f"{what} from {inputs()}: ruckig fails with {result}", return_code=result)
     return traj
+
+
+def _check_on_field(pose: np.ndarray, name: str) -> None:
+    """InfeasiblePathError if a pose (3,) is outside |x|, |y| <= 72 in (the rule of a path's waypoints)."""
+    if max(abs(float(pose[0])), abs(float(pose[1]))) > FIELD_HALF_SIZE_IN:
+        raise InfeasiblePathError(
+            f"{name} = {pose[:2].tolist()} is outside the field (|x|, |y| <= {FIELD_HALF_SIZE_IN} in)"
+        )
+
+
+def _line_factor(m: float, phi_lo: float, phi_hi: float) -> float:
+    """The largest |cos phi| + m |sin phi| for phi in [phi_lo, phi_hi] (a wheel's speed per unit speed
+    along a line seen at phi from the robot, eq. 38). Its maxima sqrt(1 + m^2) lie at +-atan(m) + n pi;
+    between them it is largest at the ends."""
+    k = math.hypot(1.0, m)
+    for peak in (math.atan(m), -math.atan(m)):
+        if peak + math.pi * math.ceil((phi_lo - peak) / math.pi) <= phi_hi:
+            return k
+    return max(abs(math.cos(p)) + m * abs(math.sin(p)) for p in (phi_lo, phi_hi))
+
+
+def _load_bound(segment: RuckigSegment, robot: RobotParams) -> tuple[float, tuple[float, float]]:
+    """A bound on the move's worst power/traction ratio from its profiles alone, and the largest |x|
+    and |y| of any position (the corners of the box of u and n positions, :meth:`_Phases.extremes`).
+
+    Each wheel of eq. 38 obeys |v_w| <= k' |v| + w |omega| and, with acc_robot = B a + omega (v_y, -v_x)
+    (docs/design.md §6), |a_w| <= k' |a| + w |alpha| + k |omega| |v|, with k = sqrt(1 + m^2) (any
+    heading, as in :func:`move_limits`) and k' = k, or on a straight line the largest |cos phi| +
+    m |sin phi| over the directions of travel phi seen from the robot on the way. So |power| <=
+    (kS + kV' (k' V + w W) + kA' (k' A + w Al + k W V)) / V_nom with V, A, W, Al the
+    profile's largest |v|, |a|, |omega|, |alpha| (:meth:`_Phases.extremes`); and |a_xy| <= A. Loose where
+    the speed and acceleration peaks do not coincide, tight enough to pass turns and most moves of the
+    tuned robot without sampling.
+    """
+    limits, drive, ff = robot.limits, robot.drive, robot.feedforward
+    (speed_u, accel_u, u_lo, u_hi), (speed_n, accel_n, n_lo, n_hi), (omega, alpha, h_lo, h_hi) = (
+        axis.extremes() for axis in segment.axes
+    )
+    m, w = drive.lateral_multiplier, drive.track_width_in
+    k = math.hypot(1.0, m)
+    line = speed_n == 0.0 and n_lo == n_hi == 0.0
+    k_line = _line_factor(m, segment.frame_angle_rad - h_hi, segment.frame_angle_rad - h_lo) if line else k
+    v, a = math.hypot(speed_u, speed_n), math.hypot(accel_u, accel_n)
+    wheel_v = k_line * v + w * omega
+    wheel_a = k_line * a + w * alpha + k * omega * v
+    volts = ff.ks_volts + robot.kv_volts_per_in_per_s * wheel_v + robot.ka_volts_per_in_per_s2 * wheel_a
+    ratio = max(
+        volts / ff.nominal_battery_volts / (1.0 - limits.feedforward_power_margin),
+        a / robot.max_traction_accel_in_per_s2,
+    )
+    c, s = math.cos(segment.frame_angle_rad), math.sin(segment.frame_angle_rad)
+    x0, y0 = segment.origin_xy_in.tolist()
+    corners = [rotate_cos_sin(u, n, c, s) for u in (u_lo, u_hi) for n in (n_lo, n_hi)]
+    return ratio, (max(abs(x0 + x) for x, _ in corners), max(abs(y0 + y) for _, y in corners))
+
+
+def _load(segment: RuckigSegment, robot: RobotParams) -> tuple[np.ndarray, np.ndarray]:
+    """The worst of the power and traction ratios (N,) at the check samples, and their poses (N, 3)."""
+    limits = robot.limits
+    ends = np.concatenate([axis.starts for axis in segment.axes])
+    t = np.concatenate(
+        [
+            np.arange(0.0, segment.duration, _LOAD_CHECK_DT_S),
+            ends[ends < segment.duration],
+            [segment.duration],
+        ]
+    )
+    pose, vel, acc = segment.sample_field(t)
+    vel_robot, acc_robot = robot_twist(pose, vel, acc)
+    power = np.max(np.abs(wheel_powers(vel_robot, acc_robot, robot)), axis=-1)
+    power /= 1.0 - limits.feedforward_power_margin
+    traction = horizontal_accel(acc) / robot.max_traction_accel_in_per_s2
+    return np.maximum(power, traction), pose
+
+
+def _within_load(solve: Callable[[float], RuckigSegment], robot: RobotParams, what: str) -> RuckigSegment:
+    """``solve(scale)`` at scale 1, or scaled down by bisection until every wheel's power and the
+    traction hold (module docstring); the move must also stay on the field.
+
+    The bound of :func:`_load_bound` decides when it can (power, traction and field); otherwise the
+    move is sampled (:func:`_load`)."""
+    segment = solve(1.0)
+    bound, reach = _load_bound(segment, robot)
+    if bound <= 1.0 and max(reach) <= FIELD_HALF_SIZE_IN:
+        return segment
+    ratio, pose = _load(segment, robot)
+    allowed = max(1.0, float(ratio[0]))
+    if np.max(ratio) > allowed:
+        worst = float(np.max(ratio))
+        low, high, best = 0.0, 1.0, None
+        for _ in range(_SCALE_BISECTIONS):
+            scale = 0.5 * (low + high)
+            candidate = solve(scale)
+            ratio, pose_c = _load(candidate, robot)
+            if np.max(ratio) <= allowed:
+                low, best, pose = scale, candidate, pose_c
+            else:
+                high = scale
+        if best is None:
+            raise InfeasiblePathError(
+                f"{what}: no move keeps every wheel's feedforward power and the traction within their "
+                f"limits (worst {worst:.3f} x the limit, still over at {100 * high:.1f} % of the "
+                f"acceleration limits)",
+                return_code="power_or_traction",
+            )
+        segment = best
+    outside = np.flatnonzero(np.any(np.abs(pose[:, :2]) > FIELD_HALF_SIZE_IN, axis=1))
+    if outside.size:
+        raise InfeasiblePathError(
+            f"{what}: the move leaves the field at {pose[outside[0], :2].round(2).tolist()} "
+            f"(|x|, |y| <= {FIELD_HALF_SIZE_IN} in); it cannot stop before the wall from this state"
+        )
+    return segment
+
+
+def _state(**named: object) -> Callable[[], str]:
+    """Arguments as ``name=[...]`` for an error message (3 decimals), formatted only if one is raised."""
+    return lambda: ", ".join(
+        f"{k}={np.round(np.asarray(v, dtype=float), 3).tolist()}" for k, v in named.items()
+    )
 
 
 def max_turn_rate_rad_per_s(limits: MotionLimits, robot: RobotParams) -> float:
@@ -174,30 +356,38 @@ def turn(
         robot: the drive (track width for the wheel bound) and its limits; the tuned BaseBot by default.
         current_omega_rad_per_s, current_alpha_rad_per_s2: the turn rate and angular acceleration now.
 
+    Every wheel's feedforward power and the traction are checked and the turn slowed if needed (module
+    docstring; with the tuned robot a turn needs at most about 0.68 of the battery, so it never is).
+
     Raises:
-        ParameterError: a non-finite or wrongly shaped input.
-        InfeasiblePathError: ruckig fails (with its ``Result``).
+        ParameterError: a non-finite or wrongly shaped input, ``robot`` not a RobotParams.
+        InfeasiblePathError: ``pose_field`` outside the field, or ruckig fails (with its ``Result``).
     """
-    robot = robot or RobotParams()
+    robot = params_or_default(robot, RobotParams, "robot")
     limits = robot.limits
     pose = single_vector(pose_field, "pose_field")
+    _check_on_field(pose, "pose_field")
     target = finite_scalar(target_heading_rad, "target_heading_rad")
     omega0 = finite_scalar(current_omega_rad_per_s, "current_omega_rad_per_s")
     alpha0 = finite_scalar(current_alpha_rad_per_s2, "current_alpha_rad_per_s2")
-    inp = ruckig.InputParameter(1)
-    inp.current_position = [float(pose[2])]
-    inp.current_velocity = [omega0]
-    inp.current_acceleration = [alpha0]
-    inp.target_position = [float(pose[2] + wrap_angle(target - pose[2]))]
-    inp.max_velocity = [max_turn_rate_rad_per_s(limits, robot)]
-    inp.max_acceleration = [limits.max_angular_accel_rad_per_s2]
-    inp.max_jerk = [limits.max_angular_jerk_rad_per_s3]
-    traj = _calculate(inp, "turn")
-    heading = _Phases.from_profile(traj.profiles[0][0], traj.duration)
-    segment = RuckigSegment(
-        traj.duration, pose[:2].copy(), 0.0, (_Phases.constant(0.0), _Phases.constant(0.0), heading)
-    )
-    return Trajectory([segment], robot)
+    inputs = _state(current_omega_rad_per_s=omega0, current_alpha_rad_per_s2=alpha0)
+
+    def solve(scale: float) -> RuckigSegment:
+        inp = ruckig.InputParameter(1)
+        inp.current_position = [float(pose[2])]
+        inp.current_velocity = [omega0]
+        inp.current_acceleration = [alpha0]
+        inp.target_position = [float(pose[2] + wrap_angle(target - pose[2]))]
+        inp.max_velocity = [math.sqrt(scale) * max_turn_rate_rad_per_s(limits, robot)]
+        inp.max_acceleration = [scale * limits.max_angular_accel_rad_per_s2]
+        inp.max_jerk = [limits.max_angular_jerk_rad_per_s3]
+        traj = _calculate(inp, "turn", inputs, ("the heading",))
+        heading = _Phases.from_profile(traj.profiles[0][0], traj.duration)
+        return RuckigSegment(
+            traj.duration, pose[:2].copy(), 0.0, (_Phases.constant(0.0), _Phases.constant(0.0), heading)
+        )
+
+    return Trajectory([_within_load(solve, robot, "turn")], robot)
 
 
 @dataclass(frozen=True)
@@ -218,6 +408,21 @@ class MoveLimits:
     max_jerk: tuple[float, float, float]
     speed_in_per_s: float
     straight: bool
+
+    def scaled(self, scale: float) -> MoveLimits:
+        """The box with its accelerations multiplied by ``scale`` and its velocities by sqrt(scale)
+        (jerk kept): a move stretched in time by 1 / sqrt(scale), as far as the jerk allows."""
+        if scale == 1.0:
+            return self
+        root = math.sqrt(scale)
+        return MoveLimits(
+            tuple(root * v for v in self.max_velocity),
+            tuple(scale * a for a in self.max_acceleration),
+            tuple(scale * a for a in self.min_acceleration),
+            self.max_jerk,
+            root * self.speed_in_per_s,
+            self.straight,
+        )
 
 
 def _split_circle(radius: float, need_u: float, need_n: float) -> tuple[float, float]:
@@ -312,7 +517,11 @@ def _solve_move(
     symmetric: bool,
     limits: MotionLimits,
     robot: RobotParams,
-) -> tuple[ruckig.Trajectory, MoveLimits]:
+    scale: float,
+    inputs: Callable[[], str],
+) -> RuckigSegment:
+    """One ruckig move in the (u, n, heading) frame of ``angle`` with the box of :func:`move_limits`
+    scaled by ``scale``."""
     fixed = dheading == 0.0 and vel0[2] == 0.0 and acc0[2] == 0.0 and velf[2] == 0.0
     box = move_limits(
         float(dpos[0]),
@@ -325,7 +534,7 @@ def _solve_move(
         limits,
         robot,
         fixed_heading_rad=angle - float(start[2]) if fixed else None,
-    )
+    ).scaled(scale)
     inp = ruckig.InputParameter(3)
     inp.current_position = [0.0, 0.0, float(start[2])]
     inp.current_velocity = [float(vel0[0]), float(vel0[1]), float(vel0[2])]
@@ -336,7 +545,9 @@ def _solve_move(
     inp.max_acceleration = list(box.max_acceleration)
     inp.min_acceleration = list(box.min_acceleration)
     inp.max_jerk = list(box.max_jerk)
-    return _calculate(inp, "move_to"), box
+    traj = _calculate(inp, "move_to", inputs, _MOVE_AXES)
+    axes = tuple(_Phases.from_profile(p, traj.duration) for p in traj.profiles[0])
+    return RuckigSegment(traj.duration, start[:2].copy(), angle, axes)
 
 
 def move_to(
@@ -356,7 +567,9 @@ def move_to(
     heading (modulo 2 pi). The wheel limit then holds at every heading on the way, and the
     tangential acceleration within [a_min, a_max], whenever the current and target states lie
     inside the box (k |v| + w |omega| <= v_max, |a| <= min(a_max, -a_min) off a straight line);
-    a state outside it is first brought inside at the jerk limit by ruckig's brake profile.
+    a state outside it is first brought inside at the jerk limit by ruckig's brake profile. Every
+    wheel's feedforward power and the traction are checked on the solved move, which is slowed where
+    needed (module docstring), and the move must stay on the field.
 
     Args:
         current_pose_field, target_pose_field: (3,) ``[x_in, y_in, heading_rad]``.
@@ -365,16 +578,21 @@ def move_to(
         robot: the drive and its limits (the tuned BaseBot by default).
 
     Raises:
-        ParameterError: a non-finite or wrongly shaped input.
-        InfeasiblePathError: ruckig fails (e.g. a target velocity outside the box), with its Result.
+        ParameterError: a non-finite or wrongly shaped input, ``robot`` not a RobotParams.
+        InfeasiblePathError: the current or target pose, or the move, outside the field; ruckig fails
+            (e.g. a target velocity outside the box, or a state far beyond the limits), with its
+            Result; or no slower move keeps the power and traction limits.
     """
-    robot = robot or RobotParams()
+    robot = params_or_default(robot, RobotParams, "robot")
     limits = robot.limits
     start = single_vector(current_pose_field, "current_pose_field")
     target = single_vector(target_pose_field, "target_pose_field")
     vel0_f = single_vector(current_vel_field, "current_vel_field")
     acc0_f = single_vector(current_acc_field, "current_acc_field")
     velf_f = single_vector(target_vel_field, "target_vel_field")
+    _check_on_field(start, "current_pose_field")
+    _check_on_field(target, "target_pose_field")
+    inputs = _state(current_vel_field=vel0_f, current_acc_field=acc0_f, target_vel_field=velf_f)
     delta = target[:2] - start[:2]
     distance = float(np.hypot(*delta))
     if distance > 0.0:
@@ -390,12 +608,15 @@ def move_to(
         vel0[1] = acc0[1] = velf[1] = 0.0
     dheading = float(wrap_angle(target[2] - start[2]))
     dpos = np.array([distance, 0.0])
-    traj, _ = _solve_move(start, vel0, acc0, velf, dpos, dheading, angle, straight, False, limits, robot)
-    axes = tuple(_Phases.from_profile(p, traj.duration) for p in traj.profiles[0])
-    if straight and axes[0].min_velocity() < -_LINE_TOL:
-        traj, _ = _solve_move(start, vel0, acc0, velf, dpos, dheading, angle, straight, True, limits, robot)
-        axes = tuple(_Phases.from_profile(p, traj.duration) for p in traj.profiles[0])
-    return Trajectory([RuckigSegment(traj.duration, start[:2].copy(), angle, axes)], robot)
+
+    def solve(scale: float) -> RuckigSegment:
+        args = (start, vel0, acc0, velf, dpos, dheading, angle, straight)
+        segment = _solve_move(*args, False, limits, robot, scale, inputs)
+        if straight and segment.axes[0].min_velocity() < -_LINE_TOL:
+            segment = _solve_move(*args, True, limits, robot, scale, inputs)
+        return segment
+
+    return Trajectory([_within_load(solve, robot, "move_to")], robot)
 
 
 @dataclass(frozen=True)
@@ -443,7 +664,7 @@ def replan(
         if t_s is None:
             raise ParameterError("t_s must be given when replanning from a Trajectory, got None")
         state = trajectory_or_state.sample(finite_scalar(t_s, "t_s"))
-        robot = robot or trajectory_or_state.robot
+        robot = trajectory_or_state.robot if robot is None else params_or_default(robot, RobotParams, "robot")
     elif isinstance(trajectory_or_state, (MotionState, TrajectorySample)):
         if t_s is not None:
             raise ParameterError(f"t_s must be None when replanning from a measured state, got {t_s!r}")
@@ -506,7 +727,7 @@ def flywheel_spinup(
             ``shooter.max_flywheel_ticks_per_s``.
         InfeasiblePathError: ruckig fails.
     """
-    shooter = shooter or ShooterParams()
+    shooter = params_or_default(shooter, ShooterParams, "shooter")
     current = nonnegative_scalar(current_ticks_per_s, "current_ticks_per_s")
     target = nonnegative_scalar(target_ticks_per_s, "target_ticks_per_s")
     if target > shooter.max_flywheel_ticks_per_s:
@@ -521,7 +742,12 @@ def flywheel_spinup(
     inp.max_velocity = [max(shooter.max_flywheel_ticks_per_s, current)]
     inp.max_acceleration = [shooter.flywheel_max_accel_ticks_per_s2]
     inp.max_jerk = [shooter.flywheel_max_jerk_ticks_per_s3]
-    traj = _calculate(inp, "flywheel_spinup")
+    traj = _calculate(
+        inp,
+        "flywheel_spinup",
+        _state(current_ticks_per_s=current, target_ticks_per_s=target),
+        ("the flywheel speed",),
+    )
     phases = _Phases.from_profile(traj.profiles[0][0], traj.duration)
     return SpinUp(
         traj.duration,

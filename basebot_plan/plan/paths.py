@@ -124,7 +124,10 @@ def _modes(heading: object, n_segments: int) -> tuple[HeadingMode, ...]:
 
 
 def _check_waypoints(waypoints: object) -> np.ndarray:
-    wp = np.asarray(waypoints, dtype=float) if not isinstance(waypoints, str) else None
+    try:
+        wp = None if isinstance(waypoints, (str, bytes)) else np.asarray(waypoints, dtype=float)
+    except (TypeError, ValueError):
+        wp = None
     if wp is None or wp.ndim != 2 or wp.shape[1] != 3:
         raise ParameterError(
             f"waypoints must be an (N, 3) array of [x_in, y_in, heading_rad], got "

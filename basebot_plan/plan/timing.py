@@ -16,28 +16,54 @@ dense where the direction of travel or the heading changes fast (like RoadRunner
 hair either side, because heading'' may jump there) and the ends of speed caps. Constraints hold only
 at grid points, so after each solve every interval is checked at interior points with its own (u, x)
 and the intervals where a limit slips by more than ``slip_tol`` are halved and the path solved again.
+
+A limit linearised about a reference profile (:class:`~.constraints.LinearisedConstraint`, the wheel
+voltage) is first drawn at the largest x the other limits allow at u = 0, then re-drawn at the solution
+and solved again while a binding row overstates its quantity by more than 0.1 % (at most
+``_MAX_RELINEARISATIONS`` times). Every linearisation is conservative, so each solution is feasible and
+each re-linearisation can only speed the path up (docs/design.md §4).
+
+The two passes of TOPP-RA run here (:func:`_solve`) over toppra's Seidel solver wrapper, as
+``toppra.algorithm.TOPPRA`` runs them, without its per-stage Python overhead.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import toppra.algorithm as toppra_algorithm
+from toppra.algorithm.algorithm import ParameterizationReturnCode
+from toppra.solverwrapper.cy_seidel_solverwrapper import seidelWrapper
 
-from .._checks import nonnegative_scalar, positive_scalar
+from .._checks import nonnegative_scalar, params_or_default, positive_scalar
 from ..errors import InfeasiblePathError, ParameterError
 from ..params import RobotParams
-from .constraints import PathConstraint, SpeedCap, default_constraints, to_toppra, worst_ratio
-from .paths import GeometricPath, Spline, make_path
+from .constraints import (
+    _X_UNBOUNDED,
+    LinearRows,
+    PathConstraint,
+    SpeedCap,
+    default_constraints,
+    is_linearised,
+    is_path_constraint,
+    to_toppra,
+    worst_ratio,
+)
+from .paths import GeometricPath, PathJet, Spline, make_path
 from .trajectory import Trajectory
 
 _KNOT_GAP_IN = 1e-4
 _CHECK_POINTS = 7
 _MAX_REFINEMENTS = 6
 _SLIP_FAIL = 0.004
+_MAX_RELINEARISATIONS = 3
+_LINEARISATION_TOL = 1e-3
+_MAX_GRID_POINTS = 20_000
+_UNCONTROLLABLE = ParameterizationReturnCode.FailUncontrollable
+_FORWARD_FAILED = ParameterizationReturnCode.ErrUnknown
+_SMALL, _TINY, _MAX_FORWARD_TRIES = 1e-5, 1e-8, 10  # toppra.constants SMALL, TINY, MAX_TRIES
 
 
 @dataclass(frozen=True)
@@ -45,11 +71,14 @@ class GridOptions:
     """How the toppra grid is chosen and checked.
 
     Attributes:
-        max_spacing_in: largest grid spacing (in).
-        angle_step_rad: largest change of travel direction plus heading between grid points (rad).
-        min_points: fewest grid points on a path piece.
+        max_spacing_in: largest grid spacing (in), in [0.05, 24].
+        angle_step_rad: largest change of travel direction plus heading between grid points (rad),
+            in [0.005, 1].
+        min_points: fewest grid points on a path piece, an int in [2, 10000].
         slip_tol: a limit may be exceeded by this fraction between grid points before the interval
-            is halved (0.002 = 0.2 %).
+            is halved (0.002 = 0.2 %), in (0, 0.1].
+
+    A piece's grid holds at most 20,000 points whatever the options (InfeasiblePathError beyond).
     """
 
     max_spacing_in: float = 1.5
@@ -58,11 +87,18 @@ class GridOptions:
     slip_tol: float = 2e-3
 
     def __post_init__(self) -> None:
-        positive_scalar(self.max_spacing_in, "max_spacing_in")
-        positive_scalar(self.angle_step_rad, "angle_step_rad")
-        if isinstance(self.min_points, bool) or not isinstance(self.min_points, int) or self.min_points < 2:
-            raise ParameterError(f"min_points must be an int >= 2, got {self.min_points!r}")
-        positive_scalar(self.slip_tol, "slip_tol")
+        for name, low, high in (("max_spacing_in", 0.05, 24.0), ("angle_step_rad", 0.005, 1.0)):
+            value = positive_scalar(getattr(self, name), name)
+            if not low <= value <= high:
+                raise ParameterError(f"{name} must be in [{low}, {high}], got {value}")
+        if (
+            isinstance(self.min_points, bool)
+            or not isinstance(self.min_points, int)
+            or not 2 <= self.min_points <= 10_000
+        ):
+            raise ParameterError(f"min_points must be an int in [2, 10000], got {self.min_points!r}")
+        if not positive_scalar(self.slip_tol, "slip_tol") <= 0.1:
+            raise ParameterError(f"slip_tol must be in (0, 0.1], got {self.slip_tol}")
 
 
 @dataclass(frozen=True)
@@ -134,6 +170,13 @@ def make_grid(
     density = np.maximum(1.0 / options.max_spacing_in, turning / options.angle_step_rad)
     count = np.concatenate([[0.0], np.cumsum(0.5 * (density[1:] + density[:-1]) * np.diff(fine))])
     n = max(options.min_points - 1, int(math.ceil(count[-1])))
+    if n > _MAX_GRID_POINTS:
+        raise InfeasiblePathError(
+            f"the path between s = {s_start:.3f} and {s_end:.3f} in turns too much to time: it needs "
+            f"{n} grid points (at most {_MAX_GRID_POINTS}); smooth it or use fewer waypoints",
+            return_code="grid_too_large",
+            s=s_start,
+        )
     grid = np.interp(np.linspace(0.0, count[-1], n + 1), count, fine)
     knots = path.knots_s[
         (path.knots_s > s_start + 2 * _KNOT_GAP_IN) & (path.knots_s < s_end - 2 * _KNOT_GAP_IN)
@@ -147,43 +190,79 @@ def make_grid(
 
 
 def _solve(
-    path: GeometricPath,
     constraints: Sequence[PathConstraint],
-    grid: np.ndarray,
+    jet: PathJet,
     sd_start: float,
     sd_end: float,
+    rows: Sequence[LinearRows | None] | None = None,
 ) -> np.ndarray:
-    """toppra's path speeds (K,) on ``grid``; InfeasiblePathError with the return code and where if none."""
-    toppra_path = _ToppraPathInterval(grid[0], grid[-1])
-    jet = path.jet(grid)
-    instance = toppra_algorithm.TOPPRA(
-        [to_toppra(c, jet) for c in constraints], toppra_path, gridpoints=grid, solver_wrapper="seidel"
+    """TOPP-RA's path speeds (K,) on the grid ``jet.s``; InfeasiblePathError with the return code and
+    where if none.
+
+    The two passes of ``toppra.algorithm.TOPPRA.compute_parameterization`` (toppra 0.6), driven here
+    over toppra's Seidel solver wrapper: the backward pass gives each grid point's controllable set
+    [x_lo, x_hi] from the end speed, the forward pass takes the largest u that stays controllable
+    (shrinking x by 0.1 % up to 10 times where rounding makes a step infeasible, as toppra does). The
+    same solver on the same rows; toppra's own driver spends most of its time in per-stage Python.
+    Ending at rest, every x_lo is 0 (rest is feasible at every grid point) and is not solved for.
+    ``rows``: the constraints' rows on ``jet.s`` where already computed (``None`` entries are computed).
+    """
+    grid = jet.s
+    rows = rows or [None] * len(constraints)
+    wrapper = seidelWrapper(
+        [to_toppra(c, jet, r) for c, r in zip(constraints, rows, strict=True)],
+        _ToppraPathInterval(grid[0], grid[-1]),
+        grid,
+        solve_lp1d=True,
     )
-    _, sd, _, controllable = instance.compute_parameterization(sd_start, sd_end, return_data=True)
-    code = instance.problem_data.return_code
-    if sd is not None and np.all(np.isfinite(sd)):
-        return np.maximum(np.asarray(sd, dtype=float), 0.0)
-    if np.isnan(controllable).any():
-        k = int(np.flatnonzero(np.isnan(controllable).any(axis=1)).max())
+    n = len(grid) - 1
+    controllable = np.zeros((n + 1, 2))
+    controllable[n] = sd_end**2
+    up, down = np.array([1e-9, -1.0]), np.array([-1e-9, 1.0])
+    for i in range(n - 1, -1, -1):
+        lo, hi = controllable[i + 1]
+        x_hi = wrapper.solve_stagewise_optim(i, None, up, math.nan, math.nan, lo, hi)[1]
+        x_lo = wrapper.solve_stagewise_optim(i, None, down, math.nan, math.nan, lo, hi)[1] if sd_end else 0.0
+        if math.isnan(x_hi) or math.isnan(x_lo):
+            raise InfeasiblePathError(
+                f"toppra cannot time the path ({_UNCONTROLLABLE}): no controllable speed at s = "
+                f"{grid[i]:.3f} in (pose {jet.q[i].round(3).tolist()}); the end speed may be too high or the "
+                f"limits inconsistent",
+                return_code=_UNCONTROLLABLE,
+                s=float(grid[i]),
+            )
+        controllable[i] = max(x_lo, 0.0), x_hi
+    xs = np.empty(n + 1)
+    xs[0] = sd_start**2
+    if not controllable[0, 0] - _SMALL <= xs[0] <= controllable[0, 1] + _SMALL:
+        low, high = np.sqrt(np.maximum(controllable[0], 0.0)) * float(np.hypot(*jet.dq[0, :2]))
         raise InfeasiblePathError(
-            f"toppra cannot time the path ({code}): no controllable speed at s = {grid[k]:.3f} in "
-            f"(pose {path.eval(grid[k : k + 1])[0].round(3).tolist()}); the end speed may be too high or "
-            f"the limits inconsistent",
-            return_code=code,
-            s=float(grid[k]),
-        )
-    if sd is None:
-        top = math.sqrt(max(controllable[0, 1], 0.0)) * float(np.hypot(*path.deriv(grid[:1], 1)[0, :2]))
-        raise InfeasiblePathError(
-            f"toppra cannot time the path ({code}): the start speed is not controllable at s = "
-            f"{grid[0]:.3f} in (at most about {top:.3f} in/s there)",
-            return_code=code,
+            f"toppra cannot time the path ({_UNCONTROLLABLE}): the start speed is not controllable at s = "
+            f"{grid[0]:.3f} in (it must lie between about {low:.3f} and {high:.3f} in/s there to reach the "
+            f"end speed within the limits)",
+            return_code=_UNCONTROLLABLE,
             s=float(grid[0]),
         )
-    k = int(np.flatnonzero(~np.isfinite(sd))[0])
-    raise InfeasiblePathError(
-        f"toppra's forward pass failed ({code}) at s = {grid[k]:.3f} in", return_code=code, s=float(grid[k])
-    )
+    two_deltas = 2.0 * np.diff(grid)
+    objectives = np.column_stack([-two_deltas, -np.ones(n)])
+    i, tries = 0, 0
+    while i < n:
+        lo, hi = controllable[i + 1]
+        u = wrapper.solve_stagewise_optim(i, None, objectives[i], xs[i], xs[i], lo, hi)[0]
+        if math.isnan(u):
+            if tries == _MAX_FORWARD_TRIES:
+                raise InfeasiblePathError(
+                    f"toppra's forward pass failed ({_FORWARD_FAILED}) at s = {grid[i]:.3f} in",
+                    return_code=_FORWARD_FAILED,
+                    s=float(grid[i]),
+                )
+            xs[i] = max(xs[i] - _TINY, 0.999 * xs[i])
+            tries += 1
+            continue
+        x_next = xs[i] + two_deltas[i] * u
+        xs[i + 1] = min(hi, max(lo, x_next - _TINY, 0.9999 * x_next))
+        i, tries = i + 1, 0
+    return np.sqrt(np.maximum(xs, 0.0))
 
 
 class _ToppraPathInterval:
@@ -192,6 +271,44 @@ class _ToppraPathInterval:
     def __init__(self, s_start: float, s_end: float):
         self.path_interval = np.array([s_start, s_end])
         self.dof = 3
+
+
+def _linearised(
+    constraints: Sequence[PathConstraint], jet: PathJet, x: np.ndarray
+) -> tuple[PathConstraint, ...]:
+    """``constraints`` with every :class:`~.constraints.LinearisedConstraint` drawn at the profile x (K,)
+    on ``jet.s``."""
+    return tuple(c.linearised_at(jet.s, x) if is_linearised(c) else c for c in constraints)
+
+
+def _linearisation_gain(constraints: Sequence[PathConstraint], jet: PathJet, sd: np.ndarray) -> float:
+    """The worst overstatement of a binding linearised row at the solution sd (K,) (fraction of the limit)."""
+    x = sd**2
+    u = 0.5 * np.diff(x) / np.diff(jet.s)
+    u = np.append(u, u[-1])
+    gains = [c.linearisation_error(jet, u, x) for c in constraints if is_linearised(c)]
+    return max((float(np.max(g)) for g in gains), default=0.0)
+
+
+def _solve_linearised(
+    constraints: Sequence[PathConstraint], jet: PathJet, sd_start: float, sd_end: float
+) -> tuple[np.ndarray, tuple[PathConstraint, ...]]:
+    """Solve on the grid ``jet.s`` with the linearised limits drawn first at the largest x the other
+    limits allow at u = 0 (the speed limits and caps, traction in curves), then re-drawn at the solution
+    (module docstring); the speeds (K,) and the constraints last used."""
+    rows = [None if is_linearised(c) else c.rows(jet) for c in constraints]
+    reference = np.full(len(jet.s), _X_UNBOUNDED)
+    for r in rows:
+        if r is not None:
+            reference = np.minimum(reference, r.x_upper_bound())
+    constraints = _linearised(constraints, jet, reference)
+    sd = _solve(constraints, jet, sd_start, sd_end, rows)
+    for _ in range(_MAX_RELINEARISATIONS):
+        if _linearisation_gain(constraints, jet, sd) <= _LINEARISATION_TOL:
+            break
+        constraints = _linearised(constraints, jet, sd**2)
+        sd = _solve(constraints, jet, sd_start, sd_end, rows)
+    return sd, constraints
 
 
 def _slip(
@@ -220,6 +337,10 @@ def time_piece(
 ) -> PathSegment:
     """Time the path between s_start and s_end (no break inside) with toppra; refine where limits slip.
 
+    Linearised limits (:class:`~.constraints.LinearisedConstraint`) are drawn at the largest x the
+    other limits allow at u = 0 first and re-linearised at the solution (module docstring); the refined
+    grids keep the last linearisation.
+
     Args:
         path: the geometric path.
         constraints: the limits (see :func:`~basebot_plan.plan.constraints.default_constraints`).
@@ -238,14 +359,14 @@ def time_piece(
     if grid is None:
         caps = [p for c in constraints if isinstance(c, SpeedCap) for p in (c.s_start_in, c.s_end_in)]
         grid = make_grid(path, s_start, s_end, options, caps)
-    sd = _solve(path, constraints, grid, sd_start, sd_end)
+    sd, constraints = _solve_linearised(constraints, path.jet(grid), sd_start, sd_end)
     slip = np.zeros(1) if fixed else _slip(path, constraints, grid, sd)
     for _ in range(0 if fixed else _MAX_REFINEMENTS):
         bad = np.flatnonzero(slip > 1.0 + options.slip_tol)
         if bad.size == 0:
             break
         grid = np.sort(np.concatenate([grid, 0.5 * (grid[bad] + grid[bad + 1])]))
-        sd = _solve(path, constraints, grid, sd_start, sd_end)
+        sd = _solve(constraints, path.jet(grid), sd_start, sd_end)
         slip = _slip(path, constraints, grid, sd)
     if not fixed and np.max(slip) > 1.0 + _SLIP_FAIL:
         k = int(np.argmax(slip))
@@ -276,14 +397,27 @@ def time_path(
     """Time a whole path: one :class:`PathSegment` per piece between breaks (stopping at each break).
 
     Args:
-        path: the geometric path.
-        constraints: the limits (the four of reference §4.5 for ``robot`` by default).
+        path: the geometric path (:func:`~.paths.make_path`).
+        constraints: the limits, any iterable of :class:`~.constraints.PathConstraint`
+            (:func:`~.constraints.default_constraints` for ``robot`` by default).
         robot: the robot for the default constraints.
         start_speed_in_per_s, end_speed_in_per_s: translational speed along the path at its ends
             (0 = rest; non-zero to chain paths). With a break in the path the robot stops there anyway.
         options: grid choice (:class:`GridOptions`).
+
+    Raises:
+        ParameterError: ``path`` is not a GeometricPath, a constraint is not a PathConstraint, or
+            ``options`` is not GridOptions.
+        InfeasiblePathError: see :func:`time_piece`.
     """
-    constraints = tuple(constraints) if constraints is not None else default_constraints(robot)
+    if not isinstance(path, GeometricPath):
+        raise ParameterError(f"path must be a GeometricPath (make_path), got {type(path).__name__}")
+    if options is not None and not isinstance(options, GridOptions):
+        raise ParameterError(f"options must be GridOptions or None, got {type(options).__name__}")
+    if constraints is None:
+        constraints = default_constraints(params_or_default(robot, RobotParams, "robot"))
+    else:
+        constraints = _items(constraints, "constraints", "PathConstraint", is_path_constraint)
     v_start = nonnegative_scalar(start_speed_in_per_s, "start_speed_in_per_s")
     v_end = nonnegative_scalar(end_speed_in_per_s, "end_speed_in_per_s")
     ends = [0.0, *path.breaks_s, path.length_in]
@@ -300,6 +434,19 @@ def time_path(
     return tuple(pieces)
 
 
+def _items(
+    items: object, name: str, kind: str, accept: Callable[[object], bool]
+) -> tuple[PathConstraint, ...]:
+    """``items`` (any iterable, not a single constraint) as a tuple, each ``accept``-ed (a ``kind``)."""
+    if is_path_constraint(items) or isinstance(items, (str, bytes)) or not isinstance(items, Iterable):
+        raise ParameterError(f"{name} must be an iterable of {kind} (a list, even for one), got {items!r}")
+    out = tuple(items)
+    for i, item in enumerate(out):
+        if not accept(item):
+            raise ParameterError(f"{name}[{i}] must be a {kind}, got {item!r}")
+    return out
+
+
 def plan_path(
     waypoints: np.ndarray,
     *,
@@ -307,8 +454,8 @@ def plan_path(
     robot: RobotParams | None = None,
     start_speed_in_per_s: float = 0.0,
     end_speed_in_per_s: float = 0.0,
-    speed_caps: Sequence[SpeedCap] = (),
-    extra_constraints: Sequence[PathConstraint] = (),
+    speed_caps: Iterable[SpeedCap] = (),
+    extra_constraints: Iterable[PathConstraint] = (),
     start_tangent_rad: float | None = None,
     end_tangent_rad: float | None = None,
     tangents_rad: Sequence[float | None] | None = None,
@@ -322,9 +469,11 @@ def plan_path(
             through the waypoints' headings.
         robot: the robot (drive geometry and limits); the reference's tuned BaseBot by default.
         start_speed_in_per_s, end_speed_in_per_s: speed along the path at the ends (0 = rest).
-        speed_caps: :class:`~.constraints.SpeedCap` stretches (slow while intaking).
-        extra_constraints: more limits, e.g. :class:`~.constraints.WheelAccel`,
-            :class:`~.constraints.LateralAccel`.
+        speed_caps: :class:`~.constraints.SpeedCap` stretches (slow while intaking), any iterable.
+        extra_constraints: more limits (any iterable of :class:`~.constraints.PathConstraint`), e.g.
+            :class:`~.constraints.WheelAccel`, :class:`~.constraints.LateralAccel`. The defaults
+            (:func:`~.constraints.default_constraints`: the reference's limits, every wheel's
+            feedforward voltage and traction) always apply.
         start_tangent_rad, end_tangent_rad: direction of travel at the ends (natural spline ends if None).
         tangents_rad: direction of travel at every waypoint (``None`` entries: automatic); see
             :func:`~.paths.make_path`.
@@ -336,7 +485,9 @@ def plan_path(
     Raises:
         ParameterError, InfeasiblePathError: see :func:`~.paths.make_path` and :func:`time_piece`.
     """
-    robot = robot or RobotParams()
+    robot = params_or_default(robot, RobotParams, "robot")
+    caps = _items(speed_caps, "speed_caps", "SpeedCap", lambda c: isinstance(c, SpeedCap))
+    extra = _items(extra_constraints, "extra_constraints", "PathConstraint", is_path_constraint)
     path = make_path(
         waypoints,
         heading=heading,
@@ -344,10 +495,7 @@ def plan_path(
         end_tangent_rad=end_tangent_rad,
         tangents_rad=tangents_rad,
     )
-    for i, cap in enumerate(speed_caps):
-        if not isinstance(cap, SpeedCap):
-            raise ParameterError(f"speed_caps[{i}] must be a SpeedCap, got {cap!r}")
-    constraints = (*default_constraints(robot), *speed_caps, *extra_constraints)
+    constraints = (*default_constraints(robot), *caps, *extra)
     pieces = time_path(
         path,
         constraints,

@@ -11,23 +11,33 @@ in time. Each segment implements the :class:`Segment` protocol: a duration and a
     wheel_speeds = M vel_robot                                            (M of eq. 38, FL BL BR FR)
 
 :func:`validate` samples any trajectory at 1 ms (plus every segment's endpoints), applies the inverse
-kinematics itself and reports, for each limit of reference §4.5, the worst ratio to the limit and
-where it happens; it also checks position and velocity continuity where segments join.
+kinematics itself and reports, for each limit of reference §4.5 and for the two that make a plan
+drivable (every wheel's feedforward power, :func:`wheel_powers`, and traction), the worst ratio to the
+limit and where it happens; it also checks position and velocity continuity where segments join.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import math
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
 
-from .._checks import finite_array, nonnegative_scalar, positive_scalar, single_vector
+from .._checks import finite_array, nonnegative_scalar, params_or_default, positive_scalar, single_vector
 from ..errors import ParameterError
 from ..geometry import rotate_cos_sin, turn_offset, wrap_angle_float
 from ..params import RobotParams
+from ..robot.feedforward import MotorFeedforward
 from ..robot.kinematics import MecanumKinematics
+
+MAX_HOLD_S = 3600.0
+"""Longest :meth:`Trajectory.hold` (s): an hour, far beyond any match."""
+VALIDATE_DT_RANGE_S = (1e-4, 0.1)
+"""The sampling steps :func:`validate` accepts (s)."""
+VALIDATE_MAX_SAMPLES = 1_000_000
+"""Most samples :func:`validate` takes (about 400 MB of working arrays): 1000 s at 1 ms."""
 
 
 class Segment(Protocol):
@@ -101,11 +111,31 @@ def robot_twist(
     return vel_robot, acc_robot
 
 
+def wheel_powers(vel_robot: np.ndarray, acc_robot: np.ndarray, robot: RobotParams) -> np.ndarray:
+    """Each wheel's feedforward power at the nominal battery, (..., 3) twists -> (..., 4), FL BL BR FR.
+
+    power = (kS sign(v) + kV' v + kA' a) / V_nominal (reference eq. 28-30, :class:`MotorFeedforward`)
+    with wheel speeds v = M vel_robot and accelerations a = M acc_robot (eq. 38, docs/design.md §6),
+    V_nominal = ``robot.feedforward.nominal_battery_volts``; unclipped. :func:`validate` and the
+    ruckig moves check this against ``1 - feedforward_power_margin``; the timing's
+    :class:`~.constraints.WheelVoltage` rows bound it from above.
+    """
+    matrix = MecanumKinematics.from_drive(robot.drive).matrix.T
+    volts = MotorFeedforward.from_params(robot).volts(vel_robot @ matrix, acc_robot @ matrix)
+    return np.asarray(volts) / robot.feedforward.nominal_battery_volts
+
+
+def horizontal_accel(acc_field: np.ndarray) -> np.ndarray:
+    """|(a_x, a_y)| (...) in in/s^2 of field accelerations (..., 3): what traction must supply."""
+    return np.hypot(acc_field[..., 0], acc_field[..., 1])
+
+
 class Trajectory:
     """Segments laid end to end in time; immutable.
 
-    ``Trajectory(segments, robot=None)``: ``segments`` is a non-empty sequence of :class:`Segment`
-    objects, ``robot`` gives the drive for wheel speeds (the reference's tuned robot by default).
+    ``Trajectory(segments, robot=None)``: ``segments`` is a non-empty iterable of :class:`Segment`
+    objects, ``robot`` (:class:`RobotParams`) gives the drive for wheel speeds (the reference's tuned
+    robot by default).
     Each segment's heading is shifted by a whole number of turns so that the heading is continuous
     across joins (a segment may start at heading -pi + 0.1 where the previous ended at pi + 0.1).
 
@@ -116,7 +146,9 @@ class Trajectory:
 
     __slots__ = ("_segments", "_robot", "_starts", "_heading_offsets", "_kinematics")
 
-    def __init__(self, segments: Sequence[Segment], robot: RobotParams | None = None):
+    def __init__(self, segments: Iterable[Segment], robot: RobotParams | None = None):
+        if not isinstance(segments, Iterable):
+            raise ParameterError(f"segments must be an iterable of Segment, got {type(segments).__name__}")
         segments = tuple(segments)
         if not segments:
             raise ParameterError("segments must hold at least one segment, got none")
@@ -127,7 +159,7 @@ class Trajectory:
                 )
             nonnegative_scalar(seg.duration, f"segments[{i}].duration")
         self._segments = segments
-        self._robot = robot or RobotParams()
+        self._robot = params_or_default(robot, RobotParams, "robot")
         self._kinematics = MecanumKinematics.from_drive(self._robot.drive)
         durations = np.array([float(seg.duration) for seg in segments])
         self._starts = np.concatenate([[0.0], np.cumsum(durations)])
@@ -141,9 +173,13 @@ class Trajectory:
     # --- construction -------------------------------------------------------------------------
     @classmethod
     def hold(cls, pose_field: np.ndarray, duration_s: float, robot: RobotParams | None = None) -> Trajectory:
-        """Stay still at ``pose_field`` (3,) ``[x_in, y_in, heading_rad]`` for ``duration_s`` seconds."""
+        """Stay still at ``pose_field`` (3,) ``[x_in, y_in, heading_rad]`` for ``duration_s`` seconds,
+        in [0, 3600] (``MAX_HOLD_S``)."""
         pose = single_vector(pose_field, "pose_field")
-        return cls([_HoldSegment(pose.copy(), nonnegative_scalar(duration_s, "duration_s"))], robot)
+        duration = nonnegative_scalar(duration_s, "duration_s")
+        if duration > MAX_HOLD_S:
+            raise ParameterError(f"duration_s must be <= {MAX_HOLD_S:g} s, got {duration}")
+        return cls([_HoldSegment(pose.copy(), duration)], robot)
 
     def then(self, *others: Trajectory) -> Trajectory:
         """This trajectory followed by ``others``, one after another (with this one's robot).
@@ -248,12 +284,15 @@ class LimitCheck:
     """The worst sample for one limit.
 
     Attributes:
-        name: ``"wheel_speed"``, ``"tangential_accel"``, ``"angular_speed"`` or ``"angular_accel"``.
+        name: ``"wheel_speed"``, ``"tangential_accel"``, ``"angular_speed"``, ``"angular_accel"``,
+            ``"wheel_power"`` or ``"traction_accel"``.
         limit: the limit's magnitude in its unit (for ``tangential_accel`` the bound on the side
             where the worst ratio happened: ``max_accel`` or ``min_accel``).
-        unit: the unit of ``limit`` and ``worst_value``.
-        worst_value: the sampled value with the largest ratio (signed).
-        worst_ratio: ``worst_value / limit`` (>= 0; 1.0 is exactly at the limit).
+        unit: the unit of ``limit`` and ``worst_value`` (``"power"``: a fraction of the nominal
+            battery voltage).
+        worst_value: the sampled value with the largest ratio (signed; NaN for a non-finite sample).
+        worst_ratio: ``worst_value / limit`` (>= 0; 1.0 is exactly at the limit; ``inf`` where a
+            sample is not finite).
         t_s: time of that sample (s).
         pose_field: (3,) pose at that time.
     """
@@ -357,13 +396,19 @@ class ValidationReport:
 
 
 def _worst(
-    name: str, values: np.ndarray, limits: np.ndarray, unit: str, t: np.ndarray, pose: np.ndarray
+    name: str,
+    values: np.ndarray,
+    limits: np.ndarray,
+    unit: str,
+    t: np.ndarray,
+    pose: np.ndarray,
+    broken: np.ndarray,
 ) -> LimitCheck:
-    ratio = values / limits
+    """The sample with the largest ratio; a ``broken`` (non-finite) sample has ratio inf."""
+    ratio = np.where(broken, np.inf, values / limits)
     k = int(np.argmax(ratio))
-    return LimitCheck(
-        name, float(abs(limits[k])), unit, float(values[k]), float(ratio[k]), float(t[k]), pose[k].copy()
-    )
+    value = math.nan if broken[k] else float(values[k])
+    return LimitCheck(name, float(abs(limits[k])), unit, value, float(ratio[k]), float(t[k]), pose[k].copy())
 
 
 def validate(
@@ -375,7 +420,7 @@ def validate(
     speed_eps_in_per_s: float = 1e-3,
     tol: float = 1.005,
 ) -> ValidationReport:
-    """Check a trajectory against the drive limits of reference §4.5, independent of its generator.
+    """Check a trajectory against the drive's limits, independent of its generator.
 
     Samples every ``dt_s`` seconds and at both ends of every segment, computes the robot twist
     ``B(theta) v`` and the wheel speeds of eq. 38 itself, and reports for each limit the worst ratio:
@@ -384,6 +429,11 @@ def validate(
     - ``tangential_accel``: a_t = a.v / |v| over (x, y), where |v| > ``speed_eps_in_per_s``;
       the ratio is a_t / max_accel for a_t >= 0 and a_t / min_accel for a_t < 0.
     - ``angular_speed``: |omega| / max_angular_speed; ``angular_accel``: |alpha| / max_angular_accel.
+    - ``wheel_power``: max over wheels of |p| / (1 - feedforward_power_margin), with p the
+      feedforward power of :func:`wheel_powers` at the nominal battery (the report's value is p).
+    - ``traction_accel``: |(a_x, a_y)| / (mu g) (``RobotParams.max_traction_accel_in_per_s2``).
+
+    A sample that is not finite (a segment returning NaN) is a violation of every limit (ratio inf).
 
     At each join it compares the end state of one segment with the start state of the next: (x, y)
     distance, wrapped heading difference, (vx, vy) difference and omega difference, each against
@@ -392,19 +442,33 @@ def validate(
     Args:
         trajectory: what to check.
         robot: the drive for the kinematics and its limits (the trajectory's robot by default).
-        dt_s: sampling step (s), 1 ms by default.
+        dt_s: sampling step (s), 1 ms by default, in [1e-4, 0.1] (``VALIDATE_DT_RANGE_S``); at most
+            1,000,000 samples (``VALIDATE_MAX_SAMPLES``) in all.
         join_tol: largest gap at a join counted as continuous.
         speed_eps_in_per_s: below this speed the tangential acceleration is not defined.
         tol: the ratio tolerance stored in the report for ``ok()`` and ``violations``.
+
+    Raises:
+        ParameterError: a bad argument, or more samples than ``VALIDATE_MAX_SAMPLES`` (checked before
+            anything is sampled).
     """
     if not isinstance(trajectory, Trajectory):
         raise ParameterError(f"trajectory must be a Trajectory, got {type(trajectory).__name__}")
-    robot = robot or trajectory.robot
+    robot = trajectory.robot if robot is None else params_or_default(robot, RobotParams, "robot")
     limits = robot.limits
     dt_s = positive_scalar(dt_s, "dt_s")
+    low, high = VALIDATE_DT_RANGE_S
+    if not low <= dt_s <= high:
+        raise ParameterError(f"dt_s must be in [{low:g}, {high:g}] s, got {dt_s:g}")
     join_tol = positive_scalar(join_tol, "join_tol")
     speed_eps = positive_scalar(speed_eps_in_per_s, "speed_eps_in_per_s")
     tol = positive_scalar(tol, "tol")
+    n_planned = math.floor(trajectory.duration / dt_s + 0.5) + 1 + 2 * len(trajectory.segments)
+    if n_planned > VALIDATE_MAX_SAMPLES:
+        raise ParameterError(
+            f"dt_s = {dt_s:g} s on a {trajectory.duration:.1f} s trajectory needs {n_planned} samples, more "
+            f"than {VALIDATE_MAX_SAMPLES}; pass a larger dt_s"
+        )
     kin = MecanumKinematics.from_drive(robot.drive)
 
     starts = trajectory.segment_start_times
@@ -430,22 +494,42 @@ def validate(
     vel = np.concatenate(gv)
     acc = np.concatenate(ga)
 
-    vel_robot, _ = robot_twist(pose, vel, acc)
+    broken = ~np.all(np.isfinite(np.concatenate([pose, vel, acc], axis=1)), axis=1)
+    samples = (t, pose, broken)  # the poses as sampled, for the report
+    if np.any(broken):
+        pose, vel, acc = (np.where(broken[:, None], 0.0, a) for a in (pose, vel, acc))
+    vel_robot, acc_robot = robot_twist(pose, vel, acc)
     wheel = np.max(np.abs(vel_robot @ kin.matrix.T), axis=-1)
     speed = np.hypot(vel[:, 0], vel[:, 1])
     moving = speed > speed_eps
     a_dot_v = acc[:, 0] * vel[:, 0] + acc[:, 1] * vel[:, 1]
     a_t = np.where(moving, a_dot_v / np.where(moving, speed, 1.0), 0.0)
     a_bound = np.where(a_t >= 0.0, limits.max_accel_in_per_s2, limits.min_accel_in_per_s2)
+    powers = wheel_powers(vel_robot, acc_robot, robot)
+    power = np.take_along_axis(powers, np.argmax(np.abs(powers), axis=-1)[:, None], axis=-1)[:, 0]
     ones = np.ones_like(t)
     checks = (
-        _worst("wheel_speed", wheel, limits.max_wheel_speed_in_per_s * ones, "in/s", t, pose),
-        _worst("tangential_accel", a_t, a_bound, "in/s^2", t, pose),
+        _worst("wheel_speed", wheel, limits.max_wheel_speed_in_per_s * ones, "in/s", *samples),
+        _worst("tangential_accel", a_t, a_bound, "in/s^2", *samples),
         _worst(
-            "angular_speed", np.abs(vel[:, 2]), limits.max_angular_speed_rad_per_s * ones, "rad/s", t, pose
+            "angular_speed", np.abs(vel[:, 2]), limits.max_angular_speed_rad_per_s * ones, "rad/s", *samples
         ),
         _worst(
-            "angular_accel", np.abs(acc[:, 2]), limits.max_angular_accel_rad_per_s2 * ones, "rad/s^2", t, pose
+            "angular_accel",
+            np.abs(acc[:, 2]),
+            limits.max_angular_accel_rad_per_s2 * ones,
+            "rad/s^2",
+            *samples,
+        ),
+        _worst(
+            "wheel_power", power, np.copysign(1.0 - limits.feedforward_power_margin, power), "power", *samples
+        ),
+        _worst(
+            "traction_accel",
+            horizontal_accel(acc),
+            robot.max_traction_accel_in_per_s2 * ones,
+            "in/s^2",
+            *samples,
         ),
     )
 
@@ -456,9 +540,7 @@ def validate(
         dhead = abs(wrap_angle_float(p1[0, 2] - p0[1, 2]))
         dvel = float(np.hypot(*(v1[0, :2] - v0[1, :2])))
         domega = float(abs(v1[0, 2] - v0[1, 2]))
-        joins.append(
-            JoinCheck(
-                i, float(starts[i + 1]), dpos, dhead, dvel, domega, max(dpos, dhead, dvel, domega) <= join_tol
-            )
-        )
+        gaps = np.array([dpos, dhead, dvel, domega])
+        continuous = bool(np.all(np.isfinite(gaps)) and np.max(gaps) <= join_tol)
+        joins.append(JoinCheck(i, float(starts[i + 1]), dpos, dhead, dvel, domega, continuous))
     return ValidationReport(checks, tuple(joins), trajectory.duration, int(t.size), tol)
