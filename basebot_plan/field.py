@@ -1,22 +1,26 @@
-"""The playing field: walls, goals and launch zones as typed, frozen objects (decode-field.md).
+"""The playing field as typed, frozen objects (decode-field.md): walls, goals, launch zones, spike rows,
+bases, loading zones, start poses and match points.
 
 A field file (TOML, ``problems/fields/decode.toml`` is the default) gives the walls, one goal per
-alliance (aim point, heights, AprilTag, keep-out footprint) and the launch zones as convex polygons,
-every table with the ``status`` of its values (:data:`STATUSES`). :func:`load_field` reads one,
-rejecting unknown keys, missing keys, wrong types, bad statuses and polygons that are not convex
-with a :class:`~basebot_plan.errors.ProblemFileError` naming the key path.
+alliance (aim point, heights, AprilTag, keep-out footprint), the launch zones, per alliance the spike
+rows of artifacts, the base, the loading zone and named start poses, and the match points, every table
+with the ``status`` of its values (:data:`STATUSES`). :func:`load_field` reads one, rejecting unknown
+keys, missing keys, wrong types, bad statuses, polygons that are not convex and positions outside the
+walls with a :class:`~basebot_plan.errors.ProblemFileError` naming the key path.
 
 Points are ``(..., 2)`` arrays of ``[x_in, y_in]`` in the field frame (docs/design.md §1), each
 coordinate within +-:data:`~basebot_plan._checks.MAX_POSITION_IN`; the geometry methods and the
 constructors raise :class:`~basebot_plan.errors.ParameterError` naming the argument for anything else.
+Headings are radians in the objects and degrees (``_deg`` keys) in the file.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple, TypeVar
 
 import numpy as np
 
@@ -24,9 +28,11 @@ from ._checks import (
     MAX_POSITION_IN,
     finite_array,
     finite_scalar,
+    in_range,
     instance_of,
     items,
     nonnegative_scalar,
+    pose_vector,
     positive_scalar,
 )
 from ._files import check_path, default_problem_file, read_toml
@@ -39,10 +45,22 @@ a tuned value of the technical reference."""
 
 ALLIANCES = ("red", "blue")
 
+GOAL_TABLES = ("aim", "target", "lip", "opening", "tag", "footprint")
+"""The tables of one goal in a field file, each with its own status."""
+
+BALLS_PER_ROW = 3
+"""Artifacts on one spike row."""
+
+MAX_HEADING_DEG = 360.0
+"""Largest |heading_deg| a field file may give: beyond a full turn it is a typo."""
+
+T = TypeVar("T")
+
 # The default field is problems/fields/decode.toml, shipped inside the package (editable install or wheel).
 DEFAULT_FIELD_PATH = default_problem_file("fields/decode.toml")
 
 _AREA_TOL = 1e-9
+_ROW_TOL_IN = 1e-9
 
 
 @dataclass(frozen=True)
@@ -196,6 +214,12 @@ def _status(value: object, name: str) -> str:
     return value
 
 
+def _alliance(value: object, name: str, available: tuple[str, ...] | list[str] = ALLIANCES) -> str:
+    if not isinstance(value, str) or value not in available:
+        raise ParameterError(f"{name} must be one of {list(available)}, got {value!r}")
+    return value
+
+
 @dataclass(frozen=True)
 class Goal:
     """One alliance's goal (decode-field.md, "Goals").
@@ -211,8 +235,11 @@ class Goal:
             score (in), the scoring window of :func:`basebot_plan.plan.shots.scoring_window`.
         tag_id: the AprilTag on the goal.
         tag_position_in: the tag's centre ``(x_in, y_in, z_in)``.
+        tag_size_in: the tag's printed size (in, the FTC SDK's 6.5 in).
+        tag_facing_deg: the direction the tag's face points, into the field (deg, CCW from +x);
+            :attr:`tag_facing_rad` in radians.
         footprint: the goal's base on the floor, a keep-out.
-        status: ``{table: status}`` for the goal's tables (aim, target, lip, opening, tag, footprint).
+        status: ``{table: status}`` for each of the goal's tables (:data:`GOAL_TABLES`).
     """
 
     alliance: str
@@ -224,12 +251,13 @@ class Goal:
     opening_height_tolerance_in: float
     tag_id: int
     tag_position_in: tuple[float, float, float]
+    tag_size_in: float
+    tag_facing_deg: float
     footprint: ConvexPolygon
     status: dict[str, str]
 
     def __post_init__(self) -> None:
-        if not isinstance(self.alliance, str) or self.alliance not in ALLIANCES:
-            raise ParameterError(f"Goal.alliance must be one of {list(ALLIANCES)}, got {self.alliance!r}")
+        _alliance(self.alliance, "Goal.alliance")
         if finite_array(self.aim_xy_in, "Goal.aim_xy_in").shape != (2,):
             raise ParameterError(f"Goal.aim_xy_in must be (x_in, y_in), got {self.aim_xy_in!r}")
         finite_scalar(self.target_height_above_launcher_ft, "Goal.target_height_above_launcher_ft")
@@ -241,25 +269,209 @@ class Goal:
             raise ParameterError(
                 f"Goal.tag_position_in must be (x_in, y_in, z_in), got {self.tag_position_in!r}"
             )
+        positive_scalar(self.tag_size_in, "Goal.tag_size_in")
+        in_range(self.tag_facing_deg, "Goal.tag_facing_deg", -MAX_HEADING_DEG, MAX_HEADING_DEG, "deg")
         instance_of(self.footprint, ConvexPolygon, "Goal.footprint")
         instance_of(self.status, dict, "Goal.status")
+        if set(self.status) != set(GOAL_TABLES):
+            raise ParameterError(
+                f"Goal.status must have the keys {list(GOAL_TABLES)}, got {sorted(self.status)}"
+            )
+        for table, status in self.status.items():
+            _status(status, f"Goal.status[{table!r}]")
 
     @property
     def aim(self) -> np.ndarray:
         """The aim point (2,), in."""
         return np.asarray(self.aim_xy_in, dtype=float)
 
+    @property
+    def tag_facing_rad(self) -> float:
+        """The tag's facing direction (rad, CCW from +x)."""
+        return math.radians(self.tag_facing_deg)
+
+
+class KeepOutZone(NamedTuple):
+    """A polygon the robot's footprint may not overlap (a goal's base); unpacks as ``name, polygon``.
+
+    Attributes:
+        name: what it is (``"red_goal"``, ``"blue_goal"``).
+        polygon: its outline (a :class:`Goal`'s ``footprint``; its status is the goal's
+            ``status["footprint"]``).
+    """
+
+    name: str
+    polygon: ConvexPolygon
+
+
+@dataclass(frozen=True)
+class AllianceZone:
+    """One alliance's area on the floor: its base or its loading zone (decode-field.md, "Artifacts and
+    zones"). Neither is a keep-out.
+
+    Attributes:
+        alliance: ``"red"`` or ``"blue"``.
+        polygon: its outline.
+        status: how sure its vertices are (:data:`STATUSES`).
+    """
+
+    alliance: str
+    polygon: ConvexPolygon
+    status: str
+
+    def __post_init__(self) -> None:
+        _alliance(self.alliance, "AllianceZone.alliance")
+        instance_of(self.polygon, ConvexPolygon, "AllianceZone.polygon")
+        _status(self.status, "AllianceZone.status")
+
+
+@dataclass(frozen=True)
+class SpikeRow:
+    """A row of artifacts on the floor at one x, ready for an intake pass along y.
+
+    Attributes:
+        name: the row's name in the field file (``"goal_side"``, ``"middle"``, ``"audience_side"``).
+        alliance: ``"red"`` or ``"blue"``.
+        ball_positions_in: the artifacts' centres ``((x_in, y_in), ...)``, :data:`BALLS_PER_ROW` of them
+            at one x, in the file's order, no two closer than ``ball_diameter_in`` (they may touch).
+        ball_diameter_in: the artifact's diameter (in).
+        status: how sure the positions are (:data:`STATUSES`).
+    """
+
+    name: str
+    alliance: str
+    ball_positions_in: tuple[tuple[float, float], ...]
+    ball_diameter_in: float
+    status: str
+
+    def __post_init__(self) -> None:
+        instance_of(self.name, str, "SpikeRow.name")
+        _alliance(self.alliance, "SpikeRow.alliance")
+        balls = finite_array(self.ball_positions_in, "SpikeRow.ball_positions_in", max_abs=MAX_POSITION_IN)
+        if balls.shape != (BALLS_PER_ROW, 2):
+            raise ParameterError(
+                f"SpikeRow.ball_positions_in must have shape ({BALLS_PER_ROW}, 2), got shape {balls.shape}"
+            )
+        diameter = positive_scalar(
+            self.ball_diameter_in, "SpikeRow.ball_diameter_in", max_abs=MAX_POSITION_IN
+        )
+        if np.ptp(balls[:, 0]) > _ROW_TOL_IN:
+            raise ParameterError(
+                f"SpikeRow.ball_positions_in must share one x, got x = {balls[:, 0].tolist()}"
+            )
+        gaps = np.diff(np.sort(balls[:, 1]))
+        if np.any(gaps < diameter - _ROW_TOL_IN):
+            raise ParameterError(
+                f"SpikeRow.ball_positions_in must be at least ball_diameter_in ({diameter:g} in) apart, "
+                f"got y = {balls[:, 1].tolist()}"
+            )
+        _status(self.status, "SpikeRow.status")
+        object.__setattr__(self, "ball_positions_in", tuple((float(x), float(y)) for x, y in balls))
+
+    @property
+    def ball_positions(self) -> np.ndarray:
+        """The artifacts' centres (3, 2), in."""
+        return np.asarray(self.ball_positions_in, dtype=float)
+
+    @property
+    def x_in(self) -> float:
+        """The row's x (in)."""
+        return self.ball_positions_in[0][0]
+
+    @property
+    def y_range_in(self) -> tuple[float, float]:
+        """``(y_min_in, y_max_in)``: the row's extent along y, the balls' edges included (centres -+ r)."""
+        y = self.ball_positions[:, 1]
+        r = 0.5 * self.ball_diameter_in
+        return float(y.min() - r), float(y.max() + r)
+
+    @property
+    def centre_in(self) -> np.ndarray:
+        """The middle of the row (2,), in: ``(x_in, mean of y_range_in)``."""
+        return np.array([self.x_in, 0.5 * sum(self.y_range_in)])
+
+
+@dataclass(frozen=True)
+class StartPose:
+    """A named pose the robot may start a routine from.
+
+    Attributes:
+        name: its name in the field file (``"goal_side"``, ``"audience_side"``).
+        alliance: ``"red"`` or ``"blue"``.
+        pose_field: ``(x_in, y_in, heading_rad)`` of the robot's centre; the heading as the file gives it
+            (not wrapped).
+        status: how sure the pose is (:data:`STATUSES`).
+    """
+
+    name: str
+    alliance: str
+    pose_field: tuple[float, float, float]
+    status: str
+
+    def __post_init__(self) -> None:
+        instance_of(self.name, str, "StartPose.name")
+        _alliance(self.alliance, "StartPose.alliance")
+        pose = pose_vector(self.pose_field, "StartPose.pose_field")
+        _status(self.status, "StartPose.status")
+        object.__setattr__(self, "pose_field", tuple(float(v) for v in pose))
+
+    @property
+    def pose(self) -> np.ndarray:
+        """``[x_in, y_in, heading_rad]`` (3,)."""
+        return np.asarray(self.pose_field, dtype=float)
+
+
+@dataclass(frozen=True)
+class ScoringPoints:
+    """Points per scoring achievement (decode-field.md, "Match"; several team sources, not the manual),
+    to estimate what a routine scores. The meanings are as teams describe them.
+
+    Attributes:
+        leave: the robot off the launch line at the end of the autonomous period.
+        classified: an artifact scored through the goal onto the ramp.
+        overflow: an artifact scored through the goal with no room on the ramp.
+        pattern: per ramp slot whose colour matches the motif.
+        base_partial, base_full: a robot partly or fully in its base at the end of the match.
+        status: how sure the values are (:data:`STATUSES`).
+    """
+
+    leave: int
+    classified: int
+    overflow: int
+    pattern: int
+    base_partial: int
+    base_full: int
+    status: str
+
+    def __post_init__(self) -> None:
+        for name in ("leave", "classified", "overflow", "pattern", "base_partial", "base_full"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+                raise ParameterError(f"ScoringPoints.{name} must be an integer >= 0, got {value!r}")
+        _status(self.status, "ScoringPoints.status")
+
+
+_Named = TypeVar("_Named", SpikeRow, StartPose)  # what is looked up by (name, alliance)
+
 
 @dataclass(frozen=True)
 class Field:
-    """The field: walls, goals and launch zones.
+    """The field: walls, goals, launch zones, and each alliance's spike rows, base, loading zone and
+    start poses.
 
     Attributes:
         name: the field's name.
-        x_min_in, x_max_in, y_min_in, y_max_in: the walls (in).
+        x_min_in, x_max_in, y_min_in, y_max_in: the walls (in), nominal (docs/design.md §1); a robot's
+            ``footprint.wall_clearance_in`` keeps it further from them.
         goals: ``{"red": Goal, "blue": Goal}``.
         launch_zones: every launch zone (a union of convex pieces).
-        status: ``{table: status}`` for the field-level tables (``bounds``).
+        spike_rows: every spike row, of both alliances; unique by ``(name, alliance)``.
+        bases: ``{alliance: AllianceZone}``, where a robot parks at the end of the match.
+        loading_zones: ``{alliance: AllianceZone}``, where the human player hands in artifacts.
+        start_poses: every named start pose, of both alliances; unique by ``(name, alliance)``.
+        points: the match points.
+        artifact_diameter_in: the game piece's diameter (in); every spike row's ``ball_diameter_in``.
+        status: ``{table: status}`` for the field-level tables (``bounds``, ``artifact``).
         source: the file it was read from (``""`` if built in code).
     """
 
@@ -270,6 +482,12 @@ class Field:
     y_max_in: float
     goals: dict[str, Goal]
     launch_zones: tuple[LaunchZone, ...]
+    spike_rows: tuple[SpikeRow, ...]
+    bases: dict[str, AllianceZone]
+    loading_zones: dict[str, AllianceZone]
+    start_poses: tuple[StartPose, ...]
+    points: ScoringPoints
+    artifact_diameter_in: float
     status: dict[str, str]
     source: str = ""
 
@@ -290,12 +508,39 @@ class Field:
         for i, zone in enumerate(zones):
             instance_of(zone, LaunchZone, f"Field.launch_zones[{i}]")
         object.__setattr__(self, "launch_zones", zones)  # any iterable in, a tuple kept
+        for attr in ("bases", "loading_zones"):
+            instance_of(getattr(self, attr), dict, f"Field.{attr}")
+            for key, area in getattr(self, attr).items():
+                instance_of(area, AllianceZone, f"Field.{attr}[{key!r}]")
+                if area.alliance != key:
+                    raise ParameterError(f"Field.{attr}[{key!r}] is {area.alliance!r}'s, not {key!r}'s")
+        diameter = positive_scalar(self.artifact_diameter_in, "Field.artifact_diameter_in")
+        rows = self._named("spike_rows", SpikeRow)
+        for i, row in enumerate(rows):
+            if row.ball_diameter_in != diameter:
+                raise ParameterError(
+                    f"Field.spike_rows[{i}].ball_diameter_in must equal Field.artifact_diameter_in "
+                    f"({diameter:g}), got {row.ball_diameter_in:g}"
+                )
+        self._named("start_poses", StartPose)
+        instance_of(self.points, ScoringPoints, "Field.points")
+
+    def _named(self, attr: str, cls: type[_Named]) -> tuple[_Named, ...]:
+        """Check ``attr`` holds ``cls`` objects, unique by ``(name, alliance)``; keep it as a tuple."""
+        values = items(getattr(self, attr), f"Field.{attr}", f"{cls.__name__} objects")
+        seen = set()
+        for i, value in enumerate(values):
+            instance_of(value, cls, f"Field.{attr}[{i}]")
+            key = (value.name, value.alliance)
+            if key in seen:
+                raise ParameterError(f"Field.{attr}[{i}]: {key[1]}'s {key[0]!r} is given twice")
+            seen.add(key)
+        object.__setattr__(self, attr, values)
+        return values
 
     def goal(self, alliance: str = "red") -> Goal:
         """The goal of ``alliance`` (``"red"`` or ``"blue"``)."""
-        if not isinstance(alliance, str) or alliance not in self.goals:
-            raise ParameterError(f"alliance must be one of {sorted(self.goals)}, got {alliance!r}")
-        return self.goals[alliance]
+        return self.goals[_alliance(alliance, "alliance", sorted(self.goals))]
 
     def zone(self, name: str) -> LaunchZone:
         """The launch zone called ``name``."""
@@ -303,6 +548,36 @@ class Field:
             if zone.name == name:
                 return zone
         raise ParameterError(f"zone must be one of {[z.name for z in self.launch_zones]}, got {name!r}")
+
+    def spike_row(self, name: str, alliance: str) -> SpikeRow:
+        """The spike row called ``name`` of ``alliance``."""
+        return _by_name(self.spike_rows, name, alliance, "spike row")
+
+    def start_pose(self, name: str, alliance: str) -> np.ndarray:
+        """The start pose called ``name`` of ``alliance``: ``[x_in, y_in, heading_rad]`` (3,)."""
+        return _by_name(self.start_poses, name, alliance, "start pose").pose
+
+    def base(self, alliance: str) -> ConvexPolygon:
+        """The base of ``alliance``."""
+        return self.bases[_alliance(alliance, "alliance", sorted(self.bases))].polygon
+
+    def loading_zone(self, alliance: str) -> ConvexPolygon:
+        """The loading zone of ``alliance``."""
+        return self.loading_zones[_alliance(alliance, "alliance", sorted(self.loading_zones))].polygon
+
+    @property
+    def keep_outs(self) -> tuple[KeepOutZone, ...]:
+        """The polygons no part of the robot may overlap: the goals' footprints (``"red_goal"``, ...)."""
+        return tuple(KeepOutZone(f"{alliance}_goal", goal.footprint) for alliance, goal in self.goals.items())
+
+
+def _by_name(values: tuple[_Named, ...], name: str, alliance: str, what: str) -> _Named:
+    """The one of ``values`` with this ``name`` and ``alliance``; a ParameterError listing the names."""
+    _alliance(alliance, "alliance", sorted({v.alliance for v in values}))
+    names = [v.name for v in values if v.alliance == alliance]
+    if not isinstance(name, str) or name not in names:
+        raise ParameterError(f"name must be one of {names} ({alliance}'s {what}s), got {name!r}")
+    return next(v for v in values if (v.name, v.alliance) == (name, alliance))
 
 
 def _signed_area(v: np.ndarray) -> float:
@@ -368,24 +643,50 @@ class _Reader:
     def sub(self, key: str) -> _Reader:
         return _Reader(self.source, self.get(key), self.path(key))
 
-    def number(self, key: str, *, positive: bool = False, nonnegative: bool = False) -> float:
+    def subs(self) -> dict[str, _Reader]:
+        """Every sub-table, at least one (a table of named tables: zones, rows, poses)."""
+        if not self.table:
+            raise ProblemFileError(self.source, self.key_path, "needs at least one entry")
+        return {name: self.sub(name) for name in self.table}
+
+    def alliances(self, key: str) -> dict[str, _Reader]:
+        """The sub-table ``key`` with one table per alliance, every alliance given."""
+        table = self.sub(key)
+        table.allow(set(ALLIANCES))
+        return {alliance: table.sub(alliance) for alliance in ALLIANCES}
+
+    def number(
+        self, key: str, *, positive: bool = False, nonnegative: bool = False, max_abs: float | None = None
+    ) -> float:
         value = self.get(key)
+        kind = " positive" if positive else " non-negative" if nonnegative else ""
+        within = "" if max_abs is None else f" <= {max_abs:g}" if kind else f" within +-{max_abs:g}"
+        message = f"must be a finite{kind} number{within}, got {value!r}"
         try:
-            number = finite_scalar(value, key)
-            if positive:
-                positive_scalar(number, key)
-            if nonnegative and number < 0.0:
-                raise ParameterError(f"must be >= 0, got {number}")
+            number = finite_scalar(value, key, max_abs=max_abs)
         except ParameterError as exc:
-            raise self.fail(
-                key, f"must be a finite{' positive' if positive else ''} number, got {value!r}"
-            ) from exc
+            raise self.fail(key, message) from exc
+        if (positive and number <= 0.0) or (nonnegative and number < 0.0):
+            raise self.fail(key, message)
         return number
 
-    def integer(self, key: str) -> int:
+    def numbers(self, key: str, count: int) -> list[float]:
         value = self.get(key)
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise self.fail(key, f"must be an integer, got {value!r}")
+        ok = (
+            isinstance(value, list)
+            and len(value) == count
+            and all(
+                isinstance(c, (int, float)) and not isinstance(c, bool) and math.isfinite(c) for c in value
+            )
+        )
+        if not ok:
+            raise self.fail(key, f"must be a list of {count} finite numbers, got {value!r}")
+        return [float(c) for c in value]
+
+    def integer(self, key: str, *, nonnegative: bool = False) -> int:
+        value = self.get(key)
+        if isinstance(value, bool) or not isinstance(value, int) or (nonnegative and value < 0):
+            raise self.fail(key, f"must be an integer{' >= 0' if nonnegative else ''}, got {value!r}")
         return value
 
     def string(self, key: str) -> str:
@@ -415,20 +716,69 @@ class _Reader:
             raise self.fail(key, problem)
         return ConvexPolygon(tuple((float(x), float(y)) for x, y in value))
 
+    def build(self, key: str, make: Callable[[], T]) -> T:
+        """``make()``, its ParameterError (a value the constructor refuses) reported at ``key``."""
+        try:
+            return make()
+        except ParameterError as exc:
+            raise self.fail(key, str(exc)) from exc
 
-def _read_goal(goals: _Reader, alliance: str) -> Goal:
-    g = goals.sub(alliance)
-    tables = {"aim", "target", "lip", "opening", "tag", "footprint"}
-    g.allow(tables)
+
+class _Walls:
+    """The walls read from ``[bounds]``: every position a field file gives must lie within them."""
+
+    def __init__(self, bounds: _Reader):
+        self.x_min_in, self.x_max_in, self.y_min_in, self.y_max_in = (
+            bounds.number(k) for k in ("x_min_in", "x_max_in", "y_min_in", "y_max_in")
+        )
+        for lo, hi in (("x_min_in", "x_max_in"), ("y_min_in", "y_max_in")):
+            if getattr(self, lo) >= getattr(self, hi):
+                raise bounds.fail(hi, f"must be above {lo} ({getattr(self, lo)}), got {getattr(self, hi)}")
+
+    def check(self, reader: _Reader, key: str, points_in: object) -> None:
+        p = np.asarray(points_in, dtype=float).reshape(-1, 2)
+        outside = (
+            (p[:, 0] < self.x_min_in)
+            | (p[:, 0] > self.x_max_in)
+            | (p[:, 1] < self.y_min_in)
+            | (p[:, 1] > self.y_max_in)
+        )
+        if np.any(outside):
+            x, y = p[int(np.argmax(outside))]
+            raise reader.fail(
+                key,
+                f"({x:g}, {y:g}) is outside the walls (x in [{self.x_min_in:g}, {self.x_max_in:g}], "
+                f"y in [{self.y_min_in:g}, {self.y_max_in:g}])",
+            )
+
+    def coordinate(self, reader: _Reader, key: str, axis: str) -> float:
+        """The number at ``key``, an ``axis`` (``"x"`` or ``"y"``) coordinate within the walls."""
+        value = reader.number(key)
+        lo, hi = getattr(self, f"{axis}_min_in"), getattr(self, f"{axis}_max_in")
+        if not lo <= value <= hi:
+            raise reader.fail(key, f"{value:g} is outside the walls ({axis} in [{lo:g}, {hi:g}])")
+        return value
+
+    def polygon(self, reader: _Reader, key: str) -> ConvexPolygon:
+        polygon = reader.polygon(key)
+        self.check(reader, key, polygon.vertices)
+        return polygon
+
+    def as_dict(self) -> dict[str, float]:
+        return {k: getattr(self, k) for k in ("x_min_in", "x_max_in", "y_min_in", "y_max_in")}
+
+
+def _read_goal(g: _Reader, alliance: str, walls: _Walls) -> Goal:
+    g.allow(set(GOAL_TABLES))
     spec = {
         "aim": {"x_in", "y_in"},
         "target": {"height_above_launcher_ft"},
         "lip": {"height_in"},
         "opening": {"width_in", "depth_in", "height_tolerance_in"},
-        "tag": {"id", "x_in", "y_in", "z_in"},
+        "tag": {"id", "x_in", "y_in", "z_in", "size_in", "facing_deg"},
         "footprint": {"vertices_in"},
     }
-    t = {name: g.sub(name) for name in sorted(tables)}
+    t = {name: g.sub(name) for name in sorted(GOAL_TABLES)}
     for name, keys in spec.items():
         t[name].allow(keys | {"status"})
     return Goal(
@@ -441,9 +791,38 @@ def _read_goal(goals: _Reader, alliance: str) -> Goal:
         opening_height_tolerance_in=t["opening"].number("height_tolerance_in", positive=True),
         tag_id=t["tag"].integer("id"),
         tag_position_in=(t["tag"].number("x_in"), t["tag"].number("y_in"), t["tag"].number("z_in")),
-        footprint=t["footprint"].polygon("vertices_in"),
-        status={name: t[name].status() for name in sorted(tables)},
+        tag_size_in=t["tag"].number("size_in", positive=True),
+        tag_facing_deg=t["tag"].number("facing_deg", max_abs=MAX_HEADING_DEG),
+        footprint=walls.polygon(t["footprint"], "vertices_in"),
+        status={name: t[name].status() for name in sorted(GOAL_TABLES)},
     )
+
+
+def _read_spike_row(r: _Reader, name: str, alliance: str, diameter_in: float, walls: _Walls) -> SpikeRow:
+    r.allow({"status", "x_in", "ball_y_in"})
+    status = r.status()
+    x_in = walls.coordinate(r, "x_in", "x")
+    balls = tuple((x_in, y_in) for y_in in r.numbers("ball_y_in", BALLS_PER_ROW))
+    walls.check(r, "ball_y_in", balls)
+    return r.build("ball_y_in", lambda: SpikeRow(name, alliance, balls, diameter_in, status))
+
+
+def _read_start_pose(r: _Reader, name: str, alliance: str, walls: _Walls) -> StartPose:
+    r.allow({"status", "x_in", "y_in", "heading_deg"})
+    x_in, y_in = walls.coordinate(r, "x_in", "x"), walls.coordinate(r, "y_in", "y")
+    heading_rad = math.radians(r.number("heading_deg", max_abs=MAX_HEADING_DEG))
+    return StartPose(name, alliance, (x_in, y_in, heading_rad), r.status())
+
+
+def _read_alliance_zone(r: _Reader, alliance: str, walls: _Walls) -> AllianceZone:
+    r.allow({"status", "vertices_in"})
+    return AllianceZone(alliance, walls.polygon(r, "vertices_in"), r.status())
+
+
+def _read_points(r: _Reader) -> ScoringPoints:
+    keys = ("leave", "classified", "overflow", "pattern", "base_partial", "base_full")
+    r.allow(set(keys) | {"status"})
+    return ScoringPoints(**{k: r.integer(k, nonnegative=True) for k in keys}, status=r.status())
 
 
 def field_from_mapping(data: dict[str, Any], source: str = "<mapping>") -> Field:
@@ -451,32 +830,58 @@ def field_from_mapping(data: dict[str, Any], source: str = "<mapping>") -> Field
 
     Raises:
         ProblemFileError: naming ``source`` and the key path of an unknown or missing key, a wrong type,
-            a bad status, a polygon that is not convex and counter-clockwise, or walls out of order.
+            a bad status, a polygon that is not convex and counter-clockwise, walls out of order, or a
+            position (polygon vertex, artifact, start pose) outside the walls.
     """
     top = _Reader(source, data, "")
-    top.allow({"name", "bounds", "goals", "launch_zones"})
+    top.allow(
+        {
+            "name",
+            "bounds",
+            "artifact",
+            "points",
+            "goals",
+            "launch_zones",
+            "spike_rows",
+            "bases",
+            "loading_zones",
+            "start_poses",
+        }
+    )
     bounds = top.sub("bounds")
     bounds.allow({"status", "x_min_in", "x_max_in", "y_min_in", "y_max_in"})
-    walls = {k: bounds.number(k) for k in ("x_min_in", "x_max_in", "y_min_in", "y_max_in")}
-    for lo, hi in (("x_min_in", "x_max_in"), ("y_min_in", "y_max_in")):
-        if walls[lo] >= walls[hi]:
-            raise bounds.fail(hi, f"must be above {lo} ({walls[lo]}), got {walls[hi]}")
-    goals = top.sub("goals")
-    goals.allow(set(ALLIANCES))
-    zones_table = top.sub("launch_zones")
-    if not zones_table.table:
-        raise ProblemFileError(source, "launch_zones", "needs at least one zone")
+    walls = _Walls(bounds)
+    artifact = top.sub("artifact")
+    artifact.allow({"status", "diameter_in"})
+    diameter_in = artifact.number("diameter_in", positive=True, max_abs=MAX_POSITION_IN)
     zones = []
-    for name in zones_table.table:
-        z = zones_table.sub(name)
+    for name, z in top.sub("launch_zones").subs().items():
         z.allow({"status", "vertices_in"})
-        zones.append(LaunchZone(name, z.polygon("vertices_in"), z.status()))
+        zones.append(LaunchZone(name, walls.polygon(z, "vertices_in"), z.status()))
+    rows = [
+        _read_spike_row(r, name, alliance, diameter_in, walls)
+        for alliance, rows_table in top.alliances("spike_rows").items()
+        for name, r in rows_table.subs().items()
+    ]
+    poses = [
+        _read_start_pose(r, name, alliance, walls)
+        for alliance, poses_table in top.alliances("start_poses").items()
+        for name, r in poses_table.subs().items()
+    ]
     return Field(
         name=top.string("name"),
-        **walls,
-        goals={alliance: _read_goal(goals, alliance) for alliance in ALLIANCES},
+        **walls.as_dict(),
+        goals={alliance: _read_goal(g, alliance, walls) for alliance, g in top.alliances("goals").items()},
         launch_zones=tuple(zones),
-        status={"bounds": bounds.status()},
+        spike_rows=tuple(rows),
+        bases={a: _read_alliance_zone(r, a, walls) for a, r in top.alliances("bases").items()},
+        loading_zones={
+            a: _read_alliance_zone(r, a, walls) for a, r in top.alliances("loading_zones").items()
+        },
+        start_poses=tuple(poses),
+        points=_read_points(top.sub("points")),
+        artifact_diameter_in=diameter_in,
+        status={"bounds": bounds.status(), "artifact": artifact.status()},
         source=source,
     )
 

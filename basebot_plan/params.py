@@ -258,10 +258,13 @@ class Footprint(_Params):
     Fields:
         length_in: ASSUMPTION: front-to-back size (18 in, the FTC sizing-cube limit).
         width_in: ASSUMPTION: side-to-side size (18 in).
+        wall_clearance_in: ASSUMPTION: extra distance kept from every wall (0 = plan for the nominal
+            144 in field; 1.5 plans for the measured 141 in).
     """
 
     length_in: float = _num(18.0, gt=0.0)
     width_in: float = _num(18.0, gt=0.0)
+    wall_clearance_in: float = _num(0.0, ge=0.0)
 
     @property
     def half_diagonal_in(self) -> float:

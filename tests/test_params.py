@@ -100,6 +100,7 @@ def test_robot_file_overrides(tmp_path):
         ("[drive]\nin_per_tick = -1.0\n", "drive.in_per_tick", "> 0"),
         ("[limits]\nmin_accel_in_per_s2 = 30.0\n", "limits.min_accel_in_per_s2", "< 0"),
         ("[limits]\nmax_accel_in_per_s2 = nan\n", "limits.max_accel_in_per_s2", "finite"),
+        ("[footprint]\nwall_clearance_in = -1.5\n", "footprint.wall_clearance_in", ">= 0"),
         ("shooter = 3\n", "shooter", "must be a table"),
     ],
 )
