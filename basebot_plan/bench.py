@@ -244,6 +244,26 @@ def _plan_shot_default() -> tuple[Callable[[], object], Callable[[], object]]:
     return (lambda: plan_shot(start)), (lambda: planner.plan(start))
 
 
+def _routine() -> tuple[Callable[[], object], None]:
+    from .field import load_field
+    from .plan.routine_file import load_routine
+    from .plan.routine_planner import plan_routine
+
+    field = load_field()
+    routine = load_routine(field=field)
+    return (lambda: plan_routine(routine, field=field)), None
+
+
+def _routine_followed() -> tuple[Callable[[], object], None]:
+    from .field import load_field
+    from .plan.routine_file import load_routine
+    from .plan.routine_planner import plan_routine
+
+    field = load_field()
+    routine = load_routine(field=field)
+    return (lambda: plan_routine(routine, field=field).follow()), None
+
+
 def _feasibility_map_200() -> tuple[Callable[[], object], None]:
     from .field import load_field
     from .plan.shots import feasibility_map
@@ -376,6 +396,18 @@ CASES: list[BenchCase] = [
         _plan_shot_default,
         target_s=0.005,
         baseline_name="ShotPlanner.plan on a planner the caller built and kept",
+    ),
+    BenchCase(
+        "the default routine planned end to end (plan_routine, no follow)",
+        _routine,
+        target_s=0.5,
+        max_repeats=10,
+    ),
+    BenchCase(
+        "the default routine planned and followed on SimDrive (plan_routine + .follow())",
+        _routine_followed,
+        target_s=1.0,
+        max_repeats=10,
     ),
     BenchCase("feasibility map 200 x 200", _feasibility_map_200, target_s=0.050),
     BenchCase("feasible distance interval (closed form)", _feasible_interval, target_s=0.002),

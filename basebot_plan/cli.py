@@ -256,7 +256,7 @@ def _cmd_path(args: argparse.Namespace) -> int:
         robot=robot,
         tangents_rad=tangents if any(t is not None for t in tangents) else None,
     )
-    report = validate(trajectory)
+    report = validate(trajectory, field=None if args.no_field else field)
     if args.output:
         plot_trajectory(trajectory, field, args.output)
     if args.json:
@@ -275,6 +275,10 @@ def _cmd_path(args: argparse.Namespace) -> int:
                         }
                         for c in report.checks
                     },
+                    "field_collisions": [
+                        {"obstacle": c.obstacle, "t_s": c.time_s, "depth_in": c.depth_in}
+                        for c in report.collisions
+                    ],
                 },
                 indent=2,
             )
@@ -309,13 +313,246 @@ def _add_path(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("-o", "--output", metavar="PNG", help="write a plot of the path and its wheel speeds")
     p.add_argument("--field", metavar="PATH", help="field file (default: the DECODE field)")
+    p.add_argument(
+        "--no-field",
+        action="store_true",
+        help="do not check the robot's footprint against the field's walls and goal bases",
+    )
     p.add_argument("--robot", metavar="PATH", help="robot file (default: the tuned BaseBot)")
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.set_defaults(handler=_cmd_path)
 
 
 # Each subcommand registers itself here: a function that adds its parser and sets `handler`.
+def _routine_plan(args: argparse.Namespace, routine_path: str | None):
+    from .field import load_field
+    from .params import load_robot
+    from .plan.routine_file import load_routine
+    from .plan.routine_planner import plan_routine
+
+    field = load_field(args.field)
+    robot = load_robot(args.robot) if args.robot else None
+    routine = load_routine(routine_path, field=field)
+    return plan_routine(routine, field=field, robot=robot, alliance=args.alliance)
+
+
+def _print_plan(plan, followed=None) -> None:
+    d = plan.to_dict()
+    verdict = "feasible" if plan.feasible else "NOT feasible"
+    print(f"{d['name']} ({d['alliance']}): {verdict}")
+    print(
+        f"  {d['total_time_s']:.2f} s of {d['time_limit_s']:g} s (slack {d['slack_s']:+.2f} s), "
+        f"estimated score {d['estimated_score']:g}"
+    )
+    print("\n  timeline")
+    print(f"  {'#':>2}  {'action':<28} {'start s':>8} {'end s':>8}  what fills the time")
+    for e in d["timeline"]:
+        parts = ", ".join(f"{p['what']} {p['duration_s']:.2f}" for p in e["parts"]) or "-"
+        print(f"  {e['index']:>2}  {e['action']:<28} {e['start_s']:>8.2f} {e['end_s']:>8.2f}  {parts}")
+    if d["shots"]:
+        print("\n  shots")
+        print(
+            f"  {'#':>2}  {'x in':>7} {'y in':>7} {'heading':>8} {'dist ft':>8} {'ticks/s':>8} "
+            f"{'margin ft':>9}"
+        )
+        for shot in d["shots"]:
+            pose = shot["pose"]
+            print(
+                f"  {shot['index']:>2}  {pose['x_in']:>7.1f} {pose['y_in']:>7.1f} "
+                f"{pose['heading_deg']:>7.1f}d "
+                f"{shot['distance_ft']:>8.2f} {shot['ticks_per_s']:>8.0f} {shot['margin_ft']:>9.2f}"
+            )
+    if d["checks"]:
+        print("\n  checks that fail")
+        for c in d["checks"]:
+            where = f"action {c['index']}" if c["index"] >= 0 else "routine"
+            print(f"  {where}: {c['message']}")
+    if followed is not None:
+        m = followed.metrics
+        print(
+            f"\n  simulated follow: max error {m.max_position_error_in:.2f} in, final "
+            f"{m.final_position_error_in:.2f} in, settled {followed.settled}"
+        )
+
+
+def _cmd_plan(args: argparse.Namespace) -> int:
+    plan = _routine_plan(args, args.routine)
+    followed = plan.follow() if args.follow else None
+    if args.json:
+        out = plan.to_dict()
+        if followed is not None:
+            out["follow"] = {
+                "max_position_error_in": followed.metrics.max_position_error_in,
+                "final_position_error_in": followed.metrics.final_position_error_in,
+                "settled": followed.settled,
+            }
+        print(json.dumps(out, indent=2))
+    else:
+        _print_plan(plan, followed)
+    return 0 if plan.feasible else 1
+
+
+def _add_routine_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--alliance", choices=["red", "blue"], help="plan for this alliance (mirrors the routine)")
+    p.add_argument("--field", metavar="PATH", help="field file (default: the DECODE field)")
+    p.add_argument("--robot", metavar="PATH", help="robot file (default: the tuned BaseBot)")
+
+
+def _add_plan(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("plan", help="plan a routine: timeline, shots, checks (exit 1 if it is not feasible)")
+    p.add_argument("routine", nargs="?", help="routine file (default: the shipped default routine)")
+    p.add_argument("--follow", action="store_true", help="also follow it on the simulated drive")
+    p.add_argument("--json", action="store_true", help="print JSON instead of tables")
+    _add_routine_options(p)
+    p.set_defaults(handler=_cmd_plan)
+
+
+def _cmd_check(args: argparse.Namespace) -> int:
+    failed = 0
+    for path in args.routines:
+        plan = _routine_plan(args, path)
+        if plan.feasible:
+            print(f"ok    {path}: {plan.total_time_s:.2f} s (slack {plan.slack_s:+.2f} s)")
+        else:
+            failed += 1
+            print(f"FAIL  {path}:")
+            for c in plan.checks:
+                print(f"      {'action ' + str(c.index) if c.index >= 0 else 'routine'}: {c.message}")
+    return 1 if failed else 0
+
+
+def _add_check(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "check", help="check routines: exit 0 only when every one is feasible in its time limit"
+    )
+    p.add_argument("routines", nargs="+", metavar="ROUTINE", help="routine files")
+    _add_routine_options(p)
+    p.set_defaults(handler=_cmd_check)
+
+
+def _cmd_plot(args: argparse.Namespace) -> int:
+    from .plots import plot_routine
+
+    _check_output(args.output)
+    plan = _routine_plan(args, args.routine)
+    followed = plan.follow() if args.follow else None
+    plot_routine(plan, args.output, followed=followed)
+    print(f"{plan.routine.name}: plot written to {args.output}")
+    return 0
+
+
+def _add_plot(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("plot", help="plot a routine on the field, with its timeline and profiles")
+    p.add_argument("routine", nargs="?", help="routine file (default: the shipped default routine)")
+    p.add_argument("-o", "--output", metavar="PNG", required=True, help="image file to write")
+    p.add_argument("--follow", action="store_true", help="add the tracking error of a simulated follow")
+    _add_routine_options(p)
+    p.set_defaults(handler=_cmd_plot)
+
+
+def _pose_deg(text: str) -> tuple[float, float, float]:
+    try:
+        numbers = [float(v) for v in text.split(",")]
+    except ValueError:
+        numbers = []
+    if len(numbers) != 3 or not all(abs(v) < 1e5 for v in numbers):
+        raise argparse.ArgumentTypeError(
+            f"a pose must be x_in,y_in,heading_deg (three numbers), got {text!r}"
+        )
+    return numbers[0], numbers[1], numbers[2]
+
+
+def _cmd_shoot(args: argparse.Namespace) -> int:
+    import math
+
+    from .field import load_field
+    from .params import load_robot
+    from .plan.shot_planner import ShotPlanner
+
+    field = load_field(args.field)
+    robot = load_robot(args.robot) if args.robot else None
+    x, y, heading_deg = args.from_pose
+    shot = ShotPlanner(field, robot, field.goal(args.alliance)).plan([x, y, math.radians(heading_deg)])
+    result = {
+        "alliance": args.alliance,
+        "pose": {
+            "x_in": shot.pose_field[0],
+            "y_in": shot.pose_field[1],
+            "heading_deg": math.degrees(shot.pose_field[2]),
+        },
+        "distance_ft": shot.distance_ft,
+        "ticks_per_s": shot.ticks_per_s,
+        "margin_ft": shot.margin_ft,
+        "travel_time_s": shot.travel_time_s,
+        "spin_up_s": shot.spin_up_s,
+        "zone": shot.zone,
+    }
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        p = result["pose"]
+        print(
+            f"best shot for the {args.alliance} goal from ({x:g}, {y:g}, {heading_deg:g} deg): "
+            f"({p['x_in']:.1f}, {p['y_in']:.1f}) in, facing {p['heading_deg']:.1f} deg, "
+            f"in the {shot.zone} zone"
+        )
+        print(
+            f"  {shot.distance_ft:.2f} ft to the goal, {shot.ticks_per_s:.0f} ticks/s, "
+            f"margin {shot.margin_ft:.2f} ft, "
+            f"about {shot.travel_time_s:.2f} s away, spin-up {shot.spin_up_s:.2f} s"
+        )
+    return 0
+
+
+def _add_shoot(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("shoot", help="the best shot pose (casadi) from a pose")
+    p.add_argument(
+        "--from",
+        dest="from_pose",
+        type=_pose_deg,
+        required=True,
+        metavar="X,Y,HEADING_DEG",
+        help="where the robot is",
+    )
+    p.add_argument("--alliance", choices=["red", "blue"], default="red", help="the goal (default red)")
+    p.add_argument("--field", metavar="PATH", help="field file (default: the DECODE field)")
+    p.add_argument("--robot", metavar="PATH", help="robot file (default: the tuned BaseBot)")
+    p.add_argument("--json", action="store_true", help="print JSON instead of text")
+    p.set_defaults(handler=_cmd_shoot)
+
+
+def _cmd_turn(args: argparse.Namespace) -> int:
+    import math
+
+    from .params import load_robot
+    from .plan.moves import turn
+
+    robot = load_robot(args.robot) if args.robot else None
+    x, y, heading_deg = args.from_pose
+    traj = turn([x, y, math.radians(heading_deg)], math.radians(args.to_deg), robot=robot)
+    end = math.degrees(traj.end_pose_field[2])
+    if args.json:
+        print(json.dumps({"duration_s": traj.duration, "end_heading_deg": end}, indent=2))
+    else:
+        print(f"turn from {heading_deg:g} deg to {end:.1f} deg: {traj.duration:.3f} s (jerk-limited, ruckig)")
+    return 0
+
+
+def _add_turn(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("turn", help="time a turn in place (ruckig) within the angular limits")
+    p.add_argument("--from", dest="from_pose", type=_pose_deg, required=True, metavar="X,Y,HEADING_DEG")
+    p.add_argument("--to-deg", type=float, required=True, help="the heading to turn to (deg)")
+    p.add_argument("--robot", metavar="PATH", help="robot file (default: the tuned BaseBot)")
+    p.add_argument("--json", action="store_true", help="print JSON instead of text")
+    p.set_defaults(handler=_cmd_turn)
+
+
 _SUBCOMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [
+    _add_plan,
+    _add_check,
+    _add_plot,
+    _add_shoot,
+    _add_turn,
     _add_shot,
     _add_feasibility,
     _add_path,

@@ -123,3 +123,20 @@ class DriveFaultError(BasebotError):
         self.reading = reading
         self.value = value
         self.loop = loop
+
+
+class RoutineInfeasibleError(BasebotError):
+    """A planned routine failed its checks (``RoutinePlan.assert_feasible``).
+
+    Attributes:
+        plan: the :class:`~basebot_plan.plan.routine_planner.RoutinePlan`.
+        checks: every failing check (action index, reason, message).
+    """
+
+    def __init__(self, plan):
+        lines = [
+            f"  action {c.index}: {c.message}" if c.index >= 0 else f"  {c.message}" for c in plan.checks
+        ]
+        super().__init__(f"routine {plan.routine.name!r} is not feasible:\n" + "\n".join(lines))
+        self.plan = plan
+        self.checks = plan.checks

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure
-from matplotlib.patches import Polygon
+from matplotlib.patches import Circle, Patch, Polygon
 
 from .errors import ParameterError
 from .field import Field, Goal
@@ -158,3 +158,137 @@ def plot_trajectory(
     if path is not None:
         save_figure_atomic(fig, path)
     return fig
+
+
+_PART_COLOURS = {
+    "drive": "tab:green",
+    "turn": "tab:olive",
+    "intake": "tab:cyan",
+    "flywheel": "tab:orange",
+    "feed": "tab:red",
+    "wait": "tab:gray",
+}
+
+
+def plot_routine(
+    plan, path: str | Path | None = None, *, followed=None, footprint_every_s: float = 1.0
+) -> Figure:
+    """A planned routine: the field, the path coloured by speed, footprints, shots, a timeline strip,
+    and the profiles (speed, wheel speeds against their limit, angular rate, tracking error).
+
+    Args:
+        plan: a :class:`~basebot_plan.plan.routine_planner.RoutinePlan`.
+        path: write the figure here (atomically) when given.
+        followed: a :class:`~basebot_plan.drive.follower.FollowLog` of the plan, for the tracking error.
+        footprint_every_s: outline the robot's footprint every this many seconds.
+    """
+    from matplotlib.collections import LineCollection
+
+    from .plan.field_check import footprint_corners
+
+    traj, field, robot = plan.trajectory, plan.field, plan.trajectory.robot
+    t = np.linspace(0.0, traj.duration, max(2, int(traj.duration * 100) + 1))
+    state = traj.sample(t)
+    speed = np.hypot(*state.vel_field[:, :2].T)
+    fig = Figure(figsize=(15.0, 8.0), layout="constrained")
+    grid = fig.add_gridspec(4, 2, width_ratios=[1.15, 1.0], height_ratios=[1.0, 1.0, 1.0, 0.45])
+    ax = fig.add_subplot(grid[0:3, 0])
+    _draw_field(ax, field, highlight=field.goal(plan.routine.alliance), label_zones=True)
+    for row in getattr(field, "spike_rows", ()):
+        colour = "tab:red" if row.alliance == "red" else "tab:blue"
+        for x, y in np.asarray(row.ball_positions_in):
+            ax.add_patch(_circle((x, y), 2.5, colour))
+    points = state.pose_field[:, :2]
+    segments = np.stack([points[:-1], points[1:]], axis=1)
+    lines = LineCollection(segments, array=speed[:-1], cmap="viridis", linewidth=2.5)
+    ax.add_collection(lines)
+    fig.colorbar(lines, ax=ax, label="speed (in/s)", shrink=0.8)
+    marks = traj.sample(np.arange(0.0, traj.duration + 1e-9, footprint_every_s)).pose_field
+    for corners in footprint_corners(marks, robot):
+        ax.add_patch(Polygon(corners, closed=True, fill=False, edgecolor="0.35", linewidth=0.8))
+    start = traj.start_pose_field
+    ax.plot(*start[:2], marker="o", color="black", linestyle="none", label="start")
+    goal = field.goal(plan.routine.alliance)
+    for i, shot in enumerate(plan.shots):
+        x, y = shot.pose_field[:2]
+        dx, dy = (goal.aim_xy_in - shot.pose_field[:2]) * 0.35
+        ax.annotate(
+            "",
+            (x + dx, y + dy),
+            (x, y),
+            arrowprops={"arrowstyle": "->", "color": "tab:orange", "linewidth": 1.5},
+        )
+        ax.plot(
+            x,
+            y,
+            marker="*",
+            color="tab:orange",
+            markersize=13,
+            linestyle="none",
+            label="shot pose" if i == 0 else None,
+        )
+    verdict = "feasible" if plan.feasible else f"NOT feasible ({len(plan.checks)} checks fail)"
+    ax.set_title(
+        f"{plan.routine.name} ({plan.routine.alliance}): {plan.total_time_s:.2f} s of "
+        f"{plan.routine.time_limit_s:g} s, {verdict}",
+        fontsize=10,
+    )
+    ax.legend(loc="lower left", fontsize=8)
+
+    strip = fig.add_subplot(grid[3, 0])
+    for entry in plan.timeline:
+        at = entry.start_s
+        for part in entry.parts:
+            strip.barh(
+                0, part.duration_s, left=at, color=_PART_COLOURS.get(part.what, "black"), edgecolor="white"
+            )
+            at += part.duration_s
+        strip.annotate(str(entry.index), (entry.start_s, 0.45), fontsize=7)
+    strip.axvline(plan.routine.time_limit_s, color="black", linestyle="--", linewidth=1.0)
+    strip.set_xlim(0.0, max(plan.routine.time_limit_s, plan.total_time_s) * 1.02)
+    strip.set_yticks([])
+    strip.set_xlabel("time (s); dashed: the time limit")
+    handles = [Patch(color=c, label=w) for w, c in _PART_COLOURS.items()]
+    strip.legend(handles=handles, ncol=6, fontsize=7, loc="upper right")
+
+    limits = robot.limits
+    ax_speed = fig.add_subplot(grid[0, 1])
+    ax_speed.plot(t, speed, color="tab:green")
+    ax_speed.set_ylabel("speed (in/s)")
+    ax_wheels = fig.add_subplot(grid[1, 1], sharex=ax_speed)
+    for k, name in enumerate(("FL", "BL", "BR", "FR")):
+        ax_wheels.plot(t, state.wheel_speeds[:, k], label=name, linewidth=1.0)
+    for sign in (1.0, -1.0):
+        ax_wheels.axhline(
+            sign * limits.max_wheel_speed_in_per_s, color="black", linestyle="--", linewidth=1.0
+        )
+    ax_wheels.set_ylabel("wheel speed (in/s)")
+    ax_wheels.legend(ncol=4, fontsize=7)
+    ax_rate = fig.add_subplot(grid[2, 1], sharex=ax_speed)
+    ax_rate.plot(t, state.vel_field[:, 2], color="tab:purple", label="angular rate (rad/s)")
+    for sign in (1.0, -1.0):
+        ax_rate.axhline(
+            sign * limits.max_angular_speed_rad_per_s, color="tab:purple", linestyle=":", linewidth=1.0
+        )
+    if followed is not None:
+        target = followed.target_pose_field[:, :2]
+        actual = (
+            followed.true_pose_field
+            if followed.true_pose_field is not None
+            else followed.estimated_pose_field
+        )
+        ax_rate.plot(
+            followed.time_s,
+            np.hypot(*(target - actual[:, :2]).T),
+            color="tab:red",
+            label="tracking error (in)",
+        )
+    ax_rate.set_xlabel("time (s)")
+    ax_rate.legend(fontsize=7)
+    if path is not None:
+        save_figure_atomic(fig, path)
+    return fig
+
+
+def _circle(centre, radius: float, colour: str) -> Circle:
+    return Circle(centre, radius, color=colour, alpha=0.7)

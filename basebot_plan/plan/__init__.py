@@ -10,7 +10,30 @@ from .._lazy import lazy_exports
 __getattr__, __dir__, __all__ = lazy_exports(
     __name__,
     {
-        **dict.fromkeys(["ConvexPolygon", "Field", "Goal", "LaunchZone", "load_field"], "..field"),
+        **dict.fromkeys(
+            [
+                "AllianceZone",
+                "ConvexPolygon",
+                "Field",
+                "Goal",
+                "KeepOutZone",
+                "LaunchZone",
+                "ScoringPoints",
+                "SpikeRow",
+                "StartPose",
+                "load_field",
+            ],
+            "..field",
+        ),
+        **dict.fromkeys(["FieldCollision", "field_collisions"], ".field_check"),
+        **dict.fromkeys(
+            ["Action", "DriveTo", "Intake", "Park", "Routine", "Shoot", "Turn", "Wait"], ".routine"
+        ),
+        **dict.fromkeys(["load_routine", "routine_from_mapping"], ".routine_file"),
+        **dict.fromkeys(
+            ["RoutineCheck", "RoutinePlan", "ShotRecord", "TimelineEntry", "TimelinePart", "plan_routine"],
+            ".routine_planner",
+        ),
         **dict.fromkeys(
             [
                 "DistanceInterval",
@@ -43,8 +66,10 @@ __getattr__, __dir__, __all__ = lazy_exports(
                 "PathConstraint",
                 "SpeedCap",
                 "TangentialAccel",
+                "TractionAccel",
                 "WheelAccel",
                 "WheelSpeed",
+                "WheelVoltage",
                 "default_constraints",
             ],
             ".constraints",

@@ -45,8 +45,10 @@ import ruckig
 
 from .._checks import finite_array, finite_scalar, nonnegative_scalar, params_or_default, single_vector
 from ..errors import InfeasiblePathError, ParameterError
+from ..field import Field
 from ..geometry import rotate_cos_sin, rotate_float, wrap_angle
 from ..params import MotionLimits, RobotParams, ShooterParams
+from .field_check import require_clear
 from .paths import FIELD_HALF_SIZE_IN
 from .trajectory import Trajectory, TrajectorySample, horizontal_accel, robot_twist, wheel_powers
 
@@ -341,6 +343,7 @@ def turn(
     robot: RobotParams | None = None,
     current_omega_rad_per_s: float = 0.0,
     current_alpha_rad_per_s2: float = 0.0,
+    field: Field | None = None,
 ) -> Trajectory:
     """Turn in place from ``pose_field`` (3,) to ``target_heading_rad``, the shortest way round.
 
@@ -355,6 +358,8 @@ def turn(
         target_heading_rad: the heading to end at (rad, any range).
         robot: the drive (track width for the wheel bound) and its limits; the tuned BaseBot by default.
         current_omega_rad_per_s, current_alpha_rad_per_s2: the turn rate and angular acceleration now.
+        field: check the robot's footprint (which turns with it) against this field's walls and
+            keep-outs; ``None``: no field check.
 
     Every wheel's feedforward power and the traction are checked and the turn slowed if needed (module
     docstring; with the tuned robot a turn needs at most about 0.68 of the battery, so it never is).
@@ -387,7 +392,7 @@ def turn(
             traj.duration, pose[:2].copy(), 0.0, (_Phases.constant(0.0), _Phases.constant(0.0), heading)
         )
 
-    return Trajectory([_within_load(solve, robot, "turn")], robot)
+    return require_clear(Trajectory([_within_load(solve, robot, "turn")], robot), field, "the turn")
 
 
 @dataclass(frozen=True)
@@ -558,6 +563,7 @@ def move_to(
     current_acc_field: np.ndarray = (0.0, 0.0, 0.0),
     target_vel_field: np.ndarray = (0.0, 0.0, 0.0),
     robot: RobotParams | None = None,
+    field: Field | None = None,
 ) -> Trajectory:
     """Holonomic point-to-point move in the field frame from any state, x, y and heading synchronised.
 
@@ -576,6 +582,7 @@ def move_to(
         current_vel_field, current_acc_field: (3,) field-frame velocity / acceleration now.
         target_vel_field: (3,) field-frame velocity at the target (rest by default).
         robot: the drive and its limits (the tuned BaseBot by default).
+        field: check the robot's footprint against this field's walls and keep-outs; ``None``: none.
 
     Raises:
         ParameterError: a non-finite or wrongly shaped input, ``robot`` not a RobotParams.
@@ -616,7 +623,7 @@ def move_to(
             segment = _solve_move(*args, True, limits, robot, scale, inputs)
         return segment
 
-    return Trajectory([_within_load(solve, robot, "move_to")], robot)
+    return require_clear(Trajectory([_within_load(solve, robot, "move_to")], robot), field, "the move")
 
 
 @dataclass(frozen=True)

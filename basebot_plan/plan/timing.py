@@ -39,6 +39,7 @@ from toppra.solverwrapper.cy_seidel_solverwrapper import seidelWrapper
 
 from .._checks import nonnegative_scalar, params_or_default, positive_scalar
 from ..errors import InfeasiblePathError, ParameterError
+from ..field import Field
 from ..params import RobotParams
 from .constraints import (
     _X_UNBOUNDED,
@@ -51,6 +52,7 @@ from .constraints import (
     to_toppra,
     worst_ratio,
 )
+from .field_check import require_clear
 from .paths import GeometricPath, PathJet, Spline, make_path
 from .trajectory import Trajectory
 
@@ -460,6 +462,7 @@ def plan_path(
     end_tangent_rad: float | None = None,
     tangents_rad: Sequence[float | None] | None = None,
     options: GridOptions | None = None,
+    field: Field | None = None,
 ) -> Trajectory:
     """The time-optimal trajectory through ``waypoints`` within the drive's limits.
 
@@ -478,12 +481,15 @@ def plan_path(
         tangents_rad: direction of travel at every waypoint (``None`` entries: automatic); see
             :func:`~.paths.make_path`.
         options: toppra grid choice (:class:`GridOptions`).
+        field: check the robot's footprint against this field's walls and keep-outs
+            (:func:`~.field_check.field_collisions`); ``None``: no field check.
 
     Returns:
         A :class:`~.trajectory.Trajectory` of one :class:`PathSegment` per piece between path breaks.
 
     Raises:
-        ParameterError, InfeasiblePathError: see :func:`~.paths.make_path` and :func:`time_piece`.
+        ParameterError, InfeasiblePathError: see :func:`~.paths.make_path` and :func:`time_piece`;
+            InfeasiblePathError also when the footprint hits the field (obstacle, time, pose, depth).
     """
     robot = params_or_default(robot, RobotParams, "robot")
     caps = _items(speed_caps, "speed_caps", "SpeedCap", lambda c: isinstance(c, SpeedCap))
@@ -503,4 +509,4 @@ def plan_path(
         end_speed_in_per_s=end_speed_in_per_s,
         options=options,
     )
-    return Trajectory(pieces, robot)
+    return require_clear(Trajectory(pieces, robot), field, "the path")

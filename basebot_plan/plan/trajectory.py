@@ -339,6 +339,8 @@ class ValidationReport:
         duration_s: the trajectory's duration.
         n_samples: how many times were sampled.
         ratio_tol: the tolerance ``ok()`` and ``violations`` use unless told otherwise.
+        collisions: with ``validate(..., field=...)``, every obstacle the robot's footprint enters
+            (:class:`~basebot_plan.plan.field_check.FieldCollision`: obstacle, time, pose, depth).
     """
 
     checks: tuple[LimitCheck, ...]
@@ -346,6 +348,7 @@ class ValidationReport:
     duration_s: float
     n_samples: int
     ratio_tol: float = 1.005
+    collisions: tuple = ()
 
     def check(self, name: str) -> LimitCheck:
         """The :class:`LimitCheck` called ``name``."""
@@ -359,17 +362,19 @@ class ValidationReport:
         return self.check(name).worst_ratio
 
     def ok(self, tol: float | None = None) -> bool:
-        """Every ratio <= ``tol`` (default ``ratio_tol``) and every join continuous."""
+        """Every ratio <= ``tol`` (default ``ratio_tol``), every join continuous, no field collision."""
         return not self._violations(self.ratio_tol if tol is None else tol)
 
     @property
     def violations(self) -> tuple[LimitCheck | JoinCheck, ...]:
-        """The limit checks over ``ratio_tol`` and the joins that are not continuous."""
+        """The limit checks over ``ratio_tol``, the joins that are not continuous, the field collisions."""
         return self._violations(self.ratio_tol)
 
     def _violations(self, tol: float) -> tuple[LimitCheck | JoinCheck, ...]:
-        return tuple(c for c in self.checks if c.worst_ratio > tol) + tuple(
-            j for j in self.joins if not j.continuous
+        return (
+            tuple(c for c in self.checks if c.worst_ratio > tol)
+            + tuple(j for j in self.joins if not j.continuous)
+            + tuple(self.collisions)
         )
 
     def __str__(self) -> str:
@@ -392,6 +397,7 @@ class ValidationReport:
                 f"{j.velocity_gap_in_per_s:.2e} in/s, omega {j.angular_velocity_gap_rad_per_s:.2e} "
                 f"rad/s: {state}"
             )
+        lines += [f"field: {c}" for c in self.collisions]
         return "\n".join(lines)
 
 
@@ -419,8 +425,9 @@ def validate(
     join_tol: float = 1e-6,
     speed_eps_in_per_s: float = 1e-3,
     tol: float = 1.005,
+    field: object = None,
 ) -> ValidationReport:
-    """Check a trajectory against the drive's limits, independent of its generator.
+    """Check a trajectory against the drive's limits (and the field), independent of its generator.
 
     Samples every ``dt_s`` seconds and at both ends of every segment, computes the robot twist
     ``B(theta) v`` and the wheel speeds of eq. 38 itself, and reports for each limit the worst ratio:
@@ -435,6 +442,10 @@ def validate(
 
     A sample that is not finite (a segment returning NaN) is a violation of every limit (ratio inf).
 
+    With ``field`` (a :class:`~basebot_plan.field.Field`), the robot's footprint is checked against its
+    walls and keep-outs at every sample (:func:`~basebot_plan.plan.field_check.field_collisions`); each
+    obstacle entered is in ``collisions`` and makes the report not ok.
+
     At each join it compares the end state of one segment with the start state of the next: (x, y)
     distance, wrapped heading difference, (vx, vy) difference and omega difference, each against
     ``join_tol`` (in, rad, in/s, rad/s).
@@ -447,6 +458,7 @@ def validate(
         join_tol: largest gap at a join counted as continuous.
         speed_eps_in_per_s: below this speed the tangential acceleration is not defined.
         tol: the ratio tolerance stored in the report for ``ok()`` and ``violations``.
+        field: check the footprint against this field's walls and keep-outs too (``None``: no check).
 
     Raises:
         ParameterError: a bad argument, or more samples than ``VALIDATE_MAX_SAMPLES`` (checked before
@@ -543,4 +555,9 @@ def validate(
         gaps = np.array([dpos, dhead, dvel, domega])
         continuous = bool(np.all(np.isfinite(gaps)) and np.max(gaps) <= join_tol)
         joins.append(JoinCheck(i, float(starts[i + 1]), dpos, dhead, dvel, domega, continuous))
-    return ValidationReport(checks, tuple(joins), trajectory.duration, int(t.size), tol)
+    collisions = ()
+    if field is not None:
+        from .field_check import field_collisions  # field_check builds on this module
+
+        collisions = field_collisions(trajectory, field, robot, dt_s=dt_s)
+    return ValidationReport(checks, tuple(joins), trajectory.duration, int(t.size), tol, collisions)

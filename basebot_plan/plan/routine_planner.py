@@ -1,0 +1,462 @@
+"""Plan a whole autonomous routine on the field: shots, legs, timeline and checks (docs/design.md §10).
+
+:func:`plan_routine` folds the routine's actions left to right from the start pose, carrying the robot's
+state (pose, artifacts held, flywheel speed, clock). Each action adds trajectory pieces and timeline
+parts and reports its failures instead of raising, so a routine that does not work is an answer:
+
+- ``Shoot``: the shot pose from the casadi planner (from where the robot is, in the field's launch
+  zones, built once per call) or the given pose; a leg there (heading turned linearly on the way, or a
+  turn in place); the flywheel spins up during the leg (ruckig profile), so the robot waits only for
+  the rest; then ``feed_time_per_artifact_s`` per artifact. Checks: the robot holds the artifacts, the
+  pose passes ``shot_feasibility``.
+- ``Intake``: a leg to the spike row's entry, on the field-centre side, facing the wall (ASSUMPTION: the
+  intake is at the robot's front); then through the row at the speed cap until the front has passed the
+  last artifact; the robot then holds up to its capacity.
+- ``DriveTo``, ``Turn``, ``Wait`` as named; ``Park``: ``"leave"`` drives to the nearest pose (3 in grid,
+  same heading) whose footprint is off every launch zone and clear of the walls and keep-outs,
+  ``"base"`` to the alliance's base, a zone name to the nearest pose inside that zone.
+
+Every leg is checked with :func:`~basebot_plan.plan.trajectory.validate` (the drive limits) and
+:func:`~basebot_plan.plan.field_check.field_collisions` (walls and keep-outs); the whole routine against
+its time limit.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .._checks import instance_of, optional_instance
+from ..errors import InfeasibleShotError, RoutineInfeasibleError
+from ..field import Field, load_field
+from ..params import IN_PER_FT, RobotParams
+from .constraints import SpeedCap
+from .field_check import field_collisions
+from .moves import flywheel_spinup, turn
+from .paths import Constant, HeadingMode, Linear, Spline
+from .routine import DriveTo, Intake, Park, Routine, Shoot, Turn, Wait
+from .shot_planner import ShotPlanner
+from .shots import shot_feasibility
+from .timing import plan_path
+from .trajectory import Trajectory, validate
+
+ARTIFACT_RADIUS_IN = 2.5
+"""Half the 5 in artifact (decode-field facts, corroborated)."""
+
+INTAKE_CLEARANCE_IN = 1.0
+"""ASSUMPTION: how far before the first artifact the intake pass starts, and past the last it ends (in)."""
+
+_SAME_POSITION_IN = 0.25
+_SAME_HEADING_RAD = 1e-3
+_PARK_GRID_IN = 3.0
+
+
+@dataclass(frozen=True)
+class TimelinePart:
+    """What one stretch of an action's time is spent on: ``"drive"``, ``"turn"``, ``"intake"``,
+    ``"flywheel"`` (waiting for it to reach speed), ``"feed"`` or ``"wait"``; seconds."""
+
+    what: str
+    duration_s: float
+
+
+@dataclass(frozen=True)
+class TimelineEntry:
+    """One action on the timeline.
+
+    Attributes:
+        index: the action's position in the routine; label: a short description.
+        start_s, end_s: on the routine's clock (s).
+        parts: how the time is spent, in order.
+    """
+
+    index: int
+    label: str
+    start_s: float
+    end_s: float
+    parts: tuple[TimelinePart, ...]
+
+
+@dataclass(frozen=True)
+class ShotRecord:
+    """A planned shot: the action it belongs to, the pose, its distance, flywheel speed and margins."""
+
+    index: int
+    pose_field: np.ndarray
+    distance_ft: float
+    ticks_per_s: float
+    margin_ft: float
+    flywheel_headroom_ticks_per_s: float
+    balls: int
+
+
+@dataclass(frozen=True)
+class RoutineCheck:
+    """A failing check: the action (``-1`` for the whole routine), a machine-readable reason and the
+    message a person reads."""
+
+    index: int
+    reason: str
+    message: str
+
+
+@dataclass(frozen=True)
+class RoutinePlan:
+    """The planned routine.
+
+    Attributes:
+        routine: what was planned (for its alliance).
+        timeline: one :class:`TimelineEntry` per action.
+        trajectory: every leg, one after another (holds while shooting and waiting).
+        shots: every shot (:class:`ShotRecord`).
+        checks: every failure (empty when feasible).
+        total_time_s: when the last action ends; slack_s: the time limit less that (negative = over).
+        estimated_score: artifacts launched times the field's points per artifact, plus LEAVE when the
+            routine ends off the launch line (the field file's points, corroborated, not the manual's).
+    """
+
+    routine: Routine
+    timeline: tuple[TimelineEntry, ...]
+    trajectory: Trajectory
+    shots: tuple[ShotRecord, ...]
+    checks: tuple[RoutineCheck, ...]
+    total_time_s: float
+    slack_s: float
+    estimated_score: float
+    field: Field = field(repr=False)
+
+    @property
+    def feasible(self) -> bool:
+        """True when no check failed (within the drive limits, clear of the field, in time)."""
+        return not self.checks
+
+    def assert_feasible(self) -> None:
+        """Raise :class:`RoutineInfeasibleError` listing every failing check (for a team's pytest)."""
+        if self.checks:
+            raise RoutineInfeasibleError(self)
+
+    def follow(self, drive=None, **kwargs):
+        """The reference's control loop over the whole routine on ``drive`` (a SimDrive at the routine's
+        start by default); keyword arguments go to :func:`~basebot_plan.drive.follower.follow`."""
+        from ..drive.follower import follow
+        from ..drive.sim import SimDrive
+
+        if drive is None:
+            drive = SimDrive(self.trajectory.robot, initial_pose_field=self.trajectory.start_pose_field)
+        return follow(self.trajectory, drive, **kwargs)
+
+    def to_dict(self) -> dict:
+        """The plan as JSON-able data (degrees for headings, as the CLI prints them)."""
+
+        def pose(p):
+            return {"x_in": float(p[0]), "y_in": float(p[1]), "heading_deg": math.degrees(float(p[2]))}
+
+        return {
+            "name": self.routine.name,
+            "alliance": self.routine.alliance,
+            "feasible": self.feasible,
+            "total_time_s": self.total_time_s,
+            "time_limit_s": self.routine.time_limit_s,
+            "slack_s": self.slack_s,
+            "estimated_score": self.estimated_score,
+            "timeline": [
+                {
+                    "index": e.index,
+                    "action": e.label,
+                    "start_s": e.start_s,
+                    "end_s": e.end_s,
+                    "parts": [{"what": p.what, "duration_s": p.duration_s} for p in e.parts],
+                }
+                for e in self.timeline
+            ],
+            "shots": [
+                {
+                    "index": s.index,
+                    "pose": pose(s.pose_field),
+                    "distance_ft": s.distance_ft,
+                    "ticks_per_s": s.ticks_per_s,
+                    "margin_ft": s.margin_ft,
+                    "flywheel_headroom_ticks_per_s": s.flywheel_headroom_ticks_per_s,
+                    "balls": s.balls,
+                }
+                for s in self.shots
+            ],
+            "checks": [{"index": c.index, "reason": c.reason, "message": c.message} for c in self.checks],
+            "start_pose": pose(self.trajectory.start_pose_field),
+            "end_pose": pose(self.trajectory.end_pose_field),
+        }
+
+
+@dataclass
+class _State:
+    pose: np.ndarray
+    held: int
+    flywheel_ticks_per_s: float = 0.0
+    time_s: float = 0.0
+
+
+class _Planner:
+    """The fold over one routine's actions (module docstring)."""
+
+    def __init__(self, routine: Routine, field: Field, robot: RobotParams):
+        self.routine, self.field, self.robot = routine, field, robot
+        self.alliance = routine.alliance
+        self.pieces: list[Trajectory] = []
+        self.timeline: list[TimelineEntry] = []
+        self.shots: list[ShotRecord] = []
+        self.checks: list[RoutineCheck] = []
+        self.launched = 0
+        self._shot_planner: ShotPlanner | None = None
+
+    # --- legs ---------------------------------------------------------------------------------------
+
+    def leg(
+        self,
+        index: int,
+        state: _State,
+        target: np.ndarray,
+        heading: HeadingMode,
+        speed: float | None,
+        what: str,
+    ) -> list[TimelinePart]:
+        """Drive (or turn in place) from ``state.pose`` to ``target``; check it; advance the state."""
+        start = state.pose
+        if np.hypot(*(target[:2] - start[:2])) < _SAME_POSITION_IN:
+            if abs(math.remainder(target[2] - start[2], math.tau)) < _SAME_HEADING_RAD:
+                return []
+            traj, what = turn(start, float(target[2]), robot=self.robot), "turn"
+        else:
+            caps = [SpeedCap(0.0, 1e4, speed)] if speed is not None else []
+            traj = plan_path(np.array([start, target]), heading=heading, robot=self.robot, speed_caps=caps)
+        self.add(index, state, traj)
+        return [TimelinePart(what, traj.duration)]
+
+    def add(self, index: int, state: _State, traj: Trajectory) -> None:
+        report = validate(traj)
+        if not report.ok():
+            self.fail(index, "drive_limits", f"a leg breaks the drive limits: {report.violations}")
+        for hit in field_collisions(traj, self.field, self.robot):
+            self.fail(index, "field_collision", str(hit))
+        self.pieces.append(traj)
+        state.pose = traj.end_pose_field
+        state.time_s += traj.duration
+
+    def hold(self, index: int, state: _State, duration_s: float, what: str) -> list[TimelinePart]:
+        if duration_s <= 0.0:
+            return []
+        self.add(index, state, Trajectory.hold(state.pose, duration_s, self.robot))
+        return [TimelinePart(what, duration_s)]
+
+    def fail(self, index: int, reason: str, message: str) -> None:
+        self.checks.append(RoutineCheck(index, reason, message))
+
+    # --- actions ------------------------------------------------------------------------------------
+
+    def shoot(self, index: int, action: Shoot, state: _State) -> list[TimelinePart]:
+        goal = self.field.goal(self.alliance)
+        if action.pose_field is None:
+            if self._shot_planner is None:
+                self._shot_planner = ShotPlanner(self.field, self.robot, goal)
+            try:
+                plan = self._shot_planner.plan(state.pose, current_ticks_per_s=state.flywheel_ticks_per_s)
+            except InfeasibleShotError as exc:
+                self.fail(index, exc.reason, f"no shot pose from {state.pose[:2].round(1).tolist()}: {exc}")
+                return []
+            pose = plan.pose_field
+        else:
+            pose = np.array(action.pose_field)
+        check = shot_feasibility(pose, goal=goal, field=self.field, robot=self.robot)
+        if not check.feasible:
+            for failure in check.failures:
+                self.fail(index, failure.reason, f"the shot from {pose.round(1).tolist()}: {failure.message}")
+            return []
+        ticks = check.ticks_per_s
+        parts = self.leg(index, state, pose, Linear(), None, "drive")
+        driving = sum(p.duration_s for p in parts)
+        spin = flywheel_spinup(state.flywheel_ticks_per_s, ticks, shooter=self.robot.shooter).duration_s
+        parts += self.hold(index, state, max(0.0, spin - driving), "flywheel")
+        state.flywheel_ticks_per_s = ticks
+        if state.held < action.balls:
+            self.fail(
+                index,
+                "not_enough_artifacts",
+                f"shoot {action.balls} but the robot holds {state.held} (intake before this shot)",
+            )
+        balls = min(action.balls, state.held)
+        parts += self.hold(index, state, balls * self.robot.shooter.feed_time_per_artifact_s, "feed")
+        state.held -= balls
+        self.launched += balls
+        usable = self.robot.shooter.usable_max_flywheel_ticks_per_s
+        distance_ft = float(np.hypot(*(goal.aim_xy_in - pose[:2]))) / IN_PER_FT
+        self.shots.append(ShotRecord(index, pose, distance_ft, ticks, check.margin_ft, usable - ticks, balls))
+        return parts
+
+    def intake(self, index: int, action: Intake, state: _State) -> list[TimelinePart]:
+        row = self.field.spike_row(action.row, self.alliance)
+        balls = np.asarray(row.ball_positions_in)
+        toward_wall = 1.0 if balls[:, 1].mean() > 0.0 else -1.0
+        heading = math.pi / 2 * toward_wall
+        half_length = self.robot.footprint.length_in / 2.0
+        near = balls[:, 1].min() if toward_wall > 0 else balls[:, 1].max()  # the artifact nearest the centre
+        far = balls[:, 1].max() if toward_wall > 0 else balls[:, 1].min()
+        gap = half_length + ARTIFACT_RADIUS_IN + INTAKE_CLEARANCE_IN
+        entry = np.array([row.x_in, near - toward_wall * gap, heading])
+        exit_ = np.array(
+            [row.x_in, far - toward_wall * (half_length - ARTIFACT_RADIUS_IN - INTAKE_CLEARANCE_IN), heading]
+        )
+        parts = self.leg(index, state, entry, Linear(), None, "drive")
+        parts += self.leg(index, state, exit_, Constant(), action.speed_in_per_s, "intake")
+        state.held = min(self.routine.capacity, state.held + len(balls))
+        return parts
+
+    def drive(self, index: int, action: DriveTo, state: _State) -> list[TimelinePart]:
+        heading = action.heading or Spline()
+        if action.to is not None:
+            targets = [self.field.start_pose(action.to, self.alliance)]
+        else:
+            targets = [np.array(w) for w in action.waypoints_field]
+        if len(targets) == 1:
+            return self.leg(index, state, targets[0], heading, action.speed_in_per_s, "drive")
+        caps = [SpeedCap(0.0, 1e4, action.speed_in_per_s)] if action.speed_in_per_s is not None else []
+        traj = plan_path(np.array([state.pose, *targets]), heading=heading, robot=self.robot, speed_caps=caps)
+        self.add(index, state, traj)
+        return [TimelinePart("drive", traj.duration)]
+
+    def park(self, index: int, action: Park, state: _State) -> list[TimelinePart]:
+        if action.where == "base":
+            centre = self.field.base(self.alliance).centroid_in
+            target = np.array([centre[0], centre[1], state.pose[2]])
+        else:
+            target = self.park_pose(index, action.where, state)
+            if target is None:
+                return []
+        return self.leg(index, state, target, Constant(), None, "drive")
+
+    def park_pose(self, index: int, where: str, state: _State) -> np.ndarray | None:
+        """The nearest grid pose (current heading) for ``where``: off every launch zone ("leave"), or
+        with its centre in the named zone; the footprint inside the walls and clear of keep-outs."""
+        f, heading = self.field, float(state.pose[2])
+        xs = np.arange(f.x_min_in, f.x_max_in + 1e-9, _PARK_GRID_IN)
+        ys = np.arange(f.y_min_in, f.y_max_in + 1e-9, _PARK_GRID_IN)
+        grid = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
+        hl, hw = self.robot.footprint.length_in / 2.0, self.robot.footprint.width_in / 2.0
+        ok = np.ones(len(grid), dtype=bool)
+        if where == "leave":
+            for zone in f.launch_zones:
+                ok &= ~zone.polygon.intersects_rectangles(grid, heading, hl, hw)
+        else:
+            ok &= f.zone(where).polygon.contains(grid)
+        for _, polygon in f.keep_outs:
+            ok &= ~polygon.intersects_rectangles(grid, heading, hl, hw)
+        c, s = abs(math.cos(heading)), abs(math.sin(heading))
+        ext_x, ext_y = hl * c + hw * s, hl * s + hw * c
+        clear = self.robot.footprint.wall_clearance_in
+        ok &= (grid[:, 0] - ext_x >= f.x_min_in + clear) & (grid[:, 0] + ext_x <= f.x_max_in - clear)
+        ok &= (grid[:, 1] - ext_y >= f.y_min_in + clear) & (grid[:, 1] + ext_y <= f.y_max_in - clear)
+        if not ok.any():
+            self.fail(
+                index,
+                "no_park_pose",
+                f"no pose parks the robot at {where!r} at heading {math.degrees(heading):.0f} deg",
+            )
+            return None
+        candidates = grid[ok]
+        best = candidates[np.argmin(np.hypot(*(candidates - state.pose[:2]).T))]
+        return np.array([best[0], best[1], heading])
+
+    # --- the fold -----------------------------------------------------------------------------------
+
+    def run(self) -> RoutinePlan:
+        routine = self.routine
+        start = (
+            routine.start
+            if not isinstance(routine.start, str)
+            else self.field.start_pose(routine.start, self.alliance)
+        )
+        state = _State(np.asarray(start, dtype=float), routine.preloaded)
+        steps = {Shoot: self.shoot, Intake: self.intake, DriveTo: self.drive, Park: self.park}
+        for index, action in enumerate(routine.actions):
+            began = state.time_s
+            if isinstance(action, Turn):
+                target = np.array([state.pose[0], state.pose[1], action.heading_rad])
+                parts = self.leg(index, state, target, Constant(), None, "turn")
+            elif isinstance(action, Wait):
+                parts = self.hold(index, state, action.duration_s, "wait")
+            else:
+                parts = steps[type(action)](index, action, state)
+            self.timeline.append(TimelineEntry(index, _label(action), began, state.time_s, tuple(parts)))
+        if not self.pieces:
+            self.pieces.append(Trajectory.hold(state.pose, 0.0, self.robot))
+        total = state.time_s
+        slack = routine.time_limit_s - total
+        if slack < 0.0:
+            self.fail(
+                -1,
+                "over_time_limit",
+                f"the routine takes {total:.2f} s, {-slack:.2f} s over its {routine.time_limit_s:g} s limit",
+            )
+        points = self.field.points
+        leaves = not any(
+            zone.polygon.intersects_rectangles(
+                state.pose[:2],
+                state.pose[2],
+                *(np.array([self.robot.footprint.length_in, self.robot.footprint.width_in]) / 2.0),
+            )
+            for zone in self.field.launch_zones
+        )
+        score = self.launched * points.classified + (points.leave if leaves else 0.0)
+        return RoutinePlan(
+            routine,
+            tuple(self.timeline),
+            self.pieces[0].then(*self.pieces[1:]),
+            tuple(self.shots),
+            tuple(self.checks),
+            total,
+            slack,
+            float(score),
+            self.field,
+        )
+
+
+def _label(action: object) -> str:
+    if isinstance(action, Shoot):
+        return f"shoot {action.balls}" + ("" if action.pose_field is None else " (fixed pose)")
+    if isinstance(action, Intake):
+        return f"intake {action.row}"
+    if isinstance(action, DriveTo):
+        return f"drive to {action.to}" if action.to else f"drive ({len(action.waypoints_field)} waypoints)"
+    if isinstance(action, Turn):
+        return f"turn to {math.degrees(action.heading_rad):.0f} deg"
+    if isinstance(action, Wait):
+        return f"wait {action.duration_s:g} s"
+    return f"park {action.where}"
+
+
+def plan_routine(
+    routine: Routine,
+    *,
+    field: Field | None = None,
+    robot: RobotParams | None = None,
+    alliance: str | None = None,
+) -> RoutinePlan:
+    """Plan ``routine`` on ``field`` (the default DECODE field) for ``robot`` (the tuned BaseBot).
+
+    Args:
+        routine: what to plan (:func:`~basebot_plan.plan.routine_file.load_routine` reads a file).
+        field: the field; robot: the robot.
+        alliance: plan it for this alliance (mirrored if the routine is written for the other).
+
+    Returns:
+        A :class:`RoutinePlan`; infeasible routines are answers with their checks, not errors.
+
+    Raises:
+        ParameterError: a bad argument, or a name (spike row, start pose, zone) the field does not have.
+    """
+    routine = instance_of(routine, Routine, "routine")
+    field = load_field() if field is None else instance_of(field, Field, "field")
+    robot = optional_instance(robot, RobotParams, "robot") or RobotParams()
+    if alliance is not None:
+        routine = routine.for_alliance(alliance)
+    return _Planner(routine, field, robot).run()

@@ -1,0 +1,129 @@
+"""plan_routine on the shipped routines: every leg within the limits and clear of the field, every
+shot feasible, the timeline consistent, the flywheel overlapping the legs, mirrors and capacity."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from basebot_plan import load_field
+from basebot_plan.plan.field_check import field_collisions
+from basebot_plan.plan.moves import flywheel_spinup
+from basebot_plan.plan.routine import Intake, Park, Routine, Shoot, Wait
+from basebot_plan.plan.routine_file import load_routine
+from basebot_plan import RoutineInfeasibleError
+from basebot_plan.plan.routine_planner import plan_routine
+from basebot_plan.plan.shots import shot_feasibility
+from basebot_plan.plan.trajectory import validate
+
+ROUTINES = Path(__file__).resolve().parents[1] / "problems" / "routines"
+FEASIBLE = ["preload_and_leave", "red_goal_two_rows", "audience_far_zone", "example_annotated"]
+FIELD = load_field()
+
+
+@pytest.fixture(scope="module", params=[(name, a) for name in FEASIBLE for a in ("red", "blue")], ids=str)
+def planned(request):
+    name, alliance = request.param
+    return plan_routine(load_routine(ROUTINES / f"{name}.toml"), field=FIELD, alliance=alliance)
+
+
+def test_every_shipped_routine_is_feasible_within_the_limits_and_clear_of_the_field(planned):
+    assert planned.feasible, planned.checks
+    planned.assert_feasible()
+    report = validate(planned.trajectory, field=FIELD)  # independent of the planner's own checks
+    assert report.ok(), str(report)
+    assert field_collisions(planned.trajectory, FIELD) == ()
+    goal = FIELD.goal(planned.routine.alliance)
+    for shot in planned.shots:
+        assert shot_feasibility(shot.pose_field, goal=goal, field=FIELD).feasible
+    assert planned.slack_s == pytest.approx(planned.routine.time_limit_s - planned.total_time_s)
+
+
+def test_the_timeline_adds_up(planned):
+    entries = planned.timeline
+    assert [e.index for e in entries] == list(range(len(planned.routine.actions)))
+    assert entries[0].start_s == 0.0
+    for a, b in zip(entries, entries[1:], strict=False):
+        assert b.start_s == pytest.approx(a.end_s, abs=1e-12)
+    for e in entries:
+        assert sum(p.duration_s for p in e.parts) == pytest.approx(e.end_s - e.start_s, abs=1e-9)
+    assert planned.total_time_s == pytest.approx(planned.trajectory.duration, abs=1e-9)
+    assert planned.total_time_s == pytest.approx(entries[-1].end_s)
+
+
+def test_the_flywheel_spins_up_during_the_leg_and_the_robot_waits_only_for_the_rest(planned):
+    ticks = 0.0
+    for shot in planned.shots:
+        entry = planned.timeline[shot.index]
+        moving = sum(p.duration_s for p in entry.parts if p.what in ("drive", "turn"))
+        waiting = sum(p.duration_s for p in entry.parts if p.what == "flywheel")
+        spin = flywheel_spinup(ticks, shot.ticks_per_s).duration_s
+        assert waiting == pytest.approx(max(0.0, spin - moving), abs=1e-9)
+        feeding = sum(p.duration_s for p in entry.parts if p.what == "feed")
+        assert feeding == pytest.approx(0.4 * shot.balls)  # the robot file's feed_time_per_artifact_s
+        ticks = shot.ticks_per_s
+
+
+def test_the_default_routine_scores_and_ends_off_the_launch_line():
+    plan = plan_routine(load_routine(), field=FIELD)
+    assert plan.feasible and len(plan.shots) == 3 and sum(s.balls for s in plan.shots) == 9
+    # 9 artifacts x 3 points (CLASSIFIED) + LEAVE 3, the field file's points
+    assert plan.estimated_score == 9 * 3 + 3
+    end = plan.trajectory.end_pose_field
+    for zone in FIELD.launch_zones:
+        assert not zone.polygon.intersects_rectangles(end[:2], end[2], 9.0, 9.0)
+    data = plan.to_dict()
+    assert data["feasible"] and len(data["timeline"]) == len(plan.routine.actions)
+
+
+def test_the_blue_plan_is_the_red_plan_mirrored():
+    routine = load_routine()
+    red, blue = plan_routine(routine, field=FIELD), plan_routine(routine, field=FIELD, alliance="blue")
+    assert blue.routine.alliance == "blue"
+    assert blue.total_time_s == pytest.approx(red.total_time_s, rel=1e-3)
+    for r, b in zip(red.shots, blue.shots, strict=True):
+        np.testing.assert_allclose(b.pose_field[:2], r.pose_field[:2] * [1.0, -1.0], atol=0.05)
+
+
+def test_the_over_long_routine_is_infeasible_with_the_amount_it_is_over():
+    plan = plan_routine(load_routine(ROUTINES / "too_long.toml"), field=FIELD)
+    assert not plan.feasible
+    (over,) = [c for c in plan.checks if c.reason == "over_time_limit"]
+    assert over.index == -1 and plan.slack_s < 0.0
+    assert f"{-plan.slack_s:.2f} s over" in over.message
+    with pytest.raises(RoutineInfeasibleError, match="over its 30 s limit"):
+        plan.assert_feasible()
+
+
+def test_shooting_more_than_the_robot_holds_is_a_check_not_a_crash():
+    routine = Routine("twice", "red", "goal_side", (Shoot(3), Shoot(3), Park()))
+    plan = plan_routine(routine, field=FIELD)
+    (check,) = [c for c in plan.checks if c.reason == "not_enough_artifacts"]
+    assert check.index == 1 and "holds 0" in check.message
+    assert plan.shots[1].balls == 0
+
+
+def test_intake_fills_the_robot_up_to_its_capacity():
+    routine = Routine("one row", "red", "goal_side", (Shoot(3), Intake("goal_side"), Shoot(3)), preloaded=3)
+    plan = plan_routine(routine, field=FIELD)
+    assert plan.feasible and [s.balls for s in plan.shots] == [3, 3]
+    # the intake pass runs along the row's x, toward the red wall, ending past the last artifact
+    row = FIELD.spike_row("goal_side", "red")
+    entry = plan.timeline[1]
+    end = plan.trajectory.sample(entry.end_s).pose_field
+    assert end[0] == pytest.approx(row.x_in) and end[2] == pytest.approx(np.pi / 2)
+    assert end[1] + 9.0 >= row.ball_positions[:, 1].max() + 2.5  # the front passed the last ball
+
+
+def test_a_wait_holds_the_robot_still():
+    routine = Routine("wait", "red", "goal_side", (Wait(1.5), Park()))
+    plan = plan_routine(routine, field=FIELD)
+    assert plan.timeline[0].end_s == pytest.approx(1.5)
+    state = plan.trajectory.sample(np.linspace(0.0, 1.5, 7))
+    np.testing.assert_allclose(state.vel_field, 0.0, atol=1e-12)
+
+
+def test_the_simulated_follow_of_the_default_routine_tracks_it():
+    plan = plan_routine(load_routine(), field=FIELD)
+    log = plan.follow()
+    assert log.settled and log.metrics.max_position_error_in < 1.0
