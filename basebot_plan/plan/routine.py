@@ -24,7 +24,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .._checks import finite_array, in_range, instance_of, positive_scalar
+from .._checks import finite_array, in_range, instance_of, items, positive_scalar
 from ..errors import ParameterError
 from ..field import ALLIANCES
 from .paths import Constant, Face, HeadingMode, Linear, Spline, Tangent
@@ -129,7 +129,8 @@ class DriveTo:
 
     def __post_init__(self) -> None:
         waypoints = tuple(
-            _pose(w, f"DriveTo.waypoints_field[{i}]") for i, w in enumerate(self.waypoints_field)
+            _pose(w, f"DriveTo.waypoints_field[{i}]")
+            for i, w in enumerate(items(self.waypoints_field, "DriveTo.waypoints_field", "poses"))
         )
         object.__setattr__(self, "waypoints_field", waypoints)
         if (not waypoints) == (self.to is None):
@@ -231,9 +232,7 @@ class Routine:
             raise ParameterError(f"Routine.alliance must be one of {ALLIANCES}, got {self.alliance!r}")
         if not isinstance(self.start, str):
             object.__setattr__(self, "start", _pose(self.start, "Routine.start"))
-        if isinstance(self.actions, str) or not hasattr(self.actions, "__iter__"):
-            raise ParameterError(f"Routine.actions must be a sequence of actions, got {self.actions!r}")
-        actions = tuple(self.actions)
+        actions = items(self.actions, "Routine.actions", "actions")
         if not 1 <= len(actions) <= MAX_ACTIONS:
             raise ParameterError(f"Routine.actions must hold 1 to {MAX_ACTIONS} actions, got {len(actions)}")
         for i, action in enumerate(actions):
