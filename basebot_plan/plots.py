@@ -227,7 +227,12 @@ def plot_routine(
             linestyle="none",
             label="shot pose" if i == 0 else None,
         )
-    verdict = "feasible" if plan.feasible else f"NOT feasible ({len(plan.checks)} checks fail)"
+    failing = len(plan.checks)
+    verdict = (
+        "feasible"
+        if plan.feasible
+        else f"NOT feasible ({failing} check{'s' if failing > 1 else ''} fail{'' if failing > 1 else 's'})"
+    )
     ax.set_title(
         f"{plan.routine.name} ({plan.routine.alliance}): {plan.total_time_s:.2f} s of "
         f"{plan.routine.time_limit_s:g} s, {verdict}",
