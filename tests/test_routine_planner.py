@@ -6,12 +6,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from basebot_plan import load_field
+from basebot_plan import RoutineInfeasibleError, load_field
 from basebot_plan.plan.field_check import field_collisions
 from basebot_plan.plan.moves import flywheel_spinup
 from basebot_plan.plan.routine import Intake, Park, Routine, Shoot, Wait
 from basebot_plan.plan.routine_file import load_routine
-from basebot_plan import RoutineInfeasibleError
 from basebot_plan.plan.routine_planner import plan_routine
 from basebot_plan.plan.shots import shot_feasibility
 from basebot_plan.plan.trajectory import validate
