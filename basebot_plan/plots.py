@@ -34,11 +34,18 @@ def save_figure_atomic(fig: Figure, path: str | Path, dpi: int = 150) -> Path:
     try:
         with os.fdopen(fd, "wb") as handle:
             fig.savefig(handle, format=path.suffix.lstrip("."), dpi=dpi)
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes the file 0600; give it ordinary permissions
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def plot_feasibility_map(fmap: FeasibilityMap, field: Field, path: str | Path | None = None) -> Figure:
@@ -254,7 +261,9 @@ def plot_routine(
     strip.set_yticks([])
     strip.set_xlabel("time (s); dashed: the time limit")
     handles = [Patch(color=c, label=w) for w, c in _PART_COLOURS.items()]
-    strip.legend(handles=handles, ncol=6, fontsize=7, loc="upper right")
+    strip.legend(
+        handles=handles, ncol=6, fontsize=7, loc="lower right", bbox_to_anchor=(1.0, 1.0), frameon=False
+    )
 
     limits = robot.limits
     ax_speed = fig.add_subplot(grid[0, 1])

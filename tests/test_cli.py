@@ -4,7 +4,9 @@ import json
 import math
 import subprocess
 import sys
+from pathlib import Path
 
+import numpy as np
 import pytest
 
 from basebot_plan.cli import main
@@ -269,3 +271,63 @@ def test_a_broken_pipe_in_process_returns_1(monkeypatch, capsys):
     monkeypatch.setattr(sys, "stdout", ClosedPipe())
     assert main(["shot", "--distance-ft", "8"]) == 1
     assert capsys.readouterr().err == ""
+
+
+# --- routines: plan, check, plot, shoot, turn -------------------------------------------------------
+
+ROUTINES = Path(__file__).resolve().parents[1] / "problems" / "routines"
+FEASIBLE_ROUTINES = ["preload_and_leave", "red_goal_two_rows", "audience_far_zone", "example_annotated"]
+
+
+def test_plan_with_no_argument_plans_the_default_routine(capsys):
+    assert main(["plan"]) == 0
+    out = capsys.readouterr().out
+    assert "Red goal side: preload and two spike rows (red): feasible" in out
+    assert "timeline" in out and "shots" in out and "intake goal_side" in out
+
+
+def test_plan_json_mirrored_for_blue(capsys):
+    assert main(["plan", "--json", "--alliance", "blue"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["alliance"] == "blue" and data["feasible"]
+    assert all(shot["pose"]["y_in"] < 0 for shot in data["shots"])  # the red plan's shots are at y > 0
+
+
+def test_check_exits_0_only_when_every_routine_is_feasible(capsys):
+    feasible = [str(ROUTINES / f"{name}.toml") for name in FEASIBLE_ROUTINES]
+    assert main(["check", *feasible]) == 0
+    assert main(["check", *feasible, str(ROUTINES / "too_long.toml")]) == 1
+    out = capsys.readouterr().out
+    assert "FAIL" in out and "over its 30 s limit" in out
+
+
+def test_plan_of_the_over_long_routine_exits_1_with_its_reason(capsys):
+    assert main(["plan", str(ROUTINES / "too_long.toml")]) == 1
+    assert "NOT feasible" in capsys.readouterr().out
+
+
+def test_plot_writes_an_image_a_person_can_read(tmp_path, capsys):
+    from matplotlib.image import imread
+
+    out = tmp_path / "plan.png"
+    assert main(["plot", "-o", str(out)]) == 0
+    image = imread(out)
+    assert image.shape[0] > 800 and image.shape[1] > 1500  # a 15 x 8 in figure at 150 dpi
+    rgb = image[..., :3]
+    assert rgb.std() > 0.1  # not blank
+    # the shot-pose stars are tab:orange (1.0, 0.498, 0.055): the plot shows the shots
+    orange = np.all(np.abs(rgb - [1.0, 0.498, 0.055]) < 0.05, axis=-1)
+    assert orange.sum() > 50
+    assert out.stat().st_mode & 0o044  # readable by others, not 0600
+
+
+def test_shoot_and_turn_commands(capsys):
+    assert main(["shoot", "--from=-40,-40,0", "--json"]) == 0
+    shot = json.loads(capsys.readouterr().out)
+    assert shot["zone"] and 2.0 < shot["distance_ft"] < 20.0
+    assert main(["turn", "--from=0,0,0", "--to-deg", "90", "--json"]) == 0
+    turned = json.loads(capsys.readouterr().out)
+    assert turned["end_heading_deg"] == pytest.approx(90.0) and turned["duration_s"] > 0.5
+    with pytest.raises(SystemExit) as info:
+        main(["shoot", "--from", "1,2"])
+    assert info.value.code == 2  # a malformed command line
