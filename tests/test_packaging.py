@@ -142,6 +142,7 @@ print(json.dumps({
     "robot_file": str(DEFAULT_ROBOT_PATH),
     "field": bp.load_field().name,
     "robot_is_default": load_robot(DEFAULT_ROBOT_PATH) == RobotParams(),
+    "routine": bp.load_routine().name,
 }))
 """
 
@@ -163,3 +164,8 @@ def test_wheel_install_finds_its_problem_files(installed, tmp_path):
         _run([str(installed / "bin" / "basebot-plan"), "feasibility", "--json"], tmp_path, env)
     )
     assert 0.0 < result["feasible_fraction"] < 1.0
+    from basebot_plan.plan.routine_file import load_routine
+
+    assert out["routine"] == load_routine().name  # the default routine ships in the wheel
+    plan = json.loads(_run([str(installed / "bin" / "basebot-plan"), "plan", "--json"], tmp_path, env))
+    assert plan["feasible"] and plan["name"] == out["routine"]
