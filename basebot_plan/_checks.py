@@ -207,6 +207,9 @@ def single_vector(value: object, name: str, size: int = 3, *, max_abs: float | N
 
 MAX_POSITION_IN = 1e6
 """Largest |x|, |y| of a field position (in) a planning function accepts: a field is 144 in across."""
+MAX_MOTION = 1e6
+"""Largest |velocity| (in/s, rad/s) or |acceleration| the drive models accept: far beyond any robot,
+and far enough from the float range that their arithmetic cannot overflow."""
 MAX_HEADING_RAD = 1e3
 """Largest |heading| (rad) a planning function accepts: about 159 turns; beyond it, headings are garbage."""
 

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._checks import (
+    MAX_MOTION,
     finite_array,
     nonnegative_scalar,
     params_or_default,
@@ -78,8 +79,8 @@ class MotorFeedforward:
         self, vel_in_per_s: np.ndarray | float, accel_in_per_s2: np.ndarray | float
     ) -> np.ndarray | float:
         """kS sign(v) + kV' v + kA' a in volts; v and a broadcast together, scalars in give a float out."""
-        v = finite_array(vel_in_per_s, "vel_in_per_s")
-        a = finite_array(accel_in_per_s2, "accel_in_per_s2")
+        v = finite_array(vel_in_per_s, "vel_in_per_s", max_abs=MAX_MOTION)
+        a = finite_array(accel_in_per_s2, "accel_in_per_s2", max_abs=MAX_MOTION)
         try:
             np.broadcast_shapes(v.shape, a.shape)
         except ValueError as exc:
@@ -120,8 +121,8 @@ class MotorFeedforward:
         ``battery_volts`` (V, > 0) is a float or an array (...) broadcasting against the leading axes
         (one voltage per sample of a log).
         """
-        v = finite_array(wheel_vel_in_per_s, "wheel_vel_in_per_s", last_dim=4)
-        a = finite_array(wheel_accel_in_per_s2, "wheel_accel_in_per_s2", last_dim=4)
+        v = finite_array(wheel_vel_in_per_s, "wheel_vel_in_per_s", last_dim=4, max_abs=MAX_MOTION)
+        a = finite_array(wheel_accel_in_per_s2, "wheel_accel_in_per_s2", last_dim=4, max_abs=MAX_MOTION)
         battery = positive_array(battery_volts, "battery_volts")
         unclipped = self._volts(v, a) / battery[..., None]
         clipped = np.abs(unclipped) > 1.0

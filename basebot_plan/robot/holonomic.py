@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._checks import finite_array
+from .._checks import MAX_MOTION, MAX_POSITION_IN, finite_array
 from ..errors import ParameterError
 from ..geometry import relative, rotate, rotate_float, wrap_angle_float
 from ..params import ControllerGains
@@ -107,13 +107,13 @@ class HolonomicController:
 
         All arrays broadcast against each other; the result has their broadcast shape.
         """
-        target = finite_array(target_pose_field, "target_pose_field", last_dim=3)
-        target_vel = finite_array(target_vel_field, "target_vel_field", last_dim=3)
-        actual = finite_array(actual_pose_field, "actual_pose_field", last_dim=3)
+        target = finite_array(target_pose_field, "target_pose_field", last_dim=3, max_abs=MAX_POSITION_IN)
+        target_vel = finite_array(target_vel_field, "target_vel_field", last_dim=3, max_abs=MAX_MOTION)
+        actual = finite_array(actual_pose_field, "actual_pose_field", last_dim=3, max_abs=MAX_POSITION_IN)
         actual_vel = (
             np.zeros(3)
             if actual_vel_robot is None
-            else finite_array(actual_vel_robot, "actual_vel_robot", last_dim=3)
+            else finite_array(actual_vel_robot, "actual_vel_robot", last_dim=3, max_abs=MAX_MOTION)
         )
         try:
             target, target_vel, actual, actual_vel = np.broadcast_arrays(
@@ -130,7 +130,7 @@ class HolonomicController:
         vel_error = feedforward - actual_vel
         feedback = self.position_gains_per_s * pose_error
         if heading_feedback_rad_per_s is not None:
-            aim = finite_array(heading_feedback_rad_per_s, "heading_feedback_rad_per_s")
+            aim = finite_array(heading_feedback_rad_per_s, "heading_feedback_rad_per_s", max_abs=MAX_MOTION)
             feedback[..., 2] = aim
         vel = feedforward + feedback + self.velocity_gains * vel_error
         return HolonomicCommand(vel, pose_error, vel_error, feedforward)

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._checks import finite_array, positive_scalar
+from .._checks import MAX_MOTION, finite_array, positive_scalar
 from ..params import DriveModel
 
 
@@ -55,7 +55,7 @@ class MecanumKinematics:
 
         Works for accelerations too (the map is linear).
         """
-        vel_robot = finite_array(vel_robot, "vel_robot", last_dim=3)
+        vel_robot = finite_array(vel_robot, "vel_robot", last_dim=3, max_abs=MAX_MOTION)
         return vel_robot @ self.matrix.T
 
     def inverse_float(self, vx: float, vy: float, omega: float) -> tuple[float, float, float, float]:
@@ -71,7 +71,7 @@ class MecanumKinematics:
 
     def forward(self, wheel_speeds: np.ndarray) -> np.ndarray:
         """Robot twist (..., 3) from wheel speeds (..., 4), the least-squares inverse of :meth:`inverse`."""
-        v = finite_array(wheel_speeds, "wheel_speeds", last_dim=4)
+        v = finite_array(wheel_speeds, "wheel_speeds", last_dim=4, max_abs=MAX_MOTION)
         m, w = self.lateral_multiplier, self.track_width_in
         fl, bl, br, fr = v[..., 0], v[..., 1], v[..., 2], v[..., 3]
         vx = (fl + bl + br + fr) / 4.0
