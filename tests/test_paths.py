@@ -30,9 +30,25 @@ def _wrap(a):
     return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi
 
 
+def _smoothstep_down(u):
+    """The blend's b(u) = 1 - (10 u^3 - 15 u^4 + 6 u^5), written out here (paths.py module docstring)."""
+    return 1.0 - u**3 * (10.0 - 15.0 * u + 6.0 * u**2)
+
+
+def _mode_heading(path, mode, s):
+    """The heading a tangent or face mode asks for at s (M,), from the path's translation alone (M,)."""
+    q, dq, _ = path.derivatives(s)
+    if isinstance(mode, Face):
+        return np.arctan2(mode.point_field[1] - q[:, 1], mode.point_field[0] - q[:, 0]) + mode.offset_rad
+    return np.arctan2(dq[:, 1], dq[:, 0]) + mode.offset_rad
+
+
 @pytest.mark.parametrize("mode", MODES, ids=str)
 def test_derivatives_match_finite_differences(mode):
     path = make_path(WAYPOINTS, heading=mode)
+    first = mode[0] if isinstance(mode, list) else mode
+    # a tangent or face start blends from the waypoint's heading: its derivatives are checked too
+    assert (path.blend_in > 0.0) == isinstance(first, (Tangent, Face))
     h = 1e-4
     s = np.linspace(0.5, path.length_in - 0.5, 301)
     s = s[np.min(np.abs(s[:, None] - np.array([*path.breaks_s, *path.knots_s])[None, :]), axis=1) > 1e-2]
@@ -67,15 +83,22 @@ def test_translation_is_c2_at_waypoints():
 
 def test_heading_modes_follow_their_definitions():
     s = np.linspace(0.0, 1.0, 401)
-    tangent = make_path(WAYPOINTS, heading=Tangent())
+    # the first waypoint's heading on the mode's, so that there is no start blend (tested below)
+    waypoints = {}
+    for mode in (Tangent(), Tangent(math.pi), Face(GOAL)):
+        waypoints[mode] = WAYPOINTS.copy()
+        waypoints[mode][0, 2] = _mode_heading(make_path(WAYPOINTS), mode, np.array([0.0]))[0]
+    tangent = make_path(waypoints[Tangent()], heading=Tangent())
+    assert tangent.blend_in == 0.0
     ss = s * tangent.length_in
     d = tangent.deriv(ss, 1)
     heading = tangent.eval(ss)[:, 2]
     np.testing.assert_allclose(_wrap(heading - np.arctan2(d[:, 1], d[:, 0])), 0.0, atol=1e-9)
-    backwards = make_path(WAYPOINTS, heading=Tangent(math.pi)).eval(ss)[:, 2]
+    backwards = make_path(waypoints[Tangent(math.pi)], heading=Tangent(math.pi)).eval(ss)[:, 2]
     np.testing.assert_allclose(_wrap(backwards - heading - math.pi), 0.0, atol=1e-9)
 
-    face = make_path(WAYPOINTS, heading=Face(GOAL))
+    face = make_path(waypoints[Face(GOAL)], heading=Face(GOAL))
+    assert face.blend_in == 0.0
     q = face.eval(ss)
     toward = np.arctan2(GOAL[1] - q[:, 1], GOAL[0] - q[:, 0])
     np.testing.assert_allclose(_wrap(q[:, 2] - toward), 0.0, atol=1e-9)
@@ -90,6 +113,63 @@ def test_heading_modes_follow_their_definitions():
 
     spline = make_path(WAYPOINTS)
     np.testing.assert_allclose(_wrap(spline.eval(spline.knots_s)[:, 2] - WAYPOINTS[:, 2]), 0.0, atol=1e-9)
+
+
+@pytest.mark.parametrize("mode", [Tangent(), Tangent(math.pi), Tangent(0.3), Face(GOAL)], ids=str)
+def test_a_derived_heading_blends_in_from_the_first_waypoints_heading(mode):
+    path = make_path(WAYPOINTS, heading=mode)
+    s = np.linspace(0.0, path.length_in, 20001)
+    heading = path.eval(s)[:, 2]
+    mode_heading = _mode_heading(path, mode, s)
+    delta0 = _wrap(WAYPOINTS[0, 2] - mode_heading[0])
+    assert path.blend_rad == pytest.approx(delta0, abs=1e-12)
+    assert path.blend_in == pytest.approx(min(path.length_in, max(12.0, 72.0 * abs(delta0))))
+    assert heading[0] == pytest.approx(WAYPOINTS[0, 2], abs=1e-12)  # starts where the robot is
+    # the oracle: the mode's heading (from the translation alone) plus delta0 b(s / s_b), then the mode's
+    blend = np.where(s < path.blend_in, delta0 * _smoothstep_down(np.minimum(s / path.blend_in, 1.0)), 0.0)
+    np.testing.assert_allclose(_wrap(heading - mode_heading - blend), 0.0, atol=1e-9)
+    assert np.max(np.abs(np.diff(heading))) < 0.01  # continuous: no jump anywhere
+    assert _wrap(heading[-1] - mode_heading[-1]) == pytest.approx(0.0, abs=1e-9)  # ends on the mode
+    # the blend adds no break: heading' starts at the mode's and is continuous where the blend ends
+    assert path.breaks_s == ()
+    dq = path.deriv(np.array([0.0, path.blend_in - 1e-7, path.blend_in + 1e-7]), 1)[:, 2]
+    assert dq[1] == pytest.approx(dq[2], abs=1e-5)
+
+
+def test_the_blend_derivatives_match_finite_differences_inside_the_blend():
+    path = make_path([[0.0, 0.0, math.pi / 2], [48.0, 0.0, 0.0]], heading=Tangent())  # 90 deg off the tangent
+    assert path.blend_rad == pytest.approx(math.pi / 2) and path.blend_in == pytest.approx(path.length_in)
+    s = np.linspace(1e-3, path.length_in - 1e-3, 401)
+    h = 1e-4
+    dq, ddq = path.deriv(s, 1), path.deriv(s, 2)
+    np.testing.assert_allclose((path.eval(s + h) - path.eval(s - h))[:, 2] / (2 * h), dq[:, 2], atol=1e-7)
+    np.testing.assert_allclose(
+        (path.deriv(s + h, 1) - path.deriv(s - h, 1))[:, 2] / (2 * h), ddq[:, 2], atol=1e-7
+    )
+    # and the blend is there: heading' peaks at about 15/8 delta0 / s_b, far from the straight line's 0
+    assert np.max(np.abs(dq[:, 2])) == pytest.approx(15 / 8 * (math.pi / 2) / path.blend_in, rel=1e-3)
+
+
+def test_only_a_derived_first_segment_blends_and_joins_still_must_meet():
+    # a tangent start followed by a spline: the blend stays on the first segment
+    mixed = make_path(WAYPOINTS, heading=[Tangent(), Spline(), Spline()])
+    assert 0.0 < mixed.blend_in <= mixed.knots_s[1]
+    assert mixed.eval(np.array([0.0]))[0, 2] == pytest.approx(WAYPOINTS[0, 2], abs=1e-12)
+    # a run of derived segments: the blend may run past the first waypoint (it adds the same smooth term)
+    long_run = make_path(WAYPOINTS[:3], heading=[Tangent(), Tangent()])
+    assert long_run.blend_in == pytest.approx(min(long_run.length_in, 72.0 * abs(long_run.blend_rad)))
+    # linear, spline and constant starts do not blend: they start at the waypoint's heading already
+    for mode in ([Linear(), Tangent(), Spline()], [Constant(), Spline(), Tangent()], Spline(), Linear()):
+        path = make_path(WAYPOINTS, heading=mode)
+        assert path.blend_in == 0.0 and path.blend_rad == 0.0
+        assert path.eval(np.array([0.0]))[0, 2] == pytest.approx(WAYPOINTS[0, 2], abs=1e-12)
+    # a start already on the tangent needs no blend
+    assert make_path([[0.0, 0.0, 0.0], [48.0, 0.0, 1.0]], heading=Tangent()).blend_in == 0.0
+    # joins between segments are checked as before: a derived segment must start where the last ended
+    with pytest.raises(ParameterError, match=r"heading jumps at waypoints\[1\]"):
+        make_path(WAYPOINTS[:3], heading=[Tangent(), Face(GOAL)])
+    with pytest.raises(ParameterError, match=r"heading jumps at waypoints\[1\]"):
+        make_path(WAYPOINTS[:3], heading=[Constant(), Tangent()])
 
 
 def test_headings_are_unwrapped_and_take_the_short_way():

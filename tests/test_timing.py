@@ -10,8 +10,10 @@ from hypothesis import strategies as st
 from toppra.algorithm.algorithm import ParameterizationReturnCode
 
 from basebot_plan.errors import InfeasiblePathError, ParameterError
+from basebot_plan.field import load_field
 from basebot_plan.params import DriveModel, MotionLimits, RobotParams
 from basebot_plan.plan.constraints import LateralAccel, SpeedCap, WheelAccel, default_constraints
+from basebot_plan.plan.moves import turn
 from basebot_plan.plan.paths import Constant, Face, Linear, Spline, Tangent, make_path
 from basebot_plan.plan.timing import GridOptions, PathSegment, plan_path, time_path, time_piece
 from basebot_plan.plan.trajectory import Trajectory, validate
@@ -95,6 +97,37 @@ def test_facing_the_goal_while_driving_keeps_every_wheel_within_50():
         )
         assert np.max(np.abs(KINEMATICS.inverse(vel_robot))) <= 50.0 * 1.005
         _assert_within_limits(trajectory)
+
+
+def test_facing_the_goal_starts_at_the_first_waypoints_heading_and_ends_facing_it():
+    # the CLI's --heading face-red example: it used to start at 111.9 deg, the face heading, not at 90 deg
+    aim = load_field().goal("red").aim_xy_in
+    waypoints = np.array([[-12.0, -63.0, math.pi / 2], [-12.0, 12.0, math.radians(135.0)]])
+    trajectory = plan_path(waypoints, heading=Face(aim))
+    assert trajectory.start_pose_field[2] == pytest.approx(math.pi / 2, abs=1e-12)
+    end = trajectory.end_pose_field
+    assert end[2] == pytest.approx(math.atan2(aim[1] - end[1], aim[0] - end[0]), abs=1e-9)
+    heading = trajectory.sample(np.linspace(0.0, trajectory.duration, 4001)).pose_field[:, 2]
+    assert np.max(np.abs(np.diff(heading))) < 1e-2  # continuous
+    _assert_within_limits(trajectory)
+    # blending on the way beats turning in place to the face heading first and then driving
+    face_start = waypoints.copy()
+    face_start[0, 2] = math.atan2(aim[1] - waypoints[0, 1], aim[0] - waypoints[0, 0])
+    turn_first = turn(waypoints[0], face_start[0, 2]).then(plan_path(face_start, heading=Face(aim)))
+    assert trajectory.duration < turn_first.duration - 0.5
+
+
+def test_a_tangent_path_started_off_its_tangent_blends_onto_it():
+    waypoints = np.array([[-40.0, -40.0, math.pi / 2], [0.0, 0.0, 0.0], [40.0, -30.0, 0.0]])
+    trajectory = plan_path(waypoints, heading=Tangent())
+    assert trajectory.start_pose_field[2] == pytest.approx(math.pi / 2, abs=1e-12)
+    sample = trajectory.sample(np.linspace(0.0, trajectory.duration, 4001))
+    assert np.max(np.abs(np.diff(sample.pose_field[:, 2]))) < 1e-2  # continuous
+    direction = np.arctan2(sample.vel_field[-2, 1], sample.vel_field[-2, 0])  # just before the stop
+    assert trajectory.end_pose_field[2] == pytest.approx(direction, abs=1e-3)  # ends along the tangent
+    _assert_within_limits(trajectory)
+    # and a chain through it still joins: a hold where the path ends
+    assert validate(trajectory.then(Trajectory.hold(trajectory.end_pose_field, 0.5))).ok()
 
 
 @pytest.mark.parametrize("length_in", [48.0, 120.0])

@@ -1,14 +1,15 @@
 """Trajectory sampling and validate(), checked on hand-made analytic segments."""
 
+import inspect
 import math
 from dataclasses import dataclass
 
 import numpy as np
 import pytest
 
-from basebot_plan import ParameterError, Trajectory, validate
+from basebot_plan import InfeasiblePathError, ParameterError, Trajectory, validate
 from basebot_plan.params import MotionLimits, RobotParams
-from basebot_plan.plan.trajectory import wheel_powers
+from basebot_plan.plan.trajectory import JOIN_TOL, wheel_powers
 
 # Reference §4.6 drive values, worked by hand here (docs/design.md §3: w = inPerTick * trackWidthTicks).
 IN_PER_TICK = 0.002958762251124946
@@ -87,8 +88,13 @@ def test_tangential_accel_signed_against_min_and_max(accel, expected_ratio):
     assert report.check("tangential_accel").worst_value == pytest.approx(accel, rel=1e-9)
 
 
+def _holds(*poses):
+    """One 1 s hold at each pose, joined by the constructor (which does not check the joins)."""
+    return Trajectory([seg for pose in poses for seg in Trajectory.hold(pose, 1.0).segments])
+
+
 def test_join_position_jump_reported():
-    traj = Trajectory.hold([0.0, 0.0, 0.0], 1.0).then(Trajectory.hold([0.5, 0.0, 0.0], 1.0))
+    traj = _holds([0.0, 0.0, 0.0], [0.5, 0.0, 0.0])
     report = validate(traj)
     assert not report.ok()
     (join,) = report.joins
@@ -221,9 +227,54 @@ def test_join_reports_heading_and_angular_velocity_jumps():
 
 def test_sample_at_a_join_time_is_the_next_segments_start():
     a, b = np.array([1.0, 2.0, 0.0]), np.array([5.0, 6.0, 0.5])
-    traj = Trajectory.hold(a, 1.0).then(Trajectory.hold(b, 1.0))
+    traj = _holds(a, b)
     np.testing.assert_array_equal(traj.sample(1.0).pose_field, b)
     np.testing.assert_array_equal(traj.sample(0.999).pose_field, a)
+
+
+def _then_error(first, *others):
+    with pytest.raises(InfeasiblePathError) as info:
+        first.then(*others)
+    assert info.value.return_code == "discontinuous_join"
+    return str(info.value)
+
+
+def test_then_refuses_a_position_jump_naming_the_join():
+    message = _then_error(Trajectory.hold([0.0, 0.0, 0.0], 1.0), Trajectory.hold([0.5, 0.0, 0.0], 1.0))
+    assert "others[0]" in message and "join 0->1 at t = 1.0000 s" in message
+    assert "position gap 0.5 in, heading gap 0 rad, velocity gap 0 in/s, omega gap 0 rad/s" in message
+
+
+def test_then_refuses_a_heading_jump_naming_the_join():
+    # the second of ``others`` jumps; the first trajectory has two segments, so the join is 2->3
+    two = _holds([0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+    still = Trajectory.hold([0.0, 0.0, 0.0], 0.5)
+    message = _then_error(two, still, Trajectory.hold([0.0, 0.0, 0.3], 1.0))
+    assert "others[1]" in message and "join 2->3 at t = 2.5000 s" in message
+    assert "position gap 0 in, heading gap 0.3 rad" in message
+
+
+def test_then_refuses_velocity_and_omega_jumps_naming_the_join():
+    first = Trajectory([Poly(((0.0, 10.0), (0.0,), (0.0,)), 1.0)])  # ends at x = 10 moving at 10 in/s
+    message = _then_error(first, Trajectory([Poly(((10.0, 12.0), (0.0,), (0.0,)), 1.0)]))
+    assert "join 0->1" in message and "position gap 0 in" in message and "velocity gap 2 in/s" in message
+    spun = Trajectory([Poly(((0.0,), (0.0,), (0.0, 0.0, 1.0)), 1.0)])  # heading t^2: omega 2 at the end
+    message = _then_error(spun, Trajectory.hold([0.0, 0.0, 1.0], 1.0))
+    assert "heading gap 0 rad, velocity gap 0 in/s, omega gap 2 rad/s" in message
+    with pytest.raises(InfeasiblePathError, match="others\\[0\\]"):
+        first.then(Trajectory([Broken(1.0, 0.0)]))  # a start that is not finite is no join either
+
+
+def test_then_joins_within_join_tol_as_validate_counts_it():
+    first = Trajectory([Poly(((0.0, 10.0), (0.0,), (0.0,)), 1.0)])
+    near = Trajectory([Poly(((10.0 + 0.5 * JOIN_TOL, 10.0), (0.0,), (0.0,)), 1.0)])
+    joined = first.then(near, Trajectory([Poly(((20.0 + 0.5 * JOIN_TOL, 10.0), (0.0,), (0.0,)), 1.0)]))
+    assert len(joined.segments) == 3 and joined.duration == pytest.approx(3.0)
+    assert validate(joined).ok()  # validate's default join_tol is the same constant
+    assert inspect.signature(validate).parameters["join_tol"].default == JOIN_TOL
+    far = Trajectory([Poly(((10.0 + 2 * JOIN_TOL, 10.0), (0.0,), (0.0,)), 1.0)])
+    assert "position gap 2e-06 in" in _then_error(first, far)
+    assert not validate(Trajectory([*first.segments, *far.segments])).ok()  # the constructor still joins
 
 
 # --- feedforward power and traction -------------------------------------------------------------

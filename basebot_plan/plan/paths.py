@@ -23,8 +23,26 @@ The heading is chosen per segment by a heading mode:
   heading' where the run meets another mode (so the heading stays C1 there).
 
 Headings are unwrapped: each waypoint's heading is moved by whole turns to the nearest of the heading
-before it, and derived (tangent, face) headings are made continuous along the path. Where the heading
-mode comes from the geometry (tangent, face), the waypoint's own heading is not used.
+before it, and derived (tangent, face) headings are made continuous along the path.
+
+Every path starts at its first waypoint's heading (the robot's pose). Where the first segment's
+heading comes from the geometry (tangent, face), the path *blends* from it into the mode's heading
+h_m(s) instead of jumping (docs/design.md §4):
+
+    heading(s) = h_m(s) + delta0 b(s / s_b) for s < s_b, h_m(s) after,
+    delta0 = wrap(heading of waypoints[0] - h_m(0)) in [-pi, pi],
+    b(u) = 1 - (10 u^3 - 15 u^4 + 6 u^5), b'(u) = -30 u^2 (1 - u)^2, b''(u) = -60 u (1 - u)(1 - 2 u),
+    s_b = min(s_run, max(12 in, 72 in/rad * |delta0|)),
+
+b the quintic smoothstep from 1 to 0 and s_run the end of the leading run of tangent and face
+segments. b' = b'' = 0 at u = 0 and 1, so heading' and heading'' stay continuous (no break); the blend
+adds delta0 b'(u) / s_b and delta0 b''(u) / s_b^2 to them, at most 15/8 |delta0| / s_b <= 0.026 rad/in
+to the rate unless s_run cuts the blend short. The timing holds |omega|, |alpha| and the wheel limits
+through it like anywhere else (the heading is part of the path); a blend that cannot be timed raises
+InfeasiblePathError. Tangent and face paths end on their mode's heading, not on the last waypoint's:
+that is what the mode asks for, and derived segments use no other waypoint's heading. A constant
+segment holds the heading it starts with (the first waypoint's on the first segment); linear and
+spline segments start at it already.
 
 Where heading' jumps (for example a linear segment meets a tangent one) the path has a *break*: the
 robot has to stop there, because an angular speed cannot jump. :attr:`GeometricPath.breaks_s` lists
@@ -60,6 +78,9 @@ _REFIT_TURN_RAD = 0.02
 _REFIT_MAX_POINTS = 20_000
 _MIN_FACE_DISTANCE_IN = 1.0
 _BREAK_TOL_RAD_PER_IN = 1e-7
+_BLEND_MIN_IN = 12.0
+_BLEND_IN_PER_RAD = 72.0
+_BLEND_MIN_RAD = 1e-9
 
 
 @dataclass(frozen=True)
@@ -320,6 +341,9 @@ class GeometricPath:
         unwrap_s, unwrap_heading: (K,) a dense table of the continuous heading, used to pick the turn
             of atan2 at any s (the table is exact at its points and off by far less than pi between).
         breaks_s: s of the waypoints where heading' jumps (the robot must stop there).
+        blend_in: s_b (in), the length of the blend from the first waypoint's heading into the heading
+            of a tangent or face start (0: no blend; module docstring).
+        blend_rad: delta0 (rad), the first waypoint's heading minus that mode's heading at s = 0.
     """
 
     waypoints: np.ndarray
@@ -330,6 +354,8 @@ class GeometricPath:
     unwrap_s: np.ndarray
     unwrap_heading: np.ndarray
     breaks_s: tuple[float, ...]
+    blend_in: float = 0.0
+    blend_rad: float = 0.0
 
     @property
     def length_in(self) -> float:
@@ -365,6 +391,11 @@ class GeometricPath:
             values = self._derived_heading(s[idx], seg[idx], [pk[idx] for pk in p])
             for k in range(3):
                 heading[k][idx] = values[k]
+        if self.blend_in > 0.0:
+            inside = s < self.blend_in
+            b = _smoothstep_down(s[inside] / self.blend_in)
+            for k in range(3):
+                heading[k][inside] += self.blend_rad * b[k] / self.blend_in**k
         return tuple(np.column_stack([p[k], heading[k]]) for k in range(3))  # type: ignore[return-value]
 
     def _derived_heading(
@@ -390,6 +421,20 @@ class GeometricPath:
         return h0, h1, h2
 
 
+def _smoothstep_down(u: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """b(u) = 1 - (10 u^3 - 15 u^4 + 6 u^5) and its u-derivatives b', b'' at u (M,) in [0, 1].
+
+    From 1 to 0 with b' = b'' = 0 at both ends (the quintic smoothstep); max |b'| = 15/8 at u = 1/2,
+    max |b''| = 10 / sqrt(3).
+    """
+    one_minus = 1.0 - u
+    return (
+        1.0 - u**3 * (10.0 - 15.0 * u + 6.0 * u**2),
+        -30.0 * u**2 * one_minus**2,
+        -60.0 * u * one_minus * (1.0 - 2.0 * u),
+    )
+
+
 def make_path(
     waypoints: np.ndarray,
     *,
@@ -404,7 +449,8 @@ def make_path(
         waypoints: (N, 3) waypoints inside the field (|x|, |y| <= 72 in), no two consecutive equal.
         heading: one heading mode for every segment, or a sequence of N - 1 (one per segment): a
             :class:`Tangent` (``Tangent(math.pi)`` drives backwards), :class:`Constant`, :class:`Linear`,
-            :class:`Spline` or :class:`Face`.
+            :class:`Spline` or :class:`Face`. The path starts at the first waypoint's heading in every
+            mode (a tangent or face start blends into its mode's heading: module docstring).
         start_tangent_rad: direction of travel at the first waypoint (None: natural end, p'' = 0).
         end_tangent_rad: direction of travel at the last waypoint (None: natural end).
         tangents_rad: direction of travel at every waypoint, N entries, ``None`` (or NaN) where the
@@ -589,7 +635,22 @@ def _with_headings(
     )
     table_s = np.concatenate([t[0] for t in tables]) if tables else np.array([0.0, knots[-1]])
     table_h = np.concatenate([t[1] for t in tables]) if tables else np.zeros(2)
-    return GeometricPath(wp, knots, modes, translation, heading_poly, table_s, table_h, breaks)
+    blend_in, blend_rad = 0.0, 0.0
+    if derived[0]:
+        run_end = knots[derived.index(False)] if False in derived else knots[-1]
+        blend_in, blend_rad = _start_blend(float(wp[0, 2] - start_h[0]), float(run_end))
+    return GeometricPath(
+        wp, knots, modes, translation, heading_poly, table_s, table_h, breaks, blend_in, blend_rad
+    )
+
+
+def _start_blend(delta0_rad: float, run_end_in: float) -> tuple[float, float]:
+    """(s_b in, delta0 rad) of the start blend (module docstring) for the first waypoint's heading minus
+    the mode's heading at s = 0, ``delta0_rad``, and the end of the leading tangent/face run (in);
+    (0, 0) when the two headings already agree."""
+    if abs(delta0_rad) <= _BLEND_MIN_RAD:
+        return 0.0, 0.0
+    return min(run_end_in, max(_BLEND_MIN_IN, _BLEND_IN_PER_RAD * abs(delta0_rad))), delta0_rad
 
 
 def _spline_run(

@@ -26,7 +26,7 @@ from typing import Protocol
 import numpy as np
 
 from .._checks import finite_array, nonnegative_scalar, params_or_default, positive_scalar, single_vector
-from ..errors import ParameterError
+from ..errors import InfeasiblePathError, ParameterError
 from ..geometry import rotate_cos_sin, turn_offset, wrap_angle_float
 from ..params import RobotParams
 from ..robot.feedforward import MotorFeedforward
@@ -38,6 +38,9 @@ VALIDATE_DT_RANGE_S = (1e-4, 0.1)
 """The sampling steps :func:`validate` accepts (s)."""
 VALIDATE_MAX_SAMPLES = 1_000_000
 """Most samples :func:`validate` takes (about 400 MB of working arrays): 1000 s at 1 ms."""
+JOIN_TOL = 1e-6
+"""Largest gap (in, rad, in/s, rad/s) at a join that :meth:`Trajectory.then` accepts and :func:`validate`
+counts as continuous by default."""
 
 
 class Segment(Protocol):
@@ -125,6 +128,29 @@ def wheel_powers(vel_robot: np.ndarray, acc_robot: np.ndarray, robot: RobotParam
     return np.asarray(volts) / robot.feedforward.nominal_battery_volts
 
 
+def _join_gaps(
+    end_pose_field: np.ndarray,
+    end_vel_field: np.ndarray,
+    start_pose_field: np.ndarray,
+    start_vel_field: np.ndarray,
+) -> tuple[float, float, float, float]:
+    """The jump where one segment ends (pose, velocity (3,)) and the next starts (pose, velocity (3,)).
+
+    Returns (position gap in, heading gap rad wrapped to [0, pi], (vx, vy) gap in/s, omega gap rad/s).
+    """
+    return (
+        float(np.hypot(*(start_pose_field[:2] - end_pose_field[:2]))),
+        abs(wrap_angle_float(start_pose_field[2] - end_pose_field[2])),
+        float(np.hypot(*(start_vel_field[:2] - end_vel_field[:2]))),
+        float(abs(start_vel_field[2] - end_vel_field[2])),
+    )
+
+
+def _continuous(gaps: tuple[float, float, float, float], join_tol: float) -> bool:
+    """Every gap of :func:`_join_gaps` finite and within ``join_tol``."""
+    return bool(np.all(np.isfinite(gaps)) and max(gaps) <= join_tol)
+
+
 def horizontal_accel(acc_field: np.ndarray) -> np.ndarray:
     """|(a_x, a_y)| (...) in in/s^2 of field accelerations (..., 3): what traction must supply."""
     return np.hypot(acc_field[..., 0], acc_field[..., 1])
@@ -184,11 +210,40 @@ class Trajectory:
     def then(self, *others: Trajectory) -> Trajectory:
         """This trajectory followed by ``others``, one after another (with this one's robot).
 
-        Continuity at the joins is not enforced here: :func:`validate` reports any gap.
+        Each of ``others`` must start where the trajectory before it ends: pose and velocity within
+        ``JOIN_TOL`` (the gaps of :func:`validate`'s join check: (x, y) distance in, wrapped heading
+        difference rad, (vx, vy) difference in/s, omega difference rad/s). The joins inside each
+        trajectory are not checked again. ``Trajectory(segments)`` joins segments without any check,
+        for a deliberate gap that :func:`validate` should report.
+
+        Raises:
+            ParameterError: an element of ``others`` is not a Trajectory.
+            InfeasiblePathError: a join jumps (``return_code="discontinuous_join"``); the message names
+                the join (segment i -> i + 1 of the result, and which of ``others``) and every gap.
         """
         for i, traj in enumerate(others):
             if not isinstance(traj, Trajectory):
                 raise ParameterError(f"others[{i}] must be a Trajectory, got {type(traj).__name__}")
+        offset = len(self._segments)
+        t_s = self.duration
+        previous = self
+        for k, traj in enumerate(others):
+            last = len(previous.segments) - 1
+            end = previous.sample_segment(last, np.array([float(previous.segments[last].duration)]))
+            start = traj.sample_segment(0, np.array([0.0]))
+            gaps = _join_gaps(end[0][0], end[1][0], start[0][0], start[1][0])
+            if not _continuous(gaps, JOIN_TOL):
+                dpos, dhead, dvel, domega = gaps
+                raise InfeasiblePathError(
+                    f"others[{k}] does not start where the trajectory before it ends (join {offset - 1}->"
+                    f"{offset} at t = {t_s:.4f} s): position gap {dpos:.3g} in, heading gap {dhead:.3g} "
+                    f"rad, velocity gap {dvel:.3g} in/s, omega gap {domega:.3g} rad/s (JOIN_TOL = "
+                    f"{JOIN_TOL:g}); plan the next piece from the previous one's end pose and velocity",
+                    return_code="discontinuous_join",
+                )
+            offset += len(traj.segments)
+            t_s += traj.duration
+            previous = traj
         return Trajectory([seg for traj in (self, *others) for seg in traj.segments], self._robot)
 
     # --- properties ---------------------------------------------------------------------------
@@ -422,7 +477,7 @@ def validate(
     *,
     robot: RobotParams | None = None,
     dt_s: float = 1e-3,
-    join_tol: float = 1e-6,
+    join_tol: float = JOIN_TOL,
     speed_eps_in_per_s: float = 1e-3,
     tol: float = 1.005,
     field: object = None,
@@ -455,7 +510,8 @@ def validate(
         robot: the drive for the kinematics and its limits (the trajectory's robot by default).
         dt_s: sampling step (s), 1 ms by default, in [1e-4, 0.1] (``VALIDATE_DT_RANGE_S``); at most
             1,000,000 samples (``VALIDATE_MAX_SAMPLES``) in all.
-        join_tol: largest gap at a join counted as continuous.
+        join_tol: largest gap at a join counted as continuous (``JOIN_TOL`` by default, as
+            :meth:`Trajectory.then` requires).
         speed_eps_in_per_s: below this speed the tangential acceleration is not defined.
         tol: the ratio tolerance stored in the report for ``ok()`` and ``violations``.
         field: check the footprint against this field's walls and keep-outs too (``None``: no check).
@@ -548,13 +604,8 @@ def validate(
     joins = []
     for i in range(n_seg - 1):
         (p0, v0), (p1, v1) = ends[i], ends[i + 1]
-        dpos = float(np.hypot(*(p1[0, :2] - p0[1, :2])))
-        dhead = abs(wrap_angle_float(p1[0, 2] - p0[1, 2]))
-        dvel = float(np.hypot(*(v1[0, :2] - v0[1, :2])))
-        domega = float(abs(v1[0, 2] - v0[1, 2]))
-        gaps = np.array([dpos, dhead, dvel, domega])
-        continuous = bool(np.all(np.isfinite(gaps)) and np.max(gaps) <= join_tol)
-        joins.append(JoinCheck(i, float(starts[i + 1]), dpos, dhead, dvel, domega, continuous))
+        gaps = _join_gaps(p0[1], v0[1], p1[0], v1[0])
+        joins.append(JoinCheck(i, float(starts[i + 1]), *gaps, _continuous(gaps, join_tol)))
     collisions = ()
     if field is not None:
         from .field_check import field_collisions  # field_check builds on this module
