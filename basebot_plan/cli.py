@@ -98,7 +98,7 @@ def _cmd_shot(args: argparse.Namespace) -> int:
     }
     if args.json:
         print(json.dumps(result, indent=2))
-        return 0
+        return 0 if result["within_flywheel_limit"] else 1
     r = result
     print(
         f"shot at {d:g} ft to a target {r['height_ft']:g} ft above the launcher "
@@ -117,8 +117,11 @@ def _cmd_shot(args: argparse.Namespace) -> int:
     print(f"  margin          {r['margin_ft']:.3f} ft below the launch line")
     print(f"  dv0/dd          {r['sensitivity_ft_s_per_ft']:.4f} (ft/s)/ft")
     if not r["within_flywheel_limit"]:
-        print(f"  WARNING: {ticks:.1f} ticks/s is above the flywheel's usable maximum {usable:g}")
-    return 0
+        print(
+            f"  NOT feasible: {ticks:.1f} ticks/s is above the flywheel's usable maximum {usable:g} "
+            f"(by {ticks - usable:.1f} ticks/s)"
+        )
+    return 0 if r["within_flywheel_limit"] else 1
 
 
 def _add_shot(sub: argparse._SubParsersAction) -> None:

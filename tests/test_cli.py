@@ -49,11 +49,17 @@ def test_shot_text(capsys):
     assert f"{v0:.3f} ft/s" in text and f"{rpm:.1f} rpm" in text and f"{ticks:.1f} ticks/s" in text
 
 
-def test_shot_above_flywheel_limit_warns(capsys):
+def test_shot_above_flywheel_limit_exits_1_with_the_reason(capsys):
     # 40 ft with a 1 ft target: v0 = 36.4 ft/s -> about 3090 ticks/s, above 2660 usable
-    assert hand(40.0, 1.0)[2] > 2800 * 0.95
-    assert main(["shot", "--distance-ft", "40", "--height-ft", "1"]) == 0
-    assert "WARNING" in capsys.readouterr().out
+    ticks = hand(40.0, 1.0)[2]
+    assert ticks > 2800 * 0.95
+    assert main(["shot", "--distance-ft", "40", "--height-ft", "1"]) == 1
+    assert (
+        f"NOT feasible: {ticks:.1f} ticks/s is above the flywheel's usable maximum 2660"
+        in capsys.readouterr().out
+    )
+    assert main(["shot", "--distance-ft", "40", "--height-ft", "1", "--json"]) == 1
+    assert json.loads(capsys.readouterr().out)["within_flywheel_limit"] is False
 
 
 @pytest.mark.parametrize(
