@@ -352,6 +352,8 @@ def _print_plan(plan, followed=None) -> None:
     for e in d["timeline"]:
         parts = ", ".join(f"{p['what']} {p['duration_s']:.2f}" for p in e["parts"]) or "-"
         print(f"  {e['index']:>2}  {e['action']:<28} {e['start_s']:>8.2f} {e['end_s']:>8.2f}  {parts}")
+        for note in e["notes"]:
+            print(f"      note: {note}")
     if d["shots"]:
         print("\n  shots")
         print(

@@ -6,10 +6,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from basebot_plan import RoutineInfeasibleError, load_field
+from basebot_plan import RoutineInfeasibleError, load_field, plan_path
 from basebot_plan.plan.field_check import field_collisions
 from basebot_plan.plan.moves import flywheel_spinup
-from basebot_plan.plan.routine import Intake, Park, Routine, Shoot, Wait
+from basebot_plan.plan.routine import DriveTo, Intake, Park, Routine, Shoot, Wait
 from basebot_plan.plan.routine_file import load_routine
 from basebot_plan.plan.routine_planner import plan_routine
 from basebot_plan.plan.shots import shot_feasibility
@@ -126,3 +126,26 @@ def test_the_simulated_follow_of_the_default_routine_tracks_it():
     plan = plan_routine(load_routine(), field=FIELD)
     log = plan.follow()
     assert log.settled and log.metrics.max_position_error_in < 1.0
+
+
+def test_a_leg_through_a_goal_base_gets_a_via_point_that_clears_it():
+    # the straight line from (-36, 62) to (-62, 38) clips the red goal's base; one via point beside it
+    # clears it, and the timeline says so
+    start, end = (-36.0, 62.0, 0.0), (-62.0, 38.0, 0.0)
+    assert any(h.obstacle == "red_goal" for h in field_collisions(plan_path(np.array([start, end])), FIELD))
+    plan = plan_routine(Routine("around", "red", start, (DriveTo((end,)),)), field=FIELD)
+    assert plan.feasible, plan.checks
+    assert field_collisions(plan.trajectory, FIELD) == ()
+    assert validate(plan.trajectory).ok()
+    (note,) = plan.timeline[0].notes
+    assert "via point" in note
+    np.testing.assert_allclose(plan.trajectory.end_pose_field, end, atol=1e-9)
+
+
+def test_a_leg_into_a_goal_base_is_a_check_naming_the_action_and_obstacle():
+    routine = Routine("into the goal", "red", "goal_side", (DriveTo(((-66.0, 62.0, 2.2),)), Park()))
+    plan = plan_routine(routine, field=FIELD)
+    hits = [c for c in plan.checks if c.reason == "field_collision"]
+    assert 0 in {c.index for c in hits}  # the drive (the park from inside the base fails too)
+    assert any("red_goal" in c.message and " in at t = " in c.message for c in hits)
+    assert not plan.feasible

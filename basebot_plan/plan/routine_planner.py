@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._checks import instance_of, optional_instance
-from ..errors import InfeasibleShotError, RoutineInfeasibleError
+from ..errors import BasebotError, InfeasibleShotError, RoutineInfeasibleError
 from ..field import Field, load_field
 from ..params import IN_PER_FT, RobotParams
 from .constraints import SpeedCap
@@ -70,6 +70,7 @@ class TimelineEntry:
         index: the action's position in the routine; label: a short description.
         start_s, end_s: on the routine's clock (s).
         parts: how the time is spent, in order.
+        notes: what the planner did on its own (a via point it added to clear an obstacle).
     """
 
     index: int
@@ -77,6 +78,7 @@ class TimelineEntry:
     start_s: float
     end_s: float
     parts: tuple[TimelinePart, ...]
+    notes: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -168,6 +170,7 @@ class RoutinePlan:
                     "start_s": e.start_s,
                     "end_s": e.end_s,
                     "parts": [{"what": p.what, "duration_s": p.duration_s} for p in e.parts],
+                    "notes": list(e.notes),
                 }
                 for e in self.timeline
             ],
@@ -208,6 +211,7 @@ class _Planner:
         self.shots: list[ShotRecord] = []
         self.checks: list[RoutineCheck] = []
         self.launched = 0
+        self.notes: list[str] = []
         self._shot_planner: ShotPlanner | None = None
 
     # --- legs ---------------------------------------------------------------------------------------
@@ -230,8 +234,41 @@ class _Planner:
         else:
             caps = [SpeedCap(0.0, 1e4, speed)] if speed is not None else []
             traj = plan_path(np.array([start, target]), heading=heading, robot=self.robot, speed_caps=caps)
+            if field_collisions(traj, self.field, self.robot):
+                traj = self.via(start, target, heading, caps) or traj
         self.add(index, state, traj)
         return [TimelinePart(what, traj.duration)]
+
+    def via(
+        self, start: np.ndarray, target: np.ndarray, heading: HeadingMode, caps: list
+    ) -> Trajectory | None:
+        """The quickest leg through one via point that clears the field, or None (the leg then fails
+        its check, naming the obstacle). Candidates: points beside the straight line's midpoint, on
+        either side, 6 to 36 in off it."""
+        mid, along = (start[:2] + target[:2]) / 2.0, target[:2] - start[:2]
+        normal = np.array([-along[1], along[0]]) / np.hypot(*along)
+        best = None
+        for offset in (6.0, 12.0, 18.0, 24.0, 36.0):
+            for side in (1.0, -1.0):
+                point = mid + side * offset * normal
+                if not (abs(point) < 72.0).all():
+                    continue
+                via = np.array([point[0], point[1], (start[2] + target[2]) / 2.0])
+                try:
+                    traj = plan_path(
+                        np.array([start, via, target]), heading=heading, robot=self.robot, speed_caps=caps
+                    )
+                except BasebotError:
+                    continue
+                if not field_collisions(traj, self.field, self.robot) and validate(traj).ok():
+                    if best is None or traj.duration < best[0].duration:
+                        best = (traj, point)
+            if best is not None:
+                break
+        if best is None:
+            return None
+        self.notes.append(f"added a via point ({best[1][0]:.1f}, {best[1][1]:.1f}) in to clear the field")
+        return best[0]
 
     def add(self, index: int, state: _State, traj: Trajectory) -> None:
         report = validate(traj)
@@ -386,7 +423,10 @@ class _Planner:
                 parts = self.hold(index, state, action.duration_s, "wait")
             else:
                 parts = steps[type(action)](index, action, state)
-            self.timeline.append(TimelineEntry(index, _label(action), began, state.time_s, tuple(parts)))
+            self.timeline.append(
+                TimelineEntry(index, _label(action), began, state.time_s, tuple(parts), tuple(self.notes))
+            )
+            self.notes.clear()
         if not self.pieces:
             self.pieces.append(Trajectory.hold(state.pose, 0.0, self.robot))
         total = state.time_s
