@@ -221,3 +221,13 @@ def pose_vector(value: object, name: str) -> np.ndarray:
     _check_max_abs(pose[:2], f"{name} x_in, y_in", MAX_POSITION_IN)
     _check_max_abs(pose[2:], f"{name} heading_rad", MAX_HEADING_RAD)
     return pose
+
+
+def broadcast_together(**arrays: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The arrays, named by keyword, broadcast against each other (in the order given); a
+    ParameterError naming every one and its shape when they do not broadcast."""
+    try:
+        return tuple(np.broadcast_arrays(*arrays.values()))
+    except ValueError as exc:
+        shapes = ", ".join(f"{name} {np.shape(a)}" for name, a in arrays.items())
+        raise ParameterError(f"{shapes} must broadcast together") from exc

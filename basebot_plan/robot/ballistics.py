@@ -37,7 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._checks import finite_array, params_or_default, positive_array, scalar_or_array
+from .._checks import broadcast_together, finite_array, params_or_default, positive_array, scalar_or_array
 from ..errors import InfeasibleShotError, ParameterError
 from ..params import ShooterParams
 
@@ -209,12 +209,7 @@ def _target(
     if height_ft is None:
         return d, shooter.target_height_ft
     y = finite_array(height_ft, "height_ft", max_abs=MAX_LENGTH_FT)
-    try:
-        np.broadcast_shapes(d.shape, y.shape)
-    except ValueError as exc:
-        raise ParameterError(
-            f"height_ft must broadcast against distance_ft {d.shape}, got shape {y.shape}"
-        ) from exc
+    broadcast_together(distance_ft=d, height_ft=y)
     return d, y
 
 

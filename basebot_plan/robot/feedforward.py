@@ -19,6 +19,7 @@ import numpy as np
 
 from .._checks import (
     MAX_MOTION,
+    broadcast_together,
     finite_array,
     nonnegative_scalar,
     params_or_default,
@@ -26,7 +27,6 @@ from .._checks import (
     positive_scalar,
     scalar_or_array,
 )
-from ..errors import ParameterError
 from ..params import RobotParams
 
 
@@ -81,12 +81,7 @@ class MotorFeedforward:
         """kS sign(v) + kV' v + kA' a in volts; v and a broadcast together, scalars in give a float out."""
         v = finite_array(vel_in_per_s, "vel_in_per_s", max_abs=MAX_MOTION)
         a = finite_array(accel_in_per_s2, "accel_in_per_s2", max_abs=MAX_MOTION)
-        try:
-            np.broadcast_shapes(v.shape, a.shape)
-        except ValueError as exc:
-            raise ParameterError(
-                f"vel_in_per_s {v.shape} and accel_in_per_s2 {a.shape} must broadcast together"
-            ) from exc
+        broadcast_together(vel_in_per_s=v, accel_in_per_s2=a)
         return scalar_or_array(self._volts(v, a))
 
     def _volts(self, v: np.ndarray, a: np.ndarray) -> np.ndarray:

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._checks import MAX_MOTION, MAX_POSITION_IN, finite_array
+from .._checks import MAX_MOTION, MAX_POSITION_IN, broadcast_together, finite_array
 from ..errors import ParameterError
 from ..geometry import relative, rotate, rotate_float, wrap_angle_float
 from ..params import ControllerGains
@@ -115,15 +115,12 @@ class HolonomicController:
             if actual_vel_robot is None
             else finite_array(actual_vel_robot, "actual_vel_robot", last_dim=3, max_abs=MAX_MOTION)
         )
-        try:
-            target, target_vel, actual, actual_vel = np.broadcast_arrays(
-                target, target_vel, actual, actual_vel
-            )
-        except ValueError as exc:
-            raise ParameterError(
-                f"target_pose_field {target.shape}, target_vel_field {target_vel.shape}, actual_pose_field "
-                f"{actual.shape} and actual_vel_robot {actual_vel.shape} must broadcast together"
-            ) from exc
+        target, target_vel, actual, actual_vel = broadcast_together(
+            target_pose_field=target,
+            target_vel_field=target_vel,
+            actual_pose_field=actual,
+            actual_vel_robot=actual_vel,
+        )
         pose_error = relative(actual, target)
         ff_heading = actual[..., 2] if self.rotate_feedforward else target[..., 2]
         feedforward = rotate(target_vel, -ff_heading)
