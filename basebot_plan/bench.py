@@ -8,6 +8,7 @@ Tests never assert wall-clock time; this table is where speed is measured.
 
 from __future__ import annotations
 
+import gc
 import statistics
 import time
 from collections.abc import Callable
@@ -64,15 +65,24 @@ class BenchRow:
 
 
 def _time(fn: Callable[[], object], repeats: int, budget_s: float) -> list[float]:
+    """Wall times of ``fn``; the garbage collector is off while timing, as in :mod:`timeit`, so one
+    case's leftovers do not bill the next one's collections."""
     fn()  # warm-up: imports, first-call caches of the libraries, casadi JIT
     times: list[float] = []
-    start = time.perf_counter()
-    while len(times) < repeats:
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-        if time.perf_counter() - start > budget_s and len(times) >= 3:
-            break
+    gc.collect()
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        start = time.perf_counter()
+        while len(times) < repeats:
+            t0 = time.perf_counter()
+            fn()
+            times.append(time.perf_counter() - t0)
+            if time.perf_counter() - start > budget_s and len(times) >= 3:
+                break
+    finally:
+        if was_enabled:
+            gc.enable()
     return times
 
 
