@@ -186,6 +186,9 @@ class ControllerGains(_Params):
 class MotionLimits(_Params):
     """Motion profile constraints (reference §4.5).
 
+    Each limit has a documented upper bound far beyond any robot (1e4 in/s, 1e5 in/s^2, 1e3 rad/s,
+    1e4 rad/s^2, jerks 1e6 rad/s^3 and 1e7 in/s^3), so the planners' arithmetic cannot overflow.
+
     Fields:
         max_wheel_speed_in_per_s: v_max,wheel (50 in/s), for every wheel at every instant.
         min_accel_in_per_s2: a_min, the largest deceleration along the path (-30 in/s^2).
@@ -201,13 +204,13 @@ class MotionLimits(_Params):
             acceleration stays within mu g (0.7: about 270 in/s^2).
     """
 
-    max_wheel_speed_in_per_s: float = _num(50.0, gt=0.0)
-    min_accel_in_per_s2: float = _num(-30.0, lt=0.0)
-    max_accel_in_per_s2: float = _num(50.0, gt=0.0)
-    max_angular_speed_rad_per_s: float = _num(math.pi, gt=0.0)
-    max_angular_accel_rad_per_s2: float = _num(math.pi, gt=0.0)
-    max_angular_jerk_rad_per_s3: float = _num(4 * math.pi, gt=0.0)
-    max_jerk_in_per_s3: float = _num(400.0, gt=0.0)
+    max_wheel_speed_in_per_s: float = _num(50.0, gt=0.0, le=1e4)
+    min_accel_in_per_s2: float = _num(-30.0, lt=0.0, ge=-1e5)
+    max_accel_in_per_s2: float = _num(50.0, gt=0.0, le=1e5)
+    max_angular_speed_rad_per_s: float = _num(math.pi, gt=0.0, le=1e3)
+    max_angular_accel_rad_per_s2: float = _num(math.pi, gt=0.0, le=1e4)
+    max_angular_jerk_rad_per_s3: float = _num(4 * math.pi, gt=0.0, le=1e6)
+    max_jerk_in_per_s3: float = _num(400.0, gt=0.0, le=1e7)
     feedforward_power_margin: float = _num(0.05, ge=0.0, lt=1.0)
     traction_coefficient: float = _num(0.7, gt=0.0)
 

@@ -157,3 +157,20 @@ def test_flywheel_range_must_be_ordered():
 def test_params_are_frozen():
     with pytest.raises(dataclasses.FrozenInstanceError):
         ShooterParams().launch_angle_deg = 45.0  # type: ignore[misc]
+
+
+@pytest.mark.parametrize(
+    "field",
+    [
+        "max_wheel_speed_in_per_s",
+        "max_accel_in_per_s2",
+        "max_angular_speed_rad_per_s",
+        "max_angular_accel_rad_per_s2",
+        "max_angular_jerk_rad_per_s3",
+        "max_jerk_in_per_s3",
+    ],
+)
+def test_motion_limits_beyond_any_robot_are_refused_before_they_overflow(field):
+    # a 1e308 wheel-speed limit used to reach the planner and raise a raw OverflowError
+    with pytest.raises(ParameterError, match=field):
+        MotionLimits(**{field: 1e308})
