@@ -59,6 +59,14 @@ def footprint_corners(pose_field: np.ndarray, robot: RobotParams) -> np.ndarray:
     return rotate(local[None, :, :], pose_field[:, None, 2]) + pose_field[:, None, :2]
 
 
+def footprint_half_extents_in(robot: RobotParams, heading_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Half extents (x, y) (in) of the footprint rotated by ``heading_rad`` (...): its axis-aligned
+    bounding box is centre +- (hl |cos h| + hw |sin h|, hl |sin h| + hw |cos h|)."""
+    hl, hw = 0.5 * robot.footprint.length_in, 0.5 * robot.footprint.width_in
+    c, s = np.abs(np.cos(heading_rad)), np.abs(np.sin(heading_rad))
+    return hl * c + hw * s, hl * s + hw * c
+
+
 def _overlap_depth(
     corners: np.ndarray, headings: np.ndarray, vertices: np.ndarray, normals: np.ndarray
 ) -> np.ndarray:

@@ -33,7 +33,7 @@ from ..errors import BasebotError, InfeasibleShotError, RoutineInfeasibleError
 from ..field import Field, load_field
 from ..params import IN_PER_FT, RobotParams
 from .constraints import SpeedCap
-from .field_check import field_collisions
+from .field_check import field_collisions, footprint_half_extents_in
 from .moves import flywheel_spinup, turn
 from .paths import Constant, HeadingMode, Linear, Spline
 from .routine import DriveTo, Intake, Park, Routine, Shoot, Turn, Wait
@@ -387,8 +387,7 @@ class _Planner:
             ok &= f.zone(where).polygon.contains(grid)
         for _, polygon in f.keep_outs:
             ok &= ~polygon.intersects_rectangles(grid, heading, hl, hw)
-        c, s = abs(math.cos(heading)), abs(math.sin(heading))
-        ext_x, ext_y = hl * c + hw * s, hl * s + hw * c
+        ext_x, ext_y = footprint_half_extents_in(self.robot, heading)
         clear = self.robot.footprint.wall_clearance_in
         ok &= (grid[:, 0] - ext_x >= f.x_min_in + clear) & (grid[:, 0] + ext_x <= f.x_max_in - clear)
         ok &= (grid[:, 1] - ext_y >= f.y_min_in + clear) & (grid[:, 1] + ext_y <= f.y_max_in - clear)
@@ -438,12 +437,9 @@ class _Planner:
                 f"the routine takes {total:.2f} s, {-slack:.2f} s over its {routine.time_limit_s:g} s limit",
             )
         points = self.field.points
+        hl, hw = self.robot.footprint.length_in / 2.0, self.robot.footprint.width_in / 2.0
         leaves = not any(
-            zone.polygon.intersects_rectangles(
-                state.pose[:2],
-                state.pose[2],
-                *(np.array([self.robot.footprint.length_in, self.robot.footprint.width_in]) / 2.0),
-            )
+            zone.polygon.intersects_rectangles(state.pose[:2], state.pose[2], hl, hw)
             for zone in self.field.launch_zones
         )
         score = self.launched * points.classified + (points.leave if leaves else 0.0)

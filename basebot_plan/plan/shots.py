@@ -62,6 +62,7 @@ from ..robot.ballistics import (
     ticks_expr,
     ticks_per_ft_s,
 )
+from .field_check import footprint_half_extents_in
 
 ZONE_RULES = ("center", "footprint")
 
@@ -466,13 +467,6 @@ def _zones(field: Field, zones: Iterable[LaunchZone] | None) -> tuple[LaunchZone
     )
 
 
-def _footprint_extent_in(robot: RobotParams, heading: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Half extents (x, y) of the rotated footprint: hl |cos h| + hw |sin h|, hl |sin h| + hw |cos h|."""
-    hl, hw = 0.5 * robot.footprint.length_in, 0.5 * robot.footprint.width_in
-    c, s = np.abs(np.cos(heading)), np.abs(np.sin(heading))
-    return hl * c + hw * s, hl * s + hw * c
-
-
 def _zone_mask(
     zone: LaunchZone, xy: np.ndarray, heading: np.ndarray, robot: RobotParams, zone_rule: str
 ) -> np.ndarray:
@@ -589,7 +583,7 @@ def shot_feasibility(
                 f"heading is {heading_error:+.4f} rad off the goal (tolerance {tol:g})",
             )
         )
-    ex, ey = _footprint_extent_in(robot, np.asarray(heading))
+    ex, ey = footprint_half_extents_in(robot, np.asarray(heading))
     over = max(
         field.x_min_in - (xy[0] - ex),
         xy[0] + ex - field.x_max_in,
@@ -707,7 +701,7 @@ def feasibility_map(
     in_zone = np.zeros(xy.shape[:-1], dtype=bool)
     for zone in field.launch_zones:
         in_zone |= _zone_mask(zone, xy, heading, robot, zone_rule)
-    ex, ey = _footprint_extent_in(robot, heading)
+    ex, ey = footprint_half_extents_in(robot, heading)
     clear = (
         (xy[..., 0] - ex >= field.x_min_in)
         & (xy[..., 0] + ex <= field.x_max_in)
