@@ -257,7 +257,7 @@ BAD_ROBOTS = [
     ({"shooter": {"min_flywheel_ticks_per_s": 1e-300}}, "shooter gives the minimum"),
     ({"shooter": {"flywheel_max_accel_ticks_per_s2": 1e-300}}, "robot.shooter.flywheel_max_accel"),
     ({"limits": {"max_wheel_speed_in_per_s": 1e-300}}, "robot.limits.max_wheel_speed_in_per_s"),
-    ({"limits": {"max_accel_in_per_s2": 1e300}}, "robot.limits.max_accel_in_per_s2"),
+    # (a 1e300 acceleration limit is refused by MotionLimits itself now: tests/test_params.py)
     ({"footprint": {"length_in": 1e308}}, "robot.footprint"),
 ]
 
