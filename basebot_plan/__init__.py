@@ -42,6 +42,8 @@ __getattr__, __dir__, __all__ = lazy_exports(
         "load_field": ".field",
         **dict.fromkeys(["Constant", "Face", "Linear", "Spline", "Tangent"], ".plan.paths"),
         "plan_routine": ".plan.routine_planner",
+        "export_table": ".export_table",
+        "read_table": ".export_table",
         "load_routine": ".plan.routine_file",
         "plan_path": ".plan.timing",
         "turn": ".plan.moves",

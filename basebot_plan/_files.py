@@ -7,11 +7,13 @@ from __future__ import annotations
 import os
 import re
 import reprlib
+import tempfile
 import tomllib
+from collections.abc import Callable
 from importlib.resources import files
 from importlib.resources.abc import Traversable
 from pathlib import Path
-from typing import Any
+from typing import Any, BinaryIO
 
 from .errors import ParameterError, ProblemFileError
 
@@ -104,3 +106,39 @@ def read_toml(path: str | os.PathLike | Traversable, kind: str) -> dict[str, Any
         match = re.search(r"at line (\d+)", str(exc))
         line = int(match.group(1)) if match else None
         raise ProblemFileError(str(path), "", f"not valid TOML: {exc}", line=line) from exc
+
+
+def write_atomic(path: Path, write: Callable[[BinaryIO], None]) -> Path:
+    """Write ``path`` through ``write(handle)`` (a binary file) atomically: a temp file in the same
+    folder, then ``os.replace``, so an interrupted write never leaves half a file (docs/design.md §7).
+    The file gets ordinary permissions (0666 less the umask; ``mkstemp`` alone makes it 0600).
+
+    Raises:
+        ParameterError: the folder is missing or the file cannot be written (the OS's reason).
+    """
+    path = Path(path)
+    folder = path.resolve().parent
+    if not folder.is_dir():
+        raise ParameterError(f"path's folder {str(folder)!r} does not exist")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
+    except OSError as exc:
+        raise ParameterError(f"cannot write {str(path)!r}: {read_error(exc)}") from exc
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            write(handle)
+        os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, path)
+    except OSError as exc:
+        Path(tmp).unlink(missing_ok=True)
+        raise ParameterError(f"cannot write {str(path)!r}: {read_error(exc)}") from exc
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask

@@ -274,6 +274,22 @@ def _routine_followed() -> tuple[Callable[[], object], None]:
     return (lambda: plan_routine(routine, field=field).follow()), None
 
 
+def _export(fmt: str) -> Callable[[], tuple[Callable[[], object], None]]:
+    def setup() -> tuple[Callable[[], object], None]:
+        import tempfile
+        from pathlib import Path
+
+        from .export_table import export_table
+        from .plan.routine_file import load_routine
+        from .plan.routine_planner import plan_routine
+
+        plan = plan_routine(load_routine())
+        folder = Path(tempfile.mkdtemp(prefix="basebot-bench-"))
+        return (lambda: export_table(plan, folder / f"plan.{fmt}")), None
+
+    return setup
+
+
 def _feasibility_map_200() -> tuple[Callable[[], object], None]:
     from .field import load_field
     from .plan.shots import feasibility_map
@@ -418,6 +434,10 @@ CASES: list[BenchCase] = [
         _routine_followed,
         target_s=1.0,
         max_repeats=10,
+    ),
+    *(
+        BenchCase(f"export the default routine plan as {fmt} (10 ms samples)", _export(fmt), target_s=0.2)
+        for fmt in ("csv", "json")
     ),
     BenchCase("feasibility map 200 x 200", _feasibility_map_200, target_s=0.050),
     BenchCase("feasible distance interval (closed form)", _feasible_interval, target_s=0.002),

@@ -552,8 +552,30 @@ def _add_turn(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(handler=_cmd_turn)
 
 
+def _cmd_export(args: argparse.Namespace) -> int:
+    from .export_table import export_table
+
+    plan = _routine_plan(args, args.routine)
+    export_table(plan, args.output, format=args.format, period_s=args.period_s)
+    print(f"{plan.routine.name}: {args.format or 'table'} written to {args.output}")
+    return 0
+
+
+def _add_export(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "export", help="export a planned routine for the robot (the sampled table as CSV or JSON)"
+    )
+    p.add_argument("routine", nargs="?", help="routine file (default: the shipped default routine)")
+    p.add_argument("--format", choices=["csv", "json"], help="file format (default: from the -o suffix)")
+    p.add_argument("-o", "--output", metavar="FILE", required=True, help="file to write")
+    p.add_argument("--period-s", type=float, default=0.01, help="sampling period (s, default 0.01)")
+    _add_routine_options(p)
+    p.set_defaults(handler=_cmd_export)
+
+
 _SUBCOMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [
     _add_plan,
+    _add_export,
     _add_check,
     _add_plot,
     _add_shoot,

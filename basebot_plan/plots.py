@@ -8,14 +8,13 @@ stays registered with pyplot once a figure is dropped.
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Patch, Polygon
 
+from ._files import write_atomic
 from .errors import ParameterError
 from .field import Field, Goal
 from .plan.shots import FeasibilityMap
@@ -23,29 +22,11 @@ from .plan.trajectory import Trajectory
 
 
 def save_figure_atomic(fig: Figure, path: str | Path, dpi: int = 150) -> Path:
-    """Write ``fig`` to ``path`` (format from the suffix) via a temp file and ``os.replace``."""
+    """Write ``fig`` to ``path`` (format from the suffix) atomically (``_files.write_atomic``)."""
     path = Path(path)
     if not path.suffix:
         raise ParameterError(f"path must have a file suffix such as .png, got {str(path)!r}")
-    folder = path.resolve().parent
-    if not folder.is_dir():
-        raise ParameterError(f"path's folder {str(folder)!r} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=folder)
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            fig.savefig(handle, format=path.suffix.lstrip("."), dpi=dpi)
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes the file 0600; give it ordinary permissions
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
+    return write_atomic(path, lambda handle: fig.savefig(handle, format=path.suffix.lstrip("."), dpi=dpi))
 
 
 def plot_feasibility_map(fmap: FeasibilityMap, field: Field, path: str | Path | None = None) -> Figure:

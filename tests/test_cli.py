@@ -337,3 +337,16 @@ def test_shoot_and_turn_commands(capsys):
     with pytest.raises(SystemExit) as info:
         main(["shoot", "--from", "1,2"])
     assert info.value.code == 2  # a malformed command line
+
+
+def test_export_writes_the_sampled_table_of_the_default_routine(tmp_path, capsys):
+    from basebot_plan import read_table
+
+    for fmt in ("csv", "json"):
+        out = tmp_path / f"plan.{fmt}"
+        assert main(["export", "-o", str(out)]) == 0
+        table = read_table(out)
+        assert table.header["routine"] == "Red goal side: preload and two spike rows"
+        assert table["t_s"][-1] == pytest.approx(16.877, abs=1e-3)
+    assert main(["export", "-o", str(tmp_path / "plan.xyz")]) == 1
+    assert "plan.xyz" in capsys.readouterr().err

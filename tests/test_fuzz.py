@@ -13,7 +13,9 @@ import collections
 import inspect
 import math
 import os
+import shutil
 import signal
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -25,10 +27,15 @@ from hypothesis.extra import numpy as hnp
 import basebot_plan as bp
 from basebot_plan import BasebotError, cli
 
+# The fuzz calls writers too (export_table): give them copies of the sample logs in a scratch folder,
+# never the repository's files.
+SCRATCH = Path(tempfile.mkdtemp(prefix="basebot-fuzz-"))
+for _name in ("sim_follow.csv", "sim_follow_rev0.log"):
+    shutil.copy(Path(__file__).parent / "data" / _name, SCRATCH / _name)
 TIME_BOUND_S = 30.0
 THOROUGH = os.environ.get("HYPOTHESIS_PROFILE") == "thorough"
 PER_TARGET = 100 if THOROUGH else 4
-DATA = Path(__file__).parent / "data"
+DATA = SCRATCH
 
 # Documented as unchecked per-loop arithmetic: the caller checks their inputs (docs/design.md §6).
 UNCHECKED = {"HolonomicController.step", "MotorFeedforward.step", "MecanumKinematics.inverse_float"}
@@ -133,6 +140,15 @@ junk_arrays = st.one_of(
     st.just(x for x in [1.0, 2.0, 3.0]),
 )
 values = st.one_of(junk_scalars, junk_arrays, st.sampled_from(POOL.values))
+
+
+@pytest.fixture(autouse=True, scope="module")
+def _in_scratch_folder():
+    """Run every fuzz call from the scratch folder: a writer given a relative path writes there."""
+    here = os.getcwd()
+    os.chdir(SCRATCH)
+    yield
+    os.chdir(here)
 
 
 class _TooSlow(Exception):
