@@ -43,6 +43,7 @@ __getattr__, __dir__, __all__ = lazy_exports(
         **dict.fromkeys(["Constant", "Face", "Linear", "Spline", "Tangent"], ".plan.paths"),
         "plan_routine": ".plan.routine_planner",
         "export_table": ".export_table",
+        "export_pedro": ".export_pedro",
         "read_table": ".export_table",
         "load_routine": ".plan.routine_file",
         "plan_path": ".plan.timing",

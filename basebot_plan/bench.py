@@ -279,12 +279,15 @@ def _export(fmt: str) -> Callable[[], tuple[Callable[[], object], None]]:
         import tempfile
         from pathlib import Path
 
+        from .export_pedro import export_pedro
         from .export_table import export_table
         from .plan.routine_file import load_routine
         from .plan.routine_planner import plan_routine
 
         plan = plan_routine(load_routine())
         folder = Path(tempfile.mkdtemp(prefix="basebot-bench-"))
+        if fmt == "pedro":
+            return (lambda: export_pedro(plan, folder / "BasebotAuto.java")), None
         return (lambda: export_table(plan, folder / f"plan.{fmt}")), None
 
     return setup
@@ -436,8 +439,8 @@ CASES: list[BenchCase] = [
         max_repeats=10,
     ),
     *(
-        BenchCase(f"export the default routine plan as {fmt} (10 ms samples)", _export(fmt), target_s=0.2)
-        for fmt in ("csv", "json")
+        BenchCase(f"export the default routine plan: {fmt}", _export(fmt), target_s=0.2)
+        for fmt in ("csv", "json", "pedro")
     ),
     BenchCase("feasibility map 200 x 200", _feasibility_map_200, target_s=0.050),
     BenchCase("feasible distance interval (closed form)", _feasible_interval, target_s=0.002),

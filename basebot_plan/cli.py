@@ -553,20 +553,31 @@ def _add_turn(sub: argparse._SubParsersAction) -> None:
 
 
 def _cmd_export(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .export_pedro import export_pedro
     from .export_table import export_table
 
     plan = _routine_plan(args, args.routine)
-    export_table(plan, args.output, format=args.format, period_s=args.period_s)
+    if args.format == "pedro":
+        export_pedro(plan, args.output, class_name=Path(args.output).stem or "BasebotAuto")
+    else:
+        export_table(plan, args.output, format=args.format, period_s=args.period_s)
     print(f"{plan.routine.name}: {args.format or 'table'} written to {args.output}")
     return 0
 
 
 def _add_export(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
-        "export", help="export a planned routine for the robot (the sampled table as CSV or JSON)"
+        "export", help="export a planned routine for the robot: the sampled table (CSV, JSON) or Pedro Java"
     )
     p.add_argument("routine", nargs="?", help="routine file (default: the shipped default routine)")
-    p.add_argument("--format", choices=["csv", "json"], help="file format (default: from the -o suffix)")
+    p.add_argument(
+        "--format",
+        choices=["csv", "json", "pedro"],
+        help="csv / json: the sampled table (default: from the -o suffix); pedro: a Pedro Pathing class "
+        "named after the file",
+    )
     p.add_argument("-o", "--output", metavar="FILE", required=True, help="file to write")
     p.add_argument("--period-s", type=float, default=0.01, help="sampling period (s, default 0.01)")
     _add_routine_options(p)

@@ -350,3 +350,12 @@ def test_export_writes_the_sampled_table_of_the_default_routine(tmp_path, capsys
         assert table["t_s"][-1] == pytest.approx(16.877, abs=1e-3)
     assert main(["export", "-o", str(tmp_path / "plan.xyz")]) == 1
     assert "plan.xyz" in capsys.readouterr().err
+
+
+def test_export_pedro_writes_java_that_parses(tmp_path):
+    import javalang
+
+    out = tmp_path / "RedAuto.java"
+    assert main(["export", "--format", "pedro", "-o", str(out)]) == 0
+    tree = javalang.parse.parse(out.read_text())
+    assert [t.name for t in tree.types] == ["RedAuto"]
