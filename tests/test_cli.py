@@ -340,7 +340,7 @@ def test_shoot_and_turn_commands(capsys):
 
 
 def test_export_writes_the_sampled_table_of_the_default_routine(tmp_path, capsys):
-    from basebot_plan import read_table
+    from basebot_plan.export_table import read_table
 
     for fmt in ("csv", "json"):
         out = tmp_path / f"plan.{fmt}"
