@@ -280,6 +280,7 @@ def _export(fmt: str) -> Callable[[], tuple[Callable[[], object], None]]:
         from pathlib import Path
 
         from .export_pedro import export_pedro
+        from .export_roadrunner import export_roadrunner
         from .export_table import export_table
         from .plan.routine_file import load_routine
         from .plan.routine_planner import plan_routine
@@ -288,6 +289,9 @@ def _export(fmt: str) -> Callable[[], tuple[Callable[[], object], None]]:
         folder = Path(tempfile.mkdtemp(prefix="basebot-bench-"))
         if fmt == "pedro":
             return (lambda: export_pedro(plan, folder / "BasebotAuto.java")), None
+        if fmt.startswith("roadrunner"):
+            form = "sampled" if fmt.endswith("sampled") else "builder"
+            return (lambda: export_roadrunner(plan, folder / "BasebotAuto.java", form=form)), None
         return (lambda: export_table(plan, folder / f"plan.{fmt}")), None
 
     return setup
@@ -440,7 +444,7 @@ CASES: list[BenchCase] = [
     ),
     *(
         BenchCase(f"export the default routine plan: {fmt}", _export(fmt), target_s=0.2)
-        for fmt in ("csv", "json", "pedro")
+        for fmt in ("csv", "json", "pedro", "roadrunner", "roadrunner-sampled")
     ),
     BenchCase("feasibility map 200 x 200", _feasibility_map_200, target_s=0.050),
     BenchCase("feasible distance interval (closed form)", _feasible_interval, target_s=0.002),

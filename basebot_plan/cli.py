@@ -556,11 +556,16 @@ def _cmd_export(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from .export_pedro import export_pedro
+    from .export_roadrunner import export_roadrunner
     from .export_table import export_table
 
     plan = _routine_plan(args, args.routine)
+    class_name = Path(args.output).stem or "BasebotAuto"
     if args.format == "pedro":
-        export_pedro(plan, args.output, class_name=Path(args.output).stem or "BasebotAuto")
+        export_pedro(plan, args.output, class_name=class_name)
+    elif args.format in ("roadrunner", "roadrunner-sampled"):
+        form = "sampled" if args.format == "roadrunner-sampled" else "builder"
+        export_roadrunner(plan, args.output, form=form, class_name=class_name, period_s=args.period_s)
     else:
         export_table(plan, args.output, format=args.format, period_s=args.period_s)
     print(f"{plan.routine.name}: {args.format or 'table'} written to {args.output}")
@@ -574,9 +579,10 @@ def _add_export(sub: argparse._SubParsersAction) -> None:
     p.add_argument("routine", nargs="?", help="routine file (default: the shipped default routine)")
     p.add_argument(
         "--format",
-        choices=["csv", "json", "pedro"],
-        help="csv / json: the sampled table (default: from the -o suffix); pedro: a Pedro Pathing class "
-        "named after the file",
+        choices=["csv", "json", "pedro", "roadrunner", "roadrunner-sampled"],
+        help="csv / json: the sampled table (default: from the -o suffix); pedro: a Pedro Pathing class; "
+        "roadrunner: a RoadRunner 1.0 actionBuilder (RoadRunner re-times it); roadrunner-sampled: a class "
+        "that replays the planned timing (Java classes are named after the file)",
     )
     p.add_argument("-o", "--output", metavar="FILE", required=True, help="file to write")
     p.add_argument("--period-s", type=float, default=0.01, help="sampling period (s, default 0.01)")

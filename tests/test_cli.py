@@ -359,3 +359,12 @@ def test_export_pedro_writes_java_that_parses(tmp_path):
     assert main(["export", "--format", "pedro", "-o", str(out)]) == 0
     tree = javalang.parse.parse(out.read_text())
     assert [t.name for t in tree.types] == ["RedAuto"]
+
+
+@pytest.mark.parametrize("fmt", ["roadrunner", "roadrunner-sampled"])
+def test_export_roadrunner_writes_java_that_parses(tmp_path, fmt):
+    import javalang
+
+    out = tmp_path / "RedAuto.java"
+    assert main(["export", "--format", fmt, "-o", str(out)]) == 0
+    assert [t.name for t in javalang.parse.parse(out.read_text()).types] == ["RedAuto"]

@@ -1,0 +1,481 @@
+"""Export a planned routine as Java for RoadRunner 1.0 (the road-runner-quickstart's ``MecanumDrive``).
+
+Frame: RoadRunner works in the FTC field frame, inches and radians, as this package does, so poses are
+printed as they are (headings wrapped to (-pi, pi]; RoadRunner's ``Rotation2d`` has no turn count).
+Numbers are printed with ``repr``, so they parse back to the same double.
+
+Two forms (``form=``):
+
+- ``"builder"``: ``build(MecanumDrive drive)`` returns ``drive.actionBuilder(start).….build()``, one
+  builder call per leg. A straight leg -> ``strafeToLinearHeading(Vector2d, heading)``
+  (``strafeToSplineHeading`` for a spline-heading leg); a curved leg -> ``setTangent(start tangent)``,
+  then per waypoint ``splineToLinearHeading(Pose2d, end tangent)`` (``splineToSplineHeading``,
+  ``splineToConstantHeading``, ``splineTo`` for tangent heading); a turn in place -> ``turnTo``; a wait
+  -> ``waitSeconds``; a shot's feed -> ``stopAndAdd(new SleepAction(t))``, a placeholder for the
+  shooter action (its comment names the flywheel ticks/s and the artifacts); an intake leg starts with
+  an ``stopAndAdd(new InstantAction(...))`` placeholder for the intake and is capped by
+  ``new MinVelConstraint(drive.defaultVelConstraint, new TranslationalVelConstraint(v))`` (the min keeps
+  the wheel and angular limits that a bare ``TranslationalVelConstraint`` would drop). Speed caps are
+  known only from a :class:`~.plan.routine_planner.RoutinePlan` (intake legs, ``DriveTo`` with
+  ``speed_in_per_s``); a bare trajectory carries none. RoadRunner re-times the path with its own
+  profile (and its splines between the waypoints are its own quintic Hermite curves), so timing, and
+  on curves the shape between waypoints, differ from the plan's.
+- ``"sampled"``: the plan's own timing. The class holds :func:`~.export_table.sample_table`'s time,
+  field pose, field velocity and field acceleration (what ``Pose2dDual<Time>`` needs: RoadRunner's
+  controller derives the robot-frame acceleration from it) and ``follow(drive)`` returns an ``Action``
+  whose ``run()`` interpolates the sample at the elapsed time linearly and drives it as the quickstart's
+  ``FollowTrajectoryAction`` does (``HolonomicController.compute``, ``kinematics.inverse``,
+  ``MotorFeedforward.compute`` per wheel / battery voltage). The data are a ``String[]`` of
+  comma-separated decimals, each chunk under Java's 65535-byte limit on a string constant, parsed once
+  at class load: as ``double[]`` initialisers they would exceed the 64 KB limit on ``<clinit>`` (about 8
+  bytes of bytecode per element) and the 65535-entry constant pool (two entries per double) within a
+  few seconds of samples.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+
+import numpy as np
+
+from ._checks import in_range, instance_of
+from ._files import check_path, write_atomic
+from .errors import ParameterError
+from .export_table import PERIOD_RANGE_S, sample_table
+from .plan.moves import RuckigSegment
+from .plan.paths import Constant, GeometricPath, Linear, Spline, Tangent
+from .plan.routine import DriveTo
+from .plan.routine_planner import RoutinePlan
+from .plan.timing import PathSegment
+from .plan.trajectory import Trajectory
+
+FORMS = ("builder", "sampled")
+SAMPLED_COLUMNS = (
+    "t_s",
+    "x_in",
+    "y_in",
+    "heading_rad",
+    "vx_field_in_per_s",
+    "vy_field_in_per_s",
+    "omega_field_rad_per_s",
+    "ax_field_in_per_s2",
+    "ay_field_in_per_s2",
+    "alpha_field_rad_per_s2",
+)
+"""The sample_table columns the sampled form holds, in the order of its ``DATA`` rows."""
+CHUNK_CHARS = 60_000
+"""Largest string constant the sampled form writes (ASCII, under Java's 65535-byte limit)."""
+STRAIGHT_TOL_IN = 1e-7
+"""A move is straight when every sampled point is within this of its chord (in)."""
+
+_STILL_TOL = 1e-9
+_JAVA_NAME = re.compile(r"[A-Za-z_$][A-Za-z0-9_$]*")
+_JAVA_KEYWORDS = frozenset(
+    "abstract assert boolean break byte case catch char class const continue default do double else enum "
+    "extends final finally float for goto if implements import instanceof int interface long native new "
+    "package private protected public return short static strictfp super switch synchronized this throw "
+    "throws transient try void volatile while true false null var record yield".split()
+)
+
+
+def export_roadrunner(
+    plan_or_trajectory: RoutinePlan | Trajectory,
+    path: str | os.PathLike | None = None,
+    *,
+    form: str = "builder",
+    class_name: str = "BasebotAuto",
+    period_s: float = 0.01,
+) -> str:
+    """Java source for RoadRunner 1.0 that drives ``plan_or_trajectory`` (module docstring).
+
+    Args:
+        plan_or_trajectory: a :class:`~.plan.routine_planner.RoutinePlan` (its shots, intakes and speed
+            caps become placeholders, comments and velocity constraints) or a
+            :class:`~.plan.trajectory.Trajectory`.
+        path: when given, the .java file to write atomically (``_files.write_atomic``); its folder must
+            exist.
+        form: ``"builder"`` (a ``TrajectoryActionBuilder`` chain, re-timed by RoadRunner) or
+            ``"sampled"`` (the plan's samples replayed with the quickstart's controller).
+        class_name: the Java class's name (a Java identifier, not a keyword; the file name should match).
+        period_s: the sampled form's sample period (s), in ``export_table.PERIOD_RANGE_S``; unused by
+            the builder form.
+
+    Returns:
+        The Java source.
+
+    Raises:
+        ParameterError: a bad argument, a segment the builder cannot express (a curved move that is not
+            a path), or a file that cannot be written.
+    """
+    if (
+        not isinstance(class_name, str)
+        or not _JAVA_NAME.fullmatch(class_name)
+        or class_name in _JAVA_KEYWORDS
+    ):
+        raise ParameterError(f"class_name must be a Java identifier, got {class_name!r}")
+    if form not in FORMS:
+        raise ParameterError(f"form must be one of {list(FORMS)}, got {form!r}")
+    period_s = in_range(period_s, "period_s", *PERIOD_RANGE_S, "s")
+    if isinstance(plan_or_trajectory, RoutinePlan):
+        plan, trajectory = plan_or_trajectory, plan_or_trajectory.trajectory
+    else:
+        plan, trajectory = None, instance_of(plan_or_trajectory, Trajectory, "plan_or_trajectory")
+    target = None if path is None else check_path(path, "path")
+    if form == "builder":
+        source = _builder_java(trajectory, plan, class_name)
+    else:
+        source = _sampled_java(plan_or_trajectory, trajectory, plan, class_name, period_s)
+    if target is not None:
+        write_atomic(target, lambda handle: handle.write(source.encode("utf-8")))
+    return source
+
+
+# --- shared -----------------------------------------------------------------------------------------
+
+
+def _num(value: float) -> str:
+    return repr(float(value))
+
+
+def _angle(heading_rad: float) -> str:
+    return _num(math.remainder(heading_rad, math.tau))
+
+
+def _comment(text: str) -> str:
+    return text.replace("*/", "* /").replace("\n", " ")
+
+
+def _title(plan: RoutinePlan | None) -> str:
+    return _comment(plan.routine.name) if plan is not None else "a trajectory"
+
+
+# --- what the routine is doing ----------------------------------------------------------------------
+
+
+def _part_at(plan: RoutinePlan | None, t_s: float) -> tuple[int, str, str] | None:
+    """(action index, label, timeline part) at routine time ``t_s``, or None without a plan."""
+    if plan is None:
+        return None
+    for entry in plan.timeline:
+        clock = entry.start_s
+        for part in entry.parts:
+            if clock <= t_s < clock + part.duration_s:
+                return entry.index, entry.label, part.what
+            clock += part.duration_s
+    return None
+
+
+def _speed_cap(plan: RoutinePlan | None, where: tuple[int, str, str] | None) -> float | None:
+    """The routine's speed cap (in/s) on the leg at ``where``: an intake pass, or a capped DriveTo."""
+    if plan is None or where is None or where[2] not in ("intake", "drive"):
+        return None
+    action = plan.routine.actions[where[0]]
+    if where[2] == "drive" and not isinstance(action, DriveTo):
+        return None  # the approach of an intake or a shot is not capped
+    return getattr(action, "speed_in_per_s", None)
+
+
+def _note(where: tuple[int, str, str] | None) -> str:
+    return "" if where is None else f" (action {where[0]}, {where[1]}: {where[2]})"
+
+
+# --- builder form -----------------------------------------------------------------------------------
+
+
+def _builder_java(trajectory: Trajectory, plan: RoutinePlan | None, class_name: str) -> str:
+    calls: list[str] = []
+    used: set[str] = {"Action", "Pose2d"}
+    starts = trajectory.segment_start_times[:-1]
+    shots = {shot.index: shot for shot in plan.shots} if plan is not None else {}
+    for segment, start_s in zip(trajectory.segments, starts, strict=True):
+        where = _part_at(plan, start_s + 0.5 * segment.duration)
+        pose0, pose1 = (segment.sample_field(np.array([t]))[0][0] for t in (0.0, segment.duration))
+        cap = _speed_cap(plan, where)
+        constraint = ""
+        if cap is not None:
+            constraint = (
+                f", new MinVelConstraint(Arrays.asList(drive.defaultVelConstraint, "
+                f"new TranslationalVelConstraint({_num(cap)})))"
+            )
+            used |= {"MinVelConstraint", "TranslationalVelConstraint", "java.util.Arrays"}
+        if where is not None and where[2] == "intake":
+            calls.append(
+                f"// action {where[0]}, {_comment(where[1])}: start the intake, drive through the row "
+                f"at {cap if cap is not None else 'full'} in/s"
+            )
+            calls.append(".stopAndAdd(new InstantAction(() -> { /* TODO: start your intake */ }))")
+            used.add("InstantAction")
+        if isinstance(segment, PathSegment):
+            calls.append(f"// leg{_note(where)}: {segment.duration:.3f} s in the plan")
+            s0, s1 = float(segment.s_grid_in[0]), float(segment.s_grid_in[-1])
+            calls += _path_calls(segment.path, s0, s1, constraint, used)
+        elif _still(segment, pose0):
+            calls.append(_hold_call(segment.duration, pose0, pose1, where, shots, used))
+        elif isinstance(segment, RuckigSegment) and _straight(segment, pose0, pose1):
+            calls.append(f"// straight move{_note(where)}: {segment.duration:.3f} s in the plan")
+            calls.append(_strafe_call(pose1, Linear(), constraint, used))
+        else:
+            raise ParameterError(
+                f"segment {trajectory.segments.index(segment)} ({type(segment).__name__}) moves along a "
+                "curve that is not a path: only paths, straight moves, turns in place and holds can be "
+                "exported"
+            )
+    start = trajectory.start_pose_field
+    imports = sorted(f"com.acmerobotics.roadrunner.{n}" for n in used if "." not in n)
+    imports += sorted(n for n in used if "." in n)
+    out = [f"import {name};" for name in imports]
+    out += [
+        "",
+        "/**",
+        f" * Generated by basebot_plan.export_roadrunner from {_title(plan)}.",
+        " * RoadRunner 1.0, FTC field frame (inches, radians). RoadRunner re-times this path with its",
+        " * own profile (wheel, angular and tangential-acceleration limits) and may stop wherever the",
+        " * heading rate jumps between legs, so the timing will differ from the plan's; export",
+        f' * form="sampled" to replay the planned timing exactly. Planned: {trajectory.duration:.3f} s.',
+        " */",
+        f"public class {class_name} {{",
+        f"    public static final Pose2d START_POSE = new Pose2d({_num(start[0])}, {_num(start[1])}, "
+        f"{_angle(start[2])});",
+        "",
+        "    /** The routine as one Action; construct the drive at START_POSE. */",
+        "    public static Action build(MecanumDrive drive) {",
+        "        return drive.actionBuilder(START_POSE)",
+        *("                " + call for call in calls),
+        "                .build();",
+        "    }",
+        "}",
+        "",
+    ]
+    return "\n".join(out)
+
+
+def _hold_call(
+    duration_s: float,
+    pose0: np.ndarray,
+    pose1: np.ndarray,
+    where: tuple[int, str, str] | None,
+    shots: dict,
+    used: set[str],
+) -> str:
+    if abs(pose1[2] - pose0[2]) > _STILL_TOL:
+        return f".turnTo({_angle(pose1[2])}) // turn in place{_note(where)}, {duration_s:.3f} s in the plan"
+    shot = shots.get(where[0]) if where is not None else None
+    if shot is not None and where[2] == "feed":
+        used.add("SleepAction")
+        return (
+            f".stopAndAdd(new SleepAction({_num(duration_s)})) // TODO: your shooter action: feed "
+            f"{shot.balls} artifact(s) at {shot.ticks_per_s:.0f} ticks/s "
+            f"(action {where[0]}, {_comment(where[1])})"
+        )
+    if shot is not None and where[2] == "flywheel":
+        return (
+            f".waitSeconds({_num(duration_s)}) // flywheel spin-up to {shot.ticks_per_s:.0f} ticks/s "
+            f"(action {where[0]}, {_comment(where[1])})"
+        )
+    return f".waitSeconds({_num(duration_s)}) // wait{_note(where)}"
+
+
+def _strafe_call(pose: np.ndarray, mode: object, constraint: str, used: set[str]) -> str:
+    used.add("Vector2d")
+    kind = "strafeToSplineHeading" if isinstance(mode, Spline) else "strafeToLinearHeading"
+    return f".{kind}(new Vector2d({_num(pose[0])}, {_num(pose[1])}), {_angle(pose[2])}{constraint})"
+
+
+def _path_calls(path: GeometricPath, s0: float, s1: float, constraint: str, used: set[str]) -> list[str]:
+    """Builder calls for the path on [s0, s1]: one strafe per waypoint segment when straight, else a
+    ``setTangent`` and one ``splineTo*`` per waypoint segment, ending at its waypoint's pose."""
+    cuts = path.knots_s[(path.knots_s > s0 + 1e-9) & (path.knots_s < s1 - 1e-9)]
+    edges = np.concatenate([[s0], cuts, [s1]])
+    poses = path.eval(edges)
+    tangents = np.arctan2(*path.deriv(edges, 1)[:, 1::-1].T)
+    modes = [path.modes[int(i)] for i in path.segment_index(0.5 * (edges[:-1] + edges[1:]))]
+    if _path_straight(path, s0, s1, poses):
+        calls = [_strafe_call(p, m, constraint, used) for p, m in zip(poses[1:], modes, strict=True)]
+    else:
+        used.add("Vector2d")
+        calls = [f".setTangent({_angle(tangents[0])})"]
+        for pose, tangent, mode in zip(poses[1:], tangents[1:], modes, strict=True):
+            vector = f"new Vector2d({_num(pose[0])}, {_num(pose[1])})"
+            full = f"new Pose2d({_num(pose[0])}, {_num(pose[1])}, {_angle(pose[2])})"
+            if isinstance(mode, Linear):
+                call = f".splineToLinearHeading({full}, {_angle(tangent)}{constraint})"
+            elif isinstance(mode, Constant):
+                call = f".splineToConstantHeading({vector}, {_angle(tangent)}{constraint})"
+            elif isinstance(mode, Tangent) and abs(mode.offset_rad) < 1e-12 and path.blend_in == 0.0:
+                call = f".splineTo({vector}, {_angle(tangent)}{constraint})"
+            else:
+                call = f".splineToSplineHeading({full}, {_angle(tangent)}{constraint})"
+                if not isinstance(mode, Spline):
+                    calls.append(f"// the plan's {type(mode).__name__} heading, as a spline through its ends")
+            calls.append(call)
+    turns = np.abs(np.diff(poses[:, 2]))
+    if np.any(turns > math.pi):
+        calls.insert(0, "// the plan turns more than 180 deg here; RoadRunner turns the shorter way")
+    return calls
+
+
+def _path_straight(path: GeometricPath, s0: float, s1: float, ends: np.ndarray) -> bool:
+    points = path.eval(np.linspace(s0, s1, 65))[:, :2]
+    chord = ends[-1, :2] - ends[0, :2]
+    normal = np.array([-chord[1], chord[0]]) / np.hypot(*chord)
+    return bool(np.max(np.abs((points - ends[0, :2]) @ normal)) <= STRAIGHT_TOL_IN)
+
+
+def _still(segment, pose0: np.ndarray) -> bool:
+    """True when the segment's translation stays at ``pose0`` (a hold or a turn in place)."""
+    poses = segment.sample_field(np.linspace(0.0, segment.duration, 9))[0]
+    return bool(np.max(np.abs(poses[:, :2] - pose0[:2])) <= _STILL_TOL)
+
+
+def _straight(segment, pose0: np.ndarray, pose1: np.ndarray) -> bool:
+    poses = segment.sample_field(np.linspace(0.0, segment.duration, 33))[0][:, :2]
+    chord = pose1[:2] - pose0[:2]
+    normal = np.array([-chord[1], chord[0]]) / np.hypot(*chord)
+    return bool(np.max(np.abs((poses - pose0[:2]) @ normal)) <= STRAIGHT_TOL_IN)
+
+
+# --- sampled form -----------------------------------------------------------------------------------
+
+_SAMPLED_IMPORTS = (
+    "androidx.annotation.NonNull",
+    "com.acmerobotics.dashboard.telemetry.TelemetryPacket",
+    "com.acmerobotics.roadrunner.Action",
+    "com.acmerobotics.roadrunner.Actions",
+    "com.acmerobotics.roadrunner.DualNum",
+    "com.acmerobotics.roadrunner.HolonomicController",
+    "com.acmerobotics.roadrunner.MecanumKinematics",
+    "com.acmerobotics.roadrunner.MotorFeedforward",
+    "com.acmerobotics.roadrunner.Pose2d",
+    "com.acmerobotics.roadrunner.Pose2dDual",
+    "com.acmerobotics.roadrunner.PoseVelocity2d",
+    "com.acmerobotics.roadrunner.PoseVelocity2dDual",
+    "com.acmerobotics.roadrunner.Time",
+)
+
+_SAMPLED_BODY = """\
+    private static double[] column(int k) {
+        double[] out = new double[N];
+        for (int i = 0; i < N; i++) {
+            out[i] = Double.parseDouble(CELLS[i * COLUMNS + k]);
+        }
+        return out;
+    }
+
+    /** The sample value of column c at index i + fraction u (linear interpolation). */
+    private static double at(double[] c, int i, double u) {
+        return c[i] + u * (c[i + 1] - c[i]);
+    }
+
+    /** The planned pose at time t (s) with its first two time derivatives, as TimeTrajectory.get(t). */
+    public static Pose2dDual<Time> target(double t) {
+        int lo = 0, hi = N - 1;
+        while (hi - lo > 1) {
+            int mid = (lo + hi) >>> 1;
+            if (T_S[mid] <= t) { lo = mid; } else { hi = mid; }
+        }
+        double u = Math.max(0.0, Math.min(1.0, (t - T_S[lo]) / (T_S[lo + 1] - T_S[lo])));
+        return new Pose2dDual<>(
+                new DualNum<Time>(new double[] {at(X_IN, lo, u), at(VX, lo, u), at(AX, lo, u)}),
+                new DualNum<Time>(new double[] {at(Y_IN, lo, u), at(VY, lo, u), at(AY, lo, u)}),
+                new DualNum<Time>(new double[] {at(HEADING_RAD, lo, u), at(OMEGA, lo, u), at(ALPHA, lo, u)}));
+    }
+
+    /** Replays the plan on the quickstart's drive; construct the drive at START_POSE. */
+    public static Action follow(MecanumDrive drive) {
+        return new Replay(drive);
+    }
+
+    /** The quickstart's FollowTrajectoryAction with the plan's samples in place of a TimeTrajectory. */
+    public static final class Replay implements Action {
+        private final MecanumDrive drive;
+        private double beginTs = -1;
+
+        public Replay(MecanumDrive drive) {
+            this.drive = drive;
+        }
+
+        @Override
+        public boolean run(@NonNull TelemetryPacket p) {
+            double t;
+            if (beginTs < 0) {
+                beginTs = Actions.now();
+                t = 0;
+            } else {
+                t = Actions.now() - beginTs;
+            }
+            if (t >= DURATION_S) {
+                drive.leftFront.setPower(0);
+                drive.leftBack.setPower(0);
+                drive.rightBack.setPower(0);
+                drive.rightFront.setPower(0);
+                return false;
+            }
+            Pose2dDual<Time> txWorldTarget = target(t);
+            PoseVelocity2d robotVelRobot = drive.updatePoseEstimate();
+            MecanumDrive.Params k = MecanumDrive.PARAMS;
+            PoseVelocity2dDual<Time> command = new HolonomicController(
+                    k.axialGain, k.lateralGain, k.headingGain,
+                    k.axialVelGain, k.lateralVelGain, k.headingVelGain
+            ).compute(txWorldTarget, drive.pose, robotVelRobot);
+            MecanumKinematics.WheelVelocities<Time> wheelVels = drive.kinematics.inverse(command);
+            double voltage = drive.voltageSensor.getVoltage();
+            MotorFeedforward feedforward = new MotorFeedforward(k.kS, k.kV / k.inPerTick, k.kA / k.inPerTick);
+            drive.leftFront.setPower(feedforward.compute(wheelVels.leftFront) / voltage);
+            drive.leftBack.setPower(feedforward.compute(wheelVels.leftBack) / voltage);
+            drive.rightBack.setPower(feedforward.compute(wheelVels.rightBack) / voltage);
+            drive.rightFront.setPower(feedforward.compute(wheelVels.rightFront) / voltage);
+            p.put("t", t);
+            return true;
+        }
+    }
+}
+"""
+
+_JAVA_ARRAYS = ("T_S", "X_IN", "Y_IN", "HEADING_RAD", "VX", "VY", "OMEGA", "AX", "AY", "ALPHA")
+
+
+def _sampled_java(
+    plan_or_trajectory: RoutinePlan | Trajectory,
+    trajectory: Trajectory,
+    plan: RoutinePlan | None,
+    class_name: str,
+    period_s: float,
+) -> str:
+    table = sample_table(plan_or_trajectory, period_s=period_s)
+    data = np.stack([table.columns[name] for name in SAMPLED_COLUMNS], axis=1)
+    text = ",".join(map(repr, data.ravel().tolist()))
+    chunks = []
+    while text:
+        cut = len(text) if len(text) <= CHUNK_CHARS else text.rindex(",", 0, CHUNK_CHARS) + 1
+        chunks.append(text[:cut])
+        text = text[cut:]
+    start = data[0, 1:4]
+    out = [f"import {name};" for name in _SAMPLED_IMPORTS]
+    out += [
+        "",
+        "/**",
+        f' * Generated by basebot_plan.export_roadrunner (form="sampled") from {_title(plan)}.',
+        " * Replays the planned timing exactly: run() interpolates the plan's samples at the elapsed",
+        " * time and drives them with the quickstart's HolonomicController and MotorFeedforward, as",
+        " * FollowTrajectoryAction does. FTC field frame, inches, radians, seconds; velocities and",
+        f" * accelerations in the field frame. {data.shape[0]} samples every {period_s:g} s. DATA holds",
+        " * the rows (t, x, y, heading, vx, vy, omega, ax, ay, alpha) as comma-separated decimals in",
+        " * string chunks under Java's 64 KB constant limit,",
+        " * parsed once when the class loads (double[] initialisers would overflow the 64 KB method limit).",
+        " */",
+        f"public class {class_name} {{",
+        f"    public static final int N = {data.shape[0]};",
+        f"    public static final int COLUMNS = {len(SAMPLED_COLUMNS)};",
+        f"    public static final double DURATION_S = {_num(data[-1, 0])};",
+        f"    public static final Pose2d START_POSE = new Pose2d({_num(start[0])}, {_num(start[1])}, "
+        f"{_num(start[2])});",
+        "    private static final String[] DATA = {",
+        *(f'        "{chunk}",' for chunk in chunks),
+        "    };",
+        '    private static final String[] CELLS = String.join("", DATA).split(",");',
+        *(f"    public static final double[] {name} = column({k});" for k, name in enumerate(_JAVA_ARRAYS)),
+        "",
+    ]
+    return "\n".join(out) + _SAMPLED_BODY
