@@ -289,6 +289,10 @@ def _export(fmt: str) -> Callable[[], tuple[Callable[[], object], None]]:
         folder = Path(tempfile.mkdtemp(prefix="basebot-bench-"))
         if fmt == "pedro":
             return (lambda: export_pedro(plan, folder / "BasebotAuto.java")), None
+        if fmt == "wpilog":
+            from .export_wpilog import export_wpilog
+
+            return (lambda: export_wpilog(plan, folder / "plan.wpilog")), None
         if fmt.startswith("roadrunner"):
             form = "sampled" if fmt.endswith("sampled") else "builder"
             return (lambda: export_roadrunner(plan, folder / "BasebotAuto.java", form=form)), None
@@ -444,7 +448,7 @@ CASES: list[BenchCase] = [
     ),
     *(
         BenchCase(f"export the default routine plan: {fmt}", _export(fmt), target_s=0.2)
-        for fmt in ("csv", "json", "pedro", "roadrunner", "roadrunner-sampled")
+        for fmt in ("csv", "json", "pedro", "roadrunner", "roadrunner-sampled", "wpilog")
     ),
     BenchCase("feasibility map 200 x 200", _feasibility_map_200, target_s=0.050),
     BenchCase("feasible distance interval (closed form)", _feasible_interval, target_s=0.002),

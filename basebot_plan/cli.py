@@ -563,6 +563,12 @@ def _cmd_export(args: argparse.Namespace) -> int:
     class_name = Path(args.output).stem or "BasebotAuto"
     if args.format == "pedro":
         export_pedro(plan, args.output, class_name=class_name)
+    elif args.format == "wpilog":
+        from .export_wpilog import export_wpilog
+
+        export_wpilog(
+            plan, args.output, period_s=args.period_s, follow_log=plan.follow() if args.follow else None
+        )
     elif args.format in ("roadrunner", "roadrunner-sampled"):
         form = "sampled" if args.format == "roadrunner-sampled" else "builder"
         export_roadrunner(plan, args.output, form=form, class_name=class_name, period_s=args.period_s)
@@ -579,13 +585,14 @@ def _add_export(sub: argparse._SubParsersAction) -> None:
     p.add_argument("routine", nargs="?", help="routine file (default: the shipped default routine)")
     p.add_argument(
         "--format",
-        choices=["csv", "json", "pedro", "roadrunner", "roadrunner-sampled"],
+        choices=["csv", "json", "pedro", "roadrunner", "roadrunner-sampled", "wpilog"],
         help="csv / json: the sampled table (default: from the -o suffix); pedro: a Pedro Pathing class; "
         "roadrunner: a RoadRunner 1.0 actionBuilder (RoadRunner re-times it); roadrunner-sampled: a class "
-        "that replays the planned timing (Java classes are named after the file)",
+        "that replays the planned timing (Java classes are named after the file); wpilog: for AdvantageScope",
     )
     p.add_argument("-o", "--output", metavar="FILE", required=True, help="file to write")
     p.add_argument("--period-s", type=float, default=0.01, help="sampling period (s, default 0.01)")
+    p.add_argument("--follow", action="store_true", help="wpilog: add the simulated follow's poses")
     _add_routine_options(p)
     p.set_defaults(handler=_cmd_export)
 

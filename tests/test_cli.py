@@ -368,3 +368,12 @@ def test_export_roadrunner_writes_java_that_parses(tmp_path, fmt):
     out = tmp_path / "RedAuto.java"
     assert main(["export", "--format", fmt, "-o", str(out)]) == 0
     assert [t.name for t in javalang.parse.parse(out.read_text()).types] == ["RedAuto"]
+
+
+def test_export_wpilog_with_the_simulated_follow(tmp_path):
+    from wpiutil.log import DataLogReader
+
+    out = tmp_path / "plan.wpilog"
+    assert main(["export", "--format", "wpilog", "--follow", "-o", str(out)]) == 0
+    names = {r.getStartData().name for r in DataLogReader(str(out)) if r.isStart()}
+    assert {"/Plan/Pose", "/Sim/TruePose", "/Sim/EstimatedPose"} <= names

@@ -119,15 +119,21 @@ def test_wheel_declares_every_third_party_import(wheel):
     assert "scipy" in third_party
     with zipfile.ZipFile(wheel) as zf:
         metadata = zf.read(next(n for n in zf.namelist() if n.endswith(".dist-info/METADATA"))).decode()
-    required = {
-        _normalize(re.match(r"Requires-Dist:\s*([A-Za-z0-9._-]+)", line).group(1))
-        for line in metadata.splitlines()
-        if line.startswith("Requires-Dist:") and "extra ==" not in line
-    }
+
+    def declared(extra: bool) -> set[str]:
+        return {
+            _normalize(re.match(r"Requires-Dist:\s*([A-Za-z0-9._-]+)", line).group(1))
+            for line in metadata.splitlines()
+            if line.startswith("Requires-Dist:") and ('extra == "wpilog"' in line) == extra
+        }
+
+    required, wpilog_extra = declared(False), declared(True)
     dists = packages_distributions()
     for name in third_party:
         candidates = {_normalize(d) for d in dists.get(name, [name])}
-        assert candidates & required, f"{name} is imported but not in pyproject's dependencies"
+        # wpiutil and wpimath are imported lazily by export_wpilog, from the optional "wpilog" extra
+        allowed = required | (wpilog_extra if name in ("wpiutil", "wpimath") else set())
+        assert candidates & allowed, f"{name} is imported but not in pyproject's dependencies"
 
 
 _CHECK = """
