@@ -30,6 +30,7 @@ class BenchCase:
         target_s: the issue's target for the median, in seconds (``None`` = no target).
         baseline_name: what the baseline is, for the table's footnote.
         max_repeats: at most this many timed repeats, whatever the run asks (slow cases), or ``None``.
+        warm_up: run once untimed first (imports, caches); off for cases that take seconds.
     """
 
     name: str
@@ -37,6 +38,7 @@ class BenchCase:
     target_s: float | None = None
     baseline_name: str = ""
     max_repeats: int | None = None
+    warm_up: bool = True
 
 
 @dataclass(frozen=True)
@@ -64,10 +66,11 @@ class BenchRow:
         return None if self.target_s is None else self.median_s <= self.target_s
 
 
-def _time(fn: Callable[[], object], repeats: int, budget_s: float) -> list[float]:
+def _time(fn: Callable[[], object], repeats: int, budget_s: float, warm_up: bool = True) -> list[float]:
     """Wall times of ``fn``; the garbage collector is off while timing, as in :mod:`timeit`, so one
     case's leftovers do not bill the next one's collections."""
-    fn()  # warm-up: imports, first-call caches of the libraries, casadi JIT
+    if warm_up:
+        fn()  # imports, first-call caches of the libraries, casadi JIT
     times: list[float] = []
     gc.collect()
     was_enabled = gc.isenabled()
@@ -90,7 +93,7 @@ def run_case(case: BenchCase, repeats: int = 20, budget_s: float = 5.0) -> Bench
     """Time ``case`` ``repeats`` times (fewer if its time budget runs out, at least 3)."""
     run, baseline = case.setup()
     repeats = repeats if case.max_repeats is None else min(repeats, case.max_repeats)
-    times = _time(run, repeats, budget_s)
+    times = _time(run, repeats, budget_s, case.warm_up)
     base = statistics.median(_time(baseline, repeats, budget_s)) if baseline is not None else None
     return BenchRow(
         case.name,
@@ -301,6 +304,15 @@ def _export(fmt: str) -> Callable[[], tuple[Callable[[], object], None]]:
     return setup
 
 
+def _monte_carlo_100() -> tuple[Callable[[], object], None]:
+    from .plan.routine_file import load_routine
+    from .plan.routine_planner import plan_routine
+    from .simulate import simulate
+
+    plan = plan_routine(load_routine())
+    return (lambda: simulate(plan, runs=100, seed=0, workers=2)), None
+
+
 def _feasibility_map_200() -> tuple[Callable[[], object], None]:
     from .field import load_field
     from .plan.shots import feasibility_map
@@ -449,6 +461,13 @@ CASES: list[BenchCase] = [
     *(
         BenchCase(f"export the default routine plan: {fmt}", _export(fmt), target_s=0.2)
         for fmt in ("csv", "json", "pedro", "roadrunner", "roadrunner-sampled", "wpilog")
+    ),
+    BenchCase(
+        "100 Monte Carlo runs of the default routine, 2 workers (simulate)",
+        _monte_carlo_100,
+        target_s=10.0,
+        max_repeats=1,
+        warm_up=False,
     ),
     BenchCase("feasibility map 200 x 200", _feasibility_map_200, target_s=0.050),
     BenchCase("feasible distance interval (closed form)", _feasible_interval, target_s=0.002),

@@ -597,8 +597,54 @@ def _add_export(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(handler=_cmd_export)
 
 
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    import dataclasses
+
+    from .simulate import simulate
+
+    plan = _routine_plan(args, args.routine)
+    report = simulate(plan, runs=args.runs, seed=args.seed, mismatch=args.mismatch, workers=args.workers)
+    if args.json:
+        data = dataclasses.asdict(report)
+        data.pop("results")
+        print(json.dumps(data, indent=2))
+        return 0
+    print(
+        f"{plan.routine.name} ({plan.routine.alliance}): {report.runs} simulated runs, seed {report.seed}, "
+        f"kV/kA mismatch +-{100 * report.mismatch:g} %"
+    )
+    for i, (shot, p) in enumerate(zip(plan.shots, report.shot_probability, strict=True)):
+        print(
+            f"  shot {i + 1} (action {shot.index}, {shot.balls} artifacts): scores with probability {p:.2f}"
+        )
+    print(f"  expected score {report.expected_score:.2f}, leave probability {report.leave_probability:.2f}")
+    for name, unit in (
+        ("max_tracking_error_in", "in"),
+        ("end_position_error_in", "in"),
+        ("total_time_s", "s"),
+    ):
+        spread = getattr(report, name)
+        print(f"  {name:<24} p50 {spread.p50:.3f}  p95 {spread.p95:.3f}  max {spread.max:.3f} {unit}")
+    return 0
+
+
+def _add_simulate(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("simulate", help="Monte Carlo: follow the routine on drawn robots and fly every shot")
+    p.add_argument("routine", nargs="?", help="routine file (default: the shipped default routine)")
+    p.add_argument("--runs", type=int, default=100, help="number of runs (default 100)")
+    p.add_argument("--seed", type=int, default=0, help="random seed (the same seed gives the same numbers)")
+    p.add_argument("--workers", type=int, default=1, help="processes (default 1)")
+    p.add_argument(
+        "--mismatch", type=float, default=0.10, help="kV, kA of the true robot within +-this (0.10)"
+    )
+    p.add_argument("--json", action="store_true", help="print JSON instead of text")
+    _add_routine_options(p)
+    p.set_defaults(handler=_cmd_simulate)
+
+
 _SUBCOMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [
     _add_plan,
+    _add_simulate,
     _add_export,
     _add_check,
     _add_plot,

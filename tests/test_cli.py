@@ -377,3 +377,14 @@ def test_export_wpilog_with_the_simulated_follow(tmp_path):
     assert main(["export", "--format", "wpilog", "--follow", "-o", str(out)]) == 0
     names = {r.getStartData().name for r in DataLogReader(str(out)) if r.isStart()}
     assert {"/Plan/Pose", "/Sim/TruePose", "/Sim/EstimatedPose"} <= names
+
+
+def test_simulate_reports_each_shots_probability_and_is_reproducible(capsys):
+    argv = ["simulate", "--runs", "3", "--seed", "7", "--json"]
+    assert main(argv) == 0
+    first = json.loads(capsys.readouterr().out)
+    assert main(argv) == 0
+    assert json.loads(capsys.readouterr().out) == first  # the same seed, the same numbers
+    assert len(first["shot_probability"]) == 3 and all(0.0 <= p <= 1.0 for p in first["shot_probability"])
+    assert main(["simulate", "--runs", "0"]) == 1
+    assert "runs" in capsys.readouterr().err

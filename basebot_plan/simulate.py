@@ -1,0 +1,459 @@
+"""Monte Carlo simulation of a planned routine: how often each shot scores on a robot that is not the model.
+
+:func:`simulate` follows the whole :class:`~basebot_plan.plan.routine_planner.RoutinePlan` ``runs`` times,
+each on a :class:`~basebot_plan.drive.sim.SimDrive` whose true robot and conditions are drawn around the
+tuned ones, and flies every artifact from where the robot truly is when it is released.
+
+**One run** (all draws from the run's own generator, ``SeedSequence(seed).spawn(runs)[i]``, so the numbers
+depend on ``seed`` and ``runs`` only, not on ``workers``):
+
+- the true robot: k_V and k_A (``feedforward.kv_volts_per_tick_per_s``, ``ka_volts_per_tick_per_s2``) each
+  scaled by U(1 - mismatch, 1 + mismatch); the follower keeps the tuned values;
+- the battery: resting voltage U(``battery_volts_range``) (11.5-12.5 V), sagging
+  :data:`BATTERY_SAG_VOLTS_PER_POWER` per unit of summed wheel power;
+- sensors: encoder noise :data:`ENCODER_NOISE_TICKS`, IMU noise :data:`IMU_NOISE_RAD` (fixed std, white;
+  no gyro drift), with the SimDrive seeded from the run's generator;
+- the start: the true robot starts at the planned start plus a position error uniform in a disc of radius
+  ``start_error_in`` and a heading error U(-start_error_deg, start_error_deg); the localizer starts at the
+  planned start (the robot does not know its error). ``follow`` refuses more than 1 in / 2 deg.
+
+``noise=False`` turns off the sensor noise, the battery sag and the flywheel speed error (the kV/kA,
+battery-voltage and start draws stay, set by ``mismatch``, ``battery_volts_range`` and the start errors).
+
+**Release.** A shot's timeline entry holds a ``"feed"`` part of ``feed_time_per_artifact_s`` per artifact;
+artifact k (k = 0 .. balls-1) is released at the middle of its slice, ``t = start + before + (k + 1/2)
+t_feed`` on the plan's clock (= the follow log's clock). The true pose there is interpolated linearly in
+the :class:`~basebot_plan.drive.follower.FollowLog` (heading unwrapped); the true field velocity is the
+finite-difference derivative of the logged true pose, interpolated the same way.
+
+**Flywheel.** The timeline waits for the spin-up (``flywheel_spinup`` overlaps the leg, a ``"flywheel"``
+part holds for the rest), so the wheel is at its set point at release, up to a speed error: the release
+speed is ``ticks = ticks_planned (1 + f e)``, e ~ N(0, 1) per artifact, f = the 2 % default of
+``flywheel_speed_error_fraction`` (the shot planner's relative speed error, docs/design.md §5).
+ASSUMPTION: no speed droop from the previous artifact, no spin or drag.
+
+**Flight** (:func:`ball_pass`, reference §1, eq. 1-5, plus the robot's velocity). The launcher is at the
+robot's centre and fires along its +x axis (the shot planner's ASSUMPTION, plan/shots.py) at the launch
+angle theta with v0 = ticks / K (K = :func:`~basebot_plan.robot.ballistics.ticks_per_ft_s`). The ball's
+horizontal velocity is ``u = v0 cos(theta) (cos h, sin h) + v_robot_field``, its vertical speed
+``w = v0 sin(theta)``; with s = |u|, e = u / s and r the aim point relative to the launcher (ft), the ball
+reaches the aim point's distance along its flight D = r . e after t = D / s at height
+``z = w t - g t^2 / 2`` and passes it ``L = e x r`` to the side. At rest this is eq. 5,
+``z = D tan(theta) - g D^2 / (2 v0^2 cos^2(theta))``. The rotation of the robot adds nothing (launcher at
+its centre).
+
+**Scored** when D > 0, ``|z - y| <= goal.opening_height_tolerance_in`` (the band of
+:func:`~basebot_plan.plan.shots.scoring_window`, y = ``robot.shooter.target_height_ft``, the height the
+planner aimed at) and ``|L| <= goal.opening_width_in / 2``.
+
+**Score** of a run: artifacts scored x ``field.points.classified``, plus ``field.points.leave`` when the
+robot's true end pose has its footprint off every launch zone (the planner's LEAVE rule).
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ._checks import instance_of, integer_in, nonnegative_scalar
+from .drive.follower import MAX_START_OFFSET_IN, MAX_START_OFFSET_RAD, follow
+from .drive.sim import SimDrive
+from .errors import ParameterError
+from .field import Field, Goal
+from .params import IN_PER_FT, RobotParams, ShooterParams
+from .plan.routine_planner import RoutinePlan
+from .plan.trajectory import Trajectory
+from .robot.ballistics import checked_shooter, ticks_per_ft_s
+
+ENCODER_NOISE_TICKS = 1.0
+"""ASSUMPTION: std of the dead-wheel reading noise (ticks, and ticks/s on the velocity readings)."""
+IMU_NOISE_RAD = math.radians(0.1)
+"""ASSUMPTION: std of the IMU heading noise (rad, and rad/s on the rate)."""
+BATTERY_SAG_VOLTS_PER_POWER = 0.1
+"""ASSUMPTION: battery sag per unit of summed wheel power (V); 0.4 V at full power on all four wheels."""
+FLYWHEEL_SPEED_ERROR_FRACTION = 0.02
+"""Default relative std of the flywheel speed at release (the shot planner's default, docs/design.md §5)."""
+MAX_RUNS = 100_000
+MAX_WORKERS = 256
+_MAX_MISMATCH = 0.9  # kV and kA must stay positive
+
+
+@dataclass(frozen=True)
+class BallPass:
+    """Where a ball passes the aim point's distance (arrays of the broadcast sample shape, or floats).
+
+    Attributes:
+        along_ft: D, the aim point's distance along the ball's horizontal flight (ft); <= 0: flying away.
+        lateral_ft: L, the aim point's offset to the left (+) or right (-) of the ball's line of flight (ft).
+        height_ft: z, the ball's height above the launcher at D (ft); NaN where D <= 0.
+    """
+
+    along_ft: np.ndarray | float
+    lateral_ft: np.ndarray | float
+    height_ft: np.ndarray | float
+
+
+def ball_pass(
+    launch_xy_ft: np.ndarray,
+    heading_rad: np.ndarray | float,
+    speed_ft_s: np.ndarray | float,
+    aim_xy_ft: np.ndarray,
+    *,
+    vel_field_ft_s: np.ndarray | None = None,
+    shooter: ShooterParams | None = None,
+) -> BallPass:
+    """A point mass launched at theta, carried by the robot's velocity, at the aim point (module doc).
+
+    ``z = w t - g t^2 / 2`` with ``t = D / s``: at rest it is eq. 5 of the reference,
+    ``z = D tan(theta) - g D^2 / (2 v0^2 cos^2(theta))``.
+
+    Args:
+        launch_xy_ft: the launcher's field position (..., 2), ft.
+        heading_rad: the direction the launcher fires (...), rad CCW from +x.
+        speed_ft_s: v0 (...), ft/s, > 0.
+        aim_xy_ft: the aim point (..., 2), ft.
+        vel_field_ft_s: the robot's field velocity (..., 2), ft/s; at rest by default.
+        shooter: theta and g; the tuned shooter by default.
+    """
+    shooter = checked_shooter(shooter)
+    theta = shooter.launch_angle_rad
+    heading = np.asarray(heading_rad, dtype=float)
+    v0 = np.asarray(speed_ft_s, dtype=float)
+    u = (v0 * math.cos(theta))[..., None] * np.stack([np.cos(heading), np.sin(heading)], axis=-1)
+    if vel_field_ft_s is not None:
+        u = u + np.asarray(vel_field_ft_s, dtype=float)
+    s = np.linalg.norm(u, axis=-1)
+    e = u / s[..., None]
+    r = np.asarray(aim_xy_ft, dtype=float) - np.asarray(launch_xy_ft, dtype=float)
+    along = np.einsum("...i,...i->...", r, e)
+    lateral = e[..., 0] * r[..., 1] - e[..., 1] * r[..., 0]
+    t = along / s
+    height = np.where(along > 0.0, v0 * math.sin(theta) * t - 0.5 * shooter.gravity_ft_per_s2 * t * t, np.nan)
+    if height.ndim == 0:
+        return BallPass(float(along), float(lateral), float(height))
+    return BallPass(along, lateral, height)
+
+
+def scored(passed: BallPass, goal: Goal, shooter: ShooterParams) -> np.ndarray | bool:
+    """True where a ball passes within the goal's opening: D > 0, |z - y| <= the height tolerance and
+    |L| <= half the opening's width (module doc); y = ``shooter.target_height_ft``."""
+    tol_ft = goal.opening_height_tolerance_in / IN_PER_FT
+    half_width_ft = goal.opening_width_in / 2.0 / IN_PER_FT
+    with np.errstate(invalid="ignore"):
+        ok = (
+            (np.asarray(passed.along_ft) > 0.0)
+            & (np.abs(np.asarray(passed.height_ft) - shooter.target_height_ft) <= tol_ft)
+            & (np.abs(np.asarray(passed.lateral_ft)) <= half_width_ft)
+        )
+    return bool(ok) if ok.ndim == 0 else ok
+
+
+@dataclass(frozen=True)
+class Spread:
+    """p50, p95 and the maximum of a per-run quantity (its unit is the report field's)."""
+
+    p50: float
+    p95: float
+    max: float
+
+    @classmethod
+    def of(cls, values: list[float]) -> Spread:
+        v = np.asarray(values, dtype=float)
+        return cls(float(np.percentile(v, 50)), float(np.percentile(v, 95)), float(v.max()))
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """One run.
+
+    Attributes:
+        kv_scale, ka_scale: the true robot's k_V and k_A over the tuned ones; battery_volts: resting (V).
+        start_error_field: (dx_in, dy_in, dheading_rad) of the true start from the planned one.
+        max_tracking_error_in: the follow's max |target - true| position (in).
+        end_position_error_in, end_heading_error_rad: the true end pose against the plan's end.
+        duration_s: the follow's duration, to the settle test passing or the timeout (s).
+        settled: the follow settled.
+        scored: per shot, per artifact, whether it scored.
+        leaves: the true end footprint is off every launch zone.
+        score: scored artifacts x classified points, + leave points.
+    """
+
+    kv_scale: float
+    ka_scale: float
+    battery_volts: float
+    start_error_field: tuple[float, float, float]
+    max_tracking_error_in: float
+    end_position_error_in: float
+    end_heading_error_rad: float
+    duration_s: float
+    settled: bool
+    scored: tuple[tuple[bool, ...], ...]
+    leaves: bool
+    score: float
+
+
+@dataclass(frozen=True)
+class MonteCarloReport:
+    """What :func:`simulate` found over ``runs`` runs (module doc for the model).
+
+    Attributes:
+        runs, seed, mismatch: as given.
+        max_tracking_error_in, end_position_error_in: per-run spreads (in).
+        end_heading_error_rad: per-run spread of |end heading error| (rad).
+        total_time_s: spread of the follows' durations (s).
+        shot_probability: per shot of the plan, the fraction of its artifacts scored over all runs.
+        expected_score: mean points per run; leave_probability: fraction of runs that end off the zones.
+        settled_fraction: fraction of runs whose follow settled.
+        results: every :class:`RunResult`, in run order.
+    """
+
+    runs: int
+    seed: int
+    mismatch: float
+    max_tracking_error_in: Spread
+    end_position_error_in: Spread
+    end_heading_error_rad: Spread
+    total_time_s: Spread
+    shot_probability: tuple[float, ...]
+    expected_score: float
+    leave_probability: float
+    settled_fraction: float
+    results: tuple[RunResult, ...]
+
+
+@dataclass(frozen=True)
+class _Setup:
+    """Everything a run needs, picklable (sent to worker processes)."""
+
+    trajectory: Trajectory
+    field: Field
+    goal: Goal
+    release_s: tuple[tuple[float, ...], ...]
+    planned_ticks_per_s: tuple[float, ...]
+    mismatch: float
+    noise: bool
+    battery_volts_range: tuple[float, float]
+    start_error_in: float
+    start_error_rad: float
+    flywheel_speed_error_fraction: float
+
+
+def release_times_s(plan: RoutinePlan) -> tuple[tuple[float, ...], ...]:
+    """Per shot of ``plan``, each artifact's release time on the plan's clock (s): the middle of its slice
+    of the shot's ``"feed"`` part (module doc)."""
+    entries = {e.index: e for e in plan.timeline}
+    feed_s = plan.trajectory.robot.shooter.feed_time_per_artifact_s
+    times = []
+    for shot in plan.shots:
+        entry = entries[shot.index]
+        before = entry.start_s
+        for part in entry.parts:
+            if part.what == "feed":
+                break
+            before += part.duration_s
+        else:
+            raise ParameterError(f"the plan's shot at action {shot.index} has no 'feed' part on its timeline")
+        times.append(tuple(before + (k + 0.5) * feed_s for k in range(shot.balls)))
+    return tuple(times)
+
+
+def _true_robot(robot: RobotParams, kv_scale: float, ka_scale: float) -> RobotParams:
+    ff = robot.feedforward
+    return replace(
+        robot,
+        feedforward=replace(
+            ff,
+            kv_volts_per_tick_per_s=ff.kv_volts_per_tick_per_s * kv_scale,
+            ka_volts_per_tick_per_s2=ff.ka_volts_per_tick_per_s2 * ka_scale,
+        ),
+    )
+
+
+def _run(setup: _Setup, seed_seq: np.random.SeedSequence) -> RunResult:
+    """One run (module doc); a top-level function so that a spawned worker can call it."""
+    rng = np.random.default_rng(seed_seq)
+    traj = setup.trajectory
+    robot = traj.robot
+    m = setup.mismatch
+    kv_scale, ka_scale = (float(x) for x in rng.uniform(1.0 - m, 1.0 + m, size=2))
+    battery = float(rng.uniform(*setup.battery_volts_range))
+    radius = setup.start_error_in * math.sqrt(rng.uniform())
+    angle = rng.uniform(-math.pi, math.pi)
+    start_error = (
+        radius * math.cos(angle),
+        radius * math.sin(angle),
+        float(rng.uniform(-setup.start_error_rad, setup.start_error_rad)),
+    )
+    sim_seed = int(rng.integers(2**63))
+    planned_start = traj.start_pose_field
+    drive = SimDrive(
+        _true_robot(robot, kv_scale, ka_scale),
+        initial_pose_field=planned_start + np.array(start_error),
+        battery_volts=battery,
+        battery_sag_volts_per_power=BATTERY_SAG_VOLTS_PER_POWER if setup.noise else 0.0,
+        encoder_noise_ticks=ENCODER_NOISE_TICKS if setup.noise else 0.0,
+        imu_noise_rad=IMU_NOISE_RAD if setup.noise else 0.0,
+        seed=sim_seed,
+    )
+    log = follow(traj, drive, initial_pose_field=planned_start)
+
+    t = log.time_s
+    pose = log.true_pose_field.copy()
+    pose[:, 2] = np.unwrap(pose[:, 2])
+    vel = np.gradient(pose[:, :2], t, axis=0)
+    shooter = robot.shooter
+    k = ticks_per_ft_s(shooter)
+    aim_ft = np.asarray(setup.goal.aim_xy_in) / IN_PER_FT
+    scored_shots = []
+    for times, ticks in zip(setup.release_s, setup.planned_ticks_per_s, strict=True):
+        rt = np.asarray(times)
+        xy = np.stack([np.interp(rt, t, pose[:, i]) for i in (0, 1)], axis=-1)
+        heading = np.interp(rt, t, pose[:, 2])
+        v = np.stack([np.interp(rt, t, vel[:, i]) for i in (0, 1)], axis=-1)
+        error = rng.standard_normal(len(rt)) * (setup.flywheel_speed_error_fraction if setup.noise else 0.0)
+        passed = ball_pass(
+            xy / IN_PER_FT,
+            heading,
+            ticks * (1.0 + error) / k,
+            aim_ft,
+            vel_field_ft_s=v / IN_PER_FT,
+            shooter=shooter,
+        )
+        scored_shots.append(tuple(bool(s) for s in np.atleast_1d(scored(passed, setup.goal, shooter))))
+
+    end = pose[-1]
+    planned_end = traj.end_pose_field
+    heading_error = math.remainder(float(end[2] - planned_end[2]), 2.0 * math.pi)
+    hl, hw = robot.footprint.length_in / 2.0, robot.footprint.width_in / 2.0
+    leaves = not any(
+        bool(zone.polygon.intersects_rectangles(end[:2], end[2], hl, hw)) for zone in setup.field.launch_zones
+    )
+    points = setup.field.points
+    score = sum(map(sum, scored_shots)) * points.classified + (points.leave if leaves else 0)
+    return RunResult(
+        kv_scale,
+        ka_scale,
+        battery,
+        start_error,
+        float(log.metrics.max_position_error_in),
+        float(np.hypot(*(end[:2] - planned_end[:2]))),
+        heading_error,
+        float(t[-1]),
+        bool(log.settled),
+        tuple(scored_shots),
+        leaves,
+        float(score),
+    )
+
+
+def _run_star(args: tuple[_Setup, np.random.SeedSequence]) -> RunResult:
+    return _run(*args)
+
+
+def simulate(
+    plan: RoutinePlan,
+    *,
+    runs: int = 100,
+    seed: int = 0,
+    mismatch: float = 0.10,
+    workers: int = 1,
+    start_error_in: float = 1.0,
+    start_error_deg: float = 2.0,
+    noise: bool = True,
+    battery_volts_range: tuple[float, float] = (11.5, 12.5),
+    flywheel_speed_error_fraction: float = FLYWHEEL_SPEED_ERROR_FRACTION,
+) -> MonteCarloReport:
+    """Follow ``plan`` ``runs`` times on drawn robots and fly every artifact (module doc for the model).
+
+    Args:
+        plan: a planned routine (:func:`~basebot_plan.plan.routine_planner.plan_routine`).
+        runs: how many runs, in [1, :data:`MAX_RUNS`].
+        seed: the root of ``SeedSequence(seed).spawn(runs)``; the same seed gives the same report exactly.
+        mismatch: k_V and k_A of the true robot are each scaled by U(1 - mismatch, 1 + mismatch), in [0, 0.9].
+        workers: processes (1 = in this process); > 1 uses a spawn-context process pool; the report does not
+            depend on it. In [1, :data:`MAX_WORKERS`].
+        start_error_in: radius of the uniform start position error (in), in [0, 1] (``follow``'s limit).
+        start_error_deg: half-width of the uniform start heading error (deg), in [0, 2].
+        noise: False turns off sensor noise, battery sag and the flywheel speed error.
+        battery_volts_range: (low, high) of the uniform resting battery voltage (V), 7 < low <= high < 15.
+        flywheel_speed_error_fraction: relative std of the flywheel speed at release, in [0, 0.5].
+
+    Returns:
+        A :class:`MonteCarloReport`.
+
+    Raises:
+        ParameterError: a bad argument, or a plan whose shot has no ``"feed"`` part.
+    """
+    plan = instance_of(plan, RoutinePlan, "plan")
+    runs = integer_in(runs, "runs", 1, MAX_RUNS)
+    seed = integer_in(seed, "seed", 0, 2**63 - 1)
+    workers = integer_in(workers, "workers", 1, MAX_WORKERS)
+    mismatch = _bounded(mismatch, "mismatch", _MAX_MISMATCH)
+    start_error_in = _bounded(start_error_in, "start_error_in", MAX_START_OFFSET_IN)
+    start_error_rad = math.radians(
+        _bounded(start_error_deg, "start_error_deg", math.degrees(MAX_START_OFFSET_RAD))
+    )
+    speed_error = _bounded(flywheel_speed_error_fraction, "flywheel_speed_error_fraction", 0.5)
+    if not isinstance(noise, bool):
+        raise ParameterError(f"noise must be True or False, got {noise!r}")
+    lo, hi = (float(v) for v in battery_volts_range)
+    if not 7.0 < lo <= hi < 15.0:
+        raise ParameterError(
+            f"battery_volts_range must be (low, high) with 7 < low <= high < 15, got {battery_volts_range!r}"
+        )
+
+    setup = _Setup(
+        plan.trajectory,
+        plan.field,
+        plan.field.goal(plan.routine.alliance),
+        release_times_s(plan),
+        tuple(float(s.ticks_per_s) for s in plan.shots),
+        mismatch,
+        noise,
+        (lo, hi),
+        start_error_in,
+        start_error_rad * (1.0 - 1e-9),  # stay inside follow's start check after rounding
+        speed_error,
+    )
+    seeds = np.random.SeedSequence(seed).spawn(runs)
+    if workers == 1:
+        results = [_run(setup, s) for s in seeds]
+    else:
+        context = multiprocessing.get_context("spawn")
+        with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+            chunk = max(1, runs // (4 * workers))
+            results = list(pool.map(_run_star, [(setup, s) for s in seeds], chunksize=chunk))
+    return _report(results, runs, seed, mismatch, len(plan.shots))
+
+
+def _bounded(value: object, name: str, upper: float) -> float:
+    v = nonnegative_scalar(value, name)
+    if v > upper:
+        raise ParameterError(f"{name} must be in [0, {upper:g}], got {v:g}")
+    return v
+
+
+def _report(results: list[RunResult], runs: int, seed: int, mismatch: float, shots: int) -> MonteCarloReport:
+    # a shot of 0 artifacts (the robot held none) has no probability
+    probability = tuple(
+        float(np.mean([b for r in results for b in r.scored[i]])) if results[0].scored[i] else float("nan")
+        for i in range(shots)
+    )
+    return MonteCarloReport(
+        runs,
+        seed,
+        mismatch,
+        Spread.of([r.max_tracking_error_in for r in results]),
+        Spread.of([r.end_position_error_in for r in results]),
+        Spread.of([abs(r.end_heading_error_rad) for r in results]),
+        Spread.of([r.duration_s for r in results]),
+        probability,
+        float(np.mean([r.score for r in results])),
+        float(np.mean([r.leaves for r in results])),
+        float(np.mean([r.settled for r in results])),
+        tuple(results),
+    )
