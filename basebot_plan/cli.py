@@ -642,8 +642,29 @@ def _add_simulate(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(handler=_cmd_simulate)
 
 
+def _cmd_view(args: argparse.Namespace) -> int:
+    from .viewer import view_routine
+
+    plan = _routine_plan(args, args.routine)
+    view_routine(plan, args.output, followed=plan.follow() if args.follow else None)
+    print(f"{plan.routine.name}: viewer written to {args.output} (open it in a browser; it works offline)")
+    return 0
+
+
+def _add_view(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "view", help="an interactive HTML viewer of a routine: animated footprint, slider, profiles"
+    )
+    p.add_argument("routine", nargs="?", help="routine file (default: the shipped default routine)")
+    p.add_argument("-o", "--output", metavar="HTML", required=True, help="the .html file to write")
+    p.add_argument("--follow", action="store_true", help="add the simulated follow and its tracking error")
+    _add_routine_options(p)
+    p.set_defaults(handler=_cmd_view)
+
+
 _SUBCOMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [
     _add_plan,
+    _add_view,
     _add_simulate,
     _add_export,
     _add_check,

@@ -388,3 +388,10 @@ def test_simulate_reports_each_shots_probability_and_is_reproducible(capsys):
     assert len(first["shot_probability"]) == 3 and all(0.0 <= p <= 1.0 for p in first["shot_probability"])
     assert main(["simulate", "--runs", "0"]) == 1
     assert "runs" in capsys.readouterr().err
+
+
+def test_view_writes_a_self_contained_html_file(tmp_path, capsys):
+    out = tmp_path / "plan.html"
+    assert main(["view", "-o", str(out)]) == 0
+    text = out.read_text()
+    assert "<script src" not in text and "basebot-viewer" in text
