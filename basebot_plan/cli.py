@@ -602,8 +602,21 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
     from .simulate import simulate
 
+    _check_output(args.output)
     plan = _routine_plan(args, args.routine)
-    report = simulate(plan, runs=args.runs, seed=args.seed, mismatch=args.mismatch, workers=args.workers)
+    report = simulate(
+        plan,
+        runs=args.runs,
+        seed=args.seed,
+        mismatch=args.mismatch,
+        workers=args.workers,
+        progress=not args.json,
+        worst_run_wpilog=args.wpilog,
+    )
+    if args.output:
+        from .plots import plot_monte_carlo
+
+        plot_monte_carlo(report, args.output)
     if args.json:
         data = dataclasses.asdict(report)
         data.pop("results")
@@ -637,6 +650,8 @@ def _add_simulate(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--mismatch", type=float, default=0.10, help="kV, kA of the true robot within +-this (0.10)"
     )
+    p.add_argument("-o", "--output", metavar="PNG", help="plot the report to this image file")
+    p.add_argument("--wpilog", metavar="FILE", help="write the worst run as a WPILOG (for AdvantageScope)")
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     _add_routine_options(p)
     p.set_defaults(handler=_cmd_simulate)

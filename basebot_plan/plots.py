@@ -287,3 +287,34 @@ def plot_routine(
 
 def _circle(centre, radius: float, colour: str) -> Circle:
     return Circle(centre, radius, color=colour, alpha=0.7)
+
+
+def plot_monte_carlo(report, path: str | Path | None = None) -> Figure:
+    """A Monte Carlo report (:func:`~basebot_plan.simulate.simulate`): each shot's probability of scoring,
+    and the spread over the runs of the tracking error, the end-pose error and the total time."""
+    fig = Figure(figsize=(12.0, 7.0), layout="constrained")
+    (ax_shots, ax_track), (ax_end, ax_time) = fig.subplots(2, 2)
+    shots = np.arange(1, len(report.shot_probability) + 1)
+    ax_shots.bar(shots, report.shot_probability, color="tab:orange")
+    ax_shots.set_ylim(0.0, 1.05)
+    ax_shots.set_xticks(shots)
+    ax_shots.set_xlabel("shot")
+    ax_shots.set_ylabel("probability of scoring")
+    ax_shots.set_title(
+        f"{report.runs} runs, seed {report.seed}, kV/kA mismatch +-{100 * report.mismatch:g} %; "
+        f"expected score {report.expected_score:.2f}",
+        fontsize=10,
+    )
+    for ax, values, label in (
+        (ax_track, [r.max_tracking_error_in for r in report.results], "max tracking error (in)"),
+        (ax_end, [r.end_position_error_in for r in report.results], "end position error (in)"),
+        (ax_time, [r.duration_s for r in report.results], "total time of the follow (s)"),
+    ):
+        ax.hist(values, bins=min(30, max(5, report.runs // 3)), color="tab:blue")
+        ax.axvline(np.percentile(values, 95), color="black", linestyle="--", linewidth=1.0, label="p95")
+        ax.set_xlabel(label)
+        ax.set_ylabel("runs")
+        ax.legend(fontsize=8)
+    if path is not None:
+        save_figure_atomic(fig, path)
+    return fig

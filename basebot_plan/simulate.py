@@ -54,12 +54,16 @@ from __future__ import annotations
 
 import math
 import multiprocessing
+import os
+import sys
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, replace
 
 import numpy as np
+from tqdm import tqdm
 
 from ._checks import instance_of, integer_in, nonnegative_scalar
+from ._files import check_path
 from .drive.follower import MAX_START_OFFSET_IN, MAX_START_OFFSET_RAD, follow
 from .drive.sim import SimDrive
 from .errors import ParameterError
@@ -224,6 +228,11 @@ class MonteCarloReport:
     settled_fraction: float
     results: tuple[RunResult, ...]
 
+    @property
+    def worst_run(self) -> int:
+        """The index of the run with the largest tracking error."""
+        return int(np.argmax([r.max_tracking_error_in for r in self.results]))
+
 
 @dataclass(frozen=True)
 class _Setup:
@@ -273,8 +282,9 @@ def _true_robot(robot: RobotParams, kv_scale: float, ka_scale: float) -> RobotPa
     )
 
 
-def _run(setup: _Setup, seed_seq: np.random.SeedSequence) -> RunResult:
-    """One run (module doc); a top-level function so that a spawned worker can call it."""
+def _run(setup: _Setup, seed_seq: np.random.SeedSequence, keep_log: bool = False):
+    """One run (module doc); a top-level function so that a spawned worker can call it. Returns its
+    :class:`RunResult`, and with ``keep_log`` also the run's FollowLog."""
     rng = np.random.default_rng(seed_seq)
     traj = setup.trajectory
     robot = traj.robot
@@ -334,7 +344,7 @@ def _run(setup: _Setup, seed_seq: np.random.SeedSequence) -> RunResult:
     )
     points = setup.field.points
     score = sum(map(sum, scored_shots)) * points.classified + (points.leave if leaves else 0)
-    return RunResult(
+    result = RunResult(
         kv_scale,
         ka_scale,
         battery,
@@ -348,6 +358,7 @@ def _run(setup: _Setup, seed_seq: np.random.SeedSequence) -> RunResult:
         leaves,
         float(score),
     )
+    return (result, log) if keep_log else result
 
 
 def _run_star(args: tuple[_Setup, np.random.SeedSequence]) -> RunResult:
@@ -366,6 +377,8 @@ def simulate(
     noise: bool = True,
     battery_volts_range: tuple[float, float] = (11.5, 12.5),
     flywheel_speed_error_fraction: float = FLYWHEEL_SPEED_ERROR_FRACTION,
+    progress: bool = False,
+    worst_run_wpilog: str | os.PathLike | None = None,
 ) -> MonteCarloReport:
     """Follow ``plan`` ``runs`` times on drawn robots and fly every artifact (module doc for the model).
 
@@ -381,6 +394,10 @@ def simulate(
         noise: False turns off sensor noise, battery sag and the flywheel speed error.
         battery_volts_range: (low, high) of the uniform resting battery voltage (V), 7 < low <= high < 15.
         flywheel_speed_error_fraction: relative std of the flywheel speed at release, in [0, 0.5].
+        progress: show a progress bar of the runs on stderr (tqdm).
+        worst_run_wpilog: write the worst run (largest tracking error, :attr:`MonteCarloReport.worst_run`)
+            as a WPILOG here: the plan and that run's simulated true and estimated poses
+            (:func:`~basebot_plan.export_wpilog.export_wpilog`; the run is replayed from its seed).
 
     Returns:
         A :class:`MonteCarloReport`.
@@ -419,15 +436,31 @@ def simulate(
         start_error_rad * (1.0 - 1e-9),  # stay inside follow's start check after rounding
         speed_error,
     )
+    if worst_run_wpilog is not None:
+        worst_run_wpilog = check_path(worst_run_wpilog, "worst_run_wpilog")  # checked before the runs
     seeds = np.random.SeedSequence(seed).spawn(runs)
-    if workers == 1:
-        results = [_run(setup, s) for s in seeds]
-    else:
-        context = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-            chunk = max(1, runs // (4 * workers))
-            results = list(pool.map(_run_star, [(setup, s) for s in seeds], chunksize=chunk))
-    return _report(results, runs, seed, mismatch, len(plan.shots))
+    bar = tqdm(total=runs, desc="simulated runs", unit="run", disable=not progress, file=sys.stderr)
+    with bar:
+        if workers == 1:
+            results = []
+            for s in seeds:
+                results.append(_run(setup, s))
+                bar.update()
+        else:
+            context = multiprocessing.get_context("spawn")
+            with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+                chunk = max(1, runs // (4 * workers))
+                results = []
+                for result in pool.map(_run_star, [(setup, s) for s in seeds], chunksize=chunk):
+                    results.append(result)
+                    bar.update()
+    report = _report(results, runs, seed, mismatch, len(plan.shots))
+    if worst_run_wpilog is not None:
+        from .export_wpilog import export_wpilog
+
+        _, log = _run(setup, seeds[report.worst_run], keep_log=True)
+        export_wpilog(plan, worst_run_wpilog, follow_log=log)
+    return report
 
 
 def _bounded(value: object, name: str, upper: float) -> float:

@@ -158,3 +158,37 @@ def test_heading_error_misses_sideways():
 def test_bad_arguments_are_rejected(kwargs):
     with pytest.raises(ParameterError):
         simulate(default_plan(), **kwargs)
+
+
+def test_the_worst_run_is_written_as_a_wpilog_replayed_from_its_seed(tmp_path):
+    from wpimath.geometry import Pose2d
+    from wpiutil.log import DataLogReader
+    from wpiutil.wpistruct import unpack
+
+    out = tmp_path / "worst.wpilog"
+    report = simulate(default_plan(), runs=3, seed=3, worst_run_wpilog=out)
+    worst = report.results[report.worst_run]
+    assert worst.max_tracking_error_in == max(r.max_tracking_error_in for r in report.results)
+    names, true = {}, []
+    for record in DataLogReader(str(out)):  # a record is valid only while the iteration is on it
+        if record.isStart():
+            names[record.getStartData().entry] = record.getStartData().name
+        elif not record.isControl() and names.get(record.getEntry()) == "/Sim/TruePose":
+            true.append(unpack(Pose2d, record.getRaw()))
+    assert true  # the run's true poses are in the file; its end is the run's end
+    planned_end = default_plan().trajectory.end_pose_field
+    end_error_in = math.hypot(true[-1].x / 0.0254 - planned_end[0], true[-1].y / 0.0254 - planned_end[1])
+    assert end_error_in == pytest.approx(worst.end_position_error_in, abs=1e-6)
+    with pytest.raises(ParameterError, match="worst_run_wpilog"):
+        simulate(default_plan(), runs=1, worst_run_wpilog=3)
+
+
+def test_the_report_plot_shows_every_shot_and_the_spreads():
+    from basebot_plan.plots import plot_monte_carlo
+
+    report = simulate(default_plan(), runs=3, seed=1)
+    fig = plot_monte_carlo(report)
+    shots_axis = fig.axes[0]
+    heights = [bar.get_height() for bar in shots_axis.patches]
+    assert heights == pytest.approx(list(report.shot_probability))
+    assert len(fig.axes) == 4
