@@ -51,6 +51,7 @@ INTAKE_CLEARANCE_IN = 1.0
 _SAME_POSITION_IN = 0.25
 _SAME_HEADING_RAD = 1e-3
 _PARK_GRID_IN = 3.0
+_WHOLE_PATH_IN = 1e4  # a speed cap's end beyond any path on the field: the cap covers the whole leg
 
 
 @dataclass(frozen=True)
@@ -232,7 +233,7 @@ class _Planner:
                 return []
             traj, what = turn(start, float(target[2]), robot=self.robot), "turn"
         else:
-            caps = [SpeedCap(0.0, 1e4, speed)] if speed is not None else []
+            caps = [SpeedCap(0.0, _WHOLE_PATH_IN, speed)] if speed is not None else []
             traj = plan_path(np.array([start, target]), heading=heading, robot=self.robot, speed_caps=caps)
             if field_collisions(traj, self.field, self.robot):
                 traj = self.via(start, target, heading, caps) or traj
@@ -251,7 +252,8 @@ class _Planner:
         for offset in (6.0, 12.0, 18.0, 24.0, 36.0):
             for side in (1.0, -1.0):
                 point = mid + side * offset * normal
-                if not (abs(point) < 72.0).all():
+                f = self.field
+                if not (f.x_min_in < point[0] < f.x_max_in and f.y_min_in < point[1] < f.y_max_in):
                     continue
                 via = np.array([point[0], point[1], (start[2] + target[2]) / 2.0])
                 try:
@@ -356,7 +358,11 @@ class _Planner:
             targets = [np.array(w) for w in action.waypoints_field]
         if len(targets) == 1:
             return self.leg(index, state, targets[0], heading, action.speed_in_per_s, "drive")
-        caps = [SpeedCap(0.0, 1e4, action.speed_in_per_s)] if action.speed_in_per_s is not None else []
+        caps = (
+            [SpeedCap(0.0, _WHOLE_PATH_IN, action.speed_in_per_s)]
+            if action.speed_in_per_s is not None
+            else []
+        )
         traj = plan_path(np.array([state.pose, *targets]), heading=heading, robot=self.robot, speed_caps=caps)
         self.add(index, state, traj)
         return [TimelinePart("drive", traj.duration)]
