@@ -54,5 +54,5 @@ __getattr__, __dir__, __all__ = lazy_exports(
         "SimDrive": ".drive.sim",
         "ReplayDrive": ".drive.replay",
     },
-    subpackages=("robot", "plan", "drive"),
+    subpackages=("robot", "plan", "drive", "tune"),
 )

@@ -1,5 +1,5 @@
-"""The playing field as typed, frozen objects (decode-field.md): walls, goals, launch zones, spike rows,
-bases, loading zones, start poses and match points.
+"""The playing field as typed, frozen objects (the team's DECODE field facts, with their statuses):
+walls, goals, launch zones, spike rows, bases, loading zones, start poses and match points.
 
 A field file (TOML, ``problems/fields/decode.toml`` is the default) gives the walls, one goal per
 alliance (aim point, heights, AprilTag, keep-out footprint), the launch zones, per alliance the spike
@@ -222,7 +222,7 @@ def _alliance(value: object, name: str, available: tuple[str, ...] | list[str] =
 
 @dataclass(frozen=True)
 class Goal:
-    """One alliance's goal (decode-field.md, "Goals").
+    """One alliance's goal (DECODE field facts).
 
     Attributes:
         alliance: ``"red"`` or ``"blue"``.
@@ -306,7 +306,7 @@ class KeepOutZone(NamedTuple):
 
 @dataclass(frozen=True)
 class AllianceZone:
-    """One alliance's area on the floor: its base or its loading zone (decode-field.md, "Artifacts and
+    """One alliance's area on the floor: its base or its loading zone (DECODE field facts, "Artifacts and
     zones"). Neither is a keep-out.
 
     Attributes:
@@ -423,7 +423,7 @@ class StartPose:
 
 @dataclass(frozen=True)
 class ScoringPoints:
-    """Points per scoring achievement (decode-field.md, "Match"; several team sources, not the manual),
+    """Points per scoring achievement (DECODE field facts, "Match"; several team sources, not the manual),
     to estimate what a routine scores. The meanings are as teams describe them.
 
     Attributes:

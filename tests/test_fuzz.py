@@ -46,11 +46,12 @@ OUTCOMES: collections.Counter[str] = collections.Counter()
 
 def _public_callables():
     seen, out = set(), []
-    for namespace in (bp, bp.robot, bp.plan, bp.drive):
+    for namespace in (bp, bp.robot, bp.plan, bp.drive, bp.tune):
         for name in namespace.__all__:
             value = getattr(namespace, name)
             if (
                 name in NOT_CALLABLE
+                or not callable(value)  # constants (IN_PER_FT, VELOCITY_WRAP_TICKS_PER_S, ...)
                 or value in seen
                 or (isinstance(value, type) and issubclass(value, Exception))
             ):

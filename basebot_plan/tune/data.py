@@ -1,0 +1,391 @@
+"""Reading ramp-logger data: RoadRunner 1.0's tuning JSON, or a CSV, as typed arrays.
+
+The files are those of road-runner-ftc's tuning op modes (commit 1f35428, the tuning code of release
+0.1.25). Velocities come out ready to fit: hub velocities with the 16-bit overflow
+corrected from the positions (:func:`corrected_velocity`), or, where the file has none (Pinpoint, OTOS),
+central differences of the positions (:func:`velocity_from_positions`).
+
+::
+
+    log = read_ramp_log("FIRST/RoadRunner/tuning/forward-ramp/1734000000000.json")
+    log.encoders[0].vel_ticks_per_s
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .._checks import finite_array
+from .._files import check_path, read_error, utf8_error
+from ..errors import LogFormatError, ParameterError
+
+#: The hub's velocity register is 16 bits wide: a reported velocity is the true one modulo this (ticks/s).
+VELOCITY_WRAP_TICKS_PER_S = 65536
+
+#: Fewest samples a log must hold (a central difference needs three; a fit needs many more).
+MIN_SAMPLES = 3
+
+# kind -> (power keys, encoder groups); a group's keys are <group>EncPositions, <group>EncVels,
+# <group>EncFixVels. Forward ramp: one power signal per motor under "powers".
+_KINDS = {
+    "forward-ramp": (("powers",), ("forward",)),
+    "lateral-ramp": (("frontLeftPower", "backLeftPower", "frontRightPower", "backRightPower"), ("perp",)),
+    "angular-ramp": (("leftPowers", "rightPowers"), ("left", "right", "par", "perp")),
+}
+_TYPE_KINDS = {"FORWARD_RAMP": "forward-ramp", "LATERAL_RAMP": "lateral-ramp", "ANGULAR_RAMP": "angular-ramp"}
+
+
+@dataclass(frozen=True)
+class EncoderTrack:
+    """One encoder's samples.
+
+    Attributes:
+        name: ``"<group><index>"``: ``"forward0"``, ``"perp0"``, ``"par1"``; a CSV column prefix (``"par"``).
+        t_s: sample times (n,) (s from the op mode's start), increasing.
+        pos_ticks: positions (n,) (ticks, encoder direction applied, as logged).
+        raw_vel_ticks_per_s: the logged velocities (n,), or (0,) where the file has none (ticks/s).
+        fix_vel: whether the logged velocity wraps at 16 bits (a hub encoder) and was corrected.
+        vel_ticks_per_s: the velocity to use (n,) (ticks/s): ``raw_vel_ticks_per_s`` corrected with
+            :func:`corrected_velocity` where ``fix_vel``, as logged otherwise, or
+            :func:`velocity_from_positions` where none was logged.
+    """
+
+    name: str
+    t_s: np.ndarray
+    pos_ticks: np.ndarray
+    raw_vel_ticks_per_s: np.ndarray
+    fix_vel: bool
+    vel_ticks_per_s: np.ndarray
+
+
+@dataclass(frozen=True)
+class RampLog:
+    """A ramp logger's recording.
+
+    Attributes:
+        kind: ``"forward-ramp"``, ``"lateral-ramp"`` or ``"angular-ramp"``.
+        drive_type: ``"MECANUM"``, ``"TANK"``, or ``""`` where the file does not say (a CSV).
+        t_s: the voltage samples' times (n,) (s).
+        power: motor powers (n, m) (-1..1), columns as ``power_names``; signed as commanded (the lateral
+            ramp's front left is -p).
+        power_names: the power columns' names (m,): ``"powers0"`` .. ``"powers3"`` (leftFront, leftBack,
+            rightFront, rightBack), ``"frontLeftPower"``, ``"leftPowers0"``, ``"power"`` (a CSV).
+        voltage_volts: battery voltage (n,) (V).
+        encoders: every encoder (forward / perp / left, right, par, perp), each with n samples.
+        ang_vel_rad_per_s: the IMU's x, y, z rates (n, 3) (rad/s) for an angular ramp, else ``None``.
+        source: the file read.
+    """
+
+    kind: str
+    drive_type: str
+    t_s: np.ndarray
+    power: np.ndarray
+    power_names: tuple[str, ...]
+    voltage_volts: np.ndarray
+    encoders: tuple[EncoderTrack, ...]
+    ang_vel_rad_per_s: np.ndarray | None
+    source: str
+
+    def group(self, prefix: str) -> tuple[EncoderTrack, ...]:
+        """The encoders whose name starts with ``prefix`` (``"forward"``, ``"par"``)."""
+        return tuple(e for e in self.encoders if e.name.startswith(prefix))
+
+
+def velocity_from_positions(pos_ticks: np.ndarray, t_s: np.ndarray) -> np.ndarray:
+    """Velocity (n,) (ticks/s) from positions (n,) (ticks) at times (n,) (s), n >= 2.
+
+    Central differences on the uneven grid, v_i = (x_{i+1} - x_{i-1}) / (t_{i+1} - t_{i-1}), the mean
+    velocity over the two intervals around sample i (second-order accurate when the steps are equal);
+    one-sided differences (x_1 - x_0) / (t_1 - t_0) and (x_{n-1} - x_{n-2}) / (t_{n-1} - t_{n-2}) at the
+    ends.
+
+    Raises:
+        ParameterError: shapes differ, fewer than two samples, or times not strictly increasing.
+    """
+    x = finite_array(pos_ticks, "pos_ticks")
+    t = finite_array(t_s, "t_s")
+    if x.ndim != 1 or x.shape != t.shape or x.size < 2:
+        raise ParameterError(
+            f"pos_ticks and t_s must be 1-D of one length >= 2, got shapes {x.shape} and {t.shape}"
+        )
+    dt = np.diff(t)
+    if not np.all(dt > 0.0):
+        i = int(np.argmin(dt > 0.0))
+        raise ParameterError(f"t_s must increase strictly; t_s[{i + 1}] = {t[i + 1]} after {t[i]}")
+    v = np.empty_like(x)
+    v[1:-1] = (x[2:] - x[:-2]) / (t[2:] - t[:-2])
+    v[0] = (x[1] - x[0]) / dt[0]
+    v[-1] = (x[-1] - x[-2]) / dt[-1]
+    return v
+
+
+def corrected_velocity(pos_ticks: np.ndarray, vel_ticks_per_s: np.ndarray, t_s: np.ndarray) -> np.ndarray:
+    """Hub velocities (n,) (ticks/s) with the 16-bit overflow undone, from positions (n,) (ticks) at
+    times (n,) (s).
+
+    v_i + 65536 k_i with the integer k_i = round((est_i - v_i) / 65536) that brings it nearest the
+    finite-difference velocity est_i (:func:`velocity_from_positions`). Exact while |est - true| < 32768
+    ticks/s; an unwrapped velocity is returned unchanged. RoadRunner's page first recovers
+    k mod 5 from the low bits (the hub's velocity is a multiple of 20 ticks/s) and rounds to 327680;
+    that needs hub-made velocities, so this rule, which holds for any velocity, is used instead
+    (road-runner-ftc's tuning page, its velocity-overflow fix).
+
+    Raises:
+        ParameterError: shapes differ, fewer than two samples, or times not increasing.
+    """
+    est = velocity_from_positions(pos_ticks, t_s)
+    v = finite_array(vel_ticks_per_s, "vel_ticks_per_s")
+    if v.shape != est.shape:
+        raise ParameterError(f"vel_ticks_per_s has shape {v.shape}, pos_ticks {est.shape}")
+    return v + VELOCITY_WRAP_TICKS_PER_S * np.round((est - v) / VELOCITY_WRAP_TICKS_PER_S)
+
+
+def read_ramp_log(path: str | Path) -> RampLog:
+    """A ramp logger's file: RoadRunner 1.0's JSON (``.json``) or this project's CSV (any other name).
+
+    JSON: as ``ForwardRampLogger``, ``LateralRampLogger`` and ``AngularRampLogger`` save it
+    (``FIRST/RoadRunner/tuning/<kind>/<epochMillis>.json``). The kind is read from the keys
+    (``powers`` + ``forwardEncPositions``; ``frontLeftPower`` ...; ``leftPowers`` ...); ``"type"`` is the
+    drive (``"MECANUM"`` / ``"TANK"``, any case), or a kind (``"FORWARD_RAMP"``) that must agree with the
+    keys. Every signal is ``{"times": [...], "values": [...]}``; all signals of a log have one length
+    (one sample per loop). Encoder groups: ``<group>EncPositions``, ``<group>EncVels`` (a list of
+    signals; empty ones for Pinpoint / OTOS), ``<group>EncFixVels`` (booleans).
+
+    CSV (a forward ramp logged another way): a header row, then one row per loop, comma-separated:
+
+    =========================  ====================================================================
+    ``t_s``                    time (s), strictly increasing
+    ``power``                  the commanded power (-1..1), the same on every motor
+    ``voltage``                battery voltage (V)
+    ``<name>_pos_ticks``       one column per forward encoder (``par``, ``par0``, ``left`` ...) (ticks)
+    ``<name>_vel_ticks_per_s`` optional, that encoder's velocity (ticks/s); treated as a hub velocity
+                               and corrected for the 16-bit overflow (a no-op on a right one); absent
+                               or every cell empty: central differences of the positions
+    =========================  ====================================================================
+
+    Other columns are ignored. At least :data:`MIN_SAMPLES` rows.
+
+    Raises:
+        ParameterError: ``path`` is not a str or os.PathLike.
+        LogFormatError: the file cannot be read or is not UTF-8, JSON or CSV; a key or column is missing
+            or of the wrong type; a signal's times and values, or two signals, differ in length; a value
+            is not finite; times do not increase; fewer than :data:`MIN_SAMPLES` samples. The message
+            names the file and the key or column.
+    """
+    path = check_path(path, "path")
+    try:
+        data = path.read_bytes()
+    except (OSError, ValueError) as exc:
+        raise LogFormatError(f"{path}: cannot read ramp log: {read_error(exc)}") from exc
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        message, line = utf8_error(data, exc)
+        raise LogFormatError(f"{path}: ramp log is {message}", offset=line) from exc
+    if path.suffix.lower() == ".json":
+        return _from_json(text, str(path))
+    return _from_csv(text, str(path))
+
+
+def _fail(source: str, key: str, message: str) -> LogFormatError:
+    return LogFormatError(f"{source}: key '{key}': {message}")
+
+
+def _array(values: object, source: str, key: str) -> np.ndarray:
+    if not isinstance(values, list) or not all(
+        isinstance(v, int | float) and not isinstance(v, bool) for v in values
+    ):
+        raise _fail(source, key, "must be a list of numbers")
+    out = np.asarray(values, dtype=float)
+    bad = np.flatnonzero(~np.isfinite(out))
+    if bad.size:
+        raise _fail(source, key, f"value {bad[0]} is {out[bad[0]]}, expected a finite number")
+    return out
+
+
+def _signal(obj: object, source: str, key: str) -> tuple[np.ndarray, np.ndarray]:
+    if not isinstance(obj, dict) or "times" not in obj or "values" not in obj:
+        raise _fail(source, key, 'must be a signal {"times": [...], "values": [...]}')
+    times = _array(obj["times"], source, f"{key}.times")
+    values = _array(obj["values"], source, f"{key}.values")
+    if times.size != values.size:
+        raise _fail(source, key, f"has {times.size} times but {values.size} values")
+    return times, values
+
+
+def _get(root: dict, key: str, source: str) -> object:
+    if key not in root:
+        raise _fail(source, key, "missing")
+    return root[key]
+
+
+def _signal_list(root: dict, key: str, source: str) -> list[object]:
+    value = _get(root, key, source)
+    if not isinstance(value, list) or not value:
+        raise _fail(source, key, "must be a non-empty list of signals")
+    return value
+
+
+def _from_json(text: str, source: str) -> RampLog:
+    try:
+        root = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise LogFormatError(f"{source}: not valid JSON: {exc}", offset=exc.lineno) from exc
+    if not isinstance(root, dict):
+        raise LogFormatError(f"{source}: expected a JSON object, got {type(root).__name__}")
+    kind = next((k for k, (power_keys, _) in _KINDS.items() if power_keys[0] in root), None)
+    if kind is None:
+        keys = ", ".join(repr(keys[0]) for keys, _ in _KINDS.values())
+        raise LogFormatError(f"{source}: not a ramp log: none of the keys {keys}")
+    drive_type = _get(root, "type", source)
+    if not isinstance(drive_type, str):
+        raise _fail(source, "type", f"must be a string, got {drive_type!r}")
+    drive_type = drive_type.upper()
+    if drive_type in _TYPE_KINDS:
+        if _TYPE_KINDS[drive_type] != kind:
+            raise _fail(source, "type", f"says {drive_type} but the keys are those of a {kind} log")
+        drive_type = ""
+    elif drive_type not in ("MECANUM", "TANK"):
+        raise _fail(source, "type", f"is {drive_type!r}, expected MECANUM or TANK")
+
+    power_keys, groups = _KINDS[kind]
+    lengths: dict[str, int] = {}
+    powers, names = [], []
+    for key in power_keys:
+        signals = _signal_list(root, key, source) if key in ("powers", "leftPowers", "rightPowers") else None
+        for i, obj in enumerate(signals if signals is not None else [_get(root, key, source)]):
+            name = f"{key}{i}" if signals is not None else key
+            _, values = _signal(obj, source, name)
+            powers.append(values)
+            names.append(name)
+            lengths[name] = values.size
+    t_s, volts = _signal(_get(root, "voltages", source), source, "voltages")
+    lengths["voltages"] = volts.size
+    encoders = []
+    for group in groups:
+        positions = _signal_list(root, f"{group}EncPositions", source)
+        vels = _get(root, f"{group}EncVels", source)
+        fixes = _get(root, f"{group}EncFixVels", source)
+        if not isinstance(vels, list) or len(vels) != len(positions):
+            raise _fail(source, f"{group}EncVels", f"must be a list of {len(positions)} signals")
+        if (
+            not isinstance(fixes, list)
+            or len(fixes) != len(positions)
+            or not all(isinstance(f, bool) for f in fixes)
+        ):
+            raise _fail(source, f"{group}EncFixVels", f"must be a list of {len(positions)} booleans")
+        for i, (pos_obj, vel_obj, fix) in enumerate(zip(positions, vels, fixes, strict=True)):
+            t, pos = _signal(pos_obj, source, f"{group}EncPositions[{i}]")
+            _, vel = _signal(vel_obj, source, f"{group}EncVels[{i}]")
+            if vel.size not in (0, pos.size):
+                raise _fail(source, f"{group}EncVels[{i}]", f"has {vel.size} samples, positions {pos.size}")
+            lengths[f"{group}EncPositions[{i}]"] = pos.size
+            encoders.append((f"{group}{i}", t, pos, vel, fix, f"{group}EncPositions[{i}].times"))
+    ang = None
+    if kind == "angular-ramp":
+        rates = _signal_list(root, "angVels", source)
+        if len(rates) != 3:
+            raise _fail(source, "angVels", f"must hold 3 signals (x, y, z), got {len(rates)}")
+        ang = np.column_stack([_signal(r, source, f"angVels[{i}]")[1] for i, r in enumerate(rates)])
+        lengths["angVels"] = ang.shape[0]
+    _common_length(lengths, source, "key")
+    _check_times(t_s, source, "key 'voltages.times'")
+    return RampLog(
+        kind=kind,
+        drive_type=drive_type,
+        t_s=t_s,
+        power=np.column_stack(powers),
+        power_names=tuple(names),
+        voltage_volts=volts,
+        encoders=tuple(_track(*e, source) for e in encoders),
+        ang_vel_rad_per_s=ang,
+        source=source,
+    )
+
+
+def _common_length(lengths: dict[str, int], source: str, what: str) -> None:
+    n = lengths["voltages"]
+    for name, m in lengths.items():
+        if m != n:
+            raise LogFormatError(f"{source}: {what} '{name}' has {m} samples but 'voltages' has {n}")
+    if n < MIN_SAMPLES:
+        raise LogFormatError(f"{source}: {what} 'voltages' has {n} samples, need at least {MIN_SAMPLES}")
+
+
+def _check_times(t: np.ndarray, source: str, where: str) -> None:
+    dt = np.diff(t)
+    if not np.all(dt > 0.0):
+        i = int(np.argmin(dt > 0.0)) + 1
+        raise LogFormatError(f"{source}: {where}: sample {i} at {t[i]} s does not follow {t[i - 1]} s")
+
+
+def _track(name, t, pos, vel, fix, where, source) -> EncoderTrack:
+    _check_times(t, source, where)
+    if vel.size == 0:
+        use = velocity_from_positions(pos, t)
+    elif fix:
+        use = corrected_velocity(pos, vel, t)
+    else:
+        use = vel
+    return EncoderTrack(name, t, pos, vel, bool(fix and vel.size), use)
+
+
+def _from_csv(text: str, source: str) -> RampLog:
+    rows = list(csv.reader(io.StringIO(text)))
+    if not rows:
+        raise LogFormatError(f"{source}: empty CSV, expected a header row t_s,power,voltage,...")
+    header = [h.strip() for h in rows[0]]
+    body = [r for r in rows[1:] if any(cell.strip() for cell in r)]
+
+    def column(name: str, *, optional: bool = False) -> np.ndarray | None:
+        if name not in header:
+            if optional:
+                return None
+            raise LogFormatError(f"{source}: column '{name}' missing (header: {','.join(header)})")
+        j = header.index(name)
+        cells = [r[j].strip() if j < len(r) else "" for r in body]
+        if optional and not any(cells):
+            return None
+        out = np.empty(len(cells))
+        for i, cell in enumerate(cells):
+            try:
+                out[i] = float(cell)
+            except ValueError:
+                out[i] = math.nan
+            if not math.isfinite(out[i]):
+                raise LogFormatError(
+                    f"{source}: column '{name}', line {i + 2}: {cell!r} is not a finite number", offset=i + 2
+                )
+        return out
+
+    if len(body) < MIN_SAMPLES:
+        raise LogFormatError(f"{source}: {len(body)} data rows, need at least {MIN_SAMPLES}")
+    t_s, power, volts = column("t_s"), column("power"), column("voltage")
+    _check_times(t_s, source, "column 't_s'")
+    names = [h[: -len("_pos_ticks")] for h in header if h.endswith("_pos_ticks")]
+    if not names:
+        raise LogFormatError(f"{source}: no encoder column '<name>_pos_ticks' (header: {','.join(header)})")
+    encoders = []
+    for name in names:
+        pos = column(f"{name}_pos_ticks")
+        vel = column(f"{name}_vel_ticks_per_s", optional=True)
+        raw = np.empty(0) if vel is None else vel
+        encoders.append(_track(name, t_s, pos, raw, vel is not None, "column 't_s'", source))
+    return RampLog(
+        kind="forward-ramp",
+        drive_type="",
+        t_s=t_s,
+        power=power[:, None],
+        power_names=("power",),
+        voltage_volts=volts,
+        encoders=tuple(encoders),
+        ang_vel_rad_per_s=None,
+        source=source,
+    )

@@ -1,0 +1,241 @@
+"""The forward-ramp fit: k_S, k_V (and k_A where the data has acceleration) from a ramp log.
+
+The model is the reference's feedforward (Appendix B.1, §4.2.1, voltage-compensated): the applied volts
+
+    V = p * V_batt = k_S sign(v) + k_V v + k_A a                                      (1)
+
+with p the commanded power (-1..1), V_batt the battery voltage (V), v the wheel velocity (ticks/s) and a
+its acceleration (ticks/s^2), so k_S is in V, k_V in V per tick/s and k_A in V per tick/s^2, the tick units
+of the robot file's ``[feedforward]`` and of RoadRunner's tuning page (its forward-ramp fit). Both fits
+are exact least squares (``numpy.linalg.lstsq``), without the page's rounding.
+
+- Two-term (the page's fit): (1) without k_A, one row per kept sample. On a ramp it reads k_S + k_A a as
+  k_S: its k_S is high by about k_A times the ramp's acceleration.
+- Three-term: (1) integrated over windows [t_i, t_j] of ``window_s``, divided by their length T:
+
+      (1/T) int V dt = k_S (1/T) int sign(v) dt + k_V (x_j - x_i) / T + k_A (v_j - v_i) / T      (2)
+
+  exact for any window (no differentiation of noisy data: the positions integrate v, the velocities a),
+  one row per kept sample i whose window ends inside the data and holds only kept samples.
+
+Kept samples (the exclusion rule): |v| >= ``min_speed_fraction`` * max |v| (drops the start of the ramp,
+below k_S, where the robot has not broken away, and the stop) and |p| < ``max_power`` (drops
+saturation). Nothing else is filtered.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import LogFormatError, ParameterError
+from .data import RampLog
+
+#: Fewest kept samples (and windows) a fit accepts.
+MIN_FIT_SAMPLES = 20
+
+#: The three-term fit needs acceleration that k_S and k_V's columns do not explain: at least this
+#: fraction of its variance (1 / variance inflation factor). A steady ramp has constant acceleration,
+#: which reads as k_S; the ramp's start and its cap at 0.9 give the contrast.
+MIN_INDEPENDENT_ACCEL = 0.01
+
+#: ... and k_A's standard error (overlap of the windows allowed for) within this fraction of k_A, > 0.
+MAX_KA_REL_STD_ERROR = 0.05
+
+
+@dataclass(frozen=True)
+class FeedforwardFit:
+    """One least-squares fit of (1).
+
+    Attributes:
+        ks_volts: k_S (V).
+        kv_volts_per_tick_per_s: k_V (V per tick/s).
+        ka_volts_per_tick_per_s2: k_A (V per tick/s^2), ``None`` for the two-term fit.
+        r_squared: 1 - sum(residual^2) / sum((V - mean V)^2) over the rows.
+        residuals_volts: V - model per row (rows,) (V): kept samples (two-term) or windows (three-term).
+    """
+
+    ks_volts: float
+    kv_volts_per_tick_per_s: float
+    ka_volts_per_tick_per_s2: float | None
+    r_squared: float
+    residuals_volts: np.ndarray
+
+
+@dataclass(frozen=True)
+class ForwardFit:
+    """:func:`fit_forward`'s result.
+
+    Attributes:
+        two_term: the fit of V = k_S sign(v) + k_V v, per kept sample (RoadRunner's page's fit).
+        three_term: the windowed fit (2) of k_S, k_V, k_A, or ``None`` (see ``three_term_reason``).
+        three_term_reason: why there is no three-term fit, ``""`` where there is.
+        kept: which samples the fits use (n,).
+        t_s: sample times (n,) (s); velocities are the mean of the forward encoders'.
+        vel_ticks_per_s: velocity (n,) (ticks/s).
+        applied_volts: p * V_batt (n,) (V).
+        window_s: the three-term fit's window (s).
+    """
+
+    two_term: FeedforwardFit
+    three_term: FeedforwardFit | None
+    three_term_reason: str
+    kept: np.ndarray
+    t_s: np.ndarray
+    vel_ticks_per_s: np.ndarray
+    applied_volts: np.ndarray
+    window_s: float
+
+    @property
+    def best(self) -> FeedforwardFit:
+        """The three-term fit where there is one, else the two-term fit."""
+        return self.three_term if self.three_term is not None else self.two_term
+
+    @property
+    def ks_volts(self) -> float:
+        """k_S (V) of :attr:`best`."""
+        return self.best.ks_volts
+
+    @property
+    def kv_volts_per_tick_per_s(self) -> float:
+        """k_V (V per tick/s) of :attr:`best`."""
+        return self.best.kv_volts_per_tick_per_s
+
+    @property
+    def ka_volts_per_tick_per_s2(self) -> float | None:
+        """k_A (V per tick/s^2) of the three-term fit, ``None`` without one."""
+        return self.best.ka_volts_per_tick_per_s2
+
+
+def fit_forward(
+    log: RampLog,
+    *,
+    min_speed_fraction: float = 0.05,
+    max_power: float = 0.99,
+    window_s: float = 0.25,
+    require_ka: bool = False,
+) -> ForwardFit:
+    """k_S, k_V and, where the data can tell it, k_A from a forward-ramp log (module docstring, (1), (2)).
+
+    Args:
+        log: a forward ramp (:func:`~basebot_plan.tune.data.read_ramp_log`); velocities and positions are
+            the means of its encoders', the power the mean of its motors' (all equal on a ramp).
+        min_speed_fraction: samples slower than this fraction of the fastest are dropped, in [0, 1).
+        max_power: samples with |p| at or above this are dropped as saturated (0..1].
+        window_s: the three-term fit's integration window (s), > 0; long enough that a tick of position
+            and 20 ticks/s of velocity are small against the window's motion.
+        require_ka: raise instead of returning ``three_term = None``.
+
+    Raises:
+        ParameterError: bad arguments; not a forward ramp; too few kept samples; no motion; velocity
+            that hardly varies (k_V cannot be told from k_S); k_V <= 0 (an encoder reversed, or power and
+            velocity in opposite directions); with ``require_ka``, acceleration k_A cannot be told from.
+    """
+    if not isinstance(log, RampLog):
+        raise ParameterError(f"log must be a RampLog, got {type(log).__name__}")
+    if log.kind != "forward-ramp":
+        raise ParameterError(f"log must be a forward-ramp log, got a {log.kind} log ({log.source})")
+    for name, value, ok, expected in (
+        ("min_speed_fraction", min_speed_fraction, lambda x: 0.0 <= x < 1.0, "in [0, 1)"),
+        ("max_power", max_power, lambda x: 0.0 < x <= 1.0, "in (0, 1]"),
+        ("window_s", window_s, lambda x: 0.0 < x < math.inf, "finite and > 0"),
+    ):
+        if isinstance(value, bool) or not isinstance(value, int | float) or not ok(value):
+            raise ParameterError(f"{name} must be {expected}, got {value!r}")
+    encoders = log.group("forward") or log.encoders
+    if not encoders:
+        raise LogFormatError(f"{log.source}: no forward encoder")
+    t = encoders[0].t_s
+    x = np.mean([e.pos_ticks for e in encoders], axis=0)
+    v = np.mean([e.vel_ticks_per_s for e in encoders], axis=0)
+    p = log.power.mean(axis=1)
+    volts = p * log.voltage_volts
+
+    speed_max = float(np.max(np.abs(v)))
+    if speed_max == 0.0:
+        raise ParameterError(f"{log.source}: no motion: every velocity is 0 (encoders not connected?)")
+    kept = (np.abs(v) >= min_speed_fraction * speed_max) & (np.abs(v) > 0.0) & (np.abs(p) < max_power)
+    if kept.sum() < MIN_FIT_SAMPLES:
+        raise ParameterError(
+            f"{log.source}: {int(kept.sum())} samples moving faster than {min_speed_fraction:g} of the top "
+            f"speed {speed_max:.0f} ticks/s below power {max_power:g}; need {MIN_FIT_SAMPLES}"
+        )
+    if np.std(v[kept]) < 0.01 * speed_max:
+        raise ParameterError(
+            f"{log.source}: too little change of speed (std {np.std(v[kept]):.1f} ticks/s of a top speed "
+            f"{speed_max:.0f}): k_V cannot be told from k_S; ramp the power"
+        )
+    sign = np.sign(v)
+    two = _lstsq(np.column_stack([sign[kept], v[kept]]), volts[kept], log.source)
+
+    three, reason = _three_term(t, x, v, sign, volts, kept, window_s, log.source)
+    if three is None and require_ka:
+        raise ParameterError(f"{log.source}: k_A cannot be fitted: {reason}")
+    return ForwardFit(two, three, reason, kept, t, v, volts, float(window_s))
+
+
+def _three_term(t, x, v, sign, volts, kept, window_s, source) -> tuple[FeedforwardFit | None, str]:
+    """Fit (2) over windows [t_i, t_j], t_j the first time >= t_i + window_s."""
+    i = np.arange(t.size)
+    j = np.searchsorted(t, t + window_s)
+    ok = j < t.size
+    i, j = i[ok], j[ok]
+    dropped = np.concatenate([[0], np.cumsum(~kept)])
+    ok = (dropped[j + 1] - dropped[i]) == 0
+    i, j = i[ok], j[ok]
+    if i.size < MIN_FIT_SAMPLES:
+        return None, f"{i.size} windows of {window_s:g} s hold only kept samples; need {MIN_FIT_SAMPLES}"
+    span = t[j] - t[i]
+    rows = np.column_stack([_integral(t, sign, i, j) / span, (x[j] - x[i]) / span, (v[j] - v[i]) / span])
+    y = _integral(t, volts, i, j) / span
+    accel = rows[:, 2]
+    basis = rows[:, :2]
+    left = accel - basis @ np.linalg.lstsq(basis, accel, rcond=None)[0]
+    independent = float(left @ left / max(((accel - accel.mean()) ** 2).sum(), np.finfo(float).tiny))
+    if not np.any(accel) or independent < MIN_INDEPENDENT_ACCEL:
+        return None, (
+            f"the acceleration is {independent:.2%} independent of velocity and direction (need "
+            f"{MIN_INDEPENDENT_ACCEL:.0%}): a steady ramp reads k_A a as k_S; include the ramp's start or "
+            "its cap, or use ManualFeedforwardTuner"
+        )
+    fit = _lstsq(rows, y, source, with_ka=True)
+    ka = fit.ka_volts_per_tick_per_s2
+    # sliding windows overlap: about (samples per window) rows share each sample, so the rows carry that
+    # many times fewer independent errors than their count
+    per_window = float(np.mean(j - i))
+    sigma2 = float(fit.residuals_volts @ fit.residuals_volts) / max(rows.shape[0] - 3, 1)
+    std_error = math.sqrt(sigma2 * per_window * np.linalg.pinv(rows.T @ rows)[2, 2])
+    if not ka > 0.0 or std_error > MAX_KA_REL_STD_ERROR * ka:
+        return None, (
+            f"k_A came out {ka:.3g} +- {std_error:.2g} V per tick/s^2 (need > 0 within "
+            f"{MAX_KA_REL_STD_ERROR:.0%}): the acceleration varies too little against the noise; include "
+            "the ramp's start or its cap, or use ManualFeedforwardTuner"
+        )
+    return fit, ""
+
+
+def _integral(t: np.ndarray, f: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
+    """Trapezoid integrals of f (n,) over [t_i, t_j] (k,)."""
+    cumulative = np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(t))])
+    return cumulative[j] - cumulative[i]
+
+
+def _lstsq(a: np.ndarray, y: np.ndarray, source: str, *, with_ka: bool = False) -> FeedforwardFit:
+    coef = np.linalg.lstsq(a, y, rcond=None)[0]
+    residuals = y - a @ coef
+    total = float(((y - y.mean()) ** 2).sum())
+    r_squared = 1.0 - float(residuals @ residuals) / total if total > 0.0 else float("nan")
+    if coef[1] <= 0.0:
+        raise ParameterError(
+            f"{source}: k_V came out {coef[1]:.3g} V per tick/s, not positive: is an encoder reversed, "
+            "or the power and the velocity of opposite signs?"
+        )
+    return FeedforwardFit(
+        ks_volts=float(coef[0]),
+        kv_volts_per_tick_per_s=float(coef[1]),
+        ka_volts_per_tick_per_s2=float(coef[2]) if with_ka else None,
+        r_squared=r_squared,
+        residuals_volts=residuals,
+    )
