@@ -36,12 +36,23 @@ from __future__ import annotations
 
 import math
 import os
-import re
 
 import numpy as np
 
-from ._checks import in_range, instance_of
+from ._checks import in_range
 from ._files import check_path, write_atomic
+from ._java_export import (
+    STILL_TOL,
+    PlanPart,
+    java_class_name,
+    java_comment,
+    note,
+    part_at,
+    plan_and_trajectory,
+    segment_still,
+    segment_straight,
+    within_chord,
+)
 from .errors import ParameterError
 from .export_table import PERIOD_RANGE_S, sample_table
 from .plan.moves import RuckigSegment
@@ -67,17 +78,6 @@ SAMPLED_COLUMNS = (
 """The sample_table columns the sampled form holds, in the order of its ``DATA`` rows."""
 CHUNK_CHARS = 60_000
 """Largest string constant the sampled form writes (ASCII, under Java's 65535-byte limit)."""
-STRAIGHT_TOL_IN = 1e-7
-"""A move is straight when every sampled point is within this of its chord (in)."""
-
-_STILL_TOL = 1e-9
-_JAVA_NAME = re.compile(r"[A-Za-z_$][A-Za-z0-9_$]*")
-_JAVA_KEYWORDS = frozenset(
-    "abstract assert boolean break byte case catch char class const continue default do double else enum "
-    "extends final finally float for goto if implements import instanceof int interface long native new "
-    "package private protected public return short static strictfp super switch synchronized this throw "
-    "throws transient try void volatile while true false null var record yield".split()
-)
 
 
 def export_roadrunner(
@@ -109,19 +109,11 @@ def export_roadrunner(
         ParameterError: a bad argument, a segment the builder cannot express (a curved move that is not
             a path), or a file that cannot be written.
     """
-    if (
-        not isinstance(class_name, str)
-        or not _JAVA_NAME.fullmatch(class_name)
-        or class_name in _JAVA_KEYWORDS
-    ):
-        raise ParameterError(f"class_name must be a Java identifier, got {class_name!r}")
+    class_name = java_class_name(class_name)
     if form not in FORMS:
         raise ParameterError(f"form must be one of {list(FORMS)}, got {form!r}")
     period_s = in_range(period_s, "period_s", *PERIOD_RANGE_S, "s")
-    if isinstance(plan_or_trajectory, RoutinePlan):
-        plan, trajectory = plan_or_trajectory, plan_or_trajectory.trajectory
-    else:
-        plan, trajectory = None, instance_of(plan_or_trajectory, Trajectory, "plan_or_trajectory")
+    plan, trajectory = plan_and_trajectory(plan_or_trajectory)
     target = None if path is None else check_path(path, "path")
     if form == "builder":
         source = _builder_java(trajectory, plan, class_name)
@@ -143,42 +135,21 @@ def _angle(heading_rad: float) -> str:
     return _num(math.remainder(heading_rad, math.tau))
 
 
-def _comment(text: str) -> str:
-    return text.replace("*/", "* /").replace("\n", " ")
-
-
 def _title(plan: RoutinePlan | None) -> str:
-    return _comment(plan.routine.name) if plan is not None else "a trajectory"
+    return java_comment(plan.routine.name) if plan is not None else "a trajectory"
 
 
 # --- what the routine is doing ----------------------------------------------------------------------
 
 
-def _part_at(plan: RoutinePlan | None, t_s: float) -> tuple[int, str, str] | None:
-    """(action index, label, timeline part) at routine time ``t_s``, or None without a plan."""
-    if plan is None:
-        return None
-    for entry in plan.timeline:
-        clock = entry.start_s
-        for part in entry.parts:
-            if clock <= t_s < clock + part.duration_s:
-                return entry.index, entry.label, part.what
-            clock += part.duration_s
-    return None
-
-
-def _speed_cap(plan: RoutinePlan | None, where: tuple[int, str, str] | None) -> float | None:
+def _speed_cap(plan: RoutinePlan | None, where: PlanPart | None) -> float | None:
     """The routine's speed cap (in/s) on the leg at ``where``: an intake pass, or a capped DriveTo."""
-    if plan is None or where is None or where[2] not in ("intake", "drive"):
+    if plan is None or where is None or where.part not in ("intake", "drive"):
         return None
-    action = plan.routine.actions[where[0]]
-    if where[2] == "drive" and not isinstance(action, DriveTo):
+    action = plan.routine.actions[where.index]
+    if where.part == "drive" and not isinstance(action, DriveTo):
         return None  # the approach of an intake or a shot is not capped
     return getattr(action, "speed_in_per_s", None)
-
-
-def _note(where: tuple[int, str, str] | None) -> str:
-    return "" if where is None else f" (action {where[0]}, {where[1]}: {where[2]})"
 
 
 # --- builder form -----------------------------------------------------------------------------------
@@ -190,7 +161,7 @@ def _builder_java(trajectory: Trajectory, plan: RoutinePlan | None, class_name: 
     starts = trajectory.segment_start_times[:-1]
     shots = {shot.index: shot for shot in plan.shots} if plan is not None else {}
     for segment, start_s in zip(trajectory.segments, starts, strict=True):
-        where = _part_at(plan, start_s + 0.5 * segment.duration)
+        where = part_at(plan, start_s + 0.5 * segment.duration)
         pose0, pose1 = (segment.sample_field(np.array([t]))[0][0] for t in (0.0, segment.duration))
         cap = _speed_cap(plan, where)
         constraint = ""
@@ -200,21 +171,21 @@ def _builder_java(trajectory: Trajectory, plan: RoutinePlan | None, class_name: 
                 f"new TranslationalVelConstraint({_num(cap)})))"
             )
             used |= {"MinVelConstraint", "TranslationalVelConstraint", "java.util.Arrays"}
-        if where is not None and where[2] == "intake":
+        if where is not None and where.part == "intake":
             calls.append(
-                f"// action {where[0]}, {_comment(where[1])}: start the intake, drive through the row "
-                f"at {cap if cap is not None else 'full'} in/s"
+                f"// action {where.index}, {java_comment(where.label)}: start the intake, drive through the "
+                f"row at {cap if cap is not None else 'full'} in/s"
             )
             calls.append(".stopAndAdd(new InstantAction(() -> { /* TODO: start your intake */ }))")
             used.add("InstantAction")
         if isinstance(segment, PathSegment):
-            calls.append(f"// leg{_note(where)}: {segment.duration:.3f} s in the plan")
+            calls.append(f"// leg{note(where)}: {segment.duration:.3f} s in the plan")
             s0, s1 = float(segment.s_grid_in[0]), float(segment.s_grid_in[-1])
             calls += _path_calls(segment.path, s0, s1, constraint, used)
-        elif _still(segment, pose0):
+        elif segment_still(segment, pose0):
             calls.append(_hold_call(segment.duration, pose0, pose1, where, shots, used))
-        elif isinstance(segment, RuckigSegment) and _straight(segment, pose0, pose1):
-            calls.append(f"// straight move{_note(where)}: {segment.duration:.3f} s in the plan")
+        elif isinstance(segment, RuckigSegment) and segment_straight(segment, pose0, pose1):
+            calls.append(f"// straight move{note(where)}: {segment.duration:.3f} s in the plan")
             calls.append(_strafe_call(pose1, Linear(), constraint, used))
         else:
             raise ParameterError(
@@ -255,26 +226,26 @@ def _hold_call(
     duration_s: float,
     pose0: np.ndarray,
     pose1: np.ndarray,
-    where: tuple[int, str, str] | None,
+    where: PlanPart | None,
     shots: dict,
     used: set[str],
 ) -> str:
-    if abs(pose1[2] - pose0[2]) > _STILL_TOL:
-        return f".turnTo({_angle(pose1[2])}) // turn in place{_note(where)}, {duration_s:.3f} s in the plan"
-    shot = shots.get(where[0]) if where is not None else None
-    if shot is not None and where[2] == "feed":
+    if abs(pose1[2] - pose0[2]) > STILL_TOL:
+        return f".turnTo({_angle(pose1[2])}) // turn in place{note(where)}, {duration_s:.3f} s in the plan"
+    shot = shots.get(where.index) if where is not None else None
+    if shot is not None and where.part == "feed":
         used.add("SleepAction")
         return (
             f".stopAndAdd(new SleepAction({_num(duration_s)})) // TODO: your shooter action: feed "
             f"{shot.balls} artifact(s) at {shot.ticks_per_s:.0f} ticks/s "
-            f"(action {where[0]}, {_comment(where[1])})"
+            f"(action {where.index}, {java_comment(where.label)})"
         )
-    if shot is not None and where[2] == "flywheel":
+    if shot is not None and where.part == "flywheel":
         return (
             f".waitSeconds({_num(duration_s)}) // flywheel spin-up to {shot.ticks_per_s:.0f} ticks/s "
-            f"(action {where[0]}, {_comment(where[1])})"
+            f"(action {where.index}, {java_comment(where.label)})"
         )
-    return f".waitSeconds({_num(duration_s)}) // wait{_note(where)}"
+    return f".waitSeconds({_num(duration_s)}) // wait{note(where)}"
 
 
 def _strafe_call(pose: np.ndarray, mode: object, constraint: str, used: set[str]) -> str:
@@ -318,22 +289,7 @@ def _path_calls(path: GeometricPath, s0: float, s1: float, constraint: str, used
 
 def _path_straight(path: GeometricPath, s0: float, s1: float, ends: np.ndarray) -> bool:
     points = path.eval(np.linspace(s0, s1, 65))[:, :2]
-    chord = ends[-1, :2] - ends[0, :2]
-    normal = np.array([-chord[1], chord[0]]) / np.hypot(*chord)
-    return bool(np.max(np.abs((points - ends[0, :2]) @ normal)) <= STRAIGHT_TOL_IN)
-
-
-def _still(segment, pose0: np.ndarray) -> bool:
-    """True when the segment's translation stays at ``pose0`` (a hold or a turn in place)."""
-    poses = segment.sample_field(np.linspace(0.0, segment.duration, 9))[0]
-    return bool(np.max(np.abs(poses[:, :2] - pose0[:2])) <= _STILL_TOL)
-
-
-def _straight(segment, pose0: np.ndarray, pose1: np.ndarray) -> bool:
-    poses = segment.sample_field(np.linspace(0.0, segment.duration, 33))[0][:, :2]
-    chord = pose1[:2] - pose0[:2]
-    normal = np.array([-chord[1], chord[0]]) / np.hypot(*chord)
-    return bool(np.max(np.abs((poses - pose0[:2]) @ normal)) <= STRAIGHT_TOL_IN)
+    return within_chord(points, ends[0, :2], ends[-1, :2])
 
 
 # --- sampled form -----------------------------------------------------------------------------------

@@ -1,0 +1,103 @@
+"""What the Java exporters (Pedro Pathing, RoadRunner) share: argument checks, where a trajectory
+segment sits on a routine's timeline, and the geometric tests that pick a leg's Java call."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._checks import instance_of
+from .errors import ParameterError
+from .plan.routine_planner import RoutinePlan
+from .plan.trajectory import Trajectory
+
+STRAIGHT_TOL_IN = 1e-7
+"""A leg is straight when every point of it is within this of its chord (in)."""
+
+STILL_TOL = 1e-9
+"""A segment stands still (a hold or a turn in place) when its position moves less than this (in);
+a turn in place is one whose heading changes by more than this (rad)."""
+
+_JAVA_NAME = re.compile(r"[A-Za-z_$][A-Za-z0-9_$]*")
+_JAVA_KEYWORDS = frozenset(
+    "abstract assert boolean break byte case catch char class const continue default do double else enum "
+    "extends final finally float for goto if implements import instanceof int interface long native new "
+    "package private protected public return short static strictfp super switch synchronized this throw "
+    "throws transient try void volatile while true false null var record yield".split()
+)
+
+
+def java_class_name(class_name: object) -> str:
+    """``class_name`` if it is a Java identifier and not a keyword, else a ParameterError."""
+    if (
+        not isinstance(class_name, str)
+        or not _JAVA_NAME.fullmatch(class_name)
+        or class_name in _JAVA_KEYWORDS
+    ):
+        raise ParameterError(f"class_name must be a Java identifier, got {class_name!r}")
+    return class_name
+
+
+def plan_and_trajectory(plan_or_trajectory: object) -> tuple[RoutinePlan | None, Trajectory]:
+    """``(plan, its trajectory)`` for a RoutinePlan, ``(None, trajectory)`` for a Trajectory."""
+    if isinstance(plan_or_trajectory, RoutinePlan):
+        return plan_or_trajectory, plan_or_trajectory.trajectory
+    return None, instance_of(plan_or_trajectory, Trajectory, "plan_or_trajectory")
+
+
+def java_comment(text: str) -> str:
+    """``text`` safe inside a Java comment: one line, no ``*/``."""
+    return text.replace("*/", "* /").replace("\n", " ")
+
+
+@dataclass(frozen=True)
+class PlanPart:
+    """Where a moment of the routine is: the action's index and label, and the timeline part
+    (``"drive"``, ``"intake"``, ``"feed"``, ...)."""
+
+    index: int
+    label: str
+    part: str
+
+    def note(self) -> str:
+        """`` (action i, label: part)``, for a comment."""
+        return f" (action {self.index}, {self.label}: {self.part})"
+
+
+def part_at(plan: RoutinePlan | None, t_s: float) -> PlanPart | None:
+    """The routine action and timeline part at routine time ``t_s``, or None without a plan."""
+    if plan is None:
+        return None
+    for entry in plan.timeline:
+        clock = entry.start_s
+        for part in entry.parts:
+            if clock <= t_s < clock + part.duration_s:
+                return PlanPart(entry.index, entry.label, part.what)
+            clock += part.duration_s
+    return None
+
+
+def note(where: PlanPart | None) -> str:
+    """:meth:`PlanPart.note`, or ``""`` without a plan."""
+    return "" if where is None else where.note()
+
+
+def within_chord(points_xy: np.ndarray, start_xy: np.ndarray, end_xy: np.ndarray) -> bool:
+    """Every point (N, 2) within :data:`STRAIGHT_TOL_IN` of the line through ``start_xy`` and ``end_xy``."""
+    chord = end_xy - start_xy
+    normal = np.array([-chord[1], chord[0]]) / np.hypot(*chord)
+    return bool(np.max(np.abs((points_xy - start_xy) @ normal)) <= STRAIGHT_TOL_IN)
+
+
+def segment_still(segment, pose0: np.ndarray) -> bool:
+    """True when the segment's translation stays at ``pose0`` (a hold or a turn in place)."""
+    poses = segment.sample_field(np.linspace(0.0, segment.duration, 9))[0]
+    return bool(np.max(np.abs(poses[:, :2] - pose0[:2])) <= STILL_TOL)
+
+
+def segment_straight(segment, pose0: np.ndarray, pose1: np.ndarray) -> bool:
+    """True when the segment's translation runs along the chord from ``pose0`` to ``pose1``."""
+    poses = segment.sample_field(np.linspace(0.0, segment.duration, 33))[0][:, :2]
+    return within_chord(poses, pose0[:2], pose1[:2])
