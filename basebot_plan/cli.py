@@ -580,7 +580,7 @@ def _cmd_export(args: argparse.Namespace) -> int:
 
 def _add_export(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
-        "export", help="export a planned routine for the robot: the sampled table (CSV, JSON) or Pedro Java"
+        "export", help="export a planned routine: the sampled table, Pedro or RoadRunner Java, or a WPILOG"
     )
     p.add_argument("routine", nargs="?", help="routine file (default: the shipped default routine)")
     p.add_argument(
