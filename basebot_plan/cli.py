@@ -45,6 +45,16 @@ def _check_output(path: str | None) -> None:
         raise ParameterError(f"-o/--output {path!r}: folder {str(folder)!r} does not exist")
 
 
+def _add_robot_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--robot",
+        metavar="PATH",
+        action="append",
+        help="robot file (default: the tuned BaseBot); repeat it to lay fragments over it, later keys win "
+        "(--robot basebot.toml --robot tuned.toml)",
+    )
+
+
 def _cmd_bench(args: argparse.Namespace) -> int:
     from .bench import format_table, run_all
 
@@ -76,7 +86,7 @@ def _cmd_shot(args: argparse.Namespace) -> int:
     from .params import ShooterParams, load_robot
     from .robot import ballistics as bal
 
-    shooter = load_robot(args.robot).shooter if args.robot else ShooterParams()
+    shooter = load_robot(*args.robot).shooter if args.robot else ShooterParams()
     d, h = args.distance_ft, args.height_ft
     speed = bal.launch_speed_ft_s(d, h, shooter=shooter)
     ticks = bal.flywheel_ticks_per_s(speed, shooter=shooter)
@@ -133,9 +143,7 @@ def _add_shot(sub: argparse._SubParsersAction) -> None:
         default=None,
         help="target height above the launcher (ft; default: the robot's target_height_ft)",
     )
-    p.add_argument(
-        "--robot", metavar="PATH", default=None, help="robot file (TOML); default: the tuned BaseBot"
-    )
+    _add_robot_option(p)
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.set_defaults(handler=_cmd_shot)
 
@@ -148,7 +156,7 @@ def _cmd_feasibility(args: argparse.Namespace) -> int:
 
     _check_output(args.output)
     field = load_field(args.field)
-    robot = load_robot(args.robot) if args.robot else None
+    robot = load_robot(*args.robot) if args.robot else None
     fmap = feasibility_map(field, field.goal(args.alliance), robot)
     interval = feasible_distance_interval(shooter=robot.shooter if robot else None)
     summary = {
@@ -178,7 +186,7 @@ def _add_feasibility(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--alliance", choices=["red", "blue"], default="red", help="the goal (default red)")
     p.add_argument("-o", "--output", metavar="PNG", help="write the map to this image file")
     p.add_argument("--field", metavar="PATH", help="field file (default: the DECODE field)")
-    p.add_argument("--robot", metavar="PATH", help="robot file (default: the tuned BaseBot)")
+    _add_robot_option(p)
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.set_defaults(handler=_cmd_feasibility)
 
@@ -240,7 +248,7 @@ def _cmd_path(args: argparse.Namespace) -> int:
     for i, w in enumerate(args.waypoint):
         _check_waypoint(i, w)
     field = load_field(args.field)
-    robot = load_robot(args.robot) if args.robot else None
+    robot = load_robot(*args.robot) if args.robot else None
     modes = {
         "spline": Spline(),
         "tangent": Tangent(),
@@ -321,7 +329,7 @@ def _add_path(sub: argparse._SubParsersAction) -> None:
         action="store_true",
         help="do not check the robot's footprint against the field's walls and goal bases",
     )
-    p.add_argument("--robot", metavar="PATH", help="robot file (default: the tuned BaseBot)")
+    _add_robot_option(p)
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.set_defaults(handler=_cmd_path)
 
@@ -334,7 +342,7 @@ def _routine_plan(args: argparse.Namespace, routine_path: str | None):
     from .plan.routine_planner import plan_routine
 
     field = load_field(args.field)
-    robot = load_robot(args.robot) if args.robot else None
+    robot = load_robot(*args.robot) if args.robot else None
     routine = load_routine(routine_path, field=field)
     return plan_routine(routine, field=field, robot=robot, alliance=args.alliance)
 
@@ -400,7 +408,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 def _add_routine_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--alliance", choices=["red", "blue"], help="plan for this alliance (mirrors the routine)")
     p.add_argument("--field", metavar="PATH", help="field file (default: the DECODE field)")
-    p.add_argument("--robot", metavar="PATH", help="robot file (default: the tuned BaseBot)")
+    _add_robot_option(p)
 
 
 def _add_plan(sub: argparse._SubParsersAction) -> None:
@@ -475,7 +483,7 @@ def _cmd_shoot(args: argparse.Namespace) -> int:
     from .plan.shot_planner import ShotPlanner
 
     field = load_field(args.field)
-    robot = load_robot(args.robot) if args.robot else None
+    robot = load_robot(*args.robot) if args.robot else None
     x, y, heading_deg = args.from_pose
     shot = ShotPlanner(field, robot, field.goal(args.alliance)).plan([x, y, math.radians(heading_deg)])
     result = {
@@ -521,7 +529,7 @@ def _add_shoot(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--alliance", choices=["red", "blue"], default="red", help="the goal (default red)")
     p.add_argument("--field", metavar="PATH", help="field file (default: the DECODE field)")
-    p.add_argument("--robot", metavar="PATH", help="robot file (default: the tuned BaseBot)")
+    _add_robot_option(p)
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.set_defaults(handler=_cmd_shoot)
 
@@ -532,7 +540,7 @@ def _cmd_turn(args: argparse.Namespace) -> int:
     from .params import load_robot
     from .plan.moves import turn
 
-    robot = load_robot(args.robot) if args.robot else None
+    robot = load_robot(*args.robot) if args.robot else None
     x, y, heading_deg = args.from_pose
     traj = turn([x, y, math.radians(heading_deg)], math.radians(args.to_deg), robot=robot)
     end = math.degrees(traj.end_pose_field[2])
@@ -547,7 +555,7 @@ def _add_turn(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("turn", help="time a turn in place (ruckig) within the angular limits")
     p.add_argument("--from", dest="from_pose", type=_pose_deg, required=True, metavar="X,Y,HEADING_DEG")
     p.add_argument("--to-deg", type=float, required=True, help="the heading to turn to (deg)")
-    p.add_argument("--robot", metavar="PATH", help="robot file (default: the tuned BaseBot)")
+    _add_robot_option(p)
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.set_defaults(handler=_cmd_turn)
 
@@ -677,6 +685,12 @@ def _add_view(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(handler=_cmd_view)
 
 
+def _add_tune(sub: argparse._SubParsersAction) -> None:
+    from .tune.cli import add_tune
+
+    add_tune(sub)
+
+
 _SUBCOMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [
     _add_plan,
     _add_view,
@@ -689,6 +703,7 @@ _SUBCOMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [
     _add_shot,
     _add_feasibility,
     _add_path,
+    _add_tune,
     _add_bench,
 ]
 

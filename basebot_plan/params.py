@@ -383,15 +383,26 @@ DEFAULT_ROBOT_PATH = default_problem_file("robots/basebot.toml")
 reference's robot file, which loads to exactly the defaults."""
 
 
-def load_robot(path: str | Path) -> RobotParams:
-    """Read a robot file (TOML) into :class:`RobotParams`.
+def load_robot(path: str | Path, *fragments: str | Path) -> RobotParams:
+    """Read a robot file (TOML) into :class:`RobotParams`, with any fragments laid over it.
 
     The file has one table per section of :class:`RobotParams` (``[shooter]``, ``[drive]`` ...);
     ``problems/robots/basebot.toml`` holds the reference's values and loads to exactly the defaults.
+    Each fragment is a robot file holding only some keys (what ``basebot-plan tune`` writes): its keys
+    replace those of the files before it, key by key, and every other key keeps its value::
+
+        robot = load_robot("problems/robots/basebot.toml", "tuned-forward.toml")
 
     Raises:
-        ProblemFileError: the file is missing or not TOML (with its line), or has an unknown key,
-            a wrong type or an out-of-range value (with the key path).
+        ProblemFileError: a file is missing or not TOML (with its line), or has an unknown key, a wrong
+            type or an out-of-range value (with the file and the key path); an out-of-range value that
+            only the merge makes (a fragment's key against the others) names the last file.
     """
     data = read_toml(path, "robot file")
-    return robot_from_mapping(data, source=str(path))
+    robot_from_mapping(data, source=str(path))
+    for fragment in fragments:
+        more = read_toml(fragment, "robot file")
+        robot_from_mapping(more, source=str(fragment))
+        for section, table in more.items():
+            data[section] = {**data.get(section, {}), **table}
+    return robot_from_mapping(data, source=str(fragments[-1] if fragments else path))

@@ -30,7 +30,7 @@ from basebot_plan import BasebotError, cli
 # The fuzz calls writers too (export_table): give them copies of the sample logs in a scratch folder,
 # never the repository's files.
 SCRATCH = Path(tempfile.mkdtemp(prefix="basebot-fuzz-"))
-for _name in ("sim_follow.csv", "sim_follow_rev0.log"):
+for _name in ("sim_follow.csv", "sim_follow_rev0.log", "sim-forward-ramp.json", "sim-angular-ramp.json"):
     shutil.copy(Path(__file__).parent / "data" / _name, SCRATCH / _name)
 TIME_BOUND_S = 30.0
 THOROUGH = os.environ.get("HYPOTHESIS_PROFILE") == "thorough"
@@ -73,6 +73,7 @@ class _Pool:
         self.sim = bp.SimDrive(initial_pose_field=self.traj.start_pose_field)
         self.planner = bp.plan.ShotPlanner()
         self.log = bp.drive.read_drive_csv(DATA / "sim_follow.csv")
+        self.ramps = [bp.tune.read_ramp_log(DATA / f"sim-{k}-ramp.json") for k in ("forward", "angular")]
         self.values = [
             self.robot,
             self.field,
@@ -93,6 +94,10 @@ class _Pool:
             bp.drive.SimLimelight(self.goal.aim_xy_in),
             str(DATA / "sim_follow.csv"),
             str(DATA / "sim_follow_rev0.log"),
+            str(DATA / "sim-forward-ramp.json"),
+            *self.ramps,
+            bp.tune.fit_forward(self.ramps[0]),
+            self.robot.feedforward,
         ]
         self.methods = [
             ("Trajectory.sample", self.traj.sample),

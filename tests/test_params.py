@@ -89,6 +89,45 @@ def test_robot_file_overrides(tmp_path):
     assert robot.drive == DriveModel()
 
 
+def test_fragments_laid_over_a_robot_file_key_by_key(tmp_path):
+    robot = tmp_path / "robot.toml"
+    robot.write_text(
+        "[feedforward]\nks_volts = 0.5\nka_volts_per_tick_per_s2 = 0.0001\n[gains]\naxial_gain_per_s = 4\n"
+    )
+    tuned = tmp_path / "tuned.toml"
+    tuned.write_text("[feedforward]\nks_volts = 0.8\nkv_volts_per_tick_per_s = 0.0006\n")
+    later = tmp_path / "later.toml"
+    later.write_text("[feedforward]\nks_volts = 0.9\n")
+    merged = load_robot(robot, tuned, later)
+    # the last file's ks wins; kv from the fragment; ka from the robot file; gains untouched by fragments
+    assert merged.feedforward.ks_volts == 0.9
+    assert merged.feedforward.kv_volts_per_tick_per_s == 0.0006
+    assert merged.feedforward.ka_volts_per_tick_per_s2 == 0.0001
+    assert merged.gains.axial_gain_per_s == 4.0
+    assert merged.drive == DriveModel()
+    assert load_robot(robot) == dataclasses.replace(
+        merged,
+        feedforward=dataclasses.replace(
+            merged.feedforward,
+            ks_volts=0.5,
+            kv_volts_per_tick_per_s=RobotParams().feedforward.kv_volts_per_tick_per_s,
+        ),
+    )
+
+
+def test_a_bad_fragment_is_named(tmp_path):
+    robot = tmp_path / "robot.toml"
+    robot.write_text("[feedforward]\nks_volts = 0.5\n")
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[feedforward]\nks_volt = 0.8\n")
+    with pytest.raises(ProblemFileError) as info:
+        load_robot(robot, bad)
+    assert info.value.key_path == "feedforward.ks_volt"
+    assert str(bad) in str(info.value)
+    with pytest.raises(ProblemFileError, match="missing.toml"):
+        load_robot(robot, tmp_path / "missing.toml")
+
+
 @pytest.mark.parametrize(
     ("text", "key_path", "fragment"),
     [

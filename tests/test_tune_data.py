@@ -210,6 +210,15 @@ def test_type_as_ramp_kind_and_other_kinds(tmp_path):
         "perp0",
     ]
     np.testing.assert_array_equal(log.ang_vel_rad_per_s[:, 2], 2.0 * t)
+    # a dead-wheel robot records no drive encoders (RoadRunner's DriveView holds one or the other)
+    for g in ("left", "right"):
+        angular.update({f"{g}EncPositions": [], f"{g}EncVels": [], f"{g}EncFixVels": []})
+    log = read_ramp_log(write_json(tmp_path / "dead.json", angular))
+    assert [e.name for e in log.encoders] == ["par0", "perp0"]
+    for g in ("par", "perp"):
+        angular.update({f"{g}EncPositions": [], f"{g}EncVels": [], f"{g}EncFixVels": []})
+    with pytest.raises(LogFormatError, match="needs the drive encoders .* or the dead wheels"):
+        read_ramp_log(write_json(tmp_path / "none.json", angular))
 
 
 @pytest.mark.parametrize(

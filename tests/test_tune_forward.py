@@ -35,8 +35,9 @@ def ramp_power(t, cap=0.9):
 def synth_forward_ramp(ks, kv, ka, *, duration_s=12.0, cap=0.9, seed=0, substeps=20, rate_hz=100.0):
     """A forward ramp as a robot would log it: samples at ``rate_hz`` with +-20 % jitter; the wheel obeying
     k_A dv/dt = p V_batt - k_S - k_V v from rest (stuck while p V_batt <= k_S), integrated exactly over
-    ``substeps`` sub-steps per loop with the input held at each sub-step's midpoint; positions floored to
-    whole ticks, hub velocities rounded to 20 ticks/s and wrapped to 16 bits; voltage read to 0.01 V.
+    ``substeps`` sub-steps per loop with the power written at a sample held until the next, as a robot
+    writes it; positions floored to whole ticks, hub velocities rounded to 20 ticks/s and wrapped to
+    16 bits; voltage read to 0.01 V.
 
     Returns ``(t, power, volts, pos, vel_hub, v_true, a_true)``, each (n,).
     """
@@ -48,9 +49,9 @@ def synth_forward_ramp(ks, kv, ka, *, duration_s=12.0, cap=0.9, seed=0, substeps
     xs, vs, accs = [], [], []
     for tn in t:
         h = (tn - tk) / substeps
-        for m in range(substeps):
-            p = ramp_power(tk + (m + 0.5) * h, cap)
-            u = p * battery_volts(p)
+        p = ramp_power(tk, cap)  # written at the last sample, held until this one (a zero-order hold)
+        u = p * battery_volts(p)
+        for _ in range(substeps):
             if v <= 0.0 and u <= ks:
                 continue
             v_inf = (u - ks) / kv
@@ -124,6 +125,15 @@ def test_two_term_ks_reads_ka_times_the_ramps_acceleration(name):
     assert fit.best is fit.two_term and fit.ks_volts == two.ks_volts
     with pytest.raises(ParameterError, match="k_A cannot be fitted"):
         fit_forward(_log(t, power, volts, pos, vel_hub, fix=True), require_ka=True)
+    # k_A measured another way removes the bias: k_S and k_V as they are
+    given = fit_forward(_log(t, power, volts, pos, vel_hub, fix=True), known_ka=ka)
+    assert given.ka_given and given.ka_volts_per_tick_per_s2 == ka
+    assert given.ks_volts == pytest.approx(ks, rel=0.01) and given.kv_volts_per_tick_per_s == pytest.approx(
+        kv, rel=0.01
+    )
+    # and a wrong k_A moves k_S by its error times the acceleration, as (1) says
+    off = fit_forward(_log(t, power, volts, pos, vel_hub, fix=True), known_ka=2 * ka)
+    assert off.ks_volts - given.ks_volts == pytest.approx(-bias, rel=0.15)
 
 
 def test_exclusion_rule():
@@ -157,6 +167,7 @@ def test_refuses_what_the_data_cannot_tell():
         ({"max_power": 0.0}, "max_power"),
         ({"window_s": -1.0}, "window_s"),
         ({"min_speed_fraction": 1.5}, "min_speed"),
+        ({"known_ka": -1e-5}, "known_ka"),
     ],
 )
 def test_bad_arguments(kwargs, match):

@@ -139,6 +139,7 @@ class SimDrive:
         self._pose[2] = wrap_angle(pose[2])
         self._heading_unwrapped = float(pose[2])
         self._wheel_v = np.zeros(4)
+        self._wheel_x = np.zeros(4)
         self._encoders = np.zeros(2)
         self._powers = np.zeros(4)
         self.time_s = 0.0
@@ -168,6 +169,12 @@ class SimDrive:
     def wheel_vel_in_per_s(self) -> np.ndarray:
         """True wheel surface speeds (4,) FL, BL, BR, FR (in/s)."""
         return self._wheel_v.copy()
+
+    @property
+    def wheel_position_in(self) -> np.ndarray:
+        """True wheel surface positions (4,) FL, BL, BR, FR (in): the integral of
+        :attr:`wheel_vel_in_per_s` since the start (what a drive motor's encoder counts)."""
+        return self._wheel_x.copy()
 
     @property
     def powers(self) -> np.ndarray:
@@ -241,6 +248,7 @@ class SimDrive:
         self._pose = compose_exp_chain(self._pose, np.diff(motion, axis=0))
         self._heading_unwrapped += float(total[2])
         self._encoders = self._encoders + self._ticks_from_twist @ total
+        self._wheel_x = self._wheel_x + x[-1]
         self._wheel_v = v_end
         self.time_s += duration_s
 

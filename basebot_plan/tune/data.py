@@ -81,6 +81,9 @@ class RampLog:
         encoders: every encoder (forward / perp / left, right, par, perp), each with n samples.
         ang_vel_rad_per_s: the IMU's x, y, z rates (n, 3) (rad/s) for an angular ramp, else ``None``.
         source: the file read.
+        power_t_s: when each row's powers were written (n,) (s): the mean of the motors' stamps (the
+            robot writes them one call apart, before it reads the battery and the encoders); ``None``
+            (a CSV): the ``t_s`` stamps. A power acts from its write to the next (zero-order hold).
     """
 
     kind: str
@@ -92,6 +95,12 @@ class RampLog:
     encoders: tuple[EncoderTrack, ...]
     ang_vel_rad_per_s: np.ndarray | None
     source: str
+    power_t_s: np.ndarray | None = None
+
+    @property
+    def power_times(self) -> np.ndarray:
+        """When each power was written (n,) (s): :attr:`power_t_s`, or the voltage's stamps without it."""
+        return self.t_s if self.power_t_s is None else self.power_t_s
 
     def group(self, prefix: str) -> tuple[EncoderTrack, ...]:
         """The encoders whose name starts with ``prefix`` (``"forward"``, ``"par"``)."""
@@ -257,12 +266,13 @@ def _from_json(text: str, source: str) -> RampLog:
 
     power_keys, groups = _KINDS[kind]
     lengths: dict[str, int] = {}
-    powers, names = [], []
+    powers, names, power_times = [], [], []
     for key in power_keys:
         signals = _signal_list(root, key, source) if key in ("powers", "leftPowers", "rightPowers") else None
         for i, obj in enumerate(signals if signals is not None else [_get(root, key, source)]):
             name = f"{key}{i}" if signals is not None else key
-            _, values = _signal(obj, source, name)
+            times, values = _signal(obj, source, name)
+            power_times.append(times)
             powers.append(values)
             names.append(name)
             lengths[name] = values.size
@@ -270,7 +280,7 @@ def _from_json(text: str, source: str) -> RampLog:
     lengths["voltages"] = volts.size
     encoders = []
     for group in groups:
-        positions = _signal_list(root, f"{group}EncPositions", source)
+        positions = _encoder_positions(root, group, kind, source)
         vels = _get(root, f"{group}EncVels", source)
         fixes = _get(root, f"{group}EncFixVels", source)
         if not isinstance(vels, list) or len(vels) != len(positions):
@@ -297,6 +307,8 @@ def _from_json(text: str, source: str) -> RampLog:
         lengths["angVels"] = ang.shape[0]
     _common_length(lengths, source, "key")
     _check_times(t_s, source, "key 'voltages.times'")
+    power_t_s = np.mean(power_times, axis=0)
+    _check_times(power_t_s, source, f"key '{power_keys[0]}' times (the mean of the motors')")
     return RampLog(
         kind=kind,
         drive_type=drive_type,
@@ -307,7 +319,27 @@ def _from_json(text: str, source: str) -> RampLog:
         encoders=tuple(_track(*e, source) for e in encoders),
         ang_vel_rad_per_s=ang,
         source=source,
+        power_t_s=power_t_s,
     )
+
+
+def _encoder_positions(root: dict, group: str, kind: str, source: str) -> list[object]:
+    """A group's position signals. An angular ramp records the drive encoders (left, right) or the dead
+    wheels (par, perp), whichever the robot localizes with, and leaves the others empty; at least one
+    pair must be there."""
+    key = f"{group}EncPositions"
+    if kind != "angular-ramp":
+        return _signal_list(root, key, source)
+    value = _get(root, key, source)
+    if not isinstance(value, list):
+        raise _fail(source, key, "must be a list of signals")
+    pairs = (("leftEncPositions", "rightEncPositions"), ("parEncPositions", "perpEncPositions"))
+    if group == "left" and not any(all(root.get(k) for k in pair) for pair in pairs):
+        raise LogFormatError(
+            f"{source}: an angular ramp needs the drive encoders (leftEncPositions and rightEncPositions) or "
+            "the dead wheels (parEncPositions and perpEncPositions); both pairs are empty or missing"
+        )
+    return value
 
 
 def _common_length(lengths: dict[str, int], source: str, what: str) -> None:

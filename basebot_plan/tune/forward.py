@@ -18,6 +18,14 @@ are exact least squares (``numpy.linalg.lstsq``), without the page's rounding.
   exact for any window (no differentiation of noisy data: the positions integrate v, the velocities a),
   one row per kept sample i whose window ends inside the data and holds only kept samples.
 
+Timing: the robot stamps every call it makes (writes of the powers, then reads of the battery and the
+encoders, one call apart: about 3 ms each at 50 Hz). The fit takes each signal at its own stamps: the
+rows are the (first) forward encoder's samples, the other encoders interpolated to them; the power p_k
+written at w_k, times the battery V_k read under it, acts until the next write (a zero-order hold), so the
+applied volts at a row are those of the last write before it and their integral in (2) is exact
+(:func:`applied_volts`). Pairing the signals by index instead would read those milliseconds as a lag of
+the wheel behind the volts, about 2 % of k_A at 50 Hz.
+
 Kept samples (the exclusion rule): |v| >= ``min_speed_fraction`` * max |v| (drops the start of the ramp,
 below k_S, where the robot has not broken away, and the stop) and |p| < ``max_power`` (drops
 saturation). Nothing else is filtered.
@@ -25,11 +33,13 @@ saturation). Nothing else is filtered.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from .._checks import nonnegative_scalar
 from ..errors import LogFormatError, ParameterError
 from .data import RampLog
 
@@ -55,6 +65,8 @@ class FeedforwardFit:
         ka_volts_per_tick_per_s2: k_A (V per tick/s^2), ``None`` for the two-term fit.
         r_squared: 1 - sum(residual^2) / sum((V - mean V)^2) over the rows.
         residuals_volts: V - model per row (rows,) (V): kept samples (two-term) or windows (three-term).
+        row_t_s: each row's time (rows,) (s): the sample's, or the middle of the window; ``None`` where
+            the fit was made from rows without times.
     """
 
     ks_volts: float
@@ -62,6 +74,7 @@ class FeedforwardFit:
     ka_volts_per_tick_per_s2: float | None
     r_squared: float
     residuals_volts: np.ndarray
+    row_t_s: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -73,10 +86,13 @@ class ForwardFit:
         three_term: the windowed fit (2) of k_S, k_V, k_A, or ``None`` (see ``three_term_reason``).
         three_term_reason: why there is no three-term fit, ``""`` where there is.
         kept: which samples the fits use (n,).
-        t_s: sample times (n,) (s); velocities are the mean of the forward encoders'.
+        t_s: sample times (n,) (s), the voltage's; velocities are the mean of the forward encoders',
+            interpolated linearly from their own stamps to these.
         vel_ticks_per_s: velocity (n,) (ticks/s).
         applied_volts: p * V_batt (n,) (V).
         window_s: the three-term fit's window (s).
+        source: the log's file.
+        ka_given: ``three_term``'s k_A was given (``known_ka``), not fitted.
     """
 
     two_term: FeedforwardFit
@@ -87,6 +103,8 @@ class ForwardFit:
     vel_ticks_per_s: np.ndarray
     applied_volts: np.ndarray
     window_s: float
+    source: str = ""
+    ka_given: bool = False
 
     @property
     def best(self) -> FeedforwardFit:
@@ -116,6 +134,7 @@ def fit_forward(
     max_power: float = 0.99,
     window_s: float = 0.25,
     require_ka: bool = False,
+    known_ka: float | None = None,
 ) -> ForwardFit:
     """k_S, k_V and, where the data can tell it, k_A from a forward-ramp log (module docstring, (1), (2)).
 
@@ -127,6 +146,10 @@ def fit_forward(
         window_s: the three-term fit's integration window (s), > 0; long enough that a tick of position
             and 20 ticks/s of velocity are small against the window's motion.
         require_ka: raise instead of returning ``three_term = None``.
+        known_ka: k_A (V per tick/s^2, >= 0) measured another way (a step test, a FlightRecorder log,
+            the robot file): the windowed fit (2) then fits k_S and k_V with k_A a moved to the measured
+            side (``three_term`` holds it, with this k_A). For the steady ramp that cannot tell k_A, this
+            removes the bias the two-term fit puts into k_S.
 
     Raises:
         ParameterError: bad arguments; not a forward ramp; too few kept samples; no motion; velocity
@@ -144,14 +167,17 @@ def fit_forward(
     ):
         if isinstance(value, bool) or not isinstance(value, int | float) or not ok(value):
             raise ParameterError(f"{name} must be {expected}, got {value!r}")
+    if known_ka is not None:
+        known_ka = nonnegative_scalar(known_ka, "known_ka")
     encoders = log.group("forward") or log.encoders
     if not encoders:
         raise LogFormatError(f"{log.source}: no forward encoder")
+    # every signal at its own stamps (module docstring, "Timing"): pairing by index would read the few
+    # milliseconds between the robot's calls into k_A
     t = encoders[0].t_s
-    x = np.mean([e.pos_ticks for e in encoders], axis=0)
-    v = np.mean([e.vel_ticks_per_s for e in encoders], axis=0)
-    p = log.power.mean(axis=1)
-    volts = p * log.voltage_volts
+    x = np.mean([np.interp(t, e.t_s, e.pos_ticks) for e in encoders], axis=0)
+    v = np.mean([np.interp(t, e.t_s, e.vel_ticks_per_s) for e in encoders], axis=0)
+    p, volts, volts_integral = applied_volts(log, t)
 
     speed_max = float(np.max(np.abs(v)))
     if speed_max == 0.0:
@@ -169,15 +195,43 @@ def fit_forward(
         )
     sign = np.sign(v)
     two = _lstsq(np.column_stack([sign[kept], v[kept]]), volts[kept], log.source)
+    two = dataclasses.replace(two, row_t_s=t[kept])
 
-    three, reason = _three_term(t, x, v, sign, volts, kept, window_s, log.source)
+    three, reason = _three_term(t, x, v, sign, volts, kept, window_s, log.source, volts_integral, known_ka)
     if three is None and require_ka:
         raise ParameterError(f"{log.source}: k_A cannot be fitted: {reason}")
-    return ForwardFit(two, three, reason, kept, t, v, volts, float(window_s))
+    return ForwardFit(
+        two, three, reason, kept, t, v, volts, float(window_s), log.source, known_ka is not None
+    )
 
 
-def _three_term(t, x, v, sign, volts, kept, window_s, source) -> tuple[FeedforwardFit | None, str]:
-    """Fit (2) over windows [t_i, t_j], t_j the first time >= t_i + window_s."""
+def applied_volts(log: RampLog, t_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The commanded power, the applied volts p V_batt and their integral from the first write, at times
+    t_s (n,) (s) (module docstring, "Timing").
+
+    Each loop k writes the powers p_k at w_k (:attr:`RampLog.power_times`) and reads the battery V_k
+    under them; p_k V_k acts from w_k to w_{k+1} (a zero-order hold), so its integral is exact and
+    piecewise linear. Before the first write the power is that write's.
+
+    Returns:
+        ``(power, volts, volts_integral)``, each (n,): p, p V_batt (V) and int_{w_0}^t p V_batt (V s).
+    """
+    w = log.power_times
+    u = log.power.mean(axis=1) * log.voltage_volts
+    p = log.power.mean(axis=1)
+    k = np.clip(np.searchsorted(w, t_s, side="right") - 1, 0, w.size - 1)
+    last = w[-1] + (w[-1] - w[-2])  # the last write holds for one more loop
+    knots = np.append(w, max(last, float(np.max(t_s))))
+    cumulative = np.concatenate([[0.0], np.cumsum(u * np.diff(knots))])
+    return p[k], u[k], np.interp(t_s, knots, cumulative)
+
+
+def _three_term(
+    t, x, v, sign, volts, kept, window_s, source, volts_integral=None, known_ka=None
+) -> tuple[FeedforwardFit | None, str]:
+    """Fit (2) over windows [t_i, t_j], t_j the first time >= t_i + window_s; the volts' integral from
+    ``volts_integral`` (n,) where given (:func:`applied_volts`), else the trapezoid rule on ``volts``.
+    With ``known_ka``, k_A a is moved to the measured side and only k_S, k_V are fitted."""
     i = np.arange(t.size)
     j = np.searchsorted(t, t + window_s)
     ok = j < t.size
@@ -189,7 +243,20 @@ def _three_term(t, x, v, sign, volts, kept, window_s, source) -> tuple[Feedforwa
         return None, f"{i.size} windows of {window_s:g} s hold only kept samples; need {MIN_FIT_SAMPLES}"
     span = t[j] - t[i]
     rows = np.column_stack([_integral(t, sign, i, j) / span, (x[j] - x[i]) / span, (v[j] - v[i]) / span])
-    y = _integral(t, volts, i, j) / span
+    if volts_integral is None:
+        y = _integral(t, volts, i, j) / span
+    else:
+        y = (volts_integral[j] - volts_integral[i]) / span
+    if known_ka is not None:
+        two = _lstsq(rows[:, :2], y - known_ka * rows[:, 2], source)
+        total = float(((y - y.mean()) ** 2).sum())
+        r_squared = (
+            1.0 - float(two.residuals_volts @ two.residuals_volts) / total if total > 0.0 else math.nan
+        )
+        fit = dataclasses.replace(
+            two, ka_volts_per_tick_per_s2=float(known_ka), r_squared=r_squared, row_t_s=0.5 * (t[i] + t[j])
+        )
+        return fit, ""
     accel = rows[:, 2]
     basis = rows[:, :2]
     left = accel - basis @ np.linalg.lstsq(basis, accel, rcond=None)[0]
@@ -200,7 +267,7 @@ def _three_term(t, x, v, sign, volts, kept, window_s, source) -> tuple[Feedforwa
             f"{MIN_INDEPENDENT_ACCEL:.0%}): a steady ramp reads k_A a as k_S; include the ramp's start or "
             "its cap, or use ManualFeedforwardTuner"
         )
-    fit = _lstsq(rows, y, source, with_ka=True)
+    fit = dataclasses.replace(_lstsq(rows, y, source, with_ka=True), row_t_s=0.5 * (t[i] + t[j]))
     ka = fit.ka_volts_per_tick_per_s2
     # sliding windows overlap: about (samples per window) rows share each sample, so the rows carry that
     # many times fewer independent errors than their count

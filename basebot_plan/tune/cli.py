@@ -1,0 +1,213 @@
+"""``basebot-plan tune KIND FILE...``: fit the robot from the files its tuning op modes save.
+
+Each kind prints the fitted values with their fit quality (``--json`` for JSON), and writes on request a
+robot-file fragment (``--toml``, the keys of ``problems/robots/basebot.toml``; lay it over the robot file
+with ``--robot basebot.toml --robot fragment.toml`` or ``load_robot(robot_file, fragment)``) and a plot
+of data, fit and residuals (``-o``). Several files of one kind are fitted one by one and the values
+averaged, with each file's value and the spread printed (docs/design.md §13).
+
+This module imports only argparse at the top, so ``basebot-plan --help`` stays fast.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from collections.abc import Callable
+
+# kind -> (help, what the files are ("": none), runner, more options)
+_KINDS: dict[str, tuple[str, str, Callable, Callable | None]] = {}
+
+
+def _kind(name: str, help_text: str, files: str, options: Callable | None = None):
+    def register(run: Callable) -> Callable:
+        _KINDS[name] = (help_text, files, run, options)
+        return run
+
+    return register
+
+
+def _robot(args: argparse.Namespace):
+    from ..params import RobotParams, load_robot
+
+    return load_robot(*args.robot) if args.robot else RobotParams()
+
+
+def _known_ka_option(k: argparse.ArgumentParser) -> None:
+    k.add_argument(
+        "--known-ka",
+        metavar="KA",
+        help="kA measured another way (V per tick/s^2), or 'robot' for the robot file's: kS and kV are then "
+        "fitted without kA's bias (a steady ramp cannot tell kA itself)",
+    )
+
+
+@_kind(
+    "forward",
+    "kS, kV (and kA where the data can tell it) from ForwardRampLogger files (reference B.1)",
+    "forward-ramp logs: RoadRunner's JSON or the documented CSV",
+    _known_ka_option,
+)
+def _forward(args: argparse.Namespace):
+    from ..errors import ParameterError
+    from .data import read_ramp_log
+    from .forward import fit_forward
+    from .report import report_forward
+
+    known = args.known_ka
+    if known == "robot":
+        known = _robot(args).feedforward.ka_volts_per_tick_per_s2
+    elif known is not None:
+        try:
+            known = float(known)
+        except ValueError:
+            raise ParameterError(f"--known-ka must be a number or 'robot', got {known!r}") from None
+    return [report_forward(fit_forward(read_ramp_log(path), known_ka=known)) for path in args.files]
+
+
+def _feedforward(args: argparse.Namespace, robot):
+    """The feedforward for the lateral and angular fits: ``--forward FILE`` fitted now, else the robot's."""
+    if not args.forward:
+        return robot.feedforward
+    from .data import read_ramp_log
+    from .forward import fit_forward
+
+    return fit_forward(read_ramp_log(args.forward))
+
+
+def _forward_option(k: argparse.ArgumentParser) -> None:
+    k.add_argument(
+        "--forward",
+        metavar="FILE",
+        help="a forward-ramp log to take kS, kV, kA from (fitted first); default: the robot file's",
+    )
+
+
+@_kind(
+    "lateral",
+    "lateralInPerTick from LateralRampLogger files, with the robot's (or --forward's) kS, kV, kA",
+    "lateral-ramp logs (RoadRunner's JSON)",
+    _forward_option,
+)
+def _lateral(args: argparse.Namespace):
+    from .data import read_ramp_log
+    from .lateral import fit_lateral
+    from .report import report_lateral
+
+    robot = _robot(args)
+    feedforward = _feedforward(args, robot)
+    return [
+        report_lateral(
+            fit_lateral(read_ramp_log(path), feedforward, in_per_tick=robot.drive.in_per_tick), path
+        )
+        for path in args.files
+    ]
+
+
+@_kind(
+    "angular",
+    "trackWidthTicks, parYTicks and perpXTicks from AngularRampLogger files, with the robot's (or "
+    "--forward's) kS, kV, kA",
+    "angular-ramp logs (RoadRunner's JSON)",
+    _forward_option,
+)
+def _angular(args: argparse.Namespace):
+    from .angular import fit_angular
+    from .data import read_ramp_log
+    from .report import report_angular
+
+    robot = _robot(args)
+    feedforward = _feedforward(args, robot)
+    return [
+        report_angular(
+            fit_angular(read_ramp_log(path), feedforward, in_per_tick=robot.drive.in_per_tick), path
+        )
+        for path in args.files
+    ]
+
+
+def _feedback_options(k: argparse.ArgumentParser) -> None:
+    k.add_argument("--loop-hz", type=float, default=50.0, help="ASSUMPTION: the control loop's rate (50 Hz)")
+    k.add_argument(
+        "--delay-loops",
+        type=int,
+        default=1,
+        help="ASSUMPTION: loops from a reading to its powers acting (1); the found gains depend on it most",
+    )
+    k.add_argument(
+        "--backoff",
+        type=float,
+        default=0.25,
+        help="back off this fraction from oscillation (0.25; B.2: 0.2-0.3)",
+    )
+    k.add_argument("--seed", type=int, default=0, help="the simulator's noise seed (0)")
+
+
+@_kind(
+    "feedback",
+    "the axial, lateral and heading gains by reference B.2's procedure, automated on the simulator",
+    "",
+    _feedback_options,
+)
+def _feedback(args: argparse.Namespace):
+    from .feedback import TuningSim, tune_feedback
+    from .report import report_feedback
+
+    sim = TuningSim(loop_hz=args.loop_hz, delay_loops=args.delay_loops, seed=args.seed)
+    return [report_feedback(tune_feedback(_robot(args), sim=sim, backoff_fraction=args.backoff))]
+
+
+def _check_folder(path: str | None, option: str) -> None:
+    from pathlib import Path
+
+    from ..errors import ParameterError
+
+    if path is not None and not Path(path).resolve().parent.is_dir():
+        raise ParameterError(f"{option} {path!r}: folder {str(Path(path).resolve().parent)!r} does not exist")
+
+
+def _cmd_tune(args: argparse.Namespace) -> int:
+    from ..cli import _check_output
+    from .report import combine
+
+    _check_output(args.output)
+    _check_folder(args.toml, "--toml")
+    report = combine(args.run(args))
+    if args.toml:
+        report.write_fragment(args.toml)
+    if args.output:
+        report.plot(args.output)
+    if args.json:
+        print(json.dumps({**report.to_dict(), "fragment": report.fragment()}, indent=2))
+        return 0
+    print(report.text())
+    print()
+    print(report.fragment(), end="")
+    if args.toml:
+        print(f"(fragment written to {args.toml}; use it with --robot ROBOT_FILE --robot {args.toml})")
+    return 0
+
+
+def add_tune(sub: argparse._SubParsersAction) -> None:
+    """Register ``tune`` and its kinds on the main parser's subcommands."""
+    from ..cli import _add_robot_option
+
+    p = sub.add_parser(
+        "tune",
+        help="fit kS/kV/kA, lateralInPerTick, trackWidthTicks, dead-wheel offsets, gains from tuning files",
+        description=__doc__.split("\n\n")[1],
+    )
+    kinds = p.add_subparsers(dest="kind", required=True, metavar="KIND")
+    for name, (help_text, files, run, options) in _KINDS.items():
+        k = kinds.add_parser(name, help=help_text, description=help_text)
+        if files:
+            k.add_argument("files", nargs="+", metavar="FILE", help=files)
+        if options is not None:
+            options(k)
+        k.add_argument("--toml", metavar="PATH", help="write the robot-file fragment (TOML) to this file")
+        k.add_argument(
+            "-o", "--output", metavar="PNG", help="plot data, fit and residuals to this image file"
+        )
+        k.add_argument("--json", action="store_true", help="print JSON instead of text")
+        _add_robot_option(k)
+        k.set_defaults(handler=_cmd_tune, run=run)
