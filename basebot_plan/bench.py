@@ -8,11 +8,13 @@ Tests never assert wall-clock time; this table is where speed is measured.
 
 from __future__ import annotations
 
+import functools
 import gc
 import statistics
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -364,18 +366,11 @@ def _follow_30s() -> tuple[Callable[[], object], Callable[[], object]]:
 def _toppra_5_waypoints() -> tuple[Callable[[], object], Callable[[], object]]:
     from .plan.constraints import default_constraints
     from .plan.paths import make_path
+    from .plan.standard_paths import STANDARD_PATHS
     from .plan.timing import time_path, time_piece
 
-    waypoints = np.array(
-        [
-            [-12.0, -63.0, 1.5708],
-            [-36.0, -30.0, 2.0],
-            [-10.0, -5.0, 2.6],
-            [20.0, 10.0, 2.2],
-            [-12.0, 12.0, 2.3562],
-        ]
-    )
-    path = make_path(waypoints)
+    (five,) = [p for p in STANDARD_PATHS if p.name.startswith("5 waypoints")]
+    path = make_path(np.array(five.waypoints))
     constraints = default_constraints()
     dense_grid = np.linspace(0.0, path.length_in, 2001)
 
@@ -386,6 +381,112 @@ def _toppra_5_waypoints() -> tuple[Callable[[], object], Callable[[], object]]:
         return time_piece(path, constraints, 0.0, path.length_in, grid=dense_grid)
 
     return run, baseline
+
+
+TUNE_SAMPLES = 10_000
+"""The size of the tuning files the bench fits (the issue's 10,000 samples)."""
+
+
+@functools.cache
+def _ramp_file(kind: str) -> Path:
+    """A simulated ramp log of about :data:`TUNE_SAMPLES` samples (20 s at 500 Hz: the forward ramp
+    reaches its cap at 9 s), written once per run in a temporary folder."""
+    import tempfile
+
+    from .tune.ramp_sim import simulate_ramp, write_ramp_json
+
+    folder = Path(tempfile.mkdtemp(prefix="basebot-bench-"))
+    return write_ramp_json(
+        folder / f"{kind}.json", simulate_ramp(kind, duration_s=20.0, loop_hz=500.0, seed=1)
+    )
+
+
+def _tune_ramp(kind: str) -> Callable[[], tuple[Callable[[], object], Callable[[], object]]]:
+    """Read a ramp file and fit it; the baseline is json.loads of the same file."""
+
+    def setup() -> tuple[Callable[[], object], Callable[[], object]]:
+        import json
+
+        from .params import RobotParams
+        from .tune import fit_angular, fit_forward, fit_ka_step, fit_lateral, read_ramp_log
+
+        robot = RobotParams()
+        path = _ramp_file("forward-ramp" if kind == "kA" else kind)
+        ipt = robot.drive.in_per_tick
+        fits = {
+            "forward-ramp": fit_forward,
+            "kA": fit_ka_step,
+            "lateral-ramp": lambda log: fit_lateral(log, robot.feedforward, in_per_tick=ipt),
+            "angular-ramp": lambda log: fit_angular(log, robot.feedforward, in_per_tick=ipt),
+        }
+        fit = fits[kind]
+        return (lambda: fit(read_ramp_log(path))), (lambda: json.loads(path.read_text()))
+
+    return setup
+
+
+def _tune_flight_log() -> tuple[Callable[[], object], None]:
+    """kS, kV, kA from a decoded FlightRecorder log of 10,000 loops (TWO_DEAD_WHEEL_INPUTS and
+    MECANUM_COMMAND every 20 ms) of SimDrive driving back and forth with stepped powers."""
+    from .drive.flight_recorder import FlightRecorderLog
+    from .drive.sim import SimDrive
+    from .tune.ka import fit_feedforward_flight_log
+
+    sim = SimDrive(initial_pose_field=np.zeros(3), encoder_noise_ticks=1.0, seed=2)
+    inputs, commands = [], []
+    for k in range(TUNE_SAMPLES):
+        t_ns = 20_000_000 * k
+        reading = sim.read()
+        inputs.append(
+            {
+                "timestamp": t_ns,
+                "par": {"position": reading.par_ticks, "velocity": int(reading.par_vel_ticks_per_s)},
+                "perp": {"position": reading.perp_ticks, "velocity": int(reading.perp_vel_ticks_per_s)},
+                "yaw": reading.heading_rad,
+                "pitch": 0.0,
+                "roll": 0.0,
+                "xRotationRate": 0.0,
+                "yRotationRate": 0.0,
+                "zRotationRate": reading.heading_rate_rad_per_s,
+            }
+        )
+        power = 0.5 * (1 if (k // 40) % 2 == 0 else -1) * (0.6 + 0.4 * ((k // 80) % 2))
+        powers = {
+            "leftFrontPower": power,
+            "leftBackPower": power,
+            "rightBackPower": power,
+            "rightFrontPower": power,
+        }
+        commands.append({"timestamp": t_ns + 1_000_000, "voltage": reading.battery_volts, **powers})
+        sim.write(np.full(4, power))
+        sim.wait_until(0.02 * (k + 1))
+    log = FlightRecorderLog(
+        revision=1, schemas={}, messages={"TWO_DEAD_WHEEL_INPUTS": inputs, "MECANUM_COMMAND": commands}
+    )
+    return (lambda: fit_feedforward_flight_log(log)), None
+
+
+def _tune_limelight() -> tuple[Callable[[], object], None]:
+    """A, B, C from a 10,000-row Limelight CSV (read and fitted)."""
+    import tempfile
+
+    from .tune.limelight import fit_limelight
+
+    rng = np.random.default_rng(3)
+    ta = rng.uniform(0.2, 3.0, TUNE_SAMPLES)
+    speed = 0.25 * np.exp(-0.9 * ta) + 0.48 + rng.normal(0.0, 0.002, ta.size)
+    path = Path(tempfile.mkdtemp(prefix="basebot-bench-")) / "limelight.csv"
+    path.write_text(
+        "ta_percent,speed\n"
+        + "".join(f"{a!r},{v!r}\n" for a, v in zip(ta.tolist(), speed.tolist(), strict=True))
+    )
+    return (lambda: fit_limelight(path)), None
+
+
+def _tune_feedback() -> tuple[Callable[[], object], None]:
+    from .tune.feedback import tune_feedback
+
+    return (lambda: tune_feedback(paths=())), None
 
 
 def _command(*argv: str) -> tuple[Callable[[], object], Callable[[], object]]:
@@ -471,6 +572,34 @@ CASES: list[BenchCase] = [
     ),
     BenchCase("feasibility map 200 x 200", _feasibility_map_200, target_s=0.050),
     BenchCase("feasible distance interval (closed form)", _feasible_interval, target_s=0.002),
+    *(
+        BenchCase(
+            f"tune: read and fit a 10,000-sample {name}",
+            _tune_ramp(kind),
+            target_s=0.1,
+            baseline_name="json.loads of the same file",
+        )
+        for name, kind in (
+            ("forward ramp (fit_forward)", "forward-ramp"),
+            ("forward ramp for kA (fit_ka_step)", "kA"),
+            ("lateral ramp (fit_lateral)", "lateral-ramp"),
+            ("angular ramp (fit_angular)", "angular-ramp"),
+        )
+    ),
+    BenchCase(
+        "tune: kS, kV, kA from a decoded 10,000-loop FlightRecorder log (fit_feedforward_flight_log)",
+        _tune_flight_log,
+        target_s=0.1,
+    ),
+    BenchCase(
+        "tune: the Limelight curve from a 10,000-row CSV (fit_limelight)", _tune_limelight, target_s=0.1
+    ),
+    BenchCase(
+        "tune: the feedback-gain search alone, three axes (tune_feedback, no paths)",
+        _tune_feedback,
+        target_s=10.0,
+        max_repeats=3,
+    ),
     BenchCase(
         "follow a 30 s routine on SimDrive at 50 Hz (>= 100x real time)",
         _follow_30s,

@@ -169,3 +169,31 @@ def quickstart_log(revision: int = 1, n: int = 5) -> bytes:
             },
         )
     return w.bytes()
+
+
+# The quickstart's MecanumLocalizerInputsMessage (MecanumDrive.java's DriveLocalizer writes it every
+# localizer update): the four drive encoders' PositionVelocityPair and the IMU's yaw, pitch, roll (rad).
+MECANUM_LOCALIZER_INPUTS = {
+    "timestamp": "long",
+    "leftFront": POSITION_VELOCITY,
+    "leftBack": POSITION_VELOCITY,
+    "rightBack": POSITION_VELOCITY,
+    "rightFront": POSITION_VELOCITY,
+    "yaw": "double",
+    "pitch": "double",
+    "roll": "double",
+}
+
+
+def downsampled(stamps_ns, max_period_ns: int = 50_000_000) -> list[bool]:
+    """Which of the writes at ``stamps_ns`` (never decreasing) road-runner-ftc's
+    ``DownsampledWriter(channel, max_period_ns)`` passes to the log: a write at ``now`` goes through when
+    ``now >= next``, and then ``next = (now / max_period + 1) * max_period`` (integer division), at most
+    one write per ``max_period_ns`` slot of the clock. The quickstart writes MECANUM_COMMAND, TARGET_POSE,
+    ESTIMATED_POSE and DRIVE_COMMAND through one with 50 ms."""
+    passed, next_write = [], 0
+    for now in stamps_ns:
+        passed.append(now >= next_write)
+        if passed[-1]:
+            next_write = (now // max_period_ns + 1) * max_period_ns
+    return passed

@@ -121,6 +121,44 @@ def test_feedback_reports_found_gains_beside_the_references(capsys):
     assert "straight 48 in" in table and "5 waypoints" in table
 
 
+def test_ka_from_a_step_test_and_a_flight_log(tmp_path, capsys):
+    from test_tune_ka import flight_log, simulate_run, step_json, synth_step_test, true_robot, truth_of
+
+    truth = truth_of(1.1, 0.9, 1.12)
+    step = step_json(tmp_path / "step.json", synth_step_test(truth, seed=3))
+    values = _json(capsys, ["tune", "kA", str(step)])["values"]["feedforward"]
+    assert [
+        values[k] for k in ("ks_volts", "kv_volts_per_tick_per_s", "ka_volts_per_tick_per_s2")
+    ] == pytest.approx(truth, rel=0.01)
+    robot = true_robot(0)
+    reads, commands = simulate_run(robot, seed=0)
+    log = tmp_path / "run.log"
+    log.write_bytes(flight_log(reads, commands, localizer="TWO_DEAD_WHEEL_INPUTS", revision=1, seed=0))
+    out = _json(capsys, ["tune", "kA", str(log)])
+    ff = out["values"]["feedforward"]
+    assert ff["ks_volts"] == pytest.approx(robot.feedforward.ks_volts, rel=0.02)
+    assert ff["ka_volts_per_tick_per_s2"] == pytest.approx(
+        robot.feedforward.ka_volts_per_tick_per_s2, rel=0.02
+    )
+    assert any("dead wheels" in n for n in out["notes"])
+
+
+def test_limelight_curve_from_a_csv(tmp_path, capsys):
+    a, b, c = 0.25, -0.9, 0.48  # away from the tuned 0.2273, -0.868, 0.49
+    ta = np.linspace(0.2, 3.0, 40)
+    csv = tmp_path / "shots.csv"
+    csv.write_text(
+        "# practice field\nta_percent,speed\n"
+        + "".join(f"{float(x)!r},{float(a * np.exp(b * x) + c)!r}\n" for x in ta)
+    )
+    out = _json(capsys, ["tune", "limelight", str(csv)])
+    fitted = out["values"]["vision"]
+    assert [fitted["curve_a"], fitted["curve_b"], fitted["curve_c"]] == pytest.approx([a, b, c], rel=1e-4)
+    fragment = tmp_path / "vision.toml"
+    assert main(["tune", "limelight", str(csv), "--toml", str(fragment)]) == 0
+    assert load_robot(DEFAULT_ROBOT_PATH, fragment).vision.curve_b == pytest.approx(b, rel=1e-4)
+
+
 @pytest.mark.parametrize(
     ("argv", "message"),
     [

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import csv
 import math
+import operator
 import os
 import reprlib
 from collections.abc import Sequence
@@ -96,12 +97,33 @@ def _number(message: dict, names: Sequence[str], channel: str, i: int) -> float:
     return value
 
 
+def _plain_field(messages: list, names: Sequence[str]) -> list | None:
+    """Every message's field ``names`` (nested), or ``None`` where one lacks it (the checked path then
+    names the message)."""
+    values = messages
+    try:
+        for name in names:
+            values = [v[name] for v in values]
+    except (KeyError, TypeError, IndexError):
+        return None
+    return values
+
+
 def _column(messages: list, names: Sequence[str], channel: str) -> np.ndarray:
+    values = _plain_field(messages, names)
+    # exact types, checked in C; anything else goes through _number, which names the bad message
+    if values is not None and set(map(type, values)) <= {int, float}:
+        return np.array(values, dtype=float)
     return np.array([float(_number(m, names, channel, i)) for i, m in enumerate(messages)])
 
 
 def _timestamps(messages: list, channel: str, *, increasing: bool) -> list[int]:
     """The ``timestamp`` fields (ns, exact ints), checked to increase (or, else, never to decrease)."""
+    plain = _plain_field(messages, ["timestamp"])
+    if plain is not None and set(map(type, plain)) <= {int}:
+        order = operator.lt if increasing else operator.le
+        if all(map(order, plain, plain[1:])):
+            return plain
     stamps: list[int] = []
     for i, m in enumerate(messages):
         stamp = _number(m, ["timestamp"], channel, i)

@@ -26,6 +26,7 @@ __getattr__, __dir__, __all__ = lazy_exports(
             "..field",
         ),
         **dict.fromkeys(["FieldCollision", "field_collisions"], ".field_check"),
+        **dict.fromkeys(["StandardPath", "STANDARD_PATHS"], ".standard_paths"),
         **dict.fromkeys(
             ["Action", "DriveTo", "Intake", "Park", "Routine", "Shoot", "Turn", "Wait"], ".routine"
         ),

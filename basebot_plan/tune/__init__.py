@@ -25,9 +25,13 @@ __getattr__, __dir__, __all__ = lazy_exports(
             ],
             ".data",
         ),
-        **dict.fromkeys(["FeedforwardFit", "ForwardFit", "fit_forward"], ".forward"),
+        **dict.fromkeys(
+            ["FeedforwardFit", "ForwardFit", "fit_forward", "held_volts"], ".forward"
+        ),
         **dict.fromkeys(["LateralFit", "SlopeFit", "fit_lateral"], ".lateral"),
         **dict.fromkeys(["AngularFit", "fit_angular"], ".angular"),
+        **dict.fromkeys(["FlightLogFit", "fit_feedforward_flight_log", "fit_ka_step"], ".ka"),
+        **dict.fromkeys(["fit_limelight", "read_limelight_csv"], ".limelight"),
         **dict.fromkeys(
             [
                 "tune_feedback",
@@ -36,8 +40,6 @@ __getattr__, __dir__, __all__ = lazy_exports(
                 "AxisSearch",
                 "OscillationCheck",
                 "PathTracking",
-                "StandardPath",
-                "STANDARD_PATHS",
                 "detect_oscillation",
                 "path_tracking",
             ],
@@ -65,6 +67,8 @@ __getattr__, __dir__, __all__ = lazy_exports(
                 "report_lateral",
                 "report_angular",
                 "report_feedback",
+                "report_ka",
+                "report_limelight",
             ],
             ".report",
         ),

@@ -126,6 +126,46 @@ def _angular(args: argparse.Namespace):
     ]
 
 
+@_kind(
+    "kA",
+    "kS, kV and kA from a step test (a forward-ramp-format log whose power steps) or a RoadRunner "
+    "FlightRecorder .log of an ordinary run",
+    "step-test logs (JSON or CSV) or FlightRecorder .log files",
+)
+def _ka(args: argparse.Namespace):
+    from pathlib import Path
+
+    from .ka import fit_feedforward_flight_log, fit_ka_step
+    from .report import report_ka
+
+    robot = _robot(args)
+    return [
+        report_ka(
+            fit_feedforward_flight_log(path, robot)
+            if Path(path).suffix.lower() == ".log"
+            else fit_ka_step(path),
+            path,
+        )
+        for path in args.files
+    ]
+
+
+@_kind(
+    "limelight",
+    "the Limelight curve's A, B, C (reference §2.5, eq. 19) from measured (ta_percent, speed) pairs",
+    "CSV files with columns ta_percent and speed",
+)
+def _limelight(args: argparse.Namespace):
+    from .limelight import fit_limelight, read_limelight_csv
+    from .report import report_limelight
+
+    reports = []
+    for path in args.files:
+        ta, speed = read_limelight_csv(path)
+        reports.append(report_limelight(fit_limelight((ta, speed)), ta, speed, path))
+    return reports
+
+
 def _feedback_options(k: argparse.ArgumentParser) -> None:
     k.add_argument("--loop-hz", type=float, default=50.0, help="ASSUMPTION: the control loop's rate (50 Hz)")
     k.add_argument(

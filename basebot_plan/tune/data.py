@@ -208,9 +208,8 @@ def _fail(source: str, key: str, message: str) -> LogFormatError:
 
 
 def _array(values: object, source: str, key: str) -> np.ndarray:
-    if not isinstance(values, list) or not all(
-        isinstance(v, int | float) and not isinstance(v, bool) for v in values
-    ):
+    # exact types, read in C (bool is an int subclass and would pass isinstance)
+    if not isinstance(values, list) or not set(map(type, values)) <= {int, float}:
         raise _fail(source, key, "must be a list of numbers")
     out = np.asarray(values, dtype=float)
     bad = np.flatnonzero(~np.isfinite(out))

@@ -79,8 +79,7 @@ from ..drive.sim import SimDrive
 from ..errors import ParameterError
 from ..geometry import relative, wrap_angle
 from ..params import ControllerGains, RobotParams
-from ..plan.paths import Constant, HeadingMode, Spline
-from ..plan.timing import plan_path
+from ..plan.standard_paths import STANDARD_PATHS, StandardPath
 from ..plan.trajectory import Trajectory
 from ..simulate import BATTERY_SAG_VOLTS_PER_POWER, ENCODER_NOISE_TICKS, IMU_NOISE_RAD
 
@@ -109,64 +108,6 @@ MIN_TEST_LOOPS = 10
 
 MAX_SEARCH_STEPS = 200
 """The most gains one axis' search may try (the schedule is checked against it before running)."""
-
-
-@dataclass(frozen=True)
-class StandardPath:
-    """A path the tracking is reported on, planned for the robot being tuned.
-
-    Attributes:
-        name: what the report calls it.
-        waypoints: ``((x_in, y_in, heading_rad), ...)``, at least two.
-        heading: the heading mode (:func:`~basebot_plan.plan.timing.plan_path`'s ``heading``).
-        start_tangent_rad, end_tangent_rad: direction of travel at the ends, ``None`` for natural ends.
-    """
-
-    name: str
-    waypoints: tuple[tuple[float, float, float], ...]
-    heading: HeadingMode = Spline()
-    start_tangent_rad: float | None = None
-    end_tangent_rad: float | None = None
-
-    def plan(self, robot: RobotParams | None = None) -> Trajectory:
-        """The time-optimal trajectory of this path for ``robot`` (the tuned robot by default).
-
-        Raises:
-            ParameterError, InfeasiblePathError: as :func:`~basebot_plan.plan.timing.plan_path`.
-        """
-        return plan_path(
-            np.array(self.waypoints, dtype=float),
-            heading=self.heading,
-            robot=robot,
-            start_tangent_rad=self.start_tangent_rad,
-            end_tangent_rad=self.end_tangent_rad,
-        )
-
-
-STANDARD_PATHS = (
-    StandardPath("straight 48 in", ((0.0, 0.0, 0.0), (48.0, 0.0, 0.0)), Constant()),
-    StandardPath("48 in turning 90 deg", ((0.0, 0.0, 0.0), (48.0, 0.0, math.pi / 2))),
-    StandardPath("wall to shooting spot", ((-12.0, -63.0, math.pi / 2), (-12.0, 12.0, 3 * math.pi / 4))),
-    StandardPath(
-        "quarter turn, radius 36 in",
-        ((0.0, -36.0, 0.0), (36.0, 0.0, math.pi / 2)),
-        start_tangent_rad=0.0,
-        end_tangent_rad=math.pi / 2,
-    ),
-    StandardPath(
-        "5 waypoints (the bench path)",
-        (
-            (-12.0, -63.0, 1.5708),
-            (-36.0, -30.0, 2.0),
-            (-10.0, -5.0, 2.6),
-            (20.0, 10.0, 2.2),
-            (-12.0, 12.0, 2.3562),
-        ),
-    ),
-)
-"""The paths of docs/design.md §4's duration table: straight 48 in (constant heading), 48 in while turning
-90 deg (spline heading), the wall to the shooting spot (-12, -63, 90 deg) -> (-12, 12, 135 deg), the
-quarter-turn curve of radius 36 in (0, -36) -> (36, 0) with its tangents, and the bench's 5 waypoints."""
 
 
 @dataclass(frozen=True)

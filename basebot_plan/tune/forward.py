@@ -39,7 +39,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._checks import nonnegative_scalar
+from .._checks import finite_array, nonnegative_scalar, positive_scalar
 from ..errors import LogFormatError, ParameterError
 from .data import RampLog
 
@@ -206,24 +206,81 @@ def fit_forward(
 
 
 def applied_volts(log: RampLog, t_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The commanded power, the applied volts p V_batt and their integral from the first write, at times
-    t_s (n,) (s) (module docstring, "Timing").
+    """The commanded power, the applied volts p V_batt and their integral from t_s[0], at times t_s (n,)
+    (s), increasing (module docstring, "Timing").
 
     Each loop k writes the powers p_k at w_k (:attr:`RampLog.power_times`) and reads the battery V_k
-    under them; p_k V_k acts from w_k to w_{k+1} (a zero-order hold), so its integral is exact and
-    piecewise linear. Before the first write the power is that write's.
+    under them; p_k V_k acts from w_k to the next write (a zero-order hold, :func:`held_volts`), so its
+    integral is exact and piecewise linear. Before the first write the power is that write's.
 
     Returns:
-        ``(power, volts, volts_integral)``, each (n,): p, p V_batt (V) and int_{w_0}^t p V_batt (V s).
+        ``(power, volts, volts_integral)``, each (n,): p and p V_batt of the last write at or before
+        each time (V), and int_{t_0}^t p V_batt (V s).
     """
     w = log.power_times
-    u = log.power.mean(axis=1) * log.voltage_volts
     p = log.power.mean(axis=1)
+    u = p * log.voltage_volts
     k = np.clip(np.searchsorted(w, t_s, side="right") - 1, 0, w.size - 1)
-    last = w[-1] + (w[-1] - w[-2])  # the last write holds for one more loop
-    knots = np.append(w, max(last, float(np.max(t_s))))
-    cumulative = np.concatenate([[0.0], np.cumsum(u * np.diff(knots))])
-    return p[k], u[k], np.interp(t_s, knots, cumulative)
+    longest = float(np.max(np.diff(t_s))) + 1.0  # every interval is a loop: a ramp logs every write
+    means = held_volts(t_s, w, u, longest)[:, 0]
+    return p[k], u[k], np.concatenate([[0.0], np.cumsum(means * np.diff(t_s))])
+
+
+def held_volts(
+    t_s: np.ndarray, write_t_s: np.ndarray, write_volts: np.ndarray, max_hold_s: float
+) -> np.ndarray:
+    """Mean applied volts over each interval [t_k, t_{k+1}] of the sample times, from held writes.
+
+    A write of volts c_i at w_i acts until the next write. Interval k is known when a write lies in
+    [t_k, t_{k+1}) and t_{k+1} - t_k <= ``max_hold_s`` (a loop); before its first write the volts are
+    the previous write's where that one lies in the previous interval and that is a loop too (for
+    k = 0: within t_1 - t_0 before t_0), else the first write's (module doc). Exact for a log of every
+    write.
+
+    Args:
+        t_s: sample times (n,) (s), strictly increasing, n >= 2.
+        write_t_s: write times (m,) (s), never decreasing.
+        write_volts: the volts of each write (m,) or (m, q) (V).
+        max_hold_s: the longest interval counted as one loop (s), > 0.
+
+    Returns:
+        (n - 1, q) mean volts per interval (V), NaN where unknown.
+
+    Raises:
+        ParameterError: values that are not finite, shapes that do not match, times out of order.
+    """
+    t = finite_array(t_s, "t_s")
+    w = finite_array(write_t_s, "write_t_s")
+    c = finite_array(write_volts, "write_volts")
+    max_hold_s = positive_scalar(max_hold_s, "max_hold_s")
+    if t.ndim != 1 or t.size < 2 or not np.all(np.diff(t) > 0.0):
+        raise ParameterError(f"t_s must be 1-D, strictly increasing, of length >= 2, got shape {t.shape}")
+    if w.ndim != 1 or c.shape[:1] != w.shape or c.ndim > 2 or np.any(np.diff(w) < 0.0):
+        raise ParameterError(
+            f"write_t_s must be 1-D and never decrease, write_volts (m,) or (m, q) with m = its length; "
+            f"got shapes {w.shape} and {c.shape}"
+        )
+    c = c.reshape(w.size, -1)
+    dt = np.diff(t)
+    n, q = t.size, c.shape[1]
+    integral = np.zeros((n - 1, q))
+    k = np.searchsorted(t, w, side="right") - 1  # t_k <= w_i < t_{k+1}
+    inside = (k >= 0) & (k <= n - 2)
+    ends = np.minimum(np.append(w[1:], np.inf), t[np.clip(k + 1, 0, n - 1)])
+    np.add.at(integral, k[inside], c[inside] * (ends - w)[inside, None])
+    first = np.searchsorted(w, t[:-1], side="left")
+    known = (np.searchsorted(w, t[1:], side="left") > first) & (dt <= max_hold_s)
+    rows = np.flatnonzero(known)
+    f = first[rows]
+    # the loop before interval k: [t_{k-1}, t_k), or one as long as the first before t_0
+    loop_start = np.concatenate([[t[0] - dt[0]], t[:-2]])[rows]
+    loop_before = np.concatenate([[True], dt[:-1] <= max_hold_s])[rows]
+    previous = (f >= 1) & (w[np.maximum(f - 1, 0)] >= loop_start) & loop_before
+    before = np.where(previous[:, None], c[np.maximum(f - 1, 0)], c[f])
+    integral[rows] += before * (w[f] - t[rows])[:, None]
+    out = np.full((n - 1, q), np.nan)
+    out[rows] = integral[rows] / dt[rows, None]
+    return out
 
 
 def _three_term(

@@ -471,3 +471,111 @@ def report_feedback(tuning) -> TuneReport:
         (tuning.table(),),
         tuple(panels),
     )
+
+
+def report_ka(fit, source: str = "") -> TuneReport:
+    """The report of a kA fit: a step test's :class:`~basebot_plan.tune.forward.ForwardFit`
+    (:func:`~basebot_plan.tune.ka.fit_ka_step`) or a FlightRecorder log's
+    :class:`~basebot_plan.tune.ka.FlightLogFit`: k_S, k_V, k_A with the two-term fit beside them."""
+    from .forward import ForwardFit
+    from .ka import FlightLogFit
+
+    if isinstance(fit, ForwardFit):
+        forward = report_forward(fit)
+        return TuneReport(
+            "kA", forward.sources, forward.values, forward.quality, forward.notes, forward.panels
+        )
+    if not isinstance(fit, FlightLogFit):
+        raise ParameterError(f"fit must be a ForwardFit or a FlightLogFit, got {type(fit).__name__}")
+    best, two = fit.best, fit.two_term
+    values = [
+        TunedValue("feedforward", "ks_volts", best.ks_volts),
+        TunedValue("feedforward", "kv_volts_per_tick_per_s", best.kv_volts_per_tick_per_s),
+    ]
+    quality: list[tuple[str, float]] = [
+        ("MECANUM_COMMAND messages used", int(fit.commands)),
+        ("two-term R^2", two.r_squared),
+    ]
+    notes = []
+    if fit.three_term is not None:
+        values.append(
+            TunedValue("feedforward", "ka_volts_per_tick_per_s2", fit.three_term.ka_volts_per_tick_per_s2)
+        )
+        quality.append(("three-term R^2", fit.three_term.r_squared))
+        ks_change = _pct(two.ks_volts, best.ks_volts)
+        kv_change = _pct(two.kv_volts_per_tick_per_s, best.kv_volts_per_tick_per_s)
+        notes.append(
+            f"the two-term fit would give kS {two.ks_volts:.4g} V ({ks_change}) and kV "
+            f"{two.kv_volts_per_tick_per_s:.4g} ({kv_change})"
+        )
+    else:
+        notes.append(f"kA not fitted: {fit.three_term_reason}")
+    if fit.localizer == "MECANUM_LOCALIZER_INPUTS":
+        notes.append(
+            "from the drive encoders: kV and kA are per drive-encoder tick, the robot file's units only "
+            "where its in_per_tick is the drive encoders'"
+        )
+    else:
+        notes.append(
+            "from the dead wheels and the IMU: kV and kA per dead-wheel tick, the robot file's units"
+        )
+    v = fit.wheel_vel_ticks_per_s[:-1].ravel()
+    u = fit.loop_volts.ravel()
+    known = np.isfinite(u)
+    line_v = np.linspace(float(np.min(v[known])), float(np.max(v[known])), 50) if known.any() else np.zeros(2)
+    panel = FitPanel(
+        title=f"flight log ({fit.localizer}): applied volts against wheel velocity",
+        x_label="wheel velocity (ticks/s)",
+        y_label="loop's mean power x battery (V)",
+        x=v[known],
+        y=u[known],
+        kept=fit.kept[:-1].ravel()[known],
+        lines=(
+            ("two-term fit", line_v, two.ks_volts * np.sign(line_v) + two.kv_volts_per_tick_per_s * line_v),
+        ),
+        residual_x=best.row_t_s if best.row_t_s is not None else np.arange(best.residuals_volts.size),
+        residuals=best.residuals_volts,
+        residual_x_label="time (s)" if best.row_t_s is not None else "row",
+        residual_label="residual (V)",
+    )
+    return TuneReport(
+        "kA", (source or fit.source or "<log>",), tuple(values), tuple(quality), tuple(notes), (panel,)
+    )
+
+
+def report_limelight(fit, ta_percent: np.ndarray, speed: np.ndarray, source: str = "") -> TuneReport:
+    """The report of a Limelight curve fit (:class:`~basebot_plan.robot.vision.CurveFit` of eq. 19) with
+    the measurements it was fitted to: ``[vision] curve_a``, ``curve_b``, ``curve_c``."""
+    from ..robot.vision import CurveFit
+
+    if not isinstance(fit, CurveFit):
+        raise ParameterError(f"fit must be a CurveFit, got {type(fit).__name__}")
+    ta = np.asarray(ta_percent, dtype=float)
+    v = np.asarray(speed, dtype=float)
+    line_ta = np.linspace(float(ta.min()), float(ta.max()), 100)
+    model = fit.a * np.exp(fit.b * ta) + fit.c
+    panel = FitPanel(
+        title="Limelight: speed against target area (eq. 19)",
+        x_label="target area t_a (%)",
+        y_label="speed",
+        x=ta,
+        y=v,
+        kept=np.ones(ta.shape, dtype=bool),
+        lines=(("A exp(B t_a) + C", line_ta, fit.a * np.exp(fit.b * line_ta) + fit.c),),
+        residual_x=ta,
+        residuals=v - model,
+        residual_x_label="target area t_a (%)",
+        residual_label="residual (speed)",
+    )
+    return TuneReport(
+        "limelight",
+        (source or "<measurements>",),
+        (
+            TunedValue("vision", "curve_a", fit.a),
+            TunedValue("vision", "curve_b", fit.b),
+            TunedValue("vision", "curve_c", fit.c),
+        ),
+        (("samples", int(fit.n_samples)), ("RMS residual (speed)", fit.residual_rms)),
+        (f"IPOPT: {fit.solver_status}",),
+        (panel,),
+    )
