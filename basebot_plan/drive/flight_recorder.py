@@ -106,6 +106,50 @@ class _Truncated(Exception):
 _LEAST_SIZE = {"int": 4, "long": 8, "double": 8, "string": 4, "boolean": 1}
 
 
+_FIXED_FORMATS = {"int": "i", "long": "q", "double": "d", "boolean": "B"}
+
+
+def _fixed_layout(schema: object) -> tuple[str, int, Any] | None:
+    """(struct format without the byte order, struct values, build) of a struct made only of fixed-size
+    fields, where ``build(flat, i) -> (dict, i)`` makes the value from the unpacked tuple at ``i``, as
+    :meth:`_Reader.value` reads it field by field; ``None`` where a string, enum or array is in it."""
+    if not isinstance(schema, StructSchema):
+        return None
+    fmt, structs, plan = "", 1, []  # plan: ("run", names) | ("bool", name) | ("struct", (name, build))
+    for name, field in schema.fields:
+        if isinstance(field, str) and field in _FIXED_FORMATS:
+            fmt += _FIXED_FORMATS[field]
+            if field == "boolean":
+                plan.append(("bool", name))
+            elif plan and plan[-1][0] == "run":
+                plan[-1][1].append(name)
+            else:
+                plan.append(("run", [name]))
+            continue
+        inner = _fixed_layout(field)
+        if inner is None:
+            return None
+        fmt += inner[0]
+        structs += inner[1]
+        plan.append(("struct", (name, inner[2])))
+    steps = [(kind, tuple(payload) if kind == "run" else payload) for kind, payload in plan]
+
+    def build(flat: tuple, i: int) -> tuple[dict, int]:
+        out: dict = {}
+        for kind, payload in steps:
+            if kind == "run":
+                out.update(zip(payload, flat[i : i + len(payload)], strict=True))
+                i += len(payload)
+            elif kind == "bool":
+                out[payload] = flat[i] != 0
+                i += 1
+            else:
+                out[payload[0]], i = payload[1](flat, i)
+        return out, i
+
+    return fmt, structs, build
+
+
 class _Reader:
     """Big-endian reads over a bytes object; raises _Truncated / ValueError on bad data.
 
@@ -118,6 +162,7 @@ class _Reader:
         self.structs_left = len(data)
         # id(schema) -> (schema, least size, structs per value): keeping the schema keeps its id unique
         self._measured: dict[int, tuple[object, int, int]] = {}
+        self._fixed: dict[int, tuple[object, struct.Struct, int, Any] | None] = {}
 
     def left(self) -> int:
         return len(self.data) - self.offset
@@ -186,8 +231,33 @@ class _Reader:
             return ArraySchema(self.schema(depth + 1))
         raise ValueError(f"unknown schema tag {tag} at offset {self.offset - 4}")
 
+    def fixed(self, schema: StructSchema) -> tuple[object, struct.Struct, int, Any] | None:
+        """The one-read layout of a struct made only of fixed-size fields (ints, longs, doubles,
+        booleans and structs of them), cached: (schema, its Struct, struct values, builder); ``None``
+        for a struct with strings, enums or arrays."""
+        key = id(schema)
+        if key not in self._fixed:
+            layout = _fixed_layout(schema)
+            self._fixed[key] = (
+                None if layout is None else (schema, struct.Struct(">" + layout[0]), *layout[1:])
+            )
+        return self._fixed[key]
+
     def value(self, schema: object) -> Any:
         if isinstance(schema, StructSchema):
+            fixed = self.fixed(schema)
+            if fixed is not None:
+                _, layout, structs, build = fixed
+                if self.offset + layout.size > len(self.data):
+                    end = len(self.data)
+                    raise _Truncated(
+                        f"needs {layout.size} bytes at offset {self.offset}, the file ends at {end}"
+                    )
+                self.afford_structs(structs, self.offset)
+                self.structs_left -= structs
+                flat = layout.unpack_from(self.data, self.offset)
+                self.offset += layout.size
+                return build(flat, 0)[0]
             self.afford_structs(1, self.offset)
             self.structs_left -= 1
             return {name: self.value(s) for name, s in schema.fields}
