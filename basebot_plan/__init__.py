@@ -44,6 +44,7 @@ __getattr__, __dir__, __all__ = lazy_exports(
         "plan_routine": ".plan.routine_planner",
         "load_routine": ".plan.routine_file",
         "plan_path": ".plan.timing",
+        "optimize_path": ".plan.optimal",
         "turn": ".plan.moves",
         "move_to": ".plan.moves",
         "plan_shot": ".plan.shot_planner",

@@ -489,6 +489,30 @@ def _tune_feedback() -> tuple[Callable[[], object], None]:
     return (lambda: tune_feedback(paths=())), None
 
 
+def _optimal_leg(warm: bool) -> Callable[[], tuple[Callable[[], object], Callable[[], object]]]:
+    """The 3.1 s leg from the wall to the shooting spot (-12, -63, 90 deg) -> (-12, 12, 135 deg) with the
+    field, solved by optimize_path cold (the problem built and solved) or warm-started from a solution
+    of the leg 1 in off (a re-plan); the baseline is plan_path on the same leg."""
+
+    def setup() -> tuple[Callable[[], object], Callable[[], object]]:
+        import math
+
+        from .field import load_field
+        from .plan.optimal import optimize_path
+        from .plan.timing import plan_path
+
+        field = load_field()
+        leg = np.array([[-12.0, -63.0, math.pi / 2], [-12.0, 12.0, 0.75 * math.pi]])
+        baseline = lambda: plan_path(leg, field=field)  # noqa: E731
+        if not warm:
+            return (lambda: optimize_path(leg, field=field)), baseline
+        moved = leg + [[1.0, 0.0, 0.0], [0.0, 0.0, 0.0]]
+        first = optimize_path(leg, field=field)
+        return (lambda: optimize_path(moved, field=field, warm_start=first)), baseline
+
+    return setup
+
+
 def _command(*argv: str) -> tuple[Callable[[], object], Callable[[], object]]:
     """A fresh interpreter running ``argv`` (``basebot-plan ...`` or ``python ...``), timed as a whole
     process; the baseline is ``python -c pass``, the interpreter's own start-up."""
@@ -599,6 +623,19 @@ CASES: list[BenchCase] = [
         _tune_feedback,
         target_s=10.0,
         max_repeats=3,
+    ),
+    BenchCase(
+        "free path (optimize_path) of a 3.1 s leg with the field, cold: built and solved",
+        _optimal_leg(warm=False),
+        baseline_name="plan_path on the same leg",
+        max_repeats=10,
+    ),
+    BenchCase(
+        "free path (optimize_path) of a 3.1 s leg, re-planned 1 in off, warm-started",
+        _optimal_leg(warm=True),
+        target_s=0.3,
+        baseline_name="plan_path on the same leg",
+        max_repeats=20,
     ),
     BenchCase(
         "follow a 30 s routine on SimDrive at 50 Hz (>= 100x real time)",

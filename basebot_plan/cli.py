@@ -267,6 +267,15 @@ def _cmd_path(args: argparse.Namespace) -> int:
         robot=robot,
         tangents_rad=tangents if any(t is not None for t in tangents) else None,
     )
+    toppra_s = trajectory.duration
+    optimal = None
+    if args.optimize:
+        from .plan.optimal import optimize_path
+
+        optimal = optimize_path(
+            waypoints, heading=heading, robot=robot, field=None if args.no_field else field
+        )
+        trajectory = optimal.trajectory
     report = validate(trajectory, field=None if args.no_field else field)
     if args.output:
         plot_trajectory(trajectory, field, args.output)
@@ -275,6 +284,8 @@ def _cmd_path(args: argparse.Namespace) -> int:
             json.dumps(
                 {
                     "duration_s": trajectory.duration,
+                    "toppra_duration_s": toppra_s,
+                    "optimized": None if optimal is None else optimal.optimized,
                     "ok": report.ok(),
                     "output": args.output,
                     "limits": {
@@ -295,7 +306,16 @@ def _cmd_path(args: argparse.Namespace) -> int:
             )
         )
     else:
-        print(f"{len(args.waypoint)} waypoints, heading {args.heading}: {trajectory.duration:.3f} s")
+        print(f"{len(args.waypoint)} waypoints, heading {args.heading}: {toppra_s:.3f} s (toppra)")
+        if optimal is not None:
+            verdict = (
+                f"{optimal.duration_s:.3f} s, {optimal.saved_s:.3f} s saved ({optimal.iterations} IPOPT "
+                f"iterations, {1000 * optimal.solve_time_s:.0f} ms)"
+                if optimal.optimized
+                else f"not faster ({optimal.refinements[-1] if optimal.refinements else optimal.status}); "
+                "toppra's path kept"
+            )
+            print(f"free path (casadi): {verdict}")
         print(report)
         if args.output:
             print(f"plot written to {args.output}")
@@ -323,6 +343,12 @@ def _add_path(sub: argparse._SubParsersAction) -> None:
         "face-red/face-blue keep the shooter on that goal)",
     )
     p.add_argument("-o", "--output", metavar="PNG", help="write a plot of the path and its wheel speeds")
+    p.add_argument(
+        "--optimize",
+        action="store_true",
+        help="also choose the path's shape, heading and timing together (casadi) and show both durations; "
+        "the waypoints between the ends are passed exactly, their headings free",
+    )
     p.add_argument("--field", metavar="PATH", help="field file (default: the DECODE field)")
     p.add_argument(
         "--no-field",
@@ -344,7 +370,9 @@ def _routine_plan(args: argparse.Namespace, routine_path: str | None):
     field = load_field(args.field)
     robot = load_robot(*args.robot) if args.robot else None
     routine = load_routine(routine_path, field=field)
-    return plan_routine(routine, field=field, robot=robot, alliance=args.alliance)
+    return plan_routine(
+        routine, field=field, robot=robot, alliance=args.alliance, optimize=True if args.optimize else None
+    )
 
 
 def _print_plan(plan, followed=None) -> None:
@@ -407,6 +435,12 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
 def _add_routine_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--alliance", choices=["red", "blue"], help="plan for this alliance (mirrors the routine)")
+    p.add_argument(
+        "--optimize",
+        action="store_true",
+        help="plan the legs as free paths (casadi: shape, heading and timing together); the timeline "
+        "notes each leg's duration beside toppra's",
+    )
     p.add_argument("--field", metavar="PATH", help="field file (default: the DECODE field)")
     _add_robot_option(p)
 

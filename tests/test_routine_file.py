@@ -147,14 +147,14 @@ def test_the_annotated_example_uses_every_action_key_and_heading_mode():
     path = ROUTINES / "example_annotated.toml"
     text = path.read_text(encoding="utf-8")
     data = tomllib.loads(text)
-    assert set(data) == {"name", "alliance", "start", "time_limit_s", "preloaded", "actions"}
+    assert set(data) == {"name", "alliance", "start", "time_limit_s", "preloaded", "optimize", "actions"}
     used: dict[str, set[str]] = {}
     for action in data["actions"]:
         used.setdefault(action["type"], set()).update(action)
     assert used == {
         "shoot": {"type", "balls", "pose"},
         "intake": {"type", "row", "speed_in_per_s"},
-        "drive": {"type", "waypoints", "to", "heading", "speed_in_per_s"},
+        "drive": {"type", "waypoints", "to", "heading", "speed_in_per_s", "optimize"},
         "turn": {"type", "heading_deg"},
         "wait": {"type", "duration_s"},
         "park": {"type", "where"},
@@ -400,7 +400,8 @@ ERRORS = [
         "waypoints = [[-24.0, 20.0, 135.0]]\nheading_deg = 90",
         "actions[2].heading_deg",
         15,
-        "unknown key; a 'drive' action takes ['heading', 'speed_in_per_s', 'to', 'type', 'waypoints']; a "
+        "unknown key; a 'drive' action takes ['heading', 'optimize', 'speed_in_per_s', 'to', 'type', "
+        "'waypoints']; a "
         "drive's heading is a mode, one of ['spline', 'tangent', 'reversed', 'constant', 'linear', "
         "'face-goal']: to end at a heading, give it as the last waypoint's third number (degrees)",
     ),
@@ -425,8 +426,8 @@ ERRORS = [
         'name = "Test routine"\nauthor = "me"',
         "author",
         2,
-        "unknown key; a routine's top level takes ['actions', 'alliance', 'name', 'preloaded', 'start', "
-        "'time_limit_s']",
+        "unknown key; a routine's top level takes ['actions', 'alliance', 'name', 'optimize', 'preloaded', "
+        "'start', 'time_limit_s']",
     ),
     ('start = "goal_side"', 'start = "middle"', "start", 3, "unknown start pose 'middle'"),
     ('start = "goal_side"', "start = [1.0, 2.0]", "start", 3, "must be a pose [x_in, y_in, heading_deg]"),

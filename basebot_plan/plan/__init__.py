@@ -28,6 +28,18 @@ __getattr__, __dir__, __all__ = lazy_exports(
         **dict.fromkeys(["FieldCollision", "field_collisions"], ".field_check"),
         **dict.fromkeys(["StandardPath", "STANDARD_PATHS"], ".standard_paths"),
         **dict.fromkeys(
+            [
+                "OptimalResult",
+                "OptimalSegment",
+                "PassPoint",
+                "PassPose",
+                "PassRegion",
+                "optimize_path",
+                "shot_region",
+            ],
+            ".optimal",
+        ),
+        **dict.fromkeys(
             ["Action", "DriveTo", "Intake", "Park", "Routine", "Shoot", "Turn", "Wait"], ".routine"
         ),
         **dict.fromkeys(["load_routine", "routine_from_mapping"], ".routine_file"),

@@ -120,12 +120,17 @@ class DriveTo:
         to: a named pose of the field file (a start pose name), instead of waypoints.
         heading: the heading mode (``None``: a spline through the waypoints' headings).
         speed_in_per_s: a speed cap over the whole drive, or ``None``.
+        optimize: plan this drive as a free path (:func:`~basebot_plan.plan.optimal.optimize_path`:
+            the shape, the heading between the waypoints and the timing chosen together), ``False``:
+            toppra on the spline through the waypoints, ``None``: as the routine says
+            (:attr:`Routine.optimize`). A drive with a speed cap is always timed by toppra.
     """
 
     waypoints_field: tuple[tuple[float, float, float], ...] = ()
     to: str | None = None
     heading: HeadingMode | None = None
     speed_in_per_s: float | None = None
+    optimize: bool | None = None
 
     def __post_init__(self) -> None:
         waypoints = tuple(
@@ -144,6 +149,8 @@ class DriveTo:
         ):
             raise ParameterError(f"DriveTo.heading must be a heading mode or None, got {self.heading!r}")
         object.__setattr__(self, "speed_in_per_s", _speed(self.speed_in_per_s, "DriveTo.speed_in_per_s"))
+        if self.optimize is not None:
+            instance_of(self.optimize, bool, "DriveTo.optimize")
 
     def mirrored(self) -> DriveTo:
         return replace(
@@ -215,6 +222,9 @@ class Routine:
         preloaded: artifacts held at the start (3).
         capacity: the most artifacts the robot holds (3).
         source: the file it was read from, ``""`` if built in code.
+        optimize: plan every leg without a speed cap as a free path
+            (:func:`~basebot_plan.plan.optimal.optimize_path`) rather than by toppra on a fixed spline;
+            a :class:`DriveTo` may say otherwise for itself.
     """
 
     name: str
@@ -225,6 +235,7 @@ class Routine:
     preloaded: int = 3
     capacity: int = 3
     source: str = ""
+    optimize: bool = False
 
     def __post_init__(self) -> None:
         instance_of(self.name, str, "Routine.name")
@@ -245,6 +256,7 @@ class Routine:
         in_range(self.time_limit_s, "Routine.time_limit_s", 1.0, MAX_TIME_LIMIT_S, "s")
         object.__setattr__(self, "capacity", _count(self.capacity, "Routine.capacity", 1, MAX_ARTIFACTS))
         object.__setattr__(self, "preloaded", _count(self.preloaded, "Routine.preloaded", 0, self.capacity))
+        instance_of(self.optimize, bool, "Routine.optimize")
 
     def mirrored(self) -> Routine:
         """The same routine for the other alliance: given coordinates mapped y -> -y, heading -> -heading."""

@@ -8,6 +8,7 @@ routine's header at the top level and one ``[[actions]]`` table per action, in o
     start = "goal_side"         # required: a start pose of the field file, or [x_in, y_in, heading_deg]
     time_limit_s = 30.0         # optional (30 s, the autonomous period)
     preloaded = 3               # optional (3)
+    optimize = false            # optional (false): plan every leg as a free path (optimize_path)
 
     [[actions]]
     type = "shoot"
@@ -25,6 +26,7 @@ routine's header at the top level and one ``[[actions]]`` table per action, in o
     # robot's pose; or instead: to = "audience_side" (a start pose of the field file)
     heading = "spline"          # optional (spline): spline, tangent, reversed, constant, linear, face-goal
     speed_in_per_s = 30.0       # optional (no cap)
+    optimize = true             # optional (the routine's): this drive as a free path, or not
 
     [[actions]]
     type = "turn"
@@ -90,11 +92,12 @@ _TOP_KEYS = {
     "start": "a start pose of the field file (goal_side, audience_side) or [x_in, y_in, heading_deg]",
     "time_limit_s": None,
     "preloaded": None,
+    "optimize": None,
 }
 _ACTION_KEYS: dict[str, set[str]] = {
     "shoot": {"balls", "pose"},
     "intake": {"row", "speed_in_per_s"},
-    "drive": {"waypoints", "to", "heading", "speed_in_per_s"},
+    "drive": {"waypoints", "to", "heading", "speed_in_per_s", "optimize"},
     "turn": {"heading_deg"},
     "wait": {"duration_s"},
     "park": {"where"},
@@ -198,6 +201,11 @@ class _Reader:
             raise self.fail(key_path, f"must be an integer (a count of artifacts), got {_describe(value)}")
         return value
 
+    def boolean(self, value: object, key_path: str) -> bool:
+        if not isinstance(value, bool):
+            raise self.fail(key_path, f"must be true or false, got {_describe(value)}")
+        return value
+
     def string(self, value: object, key_path: str, expected: str = "a string") -> str:
         if not isinstance(value, str):
             raise self.fail(key_path, f"must be {expected}, got {_describe(value)}")
@@ -275,8 +283,10 @@ class _Reader:
             options["time_limit_s"] = self.number(data["time_limit_s"], "time_limit_s")
         if "preloaded" in data:
             options["preloaded"] = self.integer(data["preloaded"], "preloaded")
+        if "optimize" in data:
+            options["optimize"] = self.boolean(data["optimize"], "optimize")
         actions = self.actions(data.get("actions"))
-        model_keys = {k: k for k in ("start", "actions", "time_limit_s", "preloaded")}
+        model_keys = {k: k for k in ("start", "actions", "time_limit_s", "preloaded", "optimize")}
         return self.build(
             lambda: Routine(name, alliance, start, actions, source=self.source, **options), "", model_keys
         )
@@ -361,10 +371,18 @@ class _Reader:
             waypoints = tuple(self.pose(w, f"{path}[{i}]") for i, w in enumerate(listed))
         heading = self.heading(table["heading"], _join(key_path, "heading")) if "heading" in table else None
         speed = self.speed(table, key_path)
+        optimize = (
+            self.boolean(table["optimize"], _join(key_path, "optimize")) if "optimize" in table else None
+        )
         return self.build(
-            lambda: DriveTo(waypoints, to, heading, **speed),
+            lambda: DriveTo(waypoints, to, heading, **speed, optimize=optimize),
             key_path,
-            {"waypoints_field": "waypoints", "to": "to", "speed_in_per_s": "speed_in_per_s"},
+            {
+                "waypoints_field": "waypoints",
+                "to": "to",
+                "speed_in_per_s": "speed_in_per_s",
+                "optimize": "optimize",
+            },
         )
 
     def heading(self, value: object, key_path: str) -> HeadingMode:

@@ -23,6 +23,7 @@ its time limit.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -35,6 +36,7 @@ from ..params import IN_PER_FT, RobotParams
 from .constraints import SpeedCap
 from .field_check import field_collisions, footprint_half_extents_in
 from .moves import flywheel_spinup, turn
+from .optimal import optimize_path
 from .paths import Constant, HeadingMode, Linear, Spline
 from .routine import DriveTo, Intake, Park, Routine, Shoot, Turn, Wait
 from .shot_planner import ShotPlanner
@@ -225,20 +227,49 @@ class _Planner:
         heading: HeadingMode,
         speed: float | None,
         what: str,
+        optimize: bool | None = None,
     ) -> list[TimelinePart]:
-        """Drive (or turn in place) from ``state.pose`` to ``target``; check it; advance the state."""
+        """Drive (or turn in place) from ``state.pose`` to ``target``; check it; advance the state.
+        ``optimize``: plan it as a free path (``None``: as the routine says)."""
         start = state.pose
         if np.hypot(*(target[:2] - start[:2])) < _SAME_POSITION_IN:
             if abs(math.remainder(target[2] - start[2], math.tau)) < _SAME_HEADING_RAD:
                 return []
             traj, what = turn(start, float(target[2]), robot=self.robot), "turn"
         else:
-            caps = [SpeedCap(0.0, _WHOLE_PATH_IN, speed)] if speed is not None else []
-            traj = plan_path(np.array([start, target]), heading=heading, robot=self.robot, speed_caps=caps)
-            if field_collisions(traj, self.field, self.robot):
-                traj = self.via(start, target, heading, caps) or traj
+            waypoints = np.array([start, target])
+            traj = self.optimized(waypoints, heading, speed, optimize)
+            if traj is None:
+                caps = [SpeedCap(0.0, _WHOLE_PATH_IN, speed)] if speed is not None else []
+                traj = plan_path(waypoints, heading=heading, robot=self.robot, speed_caps=caps)
+                if field_collisions(traj, self.field, self.robot):
+                    traj = self.via(start, target, heading, caps) or traj
         self.add(index, state, traj)
         return [TimelinePart(what, traj.duration)]
+
+    def optimized(
+        self, waypoints: np.ndarray, heading: HeadingMode, speed: float | None, optimize: bool | None
+    ) -> Trajectory | None:
+        """The free path through ``waypoints`` (:func:`~.optimal.optimize_path`, with the field's walls and
+        keep-outs) when the leg is to be optimized and has no speed cap, with a note of both durations;
+        ``None`` (time it with toppra) otherwise, or when the optimizer fell back or failed."""
+        if not (self.routine.optimize if optimize is None else optimize) or speed is not None:
+            return None
+        try:
+            result = optimize_path(waypoints, heading=heading, robot=self.robot, field=self.field)
+        except BasebotError as exc:
+            self.notes.append(f"no free path ({exc}); timed by toppra")
+            return None
+        if not result.optimized:
+            self.notes.append(
+                f"free path not faster than toppra's {result.guess_duration_s:.3f} s; kept toppra's"
+            )
+            return None
+        self.notes.append(
+            f"free path {result.duration_s:.3f} s instead of toppra's {result.guess_duration_s:.3f} s "
+            f"({result.saved_s:.3f} s saved)"
+        )
+        return result.trajectory
 
     def via(
         self, start: np.ndarray, target: np.ndarray, heading: HeadingMode, caps: list
@@ -357,13 +388,18 @@ class _Planner:
         else:
             targets = [np.array(w) for w in action.waypoints_field]
         if len(targets) == 1:
-            return self.leg(index, state, targets[0], heading, action.speed_in_per_s, "drive")
+            return self.leg(
+                index, state, targets[0], heading, action.speed_in_per_s, "drive", action.optimize
+            )
         caps = (
             [SpeedCap(0.0, _WHOLE_PATH_IN, action.speed_in_per_s)]
             if action.speed_in_per_s is not None
             else []
         )
-        traj = plan_path(np.array([state.pose, *targets]), heading=heading, robot=self.robot, speed_caps=caps)
+        waypoints = np.array([state.pose, *targets])
+        traj = self.optimized(waypoints, heading, action.speed_in_per_s, action.optimize)
+        if traj is None:
+            traj = plan_path(waypoints, heading=heading, robot=self.robot, speed_caps=caps)
         self.add(index, state, traj)
         return [TimelinePart("drive", traj.duration)]
 
@@ -482,6 +518,7 @@ def plan_routine(
     field: Field | None = None,
     robot: RobotParams | None = None,
     alliance: str | None = None,
+    optimize: bool | None = None,
 ) -> RoutinePlan:
     """Plan ``routine`` on ``field`` (the default DECODE field) for ``robot`` (the tuned BaseBot).
 
@@ -489,6 +526,9 @@ def plan_routine(
         routine: what to plan (:func:`~basebot_plan.plan.routine_file.load_routine` reads a file).
         field: the field; robot: the robot.
         alliance: plan it for this alliance (mirrored if the routine is written for the other).
+        optimize: plan the legs as free paths (:func:`~.optimal.optimize_path`) or not, whatever the
+            routine says (``None``: as it says, :attr:`~.routine.Routine.optimize`); each optimized leg's
+            timeline entry notes both durations. Drives that say ``optimize`` themselves keep it.
 
     Returns:
         A :class:`RoutinePlan`; infeasible routines are answers with their checks, not errors.
@@ -501,4 +541,6 @@ def plan_routine(
     robot = optional_instance(robot, RobotParams, "robot") or RobotParams()
     if alliance is not None:
         routine = routine.for_alliance(alliance)
+    if optimize is not None:
+        routine = dataclasses.replace(routine, optimize=instance_of(optimize, bool, "optimize"))
     return _Planner(routine, field, robot).run()

@@ -105,13 +105,18 @@ def robot_twist(
     acc_robot = B(theta) a + theta_dot * dB/dtheta v = B a + omega * (v_y, -v_x, 0) in robot
     coordinates (docs/design.md §6).
     """
-    c, s = np.cos(pose_field[..., 2]), np.sin(pose_field[..., 2])  # B(theta) rotates by -theta
-    vx, vy = rotate_cos_sin(vel_field[..., 0], vel_field[..., 1], c, -s)
-    ax, ay = rotate_cos_sin(acc_field[..., 0], acc_field[..., 1], c, -s)
-    omega = vel_field[..., 2]
-    vel_robot = np.stack([vx, vy, omega], axis=-1)
-    acc_robot = np.stack([ax + omega * vy, ay - omega * vx, acc_field[..., 2]], axis=-1)
-    return vel_robot, acc_robot
+    c, s = np.cos(pose_field[..., 2]), np.sin(pose_field[..., 2])
+    v, a = twist_components(c, s, *np.moveaxis(vel_field, -1, 0), *np.moveaxis(acc_field, -1, 0))
+    return np.stack(v, axis=-1), np.stack(a, axis=-1)
+
+
+def twist_components(c, s, vx, vy, omega, ax, ay, alpha) -> tuple[tuple, tuple]:
+    """:func:`robot_twist` on components, for any arithmetic (numpy arrays, casadi symbols): with
+    ``c, s`` = cos, sin of the heading and the field-frame velocity and acceleration components, the
+    robot-frame ``(v_x, v_y, omega)`` and ``(a_x + omega v_y, a_y - omega v_x, alpha)``."""
+    rvx, rvy = rotate_cos_sin(vx, vy, c, -s)  # B(theta) rotates by -theta
+    rax, ray = rotate_cos_sin(ax, ay, c, -s)
+    return (rvx, rvy, omega), (rax + omega * rvy, ray - omega * rvx, alpha)
 
 
 def wheel_powers(vel_robot: np.ndarray, acc_robot: np.ndarray, robot: RobotParams) -> np.ndarray:

@@ -25,9 +25,7 @@ __getattr__, __dir__, __all__ = lazy_exports(
             ],
             ".data",
         ),
-        **dict.fromkeys(
-            ["FeedforwardFit", "ForwardFit", "fit_forward", "held_volts"], ".forward"
-        ),
+        **dict.fromkeys(["FeedforwardFit", "ForwardFit", "fit_forward", "held_volts"], ".forward"),
         **dict.fromkeys(["LateralFit", "SlopeFit", "fit_lateral"], ".lateral"),
         **dict.fromkeys(["AngularFit", "fit_angular"], ".angular"),
         **dict.fromkeys(["FlightLogFit", "fit_feedforward_flight_log", "fit_ka_step"], ".ka"),
