@@ -108,6 +108,36 @@ def read_toml(path: str | os.PathLike | Traversable, kind: str) -> dict[str, Any
         raise ProblemFileError(str(path), "", f"not valid TOML: {exc}", line=line) from exc
 
 
+def read_log_text(path: str | os.PathLike, kind: str) -> tuple[Path, str]:
+    """A log's path and its text, UTF-8 (a byte-order mark allowed). ``kind`` ("ramp log") names the
+    file in errors.
+
+    Raises:
+        ParameterError: ``path`` is not a str or os.PathLike.
+        LogFormatError: the file is missing, a folder or unreadable, or not UTF-8 (with the line).
+    """
+    from .errors import LogFormatError
+
+    path = check_path(path, "path")
+    try:
+        data = path.read_bytes()
+    except (OSError, ValueError) as exc:
+        raise LogFormatError(f"{path}: cannot read {kind}: {read_error(exc)}") from exc
+    try:
+        return path, data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        message, line = utf8_error(data, exc)
+        raise LogFormatError(f"{path}, line {line}: {kind} is {message}", offset=line) from exc
+
+
+def read_csv_lines(path: str | os.PathLike, kind: str) -> list[tuple[int, str]]:
+    """The lines of a CSV file that hold something, numbered from 1: blank lines and lines starting with
+    ``#`` (comments) left out (errors as :func:`read_log_text`)."""
+    _, text = read_log_text(path, kind)
+    lines = text.splitlines()
+    return [(n, line) for n, line in enumerate(lines, start=1) if line.strip() and not line.startswith("#")]
+
+
 def write_atomic(path: Path, write: Callable[[BinaryIO], None]) -> Path:
     """Write ``path`` through ``write(handle)`` (a binary file) atomically: a temp file in the same
     folder, then ``os.replace``, so an interrupted write never leaves half a file (docs/design.md §7).

@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 
 from .._checks import positive_scalar
-from .._files import check_path, read_error, utf8_error
+from .._files import check_path, read_csv_lines
 from ..errors import LogFormatError, ParameterError
 from .flight_recorder import FlightRecorderLog
 
@@ -263,18 +263,7 @@ def read_drive_csv(path: str | os.PathLike) -> DriveLog:
             increase.
     """
     path = check_path(path, "path")
-    try:
-        data = path.read_bytes()
-    except (OSError, ValueError) as exc:
-        raise LogFormatError(f"{path}: cannot read CSV: {read_error(exc)}") from exc
-    try:
-        lines = data.decode("utf-8").splitlines()
-    except UnicodeDecodeError as exc:
-        message, line = utf8_error(data, exc)
-        raise LogFormatError(f"{path}, line {line}: CSV is {message}", offset=line) from exc
-    numbered = [
-        (n, line) for n, line in enumerate(lines, start=1) if line.strip() and not line.startswith("#")
-    ]
+    numbered = read_csv_lines(path, "CSV")
     if not numbered:
         raise LogFormatError(f"{path}: no header row")
     header_line, header = numbered[0][0], next(csv.reader([numbered[0][1]]))

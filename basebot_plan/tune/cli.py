@@ -90,18 +90,10 @@ def _forward_option(k: argparse.ArgumentParser) -> None:
     _forward_option,
 )
 def _lateral(args: argparse.Namespace):
-    from .data import read_ramp_log
     from .lateral import fit_lateral
     from .report import report_lateral
 
-    robot = _robot(args)
-    feedforward = _feedforward(args, robot)
-    return [
-        report_lateral(
-            fit_lateral(read_ramp_log(path), feedforward, in_per_tick=robot.drive.in_per_tick), path
-        )
-        for path in args.files
-    ]
+    return _geometry(args, fit_lateral, report_lateral)
 
 
 @_kind(
@@ -113,17 +105,19 @@ def _lateral(args: argparse.Namespace):
 )
 def _angular(args: argparse.Namespace):
     from .angular import fit_angular
-    from .data import read_ramp_log
     from .report import report_angular
+
+    return _geometry(args, fit_angular, report_angular)
+
+
+def _geometry(args: argparse.Namespace, fit: Callable, report: Callable) -> list:
+    """Fit each file with the robot's inPerTick and the robot's (or ``--forward``'s) feedforward."""
+    from .data import read_ramp_log
 
     robot = _robot(args)
     feedforward = _feedforward(args, robot)
-    return [
-        report_angular(
-            fit_angular(read_ramp_log(path), feedforward, in_per_tick=robot.drive.in_per_tick), path
-        )
-        for path in args.files
-    ]
+    ipt = robot.drive.in_per_tick
+    return [report(fit(read_ramp_log(path), feedforward, in_per_tick=ipt), path) for path in args.files]
 
 
 @_kind(

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from .._checks import finite_array
-from .._files import check_path, read_error, utf8_error
+from .._files import read_log_text
 from ..errors import LogFormatError, ParameterError
 
 #: The hub's velocity register is 16 bits wide: a reported velocity is the true one modulo this (ticks/s).
@@ -188,16 +188,7 @@ def read_ramp_log(path: str | Path) -> RampLog:
             is not finite; times do not increase; fewer than :data:`MIN_SAMPLES` samples. The message
             names the file and the key or column.
     """
-    path = check_path(path, "path")
-    try:
-        data = path.read_bytes()
-    except (OSError, ValueError) as exc:
-        raise LogFormatError(f"{path}: cannot read ramp log: {read_error(exc)}") from exc
-    try:
-        text = data.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        message, line = utf8_error(data, exc)
-        raise LogFormatError(f"{path}: ramp log is {message}", offset=line) from exc
+    path, text = read_log_text(path, "ramp log")
     if path.suffix.lower() == ".json":
         return _from_json(text, str(path))
     return _from_csv(text, str(path))

@@ -77,8 +77,36 @@ class FeedforwardFit:
     row_t_s: np.ndarray | None = None
 
 
+class BestOfTwoFits:
+    """What a result holding a ``two_term`` and a ``three_term`` (or ``None``) fit reports: the
+    three-term fit where there is one (:attr:`best`) and its values."""
+
+    two_term: FeedforwardFit
+    three_term: FeedforwardFit | None
+
+    @property
+    def best(self) -> FeedforwardFit:
+        """The three-term fit where there is one, else the two-term fit."""
+        return self.three_term if self.three_term is not None else self.two_term
+
+    @property
+    def ks_volts(self) -> float:
+        """k_S (V) of :attr:`best`."""
+        return self.best.ks_volts
+
+    @property
+    def kv_volts_per_tick_per_s(self) -> float:
+        """k_V (V per tick/s) of :attr:`best`."""
+        return self.best.kv_volts_per_tick_per_s
+
+    @property
+    def ka_volts_per_tick_per_s2(self) -> float | None:
+        """k_A (V per tick/s^2) of the three-term fit, ``None`` without one."""
+        return self.best.ka_volts_per_tick_per_s2
+
+
 @dataclass(frozen=True)
-class ForwardFit:
+class ForwardFit(BestOfTwoFits):
     """:func:`fit_forward`'s result.
 
     Attributes:
@@ -105,26 +133,6 @@ class ForwardFit:
     window_s: float
     source: str = ""
     ka_given: bool = False
-
-    @property
-    def best(self) -> FeedforwardFit:
-        """The three-term fit where there is one, else the two-term fit."""
-        return self.three_term if self.three_term is not None else self.two_term
-
-    @property
-    def ks_volts(self) -> float:
-        """k_S (V) of :attr:`best`."""
-        return self.best.ks_volts
-
-    @property
-    def kv_volts_per_tick_per_s(self) -> float:
-        """k_V (V per tick/s) of :attr:`best`."""
-        return self.best.kv_volts_per_tick_per_s
-
-    @property
-    def ka_volts_per_tick_per_s2(self) -> float | None:
-        """k_A (V per tick/s^2) of the three-term fit, ``None`` without one."""
-        return self.best.ka_volts_per_tick_per_s2
 
 
 def fit_forward(
@@ -283,19 +291,25 @@ def held_volts(
     return out
 
 
+def window_indices(t_s: np.ndarray, kept: np.ndarray, window_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """The windows [t_i, t_j] of the windowed fits, t_j the first time >= t_i + ``window_s``, that end
+    inside the data and hold only kept samples: their start and end indices (rows,), (rows,)."""
+    i = np.arange(t_s.size)
+    j = np.searchsorted(t_s, t_s + window_s)
+    ok = j < t_s.size
+    i, j = i[ok], j[ok]
+    dropped = np.concatenate([[0], np.cumsum(~kept)])
+    ok = (dropped[j + 1] - dropped[i]) == 0
+    return i[ok], j[ok]
+
+
 def _three_term(
     t, x, v, sign, volts, kept, window_s, source, volts_integral=None, known_ka=None
 ) -> tuple[FeedforwardFit | None, str]:
     """Fit (2) over windows [t_i, t_j], t_j the first time >= t_i + window_s; the volts' integral from
     ``volts_integral`` (n,) where given (:func:`applied_volts`), else the trapezoid rule on ``volts``.
     With ``known_ka``, k_A a is moved to the measured side and only k_S, k_V are fitted."""
-    i = np.arange(t.size)
-    j = np.searchsorted(t, t + window_s)
-    ok = j < t.size
-    i, j = i[ok], j[ok]
-    dropped = np.concatenate([[0], np.cumsum(~kept)])
-    ok = (dropped[j + 1] - dropped[i]) == 0
-    i, j = i[ok], j[ok]
+    i, j = window_indices(t, kept, window_s)
     if i.size < MIN_FIT_SAMPLES:
         return None, f"{i.size} windows of {window_s:g} s hold only kept samples; need {MIN_FIT_SAMPLES}"
     span = t[j] - t[i]

@@ -83,7 +83,16 @@ from ..params import RobotParams
 from ..robot.kinematics import MecanumKinematics
 from ..robot.odometry import TwoDeadWheelLocalizer
 from .data import RampLog, read_ramp_log
-from .forward import MIN_FIT_SAMPLES, FeedforwardFit, ForwardFit, _lstsq, _three_term, fit_forward, held_volts
+from .forward import (
+    MIN_FIT_SAMPLES,
+    BestOfTwoFits,
+    FeedforwardFit,
+    ForwardFit,
+    _lstsq,
+    _three_term,
+    fit_forward,
+    held_volts,
+)
 
 #: The localizer channels :func:`fit_feedforward_flight_log` reads, in order of preference.
 LOCALIZER_CHANNELS = ("MECANUM_LOCALIZER_INPUTS", "TWO_DEAD_WHEEL_INPUTS")
@@ -207,7 +216,7 @@ def fit_ka_step(
 
 
 @dataclass(frozen=True)
-class FlightLogFit:
+class FlightLogFit(BestOfTwoFits):
     """:func:`fit_feedforward_flight_log`'s result.
 
     Attributes:
@@ -240,26 +249,6 @@ class FlightLogFit:
     commands: int
     window_s: float
     source: str
-
-    @property
-    def best(self) -> FeedforwardFit:
-        """The three-term fit where there is one, else the two-term fit."""
-        return self.three_term if self.three_term is not None else self.two_term
-
-    @property
-    def ks_volts(self) -> float:
-        """k_S (V) of :attr:`best`."""
-        return self.best.ks_volts
-
-    @property
-    def kv_volts_per_tick_per_s(self) -> float:
-        """k_V (V per tick/s) of :attr:`best`."""
-        return self.best.kv_volts_per_tick_per_s
-
-    @property
-    def ka_volts_per_tick_per_s2(self) -> float | None:
-        """k_A (V per tick/s^2) of the three-term fit, ``None`` without one."""
-        return self.best.ka_volts_per_tick_per_s2
 
 
 def _stamps(log: FlightRecorderLog, channel: str) -> list[int]:

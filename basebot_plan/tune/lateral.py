@@ -47,7 +47,7 @@ from .._checks import positive_scalar
 from ..errors import ParameterError
 from ..params import FeedforwardParams
 from .data import RampLog
-from .forward import MIN_FIT_SAMPLES, ForwardFit, _integral
+from .forward import MIN_FIT_SAMPLES, ForwardFit, _integral, window_indices
 
 #: Strafe sign of each lateral-ramp power (LateralRampLogger: FL -p, BL +p, FR +p, BR -p).
 LATERAL_POWER_SIGNS = {
@@ -268,18 +268,13 @@ def kept_windows(
     Raises:
         ParameterError: fewer than ``MIN_FIT_SAMPLES`` windows.
     """
-    i = np.arange(t_s.size)
-    j = np.searchsorted(t_s, t_s + window_s)
-    ok = j < t_s.size
-    i, j = i[ok], j[ok]
-    dropped = np.concatenate([[0], np.cumsum(~kept)])
-    ok = (dropped[j + 1] - dropped[i]) == 0
-    if ok.sum() < MIN_FIT_SAMPLES:
+    i, j = window_indices(t_s, kept, window_s)
+    if i.size < MIN_FIT_SAMPLES:
         raise ParameterError(
-            f"{source}: {int(ok.sum())} windows of {window_s:g} s hold only kept samples; need "
+            f"{source}: {i.size} windows of {window_s:g} s hold only kept samples; need "
             f"{MIN_FIT_SAMPLES} (too little motion, or a shorter window_s)"
         )
-    return i[ok], j[ok]
+    return i, j
 
 
 def slope_through_origin(x: np.ndarray, y: np.ndarray, t_s: np.ndarray) -> SlopeFit:

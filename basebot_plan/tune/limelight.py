@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .._files import check_path, read_error, utf8_error
+from .._files import check_path, read_csv_lines
 from ..errors import LogFormatError, ParameterError
 from ..robot.vision import CurveFit, fit_empirical_curve
 
@@ -48,18 +48,7 @@ def read_limelight_csv(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray]
             the column and the line); no data rows.
     """
     path = check_path(path, "path")
-    try:
-        data = path.read_bytes()
-    except (OSError, ValueError) as exc:
-        raise LogFormatError(f"{path}: cannot read Limelight CSV: {read_error(exc)}") from exc
-    try:
-        lines = data.decode("utf-8-sig").splitlines()
-    except UnicodeDecodeError as exc:
-        message, line = utf8_error(data, exc)
-        raise LogFormatError(f"{path}, line {line}: Limelight CSV is {message}", offset=line) from exc
-    numbered = [
-        (n, text) for n, text in enumerate(lines, start=1) if text.strip() and not text.startswith("#")
-    ]
+    numbered = read_csv_lines(path, "Limelight CSV")
     if not numbered:
         raise LogFormatError(f"{path}: no header row; expected the columns {','.join(LIMELIGHT_COLUMNS)}")
     header_line, header_text = numbered[0]
