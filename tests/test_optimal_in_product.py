@@ -73,3 +73,19 @@ def test_plan_optimize_notes_each_leg(capsys):
     assert main(["plan", "--optimize"]) == 0
     text = capsys.readouterr().out
     assert "free path" in text and "instead of toppra's" in text
+
+
+def test_every_leg_of_the_default_shoot_intake_shoot_routine_is_never_slower():
+    import re
+
+    optimized = bp.plan_routine(bp.load_routine(), optimize=True)
+    plain = bp.plan_routine(bp.load_routine())
+    assert optimized.feasible and not optimized.checks
+    pairs = [
+        (float(a), float(b))
+        for e in optimized.timeline
+        for n in e.notes
+        for a, b in re.findall(r"free path ([\d.]+) s instead of toppra's ([\d.]+) s", n)
+    ]
+    assert len(pairs) >= 3 and all(a <= b for a, b in pairs)
+    assert optimized.total_time_s <= plain.total_time_s - 0.1  # the legs with turns save time
