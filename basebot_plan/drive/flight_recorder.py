@@ -111,43 +111,37 @@ _FIXED_FORMATS = {"int": "i", "long": "q", "double": "d", "boolean": "B"}
 
 def _fixed_layout(schema: object) -> tuple[str, int, Any] | None:
     """(struct format without the byte order, struct values, build) of a struct made only of fixed-size
-    fields, where ``build(flat, i) -> (dict, i)`` makes the value from the unpacked tuple at ``i``, as
-    :meth:`_Reader.value` reads it field by field; ``None`` where a string, enum or array is in it."""
+    fields, where ``build(flat)`` makes the value (nested dicts, booleans as bool) from the unpacked
+    tuple as :meth:`_Reader.value` reads it field by field; ``None`` where a string, enum or array is in
+    it. ``build`` is one dict display compiled for the schema (as :func:`collections.namedtuple` compiles
+    its class): the field names enter it only as ``repr`` literals."""
     if not isinstance(schema, StructSchema):
         return None
-    fmt, structs, plan = "", 1, []  # plan: ("run", names) | ("bool", name) | ("struct", (name, build))
+    layout = _fixed_source(schema, [0])
+    if layout is None:
+        return None
+    fmt, structs, source = layout
+    return fmt, structs, eval(f"lambda f: {source}", {})  # noqa: S307 -- names are repr() literals
+
+
+def _fixed_source(schema: StructSchema, next_index: list[int]) -> tuple[str, int, str] | None:
+    fmt, structs, items = "", 1, []
     for name, field in schema.fields:
         if isinstance(field, str) and field in _FIXED_FORMATS:
             fmt += _FIXED_FORMATS[field]
-            if field == "boolean":
-                plan.append(("bool", name))
-            elif plan and plan[-1][0] == "run":
-                plan[-1][1].append(name)
-            else:
-                plan.append(("run", [name]))
-            continue
-        inner = _fixed_layout(field)
-        if inner is None:
+            value = f"f[{next_index[0]}]" + (" != 0" if field == "boolean" else "")
+            next_index[0] += 1
+        elif isinstance(field, StructSchema):
+            inner = _fixed_source(field, next_index)
+            if inner is None:
+                return None
+            fmt += inner[0]
+            structs += inner[1]
+            value = inner[2]
+        else:
             return None
-        fmt += inner[0]
-        structs += inner[1]
-        plan.append(("struct", (name, inner[2])))
-    steps = [(kind, tuple(payload) if kind == "run" else payload) for kind, payload in plan]
-
-    def build(flat: tuple, i: int) -> tuple[dict, int]:
-        out: dict = {}
-        for kind, payload in steps:
-            if kind == "run":
-                out.update(zip(payload, flat[i : i + len(payload)], strict=True))
-                i += len(payload)
-            elif kind == "bool":
-                out[payload] = flat[i] != 0
-                i += 1
-            else:
-                out[payload[0]], i = payload[1](flat, i)
-        return out, i
-
-    return fmt, structs, build
+        items.append(f"{name!r}: {value}")
+    return fmt, structs, "{" + ", ".join(items) + "}"
 
 
 class _Reader:
@@ -257,7 +251,7 @@ class _Reader:
                 self.structs_left -= structs
                 flat = layout.unpack_from(self.data, self.offset)
                 self.offset += layout.size
-                return build(flat, 0)[0]
+                return build(flat)
             self.afford_structs(1, self.offset)
             self.structs_left -= 1
             return {name: self.value(s) for name, s in schema.fields}
