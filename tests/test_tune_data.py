@@ -306,3 +306,15 @@ def test_csv_errors_name_the_column(tmp_path, header, cell, match):
         read_ramp_log(_csv(tmp_path / "bad.csv", header, rows))
     with pytest.raises(LogFormatError, match="2 data rows"):
         read_ramp_log(_csv(tmp_path / "short.csv", ["t_s"], [[0.0], [0.1]]))
+
+
+def test_csv_power_write_times(tmp_path):
+    header = ["t_s", "power", "voltage", "par_pos_ticks", "power_t_s"]
+    rows = [[0.02 * i, 0.1, 12.0, float(i), 0.02 * i - 0.007] for i in range(10)]
+    log = read_ramp_log(_csv(tmp_path / "timed.csv", header, rows))
+    np.testing.assert_allclose(log.power_times, [r[4] for r in rows])
+    plain = read_ramp_log(_csv(tmp_path / "plain.csv", header[:4], [r[:4] for r in rows]))
+    assert plain.power_t_s is None and np.array_equal(plain.power_times, plain.t_s)
+    rows[5][4] = rows[4][4]
+    with pytest.raises(LogFormatError, match="column 'power_t_s'.*sample 5"):
+        read_ramp_log(_csv(tmp_path / "bad.csv", header, rows))

@@ -352,7 +352,7 @@ def test_fine_encoder_wraps_and_the_reader_corrects_it(tmp_path, robot):
 def test_csv_without_velocities(tmp_path, robot):
     root = simulate_ramp("forward-ramp", robot, duration_s=2.0, hub_velocity=False)
     path = write_ramp_csv(tmp_path / "p.csv", root)
-    assert path.read_text().splitlines()[0] == "t_s,power,voltage,forward0_pos_ticks"
+    assert path.read_text().splitlines()[0] == "t_s,power,power_t_s,voltage,forward0_pos_ticks"
     assert read_ramp_log(path).encoders[0].raw_vel_ticks_per_s.size == 0
 
 

@@ -84,3 +84,28 @@ if __name__ == "__main__":
                 error = f"{100 * (fit / truth - 1):+.3f} %"
                 row = f"| seed {seed} | x{factor:g} | {name} | {truth:.6g} | {fit:.6g} | {error} |"
                 print(row)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_the_csv_recovers_the_feedforward_too(seed, tmp_path):
+    """The documented CSV with each power's write time (power_t_s) holds what the fit needs: k_A within
+    2 % as from the JSON. Without that column the power is taken as written at t_s, after the row's
+    reads; RoadRunner's loop writes before it reads, so k_A then reads the calls between as lag."""
+    from basebot_plan.tune import write_ramp_csv
+
+    truth = draw_true_robot(seed)
+    root = simulate_ramp("forward-ramp", truth, duration_s=12.0, seed=10 * seed + 1)
+    csv = write_ramp_csv(tmp_path / "ramp.csv", root)
+    fit = fit_forward(read_ramp_log(csv), require_ka=True)
+    ff = truth.feedforward
+    assert fit.ks_volts == pytest.approx(ff.ks_volts, rel=0.02)
+    assert fit.kv_volts_per_tick_per_s == pytest.approx(ff.kv_volts_per_tick_per_s, rel=0.02)
+    assert fit.ka_volts_per_tick_per_s2 == pytest.approx(ff.ka_volts_per_tick_per_s2, rel=0.02)
+    lines = csv.read_text().splitlines()
+    column = lines[0].split(",").index("power_t_s")
+    without = tmp_path / "no-write-times.csv"
+    without.write_text(
+        "\n".join(",".join(c for k, c in enumerate(line.split(",")) if k != column) for line in lines) + "\n"
+    )
+    late = fit_forward(read_ramp_log(without), require_ka=True)
+    assert late.ka_volts_per_tick_per_s2 < 0.97 * ff.ka_volts_per_tick_per_s2

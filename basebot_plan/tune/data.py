@@ -82,8 +82,9 @@ class RampLog:
         ang_vel_rad_per_s: the IMU's x, y, z rates (n, 3) (rad/s) for an angular ramp, else ``None``.
         source: the file read.
         power_t_s: when each row's powers were written (n,) (s): the mean of the motors' stamps (the
-            robot writes them one call apart, before it reads the battery and the encoders); ``None``
-            (a CSV): the ``t_s`` stamps. A power acts from its write to the next (zero-order hold).
+            robot writes them one call apart, before it reads the battery and the encoders), or a CSV's
+            ``power_t_s`` column; ``None`` (a CSV without it): the ``t_s`` stamps. A power acts from its
+            write to the next (zero-order hold).
     """
 
     kind: str
@@ -173,6 +174,9 @@ def read_ramp_log(path: str | Path) -> RampLog:
     ``t_s``                    time (s), strictly increasing
     ``power``                  the commanded power (-1..1), the same on every motor
     ``voltage``                battery voltage (V)
+    ``power_t_s``              optional, when that power was written (s), strictly increasing; absent:
+                               at ``t_s``, right after the row's reads (a loop that reads, then
+                               writes). A power acts until the next one is written.
     ``<name>_pos_ticks``       one column per forward encoder (``par``, ``par0``, ``left`` ...) (ticks)
     ``<name>_vel_ticks_per_s`` optional, that encoder's velocity (ticks/s); treated as a hub velocity
                                and corrected for the 16-bit overflow (a no-op on a right one); absent
@@ -391,6 +395,9 @@ def _from_csv(text: str, source: str) -> RampLog:
         raise LogFormatError(f"{source}: {len(body)} data rows, need at least {MIN_SAMPLES}")
     t_s, power, volts = column("t_s"), column("power"), column("voltage")
     _check_times(t_s, source, "column 't_s'")
+    power_t_s = column("power_t_s", optional=True)
+    if power_t_s is not None:
+        _check_times(power_t_s, source, "column 'power_t_s'")
     names = [h[: -len("_pos_ticks")] for h in header if h.endswith("_pos_ticks")]
     if not names:
         raise LogFormatError(f"{source}: no encoder column '<name>_pos_ticks' (header: {','.join(header)})")
@@ -410,4 +417,5 @@ def _from_csv(text: str, source: str) -> RampLog:
         encoders=tuple(encoders),
         ang_vel_rad_per_s=None,
         source=source,
+        power_t_s=power_t_s,
     )

@@ -497,7 +497,8 @@ def write_ramp_csv(path: str | Path, root: dict) -> Path:
     atomically.
 
     One row per loop: ``t_s`` (the bulk read's time, that of the encoders; the voltage was read one call
-    before), ``power`` (the mean of the four motors' powers that loop), ``voltage``, and per forward
+    before), ``power`` (the mean of the four motors' powers that loop), ``power_t_s`` (when they were
+    written: the mean of the four writes' stamps, before the reads), ``voltage``, and per forward
     encoder i ``forward<i>_pos_ticks`` and, where the root has velocities, ``forward<i>_vel_ticks_per_s``
     (the hub's raw reading, wrap and all): the names the JSON reader gives the same encoders.
 
@@ -527,6 +528,7 @@ def write_ramp_csv(path: str | Path, root: dict) -> Path:
     columns = {
         "t_s": positions[0]["times"],
         "power": np.mean([s["values"] for s in powers], axis=0).tolist(),
+        "power_t_s": np.mean([s["times"] for s in powers], axis=0).tolist(),
         "voltage": voltages["values"],
     }
     for i, (p, v) in enumerate(zip(positions, vels, strict=True)):
