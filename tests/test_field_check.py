@@ -97,3 +97,19 @@ def test_bad_arguments(kwargs, name):
     args = {"field": FIELD, **kwargs}
     with pytest.raises(ParameterError, match=name):
         field_collisions(traj, **args)
+
+
+def test_touching_within_the_contact_tolerance_is_not_a_collision():
+    from basebot_plan.plan.field_check import CONTACT_TOL_IN
+
+    robot, field = RobotParams(), load_field()
+    half = robot.footprint.length_in / 2
+    for past, hit in ((0.0, False), (0.5 * CONTACT_TOL_IN, False), (2 * CONTACT_TOL_IN, True), (0.01, True)):
+        pose = np.array([0.0, field.y_min_in + half - past, math.pi / 2])
+        hits = field_collisions(Trajectory.hold(pose, 0.1, robot), field, robot)
+        assert bool(hits) == hit, past
+        if hit:
+            assert hits[0].obstacle == "walls" and hits[0].depth_in == pytest.approx(past, abs=1e-9)
+    # a heading written to four decimals against the wall (the bench path's start) is touching
+    pose = np.array([-12.0, -63.0, 1.5708])
+    assert not field_collisions(Trajectory.hold(pose, 0.1, robot), field, robot)

@@ -36,8 +36,8 @@ ROBOT = RobotParams()
 HALF_PI = 0.5 * math.pi
 
 # The standard routes with a heading change (docs/design.md §4's table): waypoints, plan_path options,
-# and whether the footprint is checked against the field (the bench path starts at heading 1.5708, a
-# hair past the wall at y = -72 by the field check's 1e-9 in rule, so it is checked without it).
+# and the field the footprint is checked against (the bench path starts at heading 1.5708 against the
+# wall at y = -72: 3e-5 in past it, within the field check's CONTACT_TOL_IN).
 ROUTES = {
     "48 in while turning 90 deg": (np.array([[0.0, 0.0, 0.0], [48.0, 0.0, HALF_PI]]), {}, FIELD),
     "quarter-turn curve, radius 36": (
@@ -61,7 +61,7 @@ ROUTES = {
             ]
         ),
         {},
-        None,
+        FIELD,
     ),
 }
 

@@ -52,6 +52,12 @@ class FieldCollision:
         )
 
 
+CONTACT_TOL_IN = 1e-3
+"""Deepest overlap (in) counted as touching, not a collision: 25 um, far below any robot's build
+tolerance, and above the rounding of a heading written to four decimals (1.5708 for pi/2 puts an 18 in
+footprint 3e-5 in past the wall it stands against)."""
+
+
 def footprint_corners(pose_field: np.ndarray, robot: RobotParams) -> np.ndarray:
     """The footprint's corners (N, 4, 2), field frame, for poses (N, 3)."""
     half = np.array([robot.footprint.length_in, robot.footprint.width_in]) / 2.0
@@ -113,13 +119,13 @@ def field_collisions(
         axis=-1,
     ).max(axis=(1, 2))
     out = []
-    if past.max() > 1e-9:
+    if past.max() > CONTACT_TOL_IN:
         k = int(np.argmax(past))
         out.append(FieldCollision("walls", float(t[k]), pose[k].copy(), float(past[k])))
     for name, polygon in field.keep_outs:
         normals, _ = polygon.halfplanes
         depth = _overlap_depth(corners, pose[:, 2], polygon.vertices, normals)
-        if depth.max() > 1e-9:
+        if depth.max() > CONTACT_TOL_IN:
             k = int(np.argmax(depth))
             out.append(FieldCollision(name, float(t[k]), pose[k].copy(), float(depth[k])))
     return tuple(out)

@@ -109,7 +109,7 @@ from ..field import ConvexPolygon, Field, load_field
 from ..geometry import rotate_cos_sin, turn_offset, wrap_angle
 from ..params import IN_PER_FT, RobotParams
 from ..robot.kinematics import MecanumKinematics
-from .field_check import _SIGNS, FieldCollision, footprint_corners
+from .field_check import _SIGNS, CONTACT_TOL_IN, FieldCollision, footprint_corners
 from .paths import FIELD_HALF_SIZE_IN, Spline
 from .shots import KeepOut, _keep_outs, feasible_distance_interval
 from .timing import plan_path
@@ -132,7 +132,7 @@ motion between knots."""
 MAX_MARGIN_IN = 3.0
 """Largest obstacle or wall margin (in) refinement may grow to before it gives up."""
 WALL_MARGIN_IN = 1e-3
-"""Clearance (in) kept from the walls at free knots (the field check counts 1e-9 in as a collision)."""
+"""Clearance (in) kept from the walls at free knots (between them the motion may come a little closer)."""
 OBSTACLE_RANGE_IN = 36.0
 """An obstacle the guess's footprint never comes within this distance (in) of is left out."""
 WARM_START_RANGE = (12.0, 0.5, 12.0, 1.0)
@@ -145,7 +145,6 @@ sqrt(1 + eps^2 / |v|^2), 6e-8 at 3 in/s (a knot from rest is about a_max dt = 3 
 
 _STATE = 6  # x, y, theta, vx, vy, omega
 _CONTROL = 3  # ax, ay, alpha
-_BOUNDARY_TOL_IN = 1e-3  # a boundary pose may touch a wall this much (1.5708 for pi/2 is 3e-5 in past it)
 _IPOPT_OPTIONS = {
     "ipopt.print_level": 0,
     "print_time": False,
@@ -961,7 +960,7 @@ def _check_state(
             return_code="angular_speed",
         )
     past = float(wall_depths_in(pose[None, :], walls, robot)[0])
-    if past > _BOUNDARY_TOL_IN:
+    if past > CONTACT_TOL_IN:
         raise InfeasiblePathError(
             f"the {name} pose {pose.tolist()} puts the footprint {past:.2f} in past the walls",
             return_code="walls",
@@ -1079,7 +1078,7 @@ def _checked(trajectory: Trajectory, field: Field | None, walls, circles) -> Val
     extra = tuple(
         FieldCollision(names[j], float(t[k]), pose[k].copy(), float(depths[k, j]))
         for j, k in enumerate(np.argmax(depths, axis=0))
-        if depths[k, j] > (1e-9 if j < len(circles) else _BOUNDARY_TOL_IN)
+        if depths[k, j] > CONTACT_TOL_IN
     )
     return replace(report, collisions=report.collisions + extra) if extra else report
 
