@@ -14,16 +14,21 @@ across it), centred on the pose and rotated with the heading. At every sample:
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .._checks import in_range, instance_of
 from ..errors import InfeasiblePathError
 from ..field import Field
-from ..geometry import rotate
+from ..geometry import rotate, rotate_cos_sin
 from ..params import RobotParams
 from .trajectory import Trajectory
+
+if TYPE_CHECKING:
+    from .shots import KeepOut
 
 _SIGNS = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])  # corners, CCW
 
@@ -90,6 +95,62 @@ def _overlap_depth(
     return overlap.min(axis=1)
 
 
+def field_walls_in(field: Field, robot: RobotParams) -> tuple[float, float, float, float]:
+    """``(x_min, x_max, y_min, y_max)`` (in) the footprint's corners must stay within: the field's walls
+    moved in by the robot file's ``wall_clearance_in``."""
+    clear = robot.footprint.wall_clearance_in
+    return (field.x_min_in + clear, field.x_max_in - clear, field.y_min_in + clear, field.y_max_in - clear)
+
+
+def wall_depths_in(
+    pose_field: np.ndarray, walls_in, robot: RobotParams, *, corners: np.ndarray | None = None
+) -> np.ndarray:
+    """How far the footprint's worst corner is past the walls, for each pose.
+
+    Args:
+        pose_field: (N, 3) poses.
+        walls_in: ``(x_min, x_max, y_min, y_max)`` (in), wall clearance already applied.
+        robot: the footprint.
+        corners: the poses' :func:`footprint_corners` (N, 4, 2), where the caller has them.
+
+    Returns:
+        (N,) depths (in); <= 0 is inside.
+    """
+    corners = footprint_corners(pose_field, robot) if corners is None else corners
+    x_min, x_max, y_min, y_max = walls_in
+    past = np.stack(
+        [x_min - corners[..., 0], corners[..., 0] - x_max, y_min - corners[..., 1], corners[..., 1] - y_max]
+    )
+    return past.max(axis=(0, 2))
+
+
+def circle_depths_in(pose_field: np.ndarray, circles: Iterable[KeepOut], robot: RobotParams) -> np.ndarray:
+    """How far each circle reaches into the footprint (the robot file's rectangle), for each pose.
+
+    The circle's centre in the robot frame, clamped to the rectangle, is the footprint's nearest point:
+    depth = r - that distance (inside the rectangle: r plus the distance to its nearest side).
+
+    Args:
+        pose_field: (N, 3) poses.
+        circles: :class:`~basebot_plan.plan.shots.KeepOut` circles (C of them).
+        robot: the footprint.
+
+    Returns:
+        (N, C) depths (in); <= 0 is clear.
+    """
+    circles = tuple(circles)
+    out = np.zeros((len(pose_field), len(circles)))
+    hx, hy = 0.5 * robot.footprint.length_in, 0.5 * robot.footprint.width_in
+    c, s = np.cos(pose_field[:, 2]), np.sin(pose_field[:, 2])
+    for j, k in enumerate(circles):
+        lx, ly = rotate_cos_sin(k.x_in - pose_field[:, 0], k.y_in - pose_field[:, 1], c, -s)
+        dx, dy = np.abs(lx) - hx, np.abs(ly) - hy
+        outside = np.hypot(np.maximum(dx, 0.0), np.maximum(dy, 0.0))
+        inside = np.minimum(np.maximum(dx, dy), 0.0)
+        out[:, j] = k.radius_in - (outside + inside)
+    return out
+
+
 def field_collisions(
     trajectory: Trajectory, field: Field, robot: RobotParams | None = None, *, dt_s: float = 0.01
 ) -> tuple[FieldCollision, ...]:
@@ -108,16 +169,7 @@ def field_collisions(
     t = np.append(np.arange(0.0, trajectory.duration, dt_s), trajectory.duration)
     pose = trajectory.sample(t).pose_field
     corners = footprint_corners(pose, robot)
-    clearance = robot.footprint.wall_clearance_in
-    past = np.stack(
-        [
-            field.x_min_in + clearance - corners[..., 0],
-            corners[..., 0] - (field.x_max_in - clearance),
-            field.y_min_in + clearance - corners[..., 1],
-            corners[..., 1] - (field.y_max_in - clearance),
-        ],
-        axis=-1,
-    ).max(axis=(1, 2))
+    past = wall_depths_in(pose, field_walls_in(field, robot), robot, corners=corners)
     out = []
     if past.max() > CONTACT_TOL_IN:
         k = int(np.argmax(past))

@@ -109,7 +109,14 @@ from ..field import ConvexPolygon, Field, load_field
 from ..geometry import rotate_cos_sin, turn_offset, wrap_angle
 from ..params import IN_PER_FT, RobotParams
 from ..robot.kinematics import MecanumKinematics
-from .field_check import _SIGNS, CONTACT_TOL_IN, FieldCollision, footprint_corners
+from .field_check import (
+    _SIGNS,
+    CONTACT_TOL_IN,
+    FieldCollision,
+    circle_depths_in,
+    field_walls_in,
+    wall_depths_in,
+)
 from .paths import FIELD_HALF_SIZE_IN, Spline
 from .shots import KeepOut, _keep_outs, feasible_distance_interval
 from .timing import plan_path
@@ -886,57 +893,10 @@ def _passes(passes: object, waypoints: np.ndarray) -> tuple[PassThrough, ...]:
 
 
 def _walls(field: Field | None, robot: RobotParams) -> tuple[float, float, float, float]:
-    clear = robot.footprint.wall_clearance_in
     if field is None:
-        h = FIELD_HALF_SIZE_IN
+        h, clear = FIELD_HALF_SIZE_IN, robot.footprint.wall_clearance_in
         return (-h + clear, h - clear, -h + clear, h - clear)
-    return (field.x_min_in + clear, field.x_max_in - clear, field.y_min_in + clear, field.y_max_in - clear)
-
-
-def wall_depths_in(pose_field: np.ndarray, walls_in, robot: RobotParams) -> np.ndarray:
-    """How far the footprint's worst corner is past the walls, for each pose.
-
-    Args:
-        pose_field: (N, 3) poses.
-        walls_in: ``(x_min, x_max, y_min, y_max)`` (in), wall clearance already applied.
-        robot: the footprint.
-
-    Returns:
-        (N,) depths (in); <= 0 is inside.
-    """
-    corners = footprint_corners(pose_field, robot)
-    x_min, x_max, y_min, y_max = walls_in
-    past = np.stack(
-        [x_min - corners[..., 0], corners[..., 0] - x_max, y_min - corners[..., 1], corners[..., 1] - y_max]
-    )
-    return past.max(axis=(0, 2))
-
-
-def circle_depths_in(pose_field: np.ndarray, circles: Iterable[KeepOut], robot: RobotParams) -> np.ndarray:
-    """How far each circle reaches into the footprint (the robot file's rectangle), for each pose.
-
-    The circle's centre in the robot frame, clamped to the rectangle, is the footprint's nearest point:
-    depth = r - that distance (inside the rectangle: r plus the distance to its nearest side).
-
-    Args:
-        pose_field: (N, 3) poses.
-        circles: :class:`~basebot_plan.plan.shots.KeepOut` circles (C of them).
-        robot: the footprint.
-
-    Returns:
-        (N, C) depths (in); <= 0 is clear.
-    """
-    circles = tuple(circles)
-    out = np.zeros((len(pose_field), len(circles)))
-    hx, hy = 0.5 * robot.footprint.length_in, 0.5 * robot.footprint.width_in
-    c, s = np.cos(pose_field[:, 2]), np.sin(pose_field[:, 2])
-    for j, k in enumerate(circles):
-        lx, ly = rotate_cos_sin(k.x_in - pose_field[:, 0], k.y_in - pose_field[:, 1], c, -s)
-        dx, dy = np.abs(lx) - hx, np.abs(ly) - hy
-        outside = np.hypot(np.maximum(dx, 0.0), np.maximum(dy, 0.0))
-        inside = np.minimum(np.maximum(dx, dy), 0.0)
-        out[:, j] = k.radius_in - (outside + inside)
-    return out
+    return field_walls_in(field, robot)
 
 
 def _check_state(
