@@ -3,6 +3,7 @@ segment sits on a routine's timeline, and the geometric tests that pick a leg's 
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 
@@ -101,3 +102,41 @@ def segment_straight(segment, pose0: np.ndarray, pose1: np.ndarray) -> bool:
     """True when the segment's translation runs along the chord from ``pose0`` to ``pose1``."""
     poses = segment.sample_field(np.linspace(0.0, segment.duration, 33))[0][:, :2]
     return within_chord(poses, pose0[:2], pose1[:2])
+
+
+def free_path_pieces(segment) -> list[tuple[np.ndarray, np.ndarray, np.ndarray, float, float]]:
+    """An :class:`~basebot_plan.plan.optimal.OptimalSegment` as the curve pieces a Java path is built
+    of: per interval that moves (its chord longer than :data:`STILL_TOL`), the exact quadratic Bezier
+    control points of its translation (constant acceleration: P0 = q_k, P1 = q_k + v_k dt / 2,
+    P2 = q_{k+1}), each (2,), and its start and end headings (rad)."""
+    t, q, v = segment.t_knots_s, segment.pose_knots, segment.vel_knots
+    out = []
+    for k in range(len(t) - 1):
+        if np.hypot(*(q[k + 1, :2] - q[k, :2])) <= STILL_TOL:
+            continue
+        dt = t[k + 1] - t[k]
+        out.append(
+            (q[k, :2], q[k, :2] + 0.5 * dt * v[k, :2], q[k + 1, :2], float(q[k, 2]), float(q[k + 1, 2]))
+        )
+    return out
+
+
+def free_path_knots(segment, min_step_in: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """Knots of an :class:`~basebot_plan.plan.optimal.OptimalSegment` for a spline through them: the
+    poses (M, 3) about ``min_step_in`` apart (the last always kept) after the first, and the direction
+    of travel at each (M,) (rad): the velocity's where the robot moves, else the chord's to the next
+    knot. The first entry is the start (its tangent the first direction of travel)."""
+    q, v = segment.pose_knots, segment.vel_knots
+    keep = [0]
+    for k in range(1, len(q)):
+        if np.hypot(*(q[k, :2] - q[keep[-1], :2])) >= min_step_in or k == len(q) - 1:
+            keep.append(k)
+    poses = q[keep]
+    tangents = []
+    for i, k in enumerate(keep):
+        if np.hypot(*v[k, :2]) > 1e-6:
+            tangents.append(math.atan2(v[k, 1], v[k, 0]))
+        else:
+            a, b = (poses[i], poses[i + 1]) if i + 1 < len(keep) else (poses[i - 1], poses[i])
+            tangents.append(math.atan2(b[1] - a[1], b[0] - a[0]))
+    return poses, np.array(tangents)

@@ -24,6 +24,10 @@ Heading per leg: ``Constant`` -> ``setConstantHeadingInterpolation``; ``Tangent(
 in its parameter t, not in our s, and takes the shorter way round, so between the ends the heading
 differs from the plan's spline heading (the generated code says so where it matters).
 
+A free path (:class:`~.plan.optimal.OptimalSegment`, constant acceleration between knots) becomes one
+quadratic ``BezierCurve`` per interval, exact (P0 = q_k, P1 = q_k + v_k dt / 2, P2 = q_{k+1}), each with a
+linear heading between its ends.
+
 Turns in place become ``follower.turnTo(heading_p)`` comments (Pedro has no zero-length path), holds
 become ``// wait`` comments naming what the robot waits for (flywheel spin-up to n ticks/s, feeding n
 artifacts) when a :class:`~.plan.routine_planner.RoutinePlan` is given.
@@ -41,6 +45,7 @@ from ._files import check_path, write_atomic
 from ._java_export import (
     STILL_TOL,
     PlanPart,
+    free_path_pieces,
     java_class_name,
     java_comment,
     note,
@@ -52,6 +57,7 @@ from ._java_export import (
 )
 from .errors import ParameterError
 from .plan.moves import RuckigSegment
+from .plan.optimal import OptimalSegment
 from .plan.paths import Constant, Face, GeometricPath, Tangent
 from .plan.routine_planner import RoutinePlan
 from .plan.timing import PathSegment
@@ -203,6 +209,14 @@ def _java(trajectory: Trajectory, plan: RoutinePlan | None, class_name: str) -> 
                     f"(from {_heading(pose0[2])}, {segment.duration:.3f} s in the plan)"
                 )
             continue
+        elif isinstance(segment, OptimalSegment):
+            lines = [
+                "// a free path (optimize_path): each piece is its exact curve; Pedro turns linearly in t",
+            ]
+            for p0, p1, p2, h0, h1 in free_path_pieces(segment):
+                lines.append(f".addPath(new BezierCurve({_pose(p0)}, {_pose(p1)}, {_pose(p2)}))")
+                lines.append(f".setLinearHeadingInterpolation({_heading(h0)}, {_heading(h1)})")
+            used = {"geometry.BezierCurve"}
         elif isinstance(segment, RuckigSegment) and segment_straight(segment, pose0, pose1):
             lines = [
                 f".addPath(new BezierLine({_pose(pose0[:2])}, {_pose(pose1[:2])}))",

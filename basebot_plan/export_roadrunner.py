@@ -44,6 +44,7 @@ from ._files import check_path, write_atomic
 from ._java_export import (
     STILL_TOL,
     PlanPart,
+    free_path_knots,
     java_class_name,
     java_comment,
     note,
@@ -56,6 +57,7 @@ from ._java_export import (
 from .errors import ParameterError
 from .export_table import PERIOD_RANGE_S, sample_table
 from .plan.moves import RuckigSegment
+from .plan.optimal import OptimalSegment
 from .plan.paths import Constant, GeometricPath, Linear, Spline, Tangent
 from .plan.routine import DriveTo
 from .plan.routine_planner import RoutinePlan
@@ -182,6 +184,9 @@ def _builder_java(trajectory: Trajectory, plan: RoutinePlan | None, class_name: 
             calls.append(f"// leg{note(where)}: {segment.duration:.3f} s in the plan")
             s0, s1 = float(segment.s_grid_in[0]), float(segment.s_grid_in[-1])
             calls += _path_calls(segment.path, s0, s1, constraint, used)
+        elif isinstance(segment, OptimalSegment):
+            calls.append(f"// free path (optimize_path){note(where)}: {segment.duration:.3f} s in the plan")
+            calls += _free_path_calls(segment, constraint, used)
         elif segment_still(segment, pose0):
             calls.append(_hold_call(segment.duration, pose0, pose1, where, shots, used))
         elif isinstance(segment, RuckigSegment) and segment_straight(segment, pose0, pose1):
@@ -284,6 +289,18 @@ def _path_calls(path: GeometricPath, s0: float, s1: float, constraint: str, used
     turns = np.abs(np.diff(poses[:, 2]))
     if np.any(turns > math.pi):
         calls.insert(0, "// the plan turns more than 180 deg here; RoadRunner turns the shorter way")
+    return calls
+
+
+def _free_path_calls(segment: OptimalSegment, constraint: str, used: set[str]) -> list[str]:
+    """A free path as a ``setTangent`` and one ``splineToSplineHeading`` per knot about an inch apart,
+    with the direction of travel there (:func:`~._java_export.free_path_knots`): RoadRunner's spline
+    through the optimiser's knots, re-timed by RoadRunner."""
+    poses, tangents = free_path_knots(segment)
+    calls = [f".setTangent({_angle(tangents[0])})"]
+    for pose, tangent in zip(poses[1:], tangents[1:], strict=True):
+        full = f"new Pose2d({_num(pose[0])}, {_num(pose[1])}, {_angle(pose[2])})"
+        calls.append(f".splineToSplineHeading({full}, {_angle(tangent)}{constraint})")
     return calls
 
 

@@ -187,3 +187,26 @@ def test_rejects_bad_class_name(routine_plan, bad):
 def test_rejects_non_trajectory():
     with pytest.raises(ParameterError):
         export_pedro("not a plan")
+
+
+def test_a_free_path_is_exported_as_its_exact_quadratic_pieces():
+    from basebot_plan.plan.optimal import OptimalSegment, optimize_path
+
+    result = optimize_path(np.array([[-12.0, -63.0, math.pi / 2], [-12.0, 12.0, 0.75 * math.pi]]))
+    assert result.optimized
+    (segment,) = [s for s in result.trajectory.segments if isinstance(s, OptimalSegment)]
+    source = export_pedro(result.trajectory, class_name="FreePath")
+    (curves,) = _legs(source)
+    t = segment.t_knots_s
+    moving = [
+        k
+        for k in range(len(t) - 1)
+        if np.hypot(*np.diff(segment.pose_knots[k : k + 2, :2], axis=0)[0]) > 1e-9
+    ]
+    assert len(curves) == len(moving)
+    u = np.linspace(0.0, 1.0, 11)
+    for (kind, points_pedro), k in zip(curves, moving, strict=True):
+        assert kind == "BezierCurve" and points_pedro.shape == (3, 2)
+        got = _de_casteljau(pedro_to_field(np.column_stack([points_pedro, np.zeros(3)]))[:, :2], u)
+        want = segment.sample_field(t[k] + u * (t[k + 1] - t[k]))[0][:, :2]
+        np.testing.assert_allclose(got, want, atol=1e-6, rtol=0)

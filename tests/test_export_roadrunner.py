@@ -244,3 +244,22 @@ def test_rejects_bad_arguments(routine_plan, kwargs):
 def test_rejects_non_trajectory(bad):
     with pytest.raises(ParameterError, match="plan_or_trajectory"):
         export_roadrunner(bad)
+
+
+def test_a_free_path_is_a_spline_through_its_knots():
+    from basebot_plan.plan.optimal import OptimalSegment, optimize_path
+
+    result = optimize_path(np.array([[-12.0, -63.0, math.pi / 2], [-12.0, 12.0, 0.75 * math.pi]]))
+    (segment,) = [s for s in result.trajectory.segments if isinstance(s, OptimalSegment)]
+    source = export_roadrunner(result.trajectory, class_name="FreePath")
+    start, calls = _builder_poses(source)
+    _assert_pose_close(start, segment.pose_knots[0])
+    assert {name for name, _ in calls} == {"splineToSplineHeading"} and len(calls) >= 20
+    # every pose is one of the optimiser's knots, in order, about an inch apart, ending at its end
+    knots = segment.pose_knots
+    index = [int(np.argmin(np.hypot(*(knots[:, :2] - pose[:2]).T))) for _, pose in calls]
+    assert index == sorted(index) and index[-1] == len(knots) - 1
+    for (_, pose), k in zip(calls, index, strict=True):
+        _assert_pose_close(pose, knots[k])
+    steps = np.hypot(*np.diff(np.array([start, *(p for _, p in calls)])[:, :2], axis=0).T)
+    assert np.all(steps[:-1] >= 1.0 - 1e-9)
