@@ -557,7 +557,7 @@ def report_limelight(fit, ta_percent: np.ndarray, speed: np.ndarray, source: str
     panel = FitPanel(
         title="Limelight: speed against target area (eq. 19)",
         x_label="target area t_a (%)",
-        y_label="speed",
+        y_label="speed (the robot code's units: a power fraction for the tuned curve)",
         x=ta,
         y=v,
         kept=np.ones(ta.shape, dtype=bool),
@@ -565,7 +565,7 @@ def report_limelight(fit, ta_percent: np.ndarray, speed: np.ndarray, source: str
         residual_x=ta,
         residuals=v - model,
         residual_x_label="target area t_a (%)",
-        residual_label="residual (speed)",
+        residual_label="residual (speed units)",
     )
     return TuneReport(
         "limelight",
