@@ -177,3 +177,13 @@ def test_errors_are_one_line(tmp_path, monkeypatch, capsys, argv, message):
     err = capsys.readouterr().err
     assert err.startswith("basebot-plan: error:") and message in err and err.count("\n") == 1
     assert not list(tmp_path.iterdir())  # nothing half-written
+
+
+def test_a_feedforward_that_is_not_the_robots_is_flagged(capsys):
+    # the sample files' robot is drawn +-15 % away from the tuned one: with the tuned kS, kV, kA the
+    # strafe speed against the wheel speed does not run through zero, and the report says so
+    for kind, path in (("lateral", LATERAL), ("angular", ANGULAR)):
+        wrong = _json(capsys, ["tune", kind, path])
+        assert any("does not run through zero" in n for n in wrong["notes"]), kind
+        right = _json(capsys, ["tune", kind, path, "--forward", FORWARD])
+        assert not any("does not run through zero" in n for n in right["notes"]), kind

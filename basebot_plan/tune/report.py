@@ -15,6 +15,7 @@ the logs' (:func:`combine`), with each log's value and the spread beside it.
 from __future__ import annotations
 
 import math
+import textwrap
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -172,7 +173,11 @@ class TuneReport:
             ):
                 order = np.argsort(lx)
                 top.plot(np.asarray(lx)[order], np.asarray(ly)[order], "-", color=color, lw=1.8, label=label)
-            top.set(title=panel.title, xlabel=panel.x_label, ylabel=panel.y_label)
+            top.set(
+                title=textwrap.fill(panel.title, 48),
+                xlabel=panel.x_label,
+                ylabel=textwrap.fill(panel.y_label, 40),
+            )
             top.legend(fontsize=8)
             top.grid(alpha=0.3)
             bottom.plot(panel.residual_x, panel.residuals, ".", color="tab:blue", ms=3)
@@ -336,6 +341,26 @@ def _slope_panel(title: str, fit, x_label: str, y_label: str, line_label: str) -
     )
 
 
+#: A slope fit's line through the origin is suspect when a line with an intercept would cross zero this
+#: far from it, as a fraction of the largest y: the feedforward used is likely not the robot's.
+MAX_INTERCEPT_FRACTION = 0.01
+
+
+def _intercept_note(fit, what: str) -> list[str]:
+    """A note when the data of a slope fit (through the origin) would rather have an intercept: the
+    k_S (and k_V) that made its x are probably not this robot's."""
+    x, y = np.asarray(fit.x), np.asarray(fit.y)
+    if x.size < 3 or not np.ptp(x) > 0.0:
+        return []
+    intercept = float(np.polyfit(x, y, 1)[1])
+    if abs(intercept) <= MAX_INTERCEPT_FRACTION * float(np.max(np.abs(y))):
+        return []
+    return [
+        f"the {what} does not run through zero (a line with an intercept crosses at {intercept:.3g}): the "
+        "kS, kV, kA used are probably not this robot's; fit its forward ramp first (--forward FILE)"
+    ]
+
+
 def report_lateral(fit, source: str = "") -> TuneReport:
     """The report of a :class:`~basebot_plan.tune.lateral.LateralFit`: ``[drive] lateral_in_per_tick``."""
     from .lateral import LateralFit
@@ -359,7 +384,10 @@ def report_lateral(fit, source: str = "") -> TuneReport:
             ("R^2", fit.fit.r_squared),
             ("RMS residual (in/s)", _rms(fit.fit.residuals)),
         ),
-        (f"lateral multiplier m = inPerTick / lateralInPerTick = {fit.lateral_multiplier:.4f}",),
+        (
+            f"lateral multiplier m = inPerTick / lateralInPerTick = {fit.lateral_multiplier:.4f}",
+            *_intercept_note(fit.fit, "strafe speed against wheel speed"),
+        ),
         (panel,),
     )
 
@@ -377,7 +405,10 @@ def report_angular(fit, source: str = "") -> TuneReport:
         ("samples kept", int(fit.kept.sum())),
         ("track width R^2", fit.track_width.r_squared),
     ]
-    notes = [f"w = inPerTick x trackWidthTicks = {fit.track_width_in:.4g} in (eq. 38)"]
+    notes = [
+        f"w = inPerTick x trackWidthTicks = {fit.track_width_in:.4g} in (eq. 38)",
+        *_intercept_note(fit.track_width, "wheel speed against yaw rate"),
+    ]
     panels = [
         _slope_panel(
             "angular ramp: wheel speed against yaw rate",
