@@ -187,3 +187,41 @@ def test_a_feedforward_that_is_not_the_robots_is_flagged(capsys):
         assert any("does not run through zero" in n for n in wrong["notes"]), kind
         right = _json(capsys, ["tune", kind, path, "--forward", FORWARD])
         assert not any("does not run through zero" in n for n in right["notes"]), kind
+
+
+def _limelight_csv(folder: Path) -> Path:
+    ta = np.linspace(0.2, 3.0, 30)
+    speed = 0.2273 * np.exp(-0.868 * ta) + 0.49
+    path = folder / "shots.csv"
+    path.write_text(
+        "ta_percent,speed\n"
+        + "".join(f"{a!r},{v!r}\n" for a, v in zip(ta.tolist(), speed.tolist(), strict=True))
+    )
+    return path
+
+
+@pytest.mark.parametrize(
+    ("kind", "panels"), [("forward", 1), ("lateral", 1), ("kA", 1), ("limelight", 1), ("feedback", 3)]
+)
+def test_every_kind_plots_what_it_fitted(tmp_path, capsys, kind, panels):
+    from matplotlib.image import imread
+
+    if kind == "kA":  # the 5 s sample ramp cannot tell kA (refused), so a step test
+        from test_tune_ka import step_json, synth_step_test, truth_of
+
+        files = [str(step_json(tmp_path / "step.json", synth_step_test(truth_of(1.1, 0.9, 1.12), seed=3)))]
+    elif kind == "limelight":
+        files = [str(_limelight_csv(tmp_path))]
+    else:
+        files = {"forward": [FORWARD], "lateral": [LATERAL, "--forward", FORWARD], "feedback": []}[kind]
+    out = tmp_path / f"{kind}.png"
+    assert main(["tune", kind, *files, "-o", str(out)]) == 0
+    capsys.readouterr()
+    image = imread(out)[..., :3]
+    # the figure is 5.5 in wide per panel, 6.5 in high
+    assert image.shape[1] / image.shape[0] == pytest.approx(5.5 * panels / 6.5, rel=0.05)
+    blue = np.all(np.abs(image - [0.122, 0.467, 0.706]) < 0.06, axis=-1)  # tab:blue data
+    red = np.all(np.abs(image - [0.839, 0.153, 0.157]) < 0.06, axis=-1)  # tab:red fit or threshold
+    assert blue.sum() > 150 * panels and red.sum() > 100 * panels
+    rows = np.flatnonzero(blue.any(axis=1))
+    assert rows.min() < 0.5 * image.shape[0] and rows.max() > 0.7 * image.shape[0]  # top and bottom rows
