@@ -501,9 +501,9 @@ def report_feedback(tuning) -> TuneReport:
         tuple(quality),
         (
             tuning.table(),
-            f"found on the simulator at {tuning.sim.loop_hz:g} Hz with {tuning.sim.delay_loops} loop(s) from a "
-            "reading to its powers (ASSUMPTIONs: --loop-hz, --delay-loops); the gains depend on that latency "
-            "most, so try them on the robot and back off further if it oscillates",
+            f"found on the simulator at {tuning.sim.loop_hz:g} Hz with {tuning.sim.delay_loops} loop(s) from "
+            "a reading to its powers (ASSUMPTIONs: --loop-hz, --delay-loops); the gains depend on that "
+            "latency most, so try them on the robot and back off further if it oscillates",
         ),
         tuple(panels),
     )
