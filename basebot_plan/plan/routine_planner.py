@@ -238,12 +238,12 @@ class _Planner:
             traj, what = turn(start, float(target[2]), robot=self.robot), "turn"
         else:
             waypoints = np.array([start, target])
-            traj = self.optimized(waypoints, heading, speed, optimize)
-            if traj is None:
-                caps = [SpeedCap(0.0, _WHOLE_PATH_IN, speed)] if speed is not None else []
-                traj = plan_path(waypoints, heading=heading, robot=self.robot, speed_caps=caps)
-                if field_collisions(traj, self.field, self.robot):
-                    traj = self.via(start, target, heading, caps) or traj
+            caps = [SpeedCap(0.0, _WHOLE_PATH_IN, speed)] if speed is not None else []
+            traj = self.optimized(waypoints, heading, speed, optimize) or plan_path(
+                waypoints, heading=heading, robot=self.robot, speed_caps=caps
+            )
+            if field_collisions(traj, self.field, self.robot):
+                traj = self.via(start, target, heading, caps) or traj
         self.add(index, state, traj)
         return [TimelinePart(what, traj.duration)]
 
@@ -251,8 +251,9 @@ class _Planner:
         self, waypoints: np.ndarray, heading: HeadingMode, speed: float | None, optimize: bool | None
     ) -> Trajectory | None:
         """The free path through ``waypoints`` (:func:`~.optimal.optimize_path`, with the field's walls and
-        keep-outs) when the leg is to be optimized and has no speed cap, with a note of both durations;
-        ``None`` (time it with toppra) otherwise, or when the optimizer fell back or failed."""
+        keep-outs) when the leg is to be optimized and has no speed cap, with a note of both durations
+        (where the optimum is not faster, the optimizer's answer is toppra's own, and the note says so);
+        ``None`` (time it with toppra) otherwise, or when the optimizer failed."""
         if not (self.routine.optimize if optimize is None else optimize) or speed is not None:
             return None
         try:
@@ -264,7 +265,7 @@ class _Planner:
             self.notes.append(
                 f"free path not faster than toppra's {result.guess_duration_s:.3f} s; kept toppra's"
             )
-            return None
+            return result.trajectory
         self.notes.append(
             f"free path {result.duration_s:.3f} s instead of toppra's {result.guess_duration_s:.3f} s "
             f"({result.saved_s:.3f} s saved)"
