@@ -281,9 +281,6 @@ def _routine_followed() -> tuple[Callable[[], object], None]:
 
 def _export(fmt: str) -> Callable[[], tuple[Callable[[], object], None]]:
     def setup() -> tuple[Callable[[], object], None]:
-        import tempfile
-        from pathlib import Path
-
         from .export_pedro import export_pedro
         from .export_roadrunner import export_roadrunner
         from .export_table import export_table
@@ -291,7 +288,7 @@ def _export(fmt: str) -> Callable[[], tuple[Callable[[], object], None]]:
         from .plan.routine_planner import plan_routine
 
         plan = plan_routine(load_routine())
-        folder = Path(tempfile.mkdtemp(prefix="basebot-bench-"))
+        folder = _scratch(f"export-{fmt}")
         if fmt == "pedro":
             return (lambda: export_pedro(plan, folder / "BasebotAuto.java")), None
         if fmt == "wpilog":
@@ -388,16 +385,31 @@ TUNE_SAMPLES = 10_000
 
 
 @functools.cache
-def _ramp_file(kind: str) -> Path:
-    """A simulated ramp log of about :data:`TUNE_SAMPLES` samples (20 s at 500 Hz: the forward ramp
-    reaches its cap at 9 s), written once per run in a temporary folder."""
+def _scratch_root() -> Path:
+    """One scratch folder for every case's files, removed when the process exits."""
+    import atexit
     import tempfile
 
+    holder = tempfile.TemporaryDirectory(prefix="basebot-bench-")
+    atexit.register(holder.cleanup)
+    return Path(holder.name)
+
+
+def _scratch(name: str) -> Path:
+    """A subfolder ``name`` of the bench's scratch folder (made if missing)."""
+    folder = _scratch_root() / name
+    folder.mkdir(exist_ok=True)
+    return folder
+
+
+@functools.cache
+def _ramp_file(kind: str) -> Path:
+    """A simulated ramp log of about :data:`TUNE_SAMPLES` samples (20 s at 500 Hz: the forward ramp
+    reaches its cap at 9 s), written once per run in the bench's scratch folder."""
     from .tune.ramp_sim import simulate_ramp, write_ramp_json
 
-    folder = Path(tempfile.mkdtemp(prefix="basebot-bench-"))
     return write_ramp_json(
-        folder / f"{kind}.json", simulate_ramp(kind, duration_s=20.0, loop_hz=500.0, seed=1)
+        _scratch("tune") / f"{kind}.json", simulate_ramp(kind, duration_s=20.0, loop_hz=500.0, seed=1)
     )
 
 
@@ -468,14 +480,12 @@ def _tune_flight_log() -> tuple[Callable[[], object], None]:
 
 def _tune_limelight() -> tuple[Callable[[], object], None]:
     """A, B, C from a 10,000-row Limelight CSV (read and fitted)."""
-    import tempfile
-
     from .tune.limelight import fit_limelight
 
     rng = np.random.default_rng(3)
     ta = rng.uniform(0.2, 3.0, TUNE_SAMPLES)
     speed = 0.25 * np.exp(-0.9 * ta) + 0.48 + rng.normal(0.0, 0.002, ta.size)
-    path = Path(tempfile.mkdtemp(prefix="basebot-bench-")) / "limelight.csv"
+    path = _scratch("tune") / "limelight.csv"
     path.write_text(
         "ta_percent,speed\n"
         + "".join(f"{a!r},{v!r}\n" for a, v in zip(ta.tolist(), speed.tolist(), strict=True))

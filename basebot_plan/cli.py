@@ -40,9 +40,16 @@ def _check_output(path: str | None) -> None:
             f"-o/--output {path!r} must end in an image format ({', '.join('.' + f for f in formats)}), "
             f"got {('.' + suffix) if suffix else 'no suffix'}"
         )
-    folder = Path(path).resolve().parent
-    if not folder.is_dir():
-        raise ParameterError(f"-o/--output {path!r}: folder {str(folder)!r} does not exist")
+    _check_folder(path, "-o/--output")
+
+
+def _check_folder(path: str | None, option: str) -> None:
+    """Refuse an output path whose folder does not exist, before any work."""
+    from pathlib import Path
+
+    folder = Path(path).resolve().parent if path is not None else None
+    if folder is not None and not folder.is_dir():
+        raise ParameterError(f"{option} {path!r}: folder {str(folder)!r} does not exist")
 
 
 def _add_robot_option(p: argparse.ArgumentParser) -> None:

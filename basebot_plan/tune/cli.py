@@ -191,17 +191,8 @@ def _feedback(args: argparse.Namespace):
     return [report_feedback(tune_feedback(_robot(args), sim=sim, backoff_fraction=args.backoff))]
 
 
-def _check_folder(path: str | None, option: str) -> None:
-    from pathlib import Path
-
-    from ..errors import ParameterError
-
-    if path is not None and not Path(path).resolve().parent.is_dir():
-        raise ParameterError(f"{option} {path!r}: folder {str(Path(path).resolve().parent)!r} does not exist")
-
-
 def _cmd_tune(args: argparse.Namespace) -> int:
-    from ..cli import _check_output
+    from ..cli import _check_folder, _check_output
     from .report import combine
 
     _check_output(args.output)

@@ -76,6 +76,10 @@ class FeedforwardFit:
     residuals_volts: np.ndarray
     row_t_s: np.ndarray | None = None
 
+    def steady_volts(self, vel_ticks_per_s: np.ndarray) -> np.ndarray:
+        """k_S sign(v) + k_V v: the volts (1) asks for at a steady velocity (V), for a plot's fit line."""
+        return self.ks_volts * np.sign(vel_ticks_per_s) + self.kv_volts_per_tick_per_s * vel_ticks_per_s
+
 
 class BestOfTwoFits:
     """What a result holding a ``two_term`` and a ``three_term`` (or ``None``) fit reports: the
@@ -320,12 +324,11 @@ def _three_term(
         y = (volts_integral[j] - volts_integral[i]) / span
     if known_ka is not None:
         two = _lstsq(rows[:, :2], y - known_ka * rows[:, 2], source)
-        total = float(((y - y.mean()) ** 2).sum())
-        r_squared = (
-            1.0 - float(two.residuals_volts @ two.residuals_volts) / total if total > 0.0 else math.nan
-        )
         fit = dataclasses.replace(
-            two, ka_volts_per_tick_per_s2=float(known_ka), r_squared=r_squared, row_t_s=0.5 * (t[i] + t[j])
+            two,
+            ka_volts_per_tick_per_s2=float(known_ka),
+            r_squared=r_squared(y, two.residuals_volts),
+            row_t_s=0.5 * (t[i] + t[j]),
         )
         return fit, ""
     accel = rows[:, 2]
@@ -360,11 +363,15 @@ def _integral(t: np.ndarray, f: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.
     return cumulative[j] - cumulative[i]
 
 
+def r_squared(y: np.ndarray, residuals: np.ndarray) -> float:
+    """1 - sum(residuals^2) / sum((y - mean y)^2), ``nan`` where y is constant."""
+    total = float(((y - y.mean()) ** 2).sum())
+    return 1.0 - float(residuals @ residuals) / total if total > 0.0 else math.nan
+
+
 def _lstsq(a: np.ndarray, y: np.ndarray, source: str, *, with_ka: bool = False) -> FeedforwardFit:
     coef = np.linalg.lstsq(a, y, rcond=None)[0]
     residuals = y - a @ coef
-    total = float(((y - y.mean()) ** 2).sum())
-    r_squared = 1.0 - float(residuals @ residuals) / total if total > 0.0 else float("nan")
     if coef[1] <= 0.0:
         raise ParameterError(
             f"{source}: k_V came out {coef[1]:.3g} V per tick/s, not positive: is an encoder reversed, "
@@ -374,6 +381,6 @@ def _lstsq(a: np.ndarray, y: np.ndarray, source: str, *, with_ka: bool = False) 
         ks_volts=float(coef[0]),
         kv_volts_per_tick_per_s=float(coef[1]),
         ka_volts_per_tick_per_s2=float(coef[2]) if with_ka else None,
-        r_squared=r_squared,
+        r_squared=r_squared(y, residuals),
         residuals_volts=residuals,
     )

@@ -47,7 +47,7 @@ from .._checks import positive_scalar
 from ..errors import ParameterError
 from ..params import FeedforwardParams
 from .data import RampLog
-from .forward import MIN_FIT_SAMPLES, ForwardFit, _integral, window_indices
+from .forward import MIN_FIT_SAMPLES, ForwardFit, _integral, r_squared, window_indices
 
 #: Strafe sign of each lateral-ramp power (LateralRampLogger: FL -p, BL +p, FR +p, BR -p).
 LATERAL_POWER_SIGNS = {
@@ -283,6 +283,4 @@ def slope_through_origin(x: np.ndarray, y: np.ndarray, t_s: np.ndarray) -> Slope
     slope = float(np.linalg.lstsq(x[:, None], y, rcond=None)[0][0])
     fitted = slope * x
     residuals = y - fitted
-    total = float(((y - y.mean()) ** 2).sum())
-    r_squared = 1.0 - float(residuals @ residuals) / total if total > 0.0 else float("nan")
-    return SlopeFit(slope, r_squared, t_s, x, y, fitted, residuals)
+    return SlopeFit(slope, r_squared(y, residuals), t_s, x, y, fitted, residuals)

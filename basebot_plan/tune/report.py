@@ -14,6 +14,7 @@ the logs' (:func:`combine`), with each log's value and the spread beside it.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import textwrap
 from collections.abc import Sequence
@@ -238,6 +239,27 @@ def combine(reports: Sequence[TuneReport]) -> TuneReport:
     )
 
 
+def _feedforward_values(fit, *, fitted_ka: bool = True) -> tuple[list[TunedValue], list[str]]:
+    """k_S, k_V (and k_A where the three-term fit found it and ``fitted_ka``) of a fit with a two-term
+    and a three-term fit (:class:`~basebot_plan.tune.forward.BestOfTwoFits`), and a note: the two-term
+    fit's values beside them, or why there is no three-term fit."""
+    best, two, three = fit.best, fit.two_term, fit.three_term
+    values = [
+        TunedValue("feedforward", "ks_volts", best.ks_volts),
+        TunedValue("feedforward", "kv_volts_per_tick_per_s", best.kv_volts_per_tick_per_s),
+    ]
+    if three is None:
+        return values, [f"kA not fitted: {fit.three_term_reason}"]
+    if fitted_ka:
+        values.append(TunedValue("feedforward", "ka_volts_per_tick_per_s2", three.ka_volts_per_tick_per_s2))
+    note = (
+        f"the two-term fit P = kS sign(v) + kV v (RoadRunner's page) would give kS {two.ks_volts:.4g} V "
+        f"({_pct(two.ks_volts, three.ks_volts)}) and kV {two.kv_volts_per_tick_per_s:.4g} "
+        f"({_pct(two.kv_volts_per_tick_per_s, three.kv_volts_per_tick_per_s)}): it reads kA a as kS"
+    )
+    return values, [note]
+
+
 def report_forward(fit) -> TuneReport:
     """The report of a :class:`~basebot_plan.tune.forward.ForwardFit`: k_S, k_V (and k_A where the
     three-term fit could tell it) of :attr:`~basebot_plan.tune.forward.ForwardFit.best`, the two-term
@@ -247,54 +269,34 @@ def report_forward(fit) -> TuneReport:
     if not isinstance(fit, ForwardFit):
         raise ParameterError(f"fit must be a ForwardFit, got {type(fit).__name__}")
     best, two = fit.best, fit.two_term
-    values = [
-        TunedValue("feedforward", "ks_volts", best.ks_volts),
-        TunedValue("feedforward", "kv_volts_per_tick_per_s", best.kv_volts_per_tick_per_s),
-    ]
+    values, notes = _feedforward_values(fit, fitted_ka=not fit.ka_given)
     quality: list[tuple[str, float]] = [
         ("samples kept", int(fit.kept.sum())),
         ("samples", int(fit.kept.size)),
         ("two-term R^2", two.r_squared),
         ("two-term RMS residual (V)", _rms(two.residuals_volts)),
     ]
-    notes = []
     if fit.ka_given:
-        notes.append(
+        notes.insert(
+            0,
             f"kA given ({fit.three_term.ka_volts_per_tick_per_s2:.4g} V per tick/s^2), not fitted: kS and kV "
-            "fitted with kA a moved to the measured side"
-        )
-    elif fit.three_term is not None:
-        values.append(
-            TunedValue("feedforward", "ka_volts_per_tick_per_s2", fit.three_term.ka_volts_per_tick_per_s2)
+            "fitted with kA a moved to the measured side",
         )
     if fit.three_term is not None:
-        three = fit.three_term
         quality += [
-            ("three-term R^2", three.r_squared),
-            ("three-term RMS residual (V)", _rms(three.residuals_volts)),
+            ("three-term R^2", fit.three_term.r_squared),
+            ("three-term RMS residual (V)", _rms(fit.three_term.residuals_volts)),
         ]
-        notes.append(
-            f"the two-term fit P = kS sign(v) + kV v (RoadRunner's page) would give kS {two.ks_volts:.4g} V "
-            f"({_pct(two.ks_volts, three.ks_volts)}) and kV {two.kv_volts_per_tick_per_s:.4g} "
-            f"({_pct(two.kv_volts_per_tick_per_s, three.kv_volts_per_tick_per_s)}): it reads kA a as kS"
-        )
     else:
-        notes.append(
-            f"kA not fitted: {fit.three_term_reason}; kS is the two-term fit's, high by kA times the ramp's "
-            "acceleration (give kA with --known-ka, or fit it with tune kA)"
+        notes[-1] += (
+            "; kS is the two-term fit's, high by kA times the ramp's acceleration (give kA with --known-ka, "
+            "or fit it with tune kA)"
         )
     v = fit.vel_ticks_per_s
     line_v = np.linspace(v[fit.kept].min(), v[fit.kept].max(), 50)
-    lines = [("two-term fit", line_v, two.ks_volts * np.sign(line_v) + two.kv_volts_per_tick_per_s * line_v)]
+    lines = [("two-term fit", line_v, two.steady_volts(line_v))]
     if fit.three_term is not None:
-        three = fit.three_term
-        lines.append(
-            (
-                "windowed fit, steady (a = 0)",
-                line_v,
-                three.ks_volts * np.sign(line_v) + three.kv_volts_per_tick_per_s * line_v,
-            )
-        )
+        lines.append(("windowed fit, steady (a = 0)", line_v, fit.three_term.steady_volts(line_v)))
     panel = FitPanel(
         title="forward ramp: applied volts against velocity",
         x_label="velocity (ticks/s)",
@@ -517,35 +519,17 @@ def report_ka(fit, source: str = "") -> TuneReport:
     from .ka import FlightLogFit
 
     if isinstance(fit, ForwardFit):
-        forward = report_forward(fit)
-        return TuneReport(
-            "kA", forward.sources, forward.values, forward.quality, forward.notes, forward.panels
-        )
+        return dataclasses.replace(report_forward(fit), kind="kA")
     if not isinstance(fit, FlightLogFit):
         raise ParameterError(f"fit must be a ForwardFit or a FlightLogFit, got {type(fit).__name__}")
     best, two = fit.best, fit.two_term
-    values = [
-        TunedValue("feedforward", "ks_volts", best.ks_volts),
-        TunedValue("feedforward", "kv_volts_per_tick_per_s", best.kv_volts_per_tick_per_s),
-    ]
+    values, notes = _feedforward_values(fit)
     quality: list[tuple[str, float]] = [
         ("MECANUM_COMMAND messages used", int(fit.commands)),
         ("two-term R^2", two.r_squared),
     ]
-    notes = []
     if fit.three_term is not None:
-        values.append(
-            TunedValue("feedforward", "ka_volts_per_tick_per_s2", fit.three_term.ka_volts_per_tick_per_s2)
-        )
         quality.append(("three-term R^2", fit.three_term.r_squared))
-        ks_change = _pct(two.ks_volts, best.ks_volts)
-        kv_change = _pct(two.kv_volts_per_tick_per_s, best.kv_volts_per_tick_per_s)
-        notes.append(
-            f"the two-term fit would give kS {two.ks_volts:.4g} V ({ks_change}) and kV "
-            f"{two.kv_volts_per_tick_per_s:.4g} ({kv_change})"
-        )
-    else:
-        notes.append(f"kA not fitted: {fit.three_term_reason}")
     if fit.localizer == "MECANUM_LOCALIZER_INPUTS":
         notes.append(
             "from the drive encoders: kV and kA are per drive-encoder tick, the robot file's units only "
@@ -566,9 +550,7 @@ def report_ka(fit, source: str = "") -> TuneReport:
         x=v[known],
         y=u[known],
         kept=fit.kept[:-1].ravel()[known],
-        lines=(
-            ("two-term fit", line_v, two.ks_volts * np.sign(line_v) + two.kv_volts_per_tick_per_s * line_v),
-        ),
+        lines=(("two-term fit", line_v, two.steady_volts(line_v)),),
         residual_x=best.row_t_s if best.row_t_s is not None else np.arange(best.residuals_volts.size),
         residuals=best.residuals_volts,
         residual_x_label="time (s)" if best.row_t_s is not None else "row",
