@@ -1,5 +1,5 @@
 """Ramp-log reading: RoadRunner's JSON and the CSV round-tripped, the velocity overflow corrected on
-road-runner-ftc's own recordings (read in place from shared/data/rr-encoder-overflow), and the errors."""
+road-runner-ftc's own recordings (tests/data/rr-encoder-overflow, with their provenance), and the errors."""
 
 import json
 import math
@@ -16,7 +16,7 @@ from basebot_plan.tune import (
     velocity_from_positions,
 )
 
-ENC_DIR = Path(__file__).resolve().parents[2] / "shared" / "data" / "rr-encoder-overflow"
+ENC_DIR = Path(__file__).resolve().parent / "data" / "rr-encoder-overflow"
 WRAP = 65536
 
 
@@ -57,10 +57,8 @@ def _small_log(n=50):
 
 @pytest.fixture(scope="module")
 def recordings():
-    """enc1..enc10 as (pos, vel, t), read in place; a recording's final reset row (the position back
+    """enc1..enc10 as (pos, vel, t); a recording's final reset row (the position back
     to 0 after the motion) is cut, as it is no motion the wheel made."""
-    if not ENC_DIR.is_dir():
-        pytest.fail(f"the shared recordings are missing: expected {ENC_DIR} (shared/ beside the clone)")
     out = {}
     for i in range(1, 11):
         data = np.loadtxt(ENC_DIR / f"enc{i}.csv", delimiter=",", skiprows=0 if i == 10 else 1)
