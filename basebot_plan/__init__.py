@@ -26,7 +26,9 @@ __getattr__, __dir__, __all__ = lazy_exports(
         **dict.fromkeys(
             [
                 "BasebotError",
+                "DriveCallError",
                 "DriveFaultError",
+                "GameRuleError",
                 "InfeasiblePathError",
                 "InfeasibleShotError",
                 "LogFormatError",
@@ -34,6 +36,7 @@ __getattr__, __dir__, __all__ = lazy_exports(
                 "ProblemFileError",
                 "RoutineInfeasibleError",
                 "SolverError",
+                "TrackingDivergedError",
             ],
             ".errors",
         ),

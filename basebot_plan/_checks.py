@@ -43,8 +43,9 @@ def _is_real(value: object) -> bool:
     return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
 
 
-def _numeric_array(value: object, name: str) -> np.ndarray:
-    """``value`` as a float array, refusing what is not numbers (module docstring)."""
+def numeric_array(value: object, name: str) -> np.ndarray:
+    """``value`` as a float array, refusing what is not numbers (module docstring); NaN and infinities
+    pass (:func:`finite_array` refuses them)."""
     if isinstance(value, (str, bytes)):
         raise ParameterError(f"{name} must be numeric, got the {type(value).__name__} {_describe(value)}")
     try:
@@ -80,7 +81,7 @@ def finite_array(
 ) -> np.ndarray:
     """``value`` as a float array, checked numeric, finite, within ``max_abs`` if given and (optionally)
     with trailing size ``last_dim``."""
-    arr = _numeric_array(value, name)
+    arr = numeric_array(value, name)
     if last_dim is not None and (arr.ndim == 0 or arr.shape[-1] != last_dim):
         raise ParameterError(f"{name} must have shape (..., {last_dim}), got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):

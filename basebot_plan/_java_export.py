@@ -4,8 +4,10 @@ segment sits on a routine's timeline, and the geometric tests that pick a leg's 
 from __future__ import annotations
 
 import math
+import os
 import re
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -41,6 +43,37 @@ def java_class_name(class_name: object) -> str:
     return class_name
 
 
+def class_name_for_file(path: str | os.PathLike) -> str:
+    """The class a ``.java`` file must declare: Java names a public class after its file, so
+    ``MyAuto.java`` holds ``MyAuto``.
+
+    Raises:
+        ParameterError: the file does not end in ``.java``, or its name is not a Java class name (the
+            message names the file and suggests one, ``my-auto.java`` -> ``MyAuto.java``).
+    """
+    file = Path(path)
+    suggestion = _suggest_class_name(file.stem if file.suffix == ".java" else file.name)
+    if file.suffix != ".java":
+        raise ParameterError(
+            f"{str(path)!r} must end in .java: a Java class lives in a file named after it, e.g. "
+            f"{suggestion}.java"
+        )
+    name = file.stem
+    if not _JAVA_NAME.fullmatch(name) or name in _JAVA_KEYWORDS:
+        raise ParameterError(
+            f"{str(path)!r}: Java names a class after its file, and {name!r} is not a Java class name "
+            f"(letters, digits, _ or $, not starting with a digit, not a keyword); name the file e.g. "
+            f"{suggestion}.java"
+        )
+    return name
+
+
+def _suggest_class_name(text: str) -> str:
+    """A Java class name made of the letters and digits of ``text``: ``my-auto`` -> ``MyAuto``."""
+    name = "".join(w[:1].upper() + w[1:] for w in re.findall(r"[A-Za-z0-9]+", text)) or "BasebotAuto"
+    return "Auto" + name if name[0].isdigit() else name
+
+
 def plan_and_trajectory(plan_or_trajectory: object) -> tuple[RoutinePlan | None, Trajectory]:
     """``(plan, its trajectory)`` for a RoutinePlan, ``(None, trajectory)`` for a Trajectory."""
     if isinstance(plan_or_trajectory, RoutinePlan):
@@ -55,29 +88,31 @@ def java_comment(text: str) -> str:
 
 @dataclass(frozen=True)
 class PlanPart:
-    """Where a moment of the routine is: the action's index and label, and the timeline part
-    (``"drive"``, ``"intake"``, ``"feed"``, ...)."""
+    """Where a segment of the routine's trajectory is: the action's index and label, the leg part
+    (``"drive"``, ``"intake"``, ``"feed"``, ...) and its speed cap (in/s, or ``None``)."""
 
     index: int
     label: str
     part: str
+    speed_cap_in_per_s: float | None = None
 
     def note(self) -> str:
         """`` (action i, label: part)``, for a comment."""
         return f" (action {self.index}, {self.label}: {self.part})"
 
 
-def part_at(plan: RoutinePlan | None, t_s: float) -> PlanPart | None:
-    """The routine action and timeline part at routine time ``t_s``, or None without a plan."""
+def parts_of_segments(plan: RoutinePlan | None) -> dict[int, PlanPart]:
+    """``{id(segment): PlanPart}`` for every segment of the plan's trajectory, read off its typed legs
+    (each :class:`~basebot_plan.plan.routine_planner.LegPart` holds the trajectory piece it drives);
+    empty without a plan."""
     if plan is None:
-        return None
-    for entry in plan.timeline:
-        clock = entry.start_s
-        for part in entry.parts:
-            if clock <= t_s < clock + part.duration_s:
-                return PlanPart(entry.index, entry.label, part.what)
-            clock += part.duration_s
-    return None
+        return {}
+    return {
+        id(segment): PlanPart(leg.index, leg.label, part.what, part.speed_cap_in_per_s)
+        for leg in plan.timeline
+        for part in leg.parts
+        for segment in part.trajectory.segments
+    }
 
 
 def note(where: PlanPart | None) -> str:

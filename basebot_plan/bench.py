@@ -2,8 +2,12 @@
 
 Each :class:`BenchCase` times one operation and, optionally, a baseline measured in the same process
 (a plain-numpy or direct-library version of the same work), so the ratio column does not depend on
-how fast the machine is. Targets come from the issues; a row says whether its median meets its target.
+how fast the machine is. Each target comes from docs/design.md §8's table or from the issue that asked
+for the feature (the ``target from`` column says which); a row says whether its median meets its target.
 Tests never assert wall-clock time; this table is where speed is measured.
+
+Every case is timed for at most :data:`BUDGET_S` (then again for its baseline), so a large ``repeats``
+bounds the run; :func:`run_all` shows a progress bar with an estimate of the time left on request.
 """
 
 from __future__ import annotations
@@ -29,7 +33,9 @@ class BenchCase:
         name: what is timed, as it reads in the table.
         setup: builds the inputs once (untimed) and returns ``(run, baseline)``: zero-argument
             callables; ``baseline`` may be ``None``.
-        target_s: the issue's target for the median, in seconds (``None`` = no target).
+        target_s: the target for the median, in seconds (``None`` = no target).
+        target_from: where the target comes from (``"docs/design.md §8"``, ``"issue 9"``); required with a
+            target.
         baseline_name: what the baseline is, for the table's footnote.
         max_repeats: at most this many timed repeats, whatever the run asks (slow cases), or ``None``.
         warm_up: run once untimed first (imports, caches); off for cases that take seconds.
@@ -41,6 +47,11 @@ class BenchCase:
     baseline_name: str = ""
     max_repeats: int | None = None
     warm_up: bool = True
+    target_from: str = ""
+
+    def __post_init__(self) -> None:
+        if self.target_s is not None and not self.target_from:
+            raise ParameterError(f"bench case {self.name!r}: a target needs target_from, where it comes from")
 
 
 @dataclass(frozen=True)
@@ -55,6 +66,7 @@ class BenchRow:
     baseline_median_s: float | None
     target_s: float | None
     baseline_name: str
+    target_from: str = ""
 
     @property
     def ratio(self) -> float | None:
@@ -91,7 +103,11 @@ def _time(fn: Callable[[], object], repeats: int, budget_s: float, warm_up: bool
     return times
 
 
-def run_case(case: BenchCase, repeats: int = 20, budget_s: float = 5.0) -> BenchRow:
+BUDGET_S = 5.0
+"""Timing of one case (and again of its baseline) stops after this many seconds (and 3 repeats)."""
+
+
+def run_case(case: BenchCase, repeats: int = 20, budget_s: float = BUDGET_S) -> BenchRow:
     """Time ``case`` ``repeats`` times (fewer if its time budget runs out, at least 3)."""
     run, baseline = case.setup()
     repeats = repeats if case.max_repeats is None else min(repeats, case.max_repeats)
@@ -106,6 +122,7 @@ def run_case(case: BenchCase, repeats: int = 20, budget_s: float = 5.0) -> Bench
         base,
         case.target_s,
         case.baseline_name,
+        case.target_from,
     )
 
 
@@ -120,8 +137,8 @@ def _fmt_time(seconds: float | None) -> str:
 
 
 def format_table(rows: list[BenchRow]) -> str:
-    """A plain-text table of the rows, with the baselines listed underneath."""
-    header = ["case", "median", "min", "max", "n", "baseline", "ratio", "target", "ok"]
+    """A plain-text table of the rows, with the baselines and the targets' sources listed underneath."""
+    header = ["case", "median", "min", "max", "n", "baseline", "ratio", "target", "ok", "target from"]
     body = [
         [
             r.name,
@@ -133,6 +150,7 @@ def format_table(rows: list[BenchRow]) -> str:
             "-" if r.ratio is None else f"{r.ratio:.2f}",
             _fmt_time(r.target_s),
             {None: "-", True: "yes", False: "NO"}[r.meets_target],
+            r.target_from or "-",
         ]
         for r in rows
     ]
@@ -142,7 +160,16 @@ def format_table(rows: list[BenchRow]) -> str:
         for line in [header, [("-" * w) for w in widths], *body]
     ]
     notes = [f"  {r.name}: baseline = {r.baseline_name}" for r in rows if r.baseline_name]
-    return "\n".join(lines + (["", "baselines:", *notes] if notes else []))
+    sources = [
+        "targets: the median each row should meet; 'ok' says whether it does on this machine now.",
+        "  docs/design.md §8: the table of targets there;",
+        "  issue N: the issue that asked for the feature (its commit message has the time measured then).",
+    ]
+    if not any(r.target_s is not None for r in rows):
+        sources = []
+    return "\n".join(
+        lines + (["", "baselines:", *notes] if notes else []) + (["", *sources] if sources else [])
+    )
 
 
 # --- cases -------------------------------------------------------------------------------------
@@ -549,69 +576,93 @@ CASES: list[BenchCase] = [
         _launch_speed_1m,
         target_s=0.050,
         baseline_name="the same formula in bare numpy, no checks",
+        target_from="docs/design.md §8",
     ),
     BenchCase(
         "ruckig turn (moves.turn)",
         _ruckig_turn,
         target_s=0.2e-3,
         baseline_name="a bare ruckig calculate call, 1 DOF",
+        target_from="docs/design.md §8",
     ),
     BenchCase(
         "ruckig point-to-point move (moves.move_to)",
         _ruckig_move,
         target_s=0.2e-3,
         baseline_name="a bare ruckig calculate call, 3 DOF",
+        target_from="docs/design.md §8",
     ),
-    BenchCase("validate a 5 s trajectory (1 ms samples)", _validate_5s, target_s=0.020),
+    BenchCase(
+        "validate a 5 s trajectory (1 ms samples)",
+        _validate_5s,
+        target_s=0.020,
+        target_from="docs/design.md §8",
+    ),
     BenchCase(
         "toppra timing of a 5-waypoint path (time_path, adaptive grid + slip check)",
         _toppra_5_waypoints,
         target_s=0.005,
         baseline_name="the same path on a uniform 2001-point grid (the dense reference)",
+        target_from="docs/design.md §8",
     ),
     BenchCase(
         "shot pose solve, both zones, after the build (plan_shot)",
         _shot_solve,
         target_s=0.005,
         baseline_name="the same planner with IPOPT instead of sqpmethod/qrqp",
+        target_from="docs/design.md §8",
     ),
     BenchCase(
         "plan_shot(pose) with default arguments, after the first call (cached planner)",
         _plan_shot_default,
         target_s=0.005,
         baseline_name="ShotPlanner.plan on a planner the caller built and kept",
+        target_from="issue 8",
     ),
     BenchCase(
         "the default routine planned end to end (plan_routine, no follow)",
         _routine,
         target_s=0.5,
+        target_from="issue 8",
         max_repeats=10,
     ),
     BenchCase(
         "the default routine planned and followed on SimDrive (plan_routine + .follow())",
         _routine_followed,
         target_s=1.0,
+        target_from="issue 8",
         max_repeats=10,
     ),
     *(
-        BenchCase(f"export the default routine plan: {fmt}", _export(fmt), target_s=0.2)
+        BenchCase(
+            f"export the default routine plan: {fmt}", _export(fmt), target_s=0.2, target_from="issue 9"
+        )
         for fmt in ("csv", "json", "pedro", "roadrunner", "roadrunner-sampled", "wpilog")
     ),
     BenchCase(
         "100 Monte Carlo runs of the default routine, 2 workers (simulate)",
         _monte_carlo_100,
         target_s=10.0,
+        target_from="issue 9",
         max_repeats=1,
         warm_up=False,
     ),
-    BenchCase("feasibility map 200 x 200", _feasibility_map_200, target_s=0.050),
-    BenchCase("feasible distance interval (closed form)", _feasible_interval, target_s=0.002),
+    BenchCase(
+        "feasibility map 200 x 200", _feasibility_map_200, target_s=0.050, target_from="docs/design.md §8"
+    ),
+    BenchCase(
+        "feasible distance interval (closed form)",
+        _feasible_interval,
+        target_s=0.002,
+        target_from="docs/design.md §8",
+    ),
     *(
         BenchCase(
             f"tune: read and fit a 10,000-sample {name}",
             _tune_ramp(kind),
             target_s=0.1,
             baseline_name="json.loads of the same file",
+            target_from="issue 12",
         )
         for name, kind in (
             ("forward ramp (fit_forward)", "forward-ramp"),
@@ -624,14 +675,19 @@ CASES: list[BenchCase] = [
         "tune: kS, kV, kA from a decoded 10,000-loop FlightRecorder log (fit_feedforward_flight_log)",
         _tune_flight_log,
         target_s=0.1,
+        target_from="issue 12",
     ),
     BenchCase(
-        "tune: the Limelight curve from a 10,000-row CSV (fit_limelight)", _tune_limelight, target_s=0.1
+        "tune: the Limelight curve from a 10,000-row CSV (fit_limelight)",
+        _tune_limelight,
+        target_s=0.1,
+        target_from="issue 12",
     ),
     BenchCase(
         "tune: the feedback-gain search alone, three axes (tune_feedback, no paths)",
         _tune_feedback,
         target_s=10.0,
+        target_from="issue 12",
         max_repeats=3,
     ),
     BenchCase(
@@ -645,6 +701,7 @@ CASES: list[BenchCase] = [
         _optimal_leg(warm=True),
         target_s=0.3,
         baseline_name="plan_path on the same leg",
+        target_from="issue 13",
         max_repeats=20,
     ),
     BenchCase(
@@ -652,6 +709,7 @@ CASES: list[BenchCase] = [
         _follow_30s,
         target_s=0.300,
         baseline_name="SimDrive alone: 1501 steps of wait_until + read + write(zeros)",
+        target_from="docs/design.md §8",
     ),
     *(
         BenchCase(
@@ -659,6 +717,7 @@ CASES: list[BenchCase] = [
             lambda argv=argv: _command(*argv),
             target_s=target_s,
             baseline_name="python -c pass (interpreter start-up)",
+            target_from="issue 10",
             max_repeats=5,
         )
         for name, argv, target_s in (
@@ -674,8 +733,11 @@ MAX_REPEATS = 10_000
 """Most timed repeats :func:`run_all` takes per case."""
 
 
-def run_all(names: list[str] | None = None, repeats: int = 20) -> list[BenchRow]:
+def run_all(names: list[str] | None = None, repeats: int = 20, *, progress: bool = False) -> list[BenchRow]:
     """Run every case (or those whose name contains one of ``names``, case-insensitively).
+
+    With ``progress``, a bar on stderr (tqdm) counts the cases, names the one running and estimates the
+    time left; each case takes at most about ``2 * BUDGET_S`` of timing plus its set-up.
 
     Raises:
         ParameterError: ``repeats`` not an integer in [1, MAX_REPEATS], ``names`` not a list of strings,
@@ -693,4 +755,14 @@ def run_all(names: list[str] | None = None, repeats: int = 20) -> list[BenchRow]
         raise ParameterError(
             f"no benchmark case matches {names!r}; the cases are: {'; '.join(c.name for c in CASES)}"
         )
-    return [run_case(c, repeats=repeats) for c in chosen]
+    import sys
+
+    from tqdm import tqdm
+
+    rows = []
+    bar = tqdm(chosen, desc="bench", unit="case", disable=not progress, file=sys.stderr)
+    with bar:
+        for case in bar:
+            bar.set_postfix_str(case.name[:60])
+            rows.append(run_case(case, repeats=repeats))
+    return rows

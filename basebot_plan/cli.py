@@ -8,6 +8,10 @@ format matplotlib does not write, a missing folder, no permission) and a numeric
 values of a robot or field file; none of them prints a traceback. When stdout is closed early
 (``basebot-plan path ... | head``) the command stops quietly, as Python's documentation of SIGPIPE
 recommends, with status 1.
+
+Every command that writes files follows one rule (:class:`_Outputs`; README, "Command line"): an output
+that is one of the command's inputs is refused, an existing file is replaced only with ``--force``, and
+the outputs are written only when the whole command has succeeded, each atomically.
 """
 
 from __future__ import annotations
@@ -15,8 +19,10 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import sys
 from collections.abc import Callable, Sequence
+from pathlib import Path
 
 from . import __version__
 from .errors import BasebotError, ParameterError
@@ -25,12 +31,10 @@ Handler = Callable[[argparse.Namespace], int]
 
 
 def _check_output(path: str | None) -> None:
-    """Refuse an ``-o`` path before any work: its suffix must be a format matplotlib writes and its
-    folder must exist."""
+    """Refuse an ``-o`` path before any work unless its suffix is a format matplotlib writes (its folder
+    and the rest are :meth:`_Outputs.stage`'s checks)."""
     if path is None:
         return
-    from pathlib import Path
-
     from matplotlib.backend_bases import FigureCanvasBase
 
     formats = sorted(FigureCanvasBase.get_supported_filetypes())
@@ -40,16 +44,122 @@ def _check_output(path: str | None) -> None:
             f"-o/--output {path!r} must end in an image format ({', '.join('.' + f for f in formats)}), "
             f"got {('.' + suffix) if suffix else 'no suffix'}"
         )
-    _check_folder(path, "-o/--output")
 
 
-def _check_folder(path: str | None, option: str) -> None:
-    """Refuse an output path whose folder does not exist, before any work."""
-    from pathlib import Path
+# The options that name files a command reads, and what the refusal calls them.
+_INPUT_OPTIONS = (
+    ("routine", "routine file"),
+    ("routines", "routine file"),
+    ("robot", "robot file"),
+    ("field", "field file"),
+    ("files", "input file"),
+    ("forward", "forward-ramp log"),
+)
 
-    folder = Path(path).resolve().parent if path is not None else None
-    if folder is not None and not folder.is_dir():
-        raise ParameterError(f"{option} {path!r}: folder {str(folder)!r} does not exist")
+
+class _Outputs:
+    """The files one command writes, under the same rule for every command.
+
+    - An output that is one of the command's inputs (its routine, robot, field or data files, the shipped
+      default routine and field included) is refused, naming both; so is an output named twice.
+    - An existing file is replaced only with ``--force``.
+    - Nothing is written unless the command succeeds: :meth:`stage` gives the writer a path in a new
+      folder beside the output, and :meth:`commit` moves every staged file over its output with
+      :func:`os.replace` (atomic, the same folder) once the command has finished; a failure (or a full
+      disk) discards them all, so no output is ever half written or left from a failed run.
+
+    :func:`main` makes one per command (``args.outputs``); a handler stages each output before its work.
+    """
+
+    def __init__(self, args: argparse.Namespace):
+        self._args = args
+        self._force = bool(getattr(args, "force", False))
+        self._staged: list[tuple[Path, Path]] = []  # (the file the writer writes, the output)
+        self._folders: list[Path] = []
+
+    def _inputs(self) -> list[tuple[str, Path]]:
+        named = []
+        for dest, what in _INPUT_OPTIONS:
+            value = getattr(self._args, dest, None)
+            for path in [value] if isinstance(value, str) else value or []:
+                named.append((what, Path(path)))
+        if getattr(self._args, "routine", "") is None:
+            from .plan.routine_file import DEFAULT_ROUTINE_PATH
+
+            named.append(("default routine file", Path(str(DEFAULT_ROUTINE_PATH))))
+        if getattr(self._args, "field", "") is None:
+            from .field import DEFAULT_FIELD_PATH
+
+            named.append(("default field file", Path(str(DEFAULT_FIELD_PATH))))
+        return named
+
+    def stage(self, path: str | None, option: str) -> Path | None:
+        """Check the output ``path`` of ``option`` (``None``: not asked for) against the rule and return the
+        path its writer writes to.
+
+        Raises:
+            ParameterError: its folder is missing or cannot be written, it is a folder, one of the inputs
+                or another output, or it exists and ``--force`` was not given.
+        """
+        if path is None:
+            return None
+        import tempfile
+
+        output = Path(path)
+        where = f"{option} {path!r}"
+        folder = output.resolve().parent
+        if not folder.is_dir():
+            raise ParameterError(f"{where}: folder {str(folder)!r} does not exist")
+        for what, source in self._inputs():
+            if _same_file(output, source):
+                raise ParameterError(
+                    f"{where} is the {what} {str(source)!r} that this command reads; write to another file"
+                )
+        for _, other in self._staged:
+            if _same_file(output, other):
+                raise ParameterError(f"{where} names the same file as another output, {str(other)!r}")
+        if output.is_dir():
+            raise ParameterError(f"cannot write {where}: it is a folder")
+        if output.exists() and not self._force:
+            raise ParameterError(f"{where} exists; pass --force to replace it")
+        try:
+            staging = Path(tempfile.mkdtemp(prefix=f".{output.name}.", suffix=".tmp", dir=folder))
+        except OSError as exc:
+            raise ParameterError(f"cannot write {where}: {exc.strerror or exc}") from exc
+        self._folders.append(staging)
+        self._staged.append((staging / output.name, output))
+        return staging / output.name
+
+    def commit(self) -> None:
+        """Move every staged file that was written over its output."""
+        for staged, output in self._staged:
+            if staged.exists():
+                os.replace(staged, output)
+        self.discard()
+
+    def discard(self) -> None:
+        """Remove the staging folders and whatever is still in them."""
+        import shutil
+
+        for folder in self._folders:
+            shutil.rmtree(folder, ignore_errors=True)
+        self._folders.clear()
+        self._staged.clear()
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    """Whether two paths name one file: the same file on disk (hard or symbolic links), or the same
+    resolved path."""
+    try:
+        if a.exists() and b.exists():
+            return os.path.samefile(a, b)
+        return a.resolve() == b.resolve()
+    except (OSError, ValueError):
+        return False
+
+
+def _add_force_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--force", action="store_true", help="replace output files that exist")
 
 
 def _add_robot_option(p: argparse.ArgumentParser) -> None:
@@ -65,7 +175,7 @@ def _add_robot_option(p: argparse.ArgumentParser) -> None:
 def _cmd_bench(args: argparse.Namespace) -> int:
     from .bench import format_table, run_all
 
-    rows = run_all(args.case or None, repeats=args.repeats)
+    rows = run_all(args.case or None, repeats=args.repeats, progress=True)
     if args.json:
         print(
             json.dumps(
@@ -78,11 +188,19 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
 
 def _add_bench(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("bench", help="time the planner's hot operations (medians and ratios)")
+    p = sub.add_parser(
+        "bench",
+        help="time the planner's hot operations (medians, ratios, targets); 1-2 min, progress on stderr",
+    )
     p.add_argument(
         "--case", action="append", metavar="TEXT", help="run only cases whose name contains TEXT (repeatable)"
     )
-    p.add_argument("--repeats", type=int, default=20, help="timed repeats per case, 1 to 10000 (default 20)")
+    p.add_argument(
+        "--repeats",
+        type=int,
+        default=20,
+        help="timed repeats per case, 1 to 10000 (default 20); each case is timed for at most 5 s",
+    )
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.set_defaults(handler=_cmd_bench)
 
@@ -162,6 +280,7 @@ def _cmd_feasibility(args: argparse.Namespace) -> int:
     from .plots import plot_feasibility_map
 
     _check_output(args.output)
+    image = args.outputs.stage(args.output, "-o/--output")
     field = load_field(args.field)
     robot = load_robot(*args.robot) if args.robot else None
     fmap = feasibility_map(field, field.goal(args.alliance), robot)
@@ -175,7 +294,7 @@ def _cmd_feasibility(args: argparse.Namespace) -> int:
         "output": args.output,
     }
     if args.output:
-        plot_feasibility_map(fmap, field, args.output)
+        plot_feasibility_map(fmap, field, image)
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
@@ -192,6 +311,7 @@ def _add_feasibility(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("feasibility", help="map where on the field a shot is feasible")
     p.add_argument("--alliance", choices=["red", "blue"], default="red", help="the goal (default red)")
     p.add_argument("-o", "--output", metavar="PNG", help="write the map to this image file")
+    _add_force_option(p)
     p.add_argument("--field", metavar="PATH", help="field file (default: the DECODE field)")
     _add_robot_option(p)
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
@@ -254,6 +374,7 @@ def _cmd_path(args: argparse.Namespace) -> int:
     _check_output(args.output)
     for i, w in enumerate(args.waypoint):
         _check_waypoint(i, w)
+    image = args.outputs.stage(args.output, "-o/--output")
     field = load_field(args.field)
     robot = load_robot(*args.robot) if args.robot else None
     modes = {
@@ -285,7 +406,7 @@ def _cmd_path(args: argparse.Namespace) -> int:
         trajectory = optimal.trajectory
     report = validate(trajectory, field=None if args.no_field else field)
     if args.output:
-        plot_trajectory(trajectory, field, args.output)
+        plot_trajectory(trajectory, field, image)
     if args.json:
         print(
             json.dumps(
@@ -350,6 +471,7 @@ def _add_path(sub: argparse._SubParsersAction) -> None:
         "face-red/face-blue keep the shooter on that goal)",
     )
     p.add_argument("-o", "--output", metavar="PNG", help="write a plot of the path and its wheel speeds")
+    _add_force_option(p)
     p.add_argument(
         "--optimize",
         action="store_true",
@@ -386,15 +508,28 @@ def _print_plan(plan, followed=None) -> None:
     d = plan.to_dict()
     verdict = "feasible" if plan.feasible else "NOT feasible"
     print(f"{d['name']} ({d['alliance']}): {verdict}")
+    parts = d["score_parts"]
+    motif = f", motif {d['motif']}" if d["motif"] else ", no motif given: no PATTERN counted"
     print(
         f"  {d['total_time_s']:.2f} s of {d['time_limit_s']:g} s (slack {d['slack_s']:+.2f} s), "
-        f"estimated score {d['estimated_score']:g}"
+        f"estimated score {d['estimated_score']:g}: "
+        + " + ".join(f"{name} {points}" for name, points in parts.items())
+        + motif
     )
     print("\n  timeline")
     print(f"  {'#':>2}  {'action':<28} {'start s':>8} {'end s':>8}  what fills the time")
     for e in d["timeline"]:
-        parts = ", ".join(f"{p['what']} {p['duration_s']:.2f}" for p in e["parts"]) or "-"
+        parts = ", ".join(f"{p['what']} {p['duration_s']:.2f}" for p in e["parts"]) or "not planned"
         print(f"  {e['index']:>2}  {e['action']:<28} {e['start_s']:>8.2f} {e['end_s']:>8.2f}  {parts}")
+        if e["picked_up"]:
+            print(f"      picked up {e['picked_up']}")
+        if "scored" in e:
+            v = e["scored"]
+            overflow = f", {v['overflow']} overflow" if v["overflow"] else ""
+            print(
+                f"      scored {v['colours']}: {v['classified']} classified{overflow}; "
+                f"ramp {v['ramp_count']}/{plan.field.rules.ramp_capacity} {v['ramp_after']}"
+            )
         for note in e["notes"]:
             print(f"      note: {note}")
     if d["shots"]:
@@ -410,11 +545,13 @@ def _print_plan(plan, followed=None) -> None:
                 f"{pose['heading_deg']:>7.1f}d "
                 f"{shot['distance_ft']:>8.2f} {shot['ticks_per_s']:>8.0f} {shot['margin_ft']:>9.2f}"
             )
-    if d["checks"]:
-        print("\n  checks that fail")
-        for c in d["checks"]:
-            where = f"action {c['index']}" if c["index"] >= 0 else "routine"
-            print(f"  {where}: {c['message']}")
+    print("\n  checks")
+    for c in d["passed"]:
+        where = f"action {c['index']}: " if c["index"] >= 0 else ""
+        print(f"  ok    {where}{c['message']}")
+    for c in d["checks"]:
+        where = f"action {c['index']}: " if c["index"] >= 0 else ""
+        print(f"  FAIL  {where}{c['message']}")
     if followed is not None:
         m = followed.metrics
         print(
@@ -437,6 +574,13 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         print(json.dumps(out, indent=2))
     else:
         _print_plan(plan, followed)
+    if followed is not None and not followed.settled:
+        m = followed.metrics
+        return _error(
+            f"the simulated follow did not settle: {m.final_position_error_in:.2f} in from the end pose "
+            f"when it timed out (max error {m.max_position_error_in:.2f} in), so the plan is not followed "
+            "as planned"
+        )
     return 0 if plan.feasible else 1
 
 
@@ -464,12 +608,21 @@ def _add_plan(sub: argparse._SubParsersAction) -> None:
 def _cmd_check(args: argparse.Namespace) -> int:
     failed = 0
     for path in args.routines:
-        plan = _routine_plan(args, path)
+        try:
+            plan = _routine_plan(args, path)
+        except BasebotError as exc:  # a file that cannot be read or asks what the game forbids
+            failed += 1
+            print(f"FAIL  {path}: {exc}")
+            continue
+        parts = " + ".join(f"{name} {points}" for name, points in plan.score_parts.to_dict().items())
+        summary = (
+            f"{plan.total_time_s:.2f} s (slack {plan.slack_s:+.2f} s), score {plan.estimated_score} ({parts})"
+        )
         if plan.feasible:
-            print(f"ok    {path}: {plan.total_time_s:.2f} s (slack {plan.slack_s:+.2f} s)")
+            print(f"ok    {path}: {summary}")
         else:
             failed += 1
-            print(f"FAIL  {path}:")
+            print(f"FAIL  {path}: {summary}")
             for c in plan.checks:
                 print(f"      {'action ' + str(c.index) if c.index >= 0 else 'routine'}: {c.message}")
     return 1 if failed else 0
@@ -488,9 +641,10 @@ def _cmd_plot(args: argparse.Namespace) -> int:
     from .plots import plot_routine
 
     _check_output(args.output)
+    image = args.outputs.stage(args.output, "-o/--output")
     plan = _routine_plan(args, args.routine)
     followed = plan.follow() if args.follow else None
-    plot_routine(plan, args.output, followed=followed)
+    plot_routine(plan, image, followed=followed)
     print(f"{plan.routine.name}: plot written to {args.output}")
     return 0
 
@@ -499,6 +653,7 @@ def _add_plot(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("plot", help="plot a routine on the field, with its timeline and profiles")
     p.add_argument("routine", nargs="?", help="routine file (default: the shipped default routine)")
     p.add_argument("-o", "--output", metavar="PNG", required=True, help="image file to write")
+    _add_force_option(p)
     p.add_argument("--follow", action="store_true", help="add the tracking error of a simulated follow")
     _add_routine_options(p)
     p.set_defaults(handler=_cmd_plot)
@@ -516,6 +671,13 @@ def _pose_deg(text: str) -> tuple[float, float, float]:
     return numbers[0], numbers[1], numbers[2]
 
 
+def _wrapped_deg(angle_rad: float) -> float:
+    """An angle as the tables print it: degrees, wrapped to (-180, 180]."""
+    from .plan.trajectory import heading_deg
+
+    return heading_deg(angle_rad)
+
+
 def _cmd_shoot(args: argparse.Namespace) -> int:
     import math
 
@@ -526,18 +688,31 @@ def _cmd_shoot(args: argparse.Namespace) -> int:
     field = load_field(args.field)
     robot = load_robot(*args.robot) if args.robot else None
     x, y, heading_deg = args.from_pose
+    for name, value, low, high in (
+        ("x_in", x, field.x_min_in, field.x_max_in),
+        ("y_in", y, field.y_min_in, field.y_max_in),
+    ):
+        if not low <= value <= high:
+            raise ParameterError(
+                f"--from {name} = {value:g} is off the field: the {field.name} field spans "
+                f"[{low:g}, {high:g}] in"
+            )
     shot = ShotPlanner(field, robot, field.goal(args.alliance)).plan([x, y, math.radians(heading_deg)])
+    turn_deg = abs(_wrapped_deg(shot.pose_field[2] - math.radians(heading_deg)))
     result = {
         "alliance": args.alliance,
         "pose": {
             "x_in": shot.pose_field[0],
             "y_in": shot.pose_field[1],
-            "heading_deg": math.degrees(shot.pose_field[2]),
+            "heading_deg": _wrapped_deg(shot.pose_field[2]),
         },
         "distance_ft": shot.distance_ft,
         "ticks_per_s": shot.ticks_per_s,
         "margin_ft": shot.margin_ft,
         "travel_time_s": shot.travel_time_s,
+        "turn_deg": turn_deg,
+        "turn_time_s": shot.turn_time_s,
+        "time_away_s": shot.time_away_s,
         "spin_up_s": shot.spin_up_s,
         "zone": shot.zone,
     }
@@ -553,7 +728,11 @@ def _cmd_shoot(args: argparse.Namespace) -> int:
         print(
             f"  {shot.distance_ft:.2f} ft to the goal, {shot.ticks_per_s:.0f} ticks/s, "
             f"margin {shot.margin_ft:.2f} ft, "
-            f"about {shot.travel_time_s:.2f} s away, spin-up {shot.spin_up_s:.2f} s"
+            f"spin-up {shot.spin_up_s:.2f} s"
+        )
+        print(
+            f"  about {shot.time_away_s:.2f} s away: drive {shot.travel_time_s:.2f} s and a {turn_deg:.1f} "
+            f"deg turn {shot.turn_time_s:.2f} s, at the same time"
         )
     return 0
 
@@ -566,7 +745,7 @@ def _add_shoot(sub: argparse._SubParsersAction) -> None:
         type=_pose_deg,
         required=True,
         metavar="X,Y,HEADING_DEG",
-        help="where the robot is",
+        help="where the robot is, on the field (write --from=-40,-40,0 when x is negative)",
     )
     p.add_argument("--alliance", choices=["red", "blue"], default="red", help="the goal (default red)")
     p.add_argument("--field", metavar="PATH", help="field file (default: the DECODE field)")
@@ -584,7 +763,7 @@ def _cmd_turn(args: argparse.Namespace) -> int:
     robot = load_robot(*args.robot) if args.robot else None
     x, y, heading_deg = args.from_pose
     traj = turn([x, y, math.radians(heading_deg)], math.radians(args.to_deg), robot=robot)
-    end = math.degrees(traj.end_pose_field[2])
+    end = _wrapped_deg(traj.end_pose_field[2])
     if args.json:
         print(json.dumps({"duration_s": traj.duration, "end_heading_deg": end}, indent=2))
     else:
@@ -594,36 +773,68 @@ def _cmd_turn(args: argparse.Namespace) -> int:
 
 def _add_turn(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("turn", help="time a turn in place (ruckig) within the angular limits")
-    p.add_argument("--from", dest="from_pose", type=_pose_deg, required=True, metavar="X,Y,HEADING_DEG")
+    p.add_argument(
+        "--from",
+        dest="from_pose",
+        type=_pose_deg,
+        required=True,
+        metavar="X,Y,HEADING_DEG",
+        help="where the robot turns (write --from=-40,-40,0 when x is negative)",
+    )
     p.add_argument("--to-deg", type=float, required=True, help="the heading to turn to (deg)")
     _add_robot_option(p)
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     p.set_defaults(handler=_cmd_turn)
 
 
-def _cmd_export(args: argparse.Namespace) -> int:
-    from pathlib import Path
+_JAVA_FORMATS = ("pedro", "roadrunner", "roadrunner-sampled")
+_SUFFIX_FORMATS = {".csv": "csv", ".json": "json", ".wpilog": "wpilog"}
 
+
+def _export_format(args: argparse.Namespace) -> str:
+    """``--format``, or the one the ``-o`` suffix names."""
+    if args.format:
+        return args.format
+    suffix = Path(args.output).suffix.lower()
+    if suffix == ".java":
+        raise ParameterError(
+            f"-o/--output {args.output!r}: a .java file needs --format pedro, roadrunner or "
+            "roadrunner-sampled"
+        )
+    if suffix not in _SUFFIX_FORMATS:
+        raise ParameterError(
+            f"-o/--output {args.output!r}: without --format the suffix gives the format (.csv, .json or "
+            f".wpilog), got {suffix or 'no suffix'}"
+        )
+    return _SUFFIX_FORMATS[suffix]
+
+
+def _cmd_export(args: argparse.Namespace) -> int:
+    from ._java_export import class_name_for_file
     from .export_pedro import export_pedro
     from .export_roadrunner import export_roadrunner
     from .export_table import export_table
 
+    fmt = _export_format(args)
+    if fmt in _JAVA_FORMATS:
+        try:
+            class_name = class_name_for_file(args.output)
+        except ParameterError as exc:
+            raise ParameterError(f"-o/--output {exc}") from None
+    target = args.outputs.stage(args.output, "-o/--output")
     plan = _routine_plan(args, args.routine)
-    class_name = Path(args.output).stem or "BasebotAuto"
-    if args.format == "pedro":
-        export_pedro(plan, args.output, class_name=class_name)
-    elif args.format == "wpilog":
+    if fmt == "pedro":
+        export_pedro(plan, target, class_name=class_name)
+    elif fmt == "wpilog":
         from .export_wpilog import export_wpilog
 
-        export_wpilog(
-            plan, args.output, period_s=args.period_s, follow_log=plan.follow() if args.follow else None
-        )
-    elif args.format in ("roadrunner", "roadrunner-sampled"):
-        form = "sampled" if args.format == "roadrunner-sampled" else "builder"
-        export_roadrunner(plan, args.output, form=form, class_name=class_name, period_s=args.period_s)
+        export_wpilog(plan, target, period_s=args.period_s, follow_log=plan.follow() if args.follow else None)
+    elif fmt in ("roadrunner", "roadrunner-sampled"):
+        form = "sampled" if fmt == "roadrunner-sampled" else "builder"
+        export_roadrunner(plan, target, form=form, class_name=class_name, period_s=args.period_s)
     else:
-        export_table(plan, args.output, format=args.format, period_s=args.period_s)
-    print(f"{plan.routine.name}: {args.format or 'table'} written to {args.output}")
+        export_table(plan, target, format=fmt, period_s=args.period_s)
+    print(f"{plan.routine.name}: {fmt} written to {args.output}")
     return 0
 
 
@@ -635,11 +846,18 @@ def _add_export(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--format",
         choices=["csv", "json", "pedro", "roadrunner", "roadrunner-sampled", "wpilog"],
-        help="csv / json: the sampled table (default: from the -o suffix); pedro: a Pedro Pathing class; "
-        "roadrunner: a RoadRunner 1.0 actionBuilder (RoadRunner re-times it); roadrunner-sampled: a class "
-        "that replays the planned timing (Java classes are named after the file); wpilog: for AdvantageScope",
+        help="csv / json: the sampled table; pedro: a Pedro Pathing class; roadrunner: a RoadRunner 1.0 "
+        "actionBuilder (RoadRunner re-times it); roadrunner-sampled: a class that replays the planned "
+        "timing; wpilog: for AdvantageScope (default: from the -o suffix, .csv, .json or .wpilog)",
     )
-    p.add_argument("-o", "--output", metavar="FILE", required=True, help="file to write")
+    p.add_argument(
+        "-o",
+        "--output",
+        metavar="FILE",
+        required=True,
+        help="file to write; a Java class is named after its file (MyAuto.java holds class MyAuto)",
+    )
+    _add_force_option(p)
     p.add_argument("--period-s", type=float, default=0.01, help="sampling period (s, default 0.01)")
     p.add_argument("--follow", action="store_true", help="wpilog: add the simulated follow's poses")
     _add_routine_options(p)
@@ -652,6 +870,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     from .simulate import simulate
 
     _check_output(args.output)
+    image = args.outputs.stage(args.output, "-o/--output")
+    wpilog = args.outputs.stage(args.wpilog, "--wpilog")
     plan = _routine_plan(args, args.routine)
     report = simulate(
         plan,
@@ -659,13 +879,13 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         seed=args.seed,
         mismatch=args.mismatch,
         workers=args.workers,
-        progress=not args.json,
-        worst_run_wpilog=args.wpilog,
+        progress=not args.json or sys.stderr.isatty(),
+        worst_run_wpilog=wpilog,
     )
-    if args.output:
+    if image:
         from .plots import plot_monte_carlo
 
-        plot_monte_carlo(report, args.output)
+        plot_monte_carlo(report, image)
     if args.json:
         data = dataclasses.asdict(report)
         data.pop("results")
@@ -693,7 +913,9 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 def _add_simulate(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("simulate", help="Monte Carlo: follow the routine on drawn robots and fly every shot")
     p.add_argument("routine", nargs="?", help="routine file (default: the shipped default routine)")
-    p.add_argument("--runs", type=int, default=100, help="number of runs (default 100)")
+    p.add_argument(
+        "--runs", type=int, default=100, help="number of runs (default 100); progress and time left on stderr"
+    )
     p.add_argument("--seed", type=int, default=0, help="random seed (the same seed gives the same numbers)")
     p.add_argument("--workers", type=int, default=1, help="processes (default 1)")
     p.add_argument(
@@ -701,6 +923,7 @@ def _add_simulate(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("-o", "--output", metavar="PNG", help="plot the report to this image file")
     p.add_argument("--wpilog", metavar="FILE", help="write the worst run as a WPILOG (for AdvantageScope)")
+    _add_force_option(p)
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
     _add_routine_options(p)
     p.set_defaults(handler=_cmd_simulate)
@@ -709,8 +932,9 @@ def _add_simulate(sub: argparse._SubParsersAction) -> None:
 def _cmd_view(args: argparse.Namespace) -> int:
     from .viewer import view_routine
 
+    page = args.outputs.stage(args.output, "-o/--output")
     plan = _routine_plan(args, args.routine)
-    view_routine(plan, args.output, followed=plan.follow() if args.follow else None)
+    view_routine(plan, page, followed=plan.follow() if args.follow else None)
     print(f"{plan.routine.name}: viewer written to {args.output} (open it in a browser; it works offline)")
     return 0
 
@@ -721,6 +945,7 @@ def _add_view(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("routine", nargs="?", help="routine file (default: the shipped default routine)")
     p.add_argument("-o", "--output", metavar="HTML", required=True, help="the .html file to write")
+    _add_force_option(p)
     p.add_argument("--follow", action="store_true", help="add the simulated follow and its tracking error")
     _add_routine_options(p)
     p.set_defaults(handler=_cmd_view)
@@ -749,8 +974,24 @@ _SUBCOMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [
 ]
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse's parser; where an option got no value, the error says how to pass one that starts with
+    '-' (argparse reads ``--from -40,-40,0`` as two options)."""
+
+    def error(self, message: str):
+        match = re.fullmatch(r"argument (\S+): expected one argument", message)
+        if match:
+            option = match.group(1).split("/")[-1]
+            example = "-12,-63,90" if option == "--waypoint" else "-40,-40,0" if option == "--from" else "-1"
+            message += (
+                f"; a value that starts with '-' (a negative number) is read as an option: write it "
+                f"after '=', as in {option}={example}"
+            )
+        super().error(message)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="basebot-plan",
         description="Plan and check autonomous routines for the BaseBot FTC mecanum robot.",
     )
@@ -781,8 +1022,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``basebot-plan`` console script; returns the exit status."""
     args = build_parser().parse_args(argv)
     handler: Handler = args.handler
+    args.outputs = _Outputs(args)
     try:
         status = handler(args)
+        args.outputs.commit()  # only now: a command that fails writes nothing
         sys.stdout.flush()  # a closed pipe shows up here, not at interpreter exit
         return status
     except BrokenPipeError:
@@ -797,6 +1040,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"numerical {type(exc).__name__} ({exc}): a value of --robot, --field or an argument is too "
             "large or too small for the computation"
         )
+    finally:
+        args.outputs.discard()
 
 
 if __name__ == "__main__":

@@ -108,9 +108,10 @@ class DriveFaultError(BasebotError):
     """The drive reported something no working robot can: the follower stopped it (zero power).
 
     Raised by :func:`~basebot_plan.drive.follower.follow` after it has written zero power, for a
-    reading that is not finite, a battery voltage outside the robot file's plausible range, an encoder
-    or heading that jumped further in one loop than the robot can move, or a drive that failed to
-    return a reading.
+    reading that is not finite, a battery voltage outside the robot file's plausible range, a clock
+    that ran backwards or jumped far beyond the loop period, an encoder or heading that jumped further
+    in one loop than the robot can move, or a drive that failed to return a reading
+    (:class:`DriveCallError`: one whose call raised).
 
     Attributes:
         reading: the name of the bad reading (``"battery_volts"``, ``"par_ticks"``, ...).
@@ -123,6 +124,63 @@ class DriveFaultError(BasebotError):
         self.reading = reading
         self.value = value
         self.loop = loop
+
+
+class DriveCallError(DriveFaultError):
+    """The drive's ``read``, ``write`` or ``wait_until`` raised: the follower stopped it (zero power).
+
+    Raised by :func:`~basebot_plan.drive.follower.follow` from the drive's exception (its
+    ``__cause__``), after zero power was written; or when that stop itself raised, so the motors may
+    still be powered. A KeyboardInterrupt is not wrapped: it propagates as it is, after the stop.
+
+    Attributes:
+        method: the drive method that raised (``"read"``, ``"write"``, ``"wait_until"``); also
+            :attr:`reading`.
+        original: the drive's exception; also :attr:`value` and ``__cause__``.
+        loop: the control loop (0-based) of the call.
+    """
+
+    def __init__(self, message: str, method: str, original: BaseException, loop: int):
+        super().__init__(message, method, original, loop)
+        self.method = method
+        self.original = original
+
+
+class TrackingDivergedError(BasebotError):
+    """The robot left its trajectory further than the follower's bound: it stopped the drive (zero power).
+
+    Raised by :func:`~basebot_plan.drive.follower.follow` (its ``max_tracking_error_in`` and
+    ``max_tracking_error_rad`` options) instead of returning a run that no longer follows anything.
+
+    Attributes:
+        loop: the control loop (0-based) at which the bound was passed.
+        time_s: that loop's time on the trajectory's clock (s).
+        position_error_in: |target - estimated| position there (in).
+        heading_error_rad: |wrap(target - estimated)| heading there (rad).
+        max_tracking_error_in, max_tracking_error_rad: the bounds (``None`` = not checked).
+        partial_log: the :class:`~basebot_plan.drive.follower.FollowLog` of loops 0 to ``loop``.
+    """
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        loop: int,
+        time_s: float,
+        position_error_in: float,
+        heading_error_rad: float,
+        max_tracking_error_in: float | None,
+        max_tracking_error_rad: float | None,
+        partial_log: object = None,
+    ):
+        super().__init__(message)
+        self.loop = loop
+        self.time_s = time_s
+        self.position_error_in = position_error_in
+        self.heading_error_rad = heading_error_rad
+        self.max_tracking_error_in = max_tracking_error_in
+        self.max_tracking_error_rad = max_tracking_error_rad
+        self.partial_log = partial_log
 
 
 class RoutineInfeasibleError(BasebotError):
@@ -140,3 +198,19 @@ class RoutineInfeasibleError(BasebotError):
         super().__init__(f"routine {plan.routine.name!r} is not feasible:\n" + "\n".join(lines))
         self.plan = plan
         self.checks = plan.checks
+
+
+class GameRuleError(BasebotError):
+    """A routine asks for what the game does not allow: an intake of an emptied spike row, a gate opened
+    on an empty ramp, more artifacts than the robot holds or can hold.
+
+    Attributes:
+        index: the action (0-based) that asks for it.
+        reason: a short machine-readable reason (``"row_empty"``, ``"ramp_empty"``, ``"over_capacity"``,
+            ``"robot_full"``, ``"not_enough_artifacts"``).
+    """
+
+    def __init__(self, index: int, reason: str, message: str):
+        super().__init__(message)
+        self.index = index
+        self.reason = reason

@@ -45,11 +45,12 @@ from ._files import check_path, write_atomic
 from ._java_export import (
     STILL_TOL,
     PlanPart,
+    class_name_for_file,
     free_path_pieces,
     java_class_name,
     java_comment,
     note,
-    part_at,
+    parts_of_segments,
     plan_and_trajectory,
     segment_still,
     segment_straight,
@@ -142,7 +143,7 @@ def export_pedro(
     plan_or_trajectory: RoutinePlan | Trajectory,
     path: str | os.PathLike | None = None,
     *,
-    class_name: str = "BasebotAuto",
+    class_name: str | None = None,
 ) -> str:
     """Java source for Pedro Pathing that drives ``plan_or_trajectory``'s legs (module docstring).
 
@@ -155,7 +156,9 @@ def export_pedro(
             routine's actions) or a :class:`~.plan.trajectory.Trajectory`.
         path: when given, the .java file to write (atomically: a temp file in its folder, then
             ``os.replace``; ordinary permissions); its folder must exist.
-        class_name: the Java class's name (a Java identifier; the file name should match it).
+        class_name: the Java class's name (a Java identifier; the file name should match it); by default
+            the file's name (``MyAuto.java`` holds ``MyAuto``; a file name that is not a Java class name is
+            a ParameterError suggesting one), ``BasebotAuto`` without a file.
 
     Returns:
         The Java source.
@@ -164,6 +167,8 @@ def export_pedro(
         ParameterError: a bad argument, a segment that neither drives a path, turns in place, moves in
             a straight line nor holds still, or a file that cannot be written.
     """
+    if class_name is None:
+        class_name = "BasebotAuto" if path is None else class_name_for_file(check_path(path, "path"))
     class_name = java_class_name(class_name)
     plan, trajectory = plan_and_trajectory(plan_or_trajectory)
     target = None if path is None else check_path(path, "path")
@@ -193,10 +198,10 @@ def _heading(heading_field_rad: float) -> str:
 def _java(trajectory: Trajectory, plan: RoutinePlan | None, class_name: str) -> str:
     body: list[str] = []
     imports = {"follower.Follower", "geometry.Pose", "paths.PathChain"}
-    starts = trajectory.segment_start_times[:-1]
+    parts = parts_of_segments(plan)
     n_legs = 0
-    for segment, start_s in zip(trajectory.segments, starts, strict=True):
-        what = part_at(plan, start_s + 0.5 * segment.duration)
+    for segment in trajectory.segments:
+        what = parts.get(id(segment))
         pose0, pose1 = (segment.sample_field(np.array([t]))[0][0] for t in (0.0, segment.duration))
         if isinstance(segment, PathSegment):
             lines, used = _path_leg(segment.path, float(segment.s_grid_in[0]), float(segment.s_grid_in[-1]))

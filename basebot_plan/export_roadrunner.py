@@ -44,11 +44,12 @@ from ._files import check_path, write_atomic
 from ._java_export import (
     STILL_TOL,
     PlanPart,
+    class_name_for_file,
     free_path_knots,
     java_class_name,
     java_comment,
     note,
-    part_at,
+    parts_of_segments,
     plan_and_trajectory,
     segment_still,
     segment_straight,
@@ -59,7 +60,6 @@ from .export_table import PERIOD_RANGE_S, sample_table
 from .plan.moves import RuckigSegment
 from .plan.optimal import OptimalSegment
 from .plan.paths import Constant, GeometricPath, Linear, Spline, Tangent
-from .plan.routine import DriveTo
 from .plan.routine_planner import RoutinePlan
 from .plan.timing import PathSegment
 from .plan.trajectory import Trajectory
@@ -87,7 +87,7 @@ def export_roadrunner(
     path: str | os.PathLike | None = None,
     *,
     form: str = "builder",
-    class_name: str = "BasebotAuto",
+    class_name: str | None = None,
     period_s: float = 0.01,
 ) -> str:
     """Java source for RoadRunner 1.0 that drives ``plan_or_trajectory`` (module docstring).
@@ -100,7 +100,9 @@ def export_roadrunner(
             exist.
         form: ``"builder"`` (a ``TrajectoryActionBuilder`` chain, re-timed by RoadRunner) or
             ``"sampled"`` (the plan's samples replayed with the quickstart's controller).
-        class_name: the Java class's name (a Java identifier, not a keyword; the file name should match).
+        class_name: the Java class's name (a Java identifier, not a keyword; the file name should match);
+            by default the file's name (``MyAuto.java`` holds ``MyAuto``; a file name that is not a Java
+            class name is a ParameterError suggesting one), ``BasebotAuto`` without a file.
         period_s: the sampled form's sample period (s), in ``export_table.PERIOD_RANGE_S``; unused by
             the builder form.
 
@@ -111,6 +113,8 @@ def export_roadrunner(
         ParameterError: a bad argument, a segment the builder cannot express (a curved move that is not
             a path), or a file that cannot be written.
     """
+    if class_name is None:
+        class_name = "BasebotAuto" if path is None else class_name_for_file(check_path(path, "path"))
     class_name = java_class_name(class_name)
     if form not in FORMS:
         raise ParameterError(f"form must be one of {list(FORMS)}, got {form!r}")
@@ -144,28 +148,18 @@ def _title(plan: RoutinePlan | None) -> str:
 # --- what the routine is doing ----------------------------------------------------------------------
 
 
-def _speed_cap(plan: RoutinePlan | None, where: PlanPart | None) -> float | None:
-    """The routine's speed cap (in/s) on the leg at ``where``: an intake pass, or a capped DriveTo."""
-    if plan is None or where is None or where.part not in ("intake", "drive"):
-        return None
-    action = plan.routine.actions[where.index]
-    if where.part == "drive" and not isinstance(action, DriveTo):
-        return None  # the approach of an intake or a shot is not capped
-    return getattr(action, "speed_in_per_s", None)
-
-
 # --- builder form -----------------------------------------------------------------------------------
 
 
 def _builder_java(trajectory: Trajectory, plan: RoutinePlan | None, class_name: str) -> str:
     calls: list[str] = []
     used: set[str] = {"Action", "Pose2d"}
-    starts = trajectory.segment_start_times[:-1]
     shots = {shot.index: shot for shot in plan.shots} if plan is not None else {}
-    for segment, start_s in zip(trajectory.segments, starts, strict=True):
-        where = part_at(plan, start_s + 0.5 * segment.duration)
+    parts = parts_of_segments(plan)
+    for segment in trajectory.segments:
+        where = parts.get(id(segment))
         pose0, pose1 = (segment.sample_field(np.array([t]))[0][0] for t in (0.0, segment.duration))
-        cap = _speed_cap(plan, where)
+        cap = None if where is None else where.speed_cap_in_per_s
         constraint = ""
         if cap is not None:
             constraint = (

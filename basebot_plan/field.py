@@ -51,8 +51,17 @@ GOAL_TABLES = ("aim", "target", "lip", "opening", "tag", "footprint")
 BALLS_PER_ROW = 3
 """Artifacts on one spike row."""
 
+COLOURS = ("G", "P")
+"""Artifact colours: green and purple. A row of artifacts is a string of them (``"GPP"``)."""
+
+ZONE_RULES = ("center", "footprint")
+"""How much of the robot must be over a launch zone to launch: its centre, or any part of its outline."""
+
 MAX_HEADING_DEG = 360.0
 """Largest |heading_deg| a field file may give: beyond a full turn it is a typo."""
+
+MAX_TAG_ID = 586
+"""The largest id of the AprilTag 36h11 family, which FTC uses."""
 
 T = TypeVar("T")
 
@@ -263,8 +272,14 @@ class Goal:
         finite_scalar(self.target_height_above_launcher_ft, "Goal.target_height_above_launcher_ft")
         for name in ("lip_height_in", "opening_width_in", "opening_depth_in", "opening_height_tolerance_in"):
             positive_scalar(getattr(self, name), f"Goal.{name}")
-        if isinstance(self.tag_id, bool) or not isinstance(self.tag_id, int):
-            raise ParameterError(f"Goal.tag_id must be an integer, got {self.tag_id!r}")
+        if (
+            isinstance(self.tag_id, bool)
+            or not isinstance(self.tag_id, int)
+            or not 0 <= self.tag_id <= MAX_TAG_ID
+        ):
+            raise ParameterError(
+                f"Goal.tag_id must be an AprilTag id in [0, {MAX_TAG_ID}], got {self.tag_id!r}"
+            )
         if finite_array(self.tag_position_in, "Goal.tag_position_in").shape != (3,):
             raise ParameterError(
                 f"Goal.tag_position_in must be (x_in, y_in, z_in), got {self.tag_position_in!r}"
@@ -336,6 +351,7 @@ class SpikeRow:
             at one x, in the file's order, no two closer than ``ball_diameter_in`` (they may touch).
         ball_diameter_in: the artifact's diameter (in).
         status: how sure the positions are (:data:`STATUSES`).
+        colours: each artifact's colour (:data:`COLOURS`), in the order of ``ball_positions_in``.
     """
 
     name: str
@@ -343,6 +359,7 @@ class SpikeRow:
     ball_positions_in: tuple[tuple[float, float], ...]
     ball_diameter_in: float
     status: str
+    colours: str = "PPP"
 
     def __post_init__(self) -> None:
         instance_of(self.name, str, "SpikeRow.name")
@@ -366,6 +383,7 @@ class SpikeRow:
                 f"got y = {balls[:, 1].tolist()}"
             )
         _status(self.status, "SpikeRow.status")
+        colour_string(self.colours, "SpikeRow.colours", BALLS_PER_ROW)
         object.__setattr__(self, "ball_positions_in", tuple((float(x), float(y)) for x, y in balls))
 
     @property
@@ -451,6 +469,114 @@ class ScoringPoints:
         _status(self.status, "ScoringPoints.status")
 
 
+def colour_string(value: object, name: str, length: int | None = None) -> str:
+    """``value``, a string of artifact colours (:data:`COLOURS`), of ``length`` if given."""
+    ok = isinstance(value, str) and all(c in COLOURS for c in value)
+    if not ok or (length is not None and len(value) != length):
+        count = f"{length} " if length is not None else ""
+        raise ParameterError(
+            f"{name} must be a string of {count}artifact colours {'/'.join(COLOURS)} (green, purple), "
+            f"e.g. 'GPP', got {value!r}"
+        )
+    return value
+
+
+@dataclass(frozen=True)
+class Gate:
+    """One alliance's gate, where its ramp meets the centre line: pushing its lever empties the ramp onto
+    the field beside it, and the robot collects from what it released (DECODE field facts, "Ramp and
+    gate", and teams' public autos).
+
+    Attributes:
+        alliance: ``"red"`` or ``"blue"``.
+        zone: the gate zone on the floor.
+        push_pose_field: ``(x_in, y_in, heading_rad)`` where the robot pushes the lever.
+        collect_pose_field: where it ends the pass that collects the released artifacts.
+        approach_speed_in_per_s: the speed cap over the last ``approach_slow_in`` of the drive to
+            ``push_pose_field`` (in/s, in).
+        collect_speed_in_per_s: the speed cap of the collecting pass (in/s).
+        push_time_s: how long the robot holds against the lever (s).
+        collect_wait_s: how long it waits at ``collect_pose_field`` for the artifacts (s).
+        status: how sure the values are (:data:`STATUSES`).
+    """
+
+    alliance: str
+    zone: ConvexPolygon
+    push_pose_field: tuple[float, float, float]
+    collect_pose_field: tuple[float, float, float]
+    approach_speed_in_per_s: float
+    approach_slow_in: float
+    collect_speed_in_per_s: float
+    push_time_s: float
+    collect_wait_s: float
+    status: str
+
+    def __post_init__(self) -> None:
+        _alliance(self.alliance, "Gate.alliance")
+        instance_of(self.zone, ConvexPolygon, "Gate.zone")
+        for name in ("push_pose_field", "collect_pose_field"):
+            pose = pose_vector(getattr(self, name), f"Gate.{name}")
+            object.__setattr__(self, name, tuple(float(v) for v in pose))
+        for name in ("approach_speed_in_per_s", "collect_speed_in_per_s"):
+            in_range(getattr(self, name), f"Gate.{name}", 1.0, 1000.0, "in/s")
+        for name, high in (
+            ("approach_slow_in", MAX_POSITION_IN),
+            ("push_time_s", 30.0),
+            ("collect_wait_s", 30.0),
+        ):
+            in_range(getattr(self, name), f"Gate.{name}", 0.0, high, "in" if name.endswith("_in") else "s")
+        _status(self.status, "Gate.status")
+
+
+@dataclass(frozen=True)
+class GameRules:
+    """How the game counts, as the field file reads its rules (team sources, not the game manual; each
+    table with its status, so a team edits one file when the manual says otherwise).
+
+    Attributes:
+        ramp_capacity: artifacts one ramp holds (9): a scored artifact that finds room is CLASSIFIED,
+            one that finds the ramp full is OVERFLOW.
+        zone_rule: how much of the robot must be over a launch zone to launch (:data:`ZONE_RULES`).
+        motifs: ``{motif: obelisk tag id}``, e.g. ``{"GPP": 21, "PGP": 22, "PPG": 23}``.
+        leave_margin_in: how far a ``leave`` park keeps the footprint from every launch zone (in).
+        status: ``{table: status}`` for ``ramp``, ``launch_rule``, ``motifs`` and ``leave``.
+    """
+
+    ramp_capacity: int
+    zone_rule: str
+    motifs: dict[str, int]
+    leave_margin_in: float
+    status: dict[str, str]
+
+    def __post_init__(self) -> None:
+        if isinstance(self.ramp_capacity, bool) or not isinstance(self.ramp_capacity, int):
+            raise ParameterError(f"GameRules.ramp_capacity must be an integer, got {self.ramp_capacity!r}")
+        in_range(self.ramp_capacity, "GameRules.ramp_capacity", 1, 100, "artifacts")
+        if self.zone_rule not in ZONE_RULES:
+            raise ParameterError(
+                f"GameRules.zone_rule must be one of {list(ZONE_RULES)}, got {self.zone_rule!r}"
+            )
+        instance_of(self.motifs, dict, "GameRules.motifs")
+        if not self.motifs:
+            raise ParameterError("GameRules.motifs must name at least one motif")
+        for motif, tag in self.motifs.items():
+            colour_string(motif, "GameRules.motifs key", BALLS_PER_ROW)
+            if isinstance(tag, bool) or not isinstance(tag, int) or not 0 <= tag <= MAX_TAG_ID:
+                raise ParameterError(
+                    f"GameRules.motifs[{motif!r}] must be an AprilTag id in [0, {MAX_TAG_ID}], got {tag!r}"
+                )
+        in_range(self.leave_margin_in, "GameRules.leave_margin_in", 0.0, 36.0, "in")
+        instance_of(self.status, dict, "GameRules.status")
+        for table, status in self.status.items():
+            _status(status, f"GameRules.status[{table!r}]")
+
+    def motif(self, value: object, name: str = "motif") -> str:
+        """``value``, one of :attr:`motifs` (``"GPP"``...)."""
+        if not isinstance(value, str) or value not in self.motifs:
+            raise ParameterError(f"{name} must be one of {sorted(self.motifs)} (or none), got {value!r}")
+        return value
+
+
 _Named = TypeVar("_Named", SpikeRow, StartPose)  # what is looked up by (name, alliance)
 
 
@@ -470,6 +596,8 @@ class Field:
         loading_zones: ``{alliance: AllianceZone}``, where the human player hands in artifacts.
         start_poses: every named start pose, of both alliances; unique by ``(name, alliance)``.
         points: the match points.
+        gates: ``{alliance: Gate}``.
+        rules: how the game counts (:class:`GameRules`).
         artifact_diameter_in: the game piece's diameter (in); every spike row's ``ball_diameter_in``.
         status: ``{table: status}`` for the field-level tables (``bounds``, ``artifact``).
         source: the file it was read from (``""`` if built in code).
@@ -487,6 +615,8 @@ class Field:
     loading_zones: dict[str, AllianceZone]
     start_poses: tuple[StartPose, ...]
     points: ScoringPoints
+    gates: dict[str, Gate]
+    rules: GameRules
     artifact_diameter_in: float
     status: dict[str, str]
     source: str = ""
@@ -524,6 +654,12 @@ class Field:
                 )
         self._named("start_poses", StartPose)
         instance_of(self.points, ScoringPoints, "Field.points")
+        instance_of(self.gates, dict, "Field.gates")
+        for key, gate in self.gates.items():
+            instance_of(gate, Gate, f"Field.gates[{key!r}]")
+            if gate.alliance != key:
+                raise ParameterError(f"Field.gates[{key!r}] is {gate.alliance!r}'s, not {key!r}'s")
+        instance_of(self.rules, GameRules, "Field.rules")
 
     def _named(self, attr: str, cls: type[_Named]) -> tuple[_Named, ...]:
         """Check ``attr`` holds ``cls`` objects, unique by ``(name, alliance)``; keep it as a tuple."""
@@ -560,6 +696,10 @@ class Field:
     def base(self, alliance: str) -> ConvexPolygon:
         """The base of ``alliance``."""
         return self.bases[_alliance(alliance, "alliance", sorted(self.bases))].polygon
+
+    def gate(self, alliance: str) -> Gate:
+        """The gate of ``alliance``."""
+        return self.gates[_alliance(alliance, "alliance", sorted(self.gates))]
 
     def loading_zone(self, alliance: str) -> ConvexPolygon:
         """The loading zone of ``alliance``."""
@@ -625,7 +765,7 @@ class _Reader:
         self.table = table
 
     def path(self, key: str) -> str:
-        return f"{self.key_path}.{key}" if self.key_path else key
+        return f"{self.key_path}.{key}" if self.key_path and key else self.key_path or key
 
     def fail(self, key: str, message: str) -> ProblemFileError:
         return ProblemFileError(self.source, self.path(key), message)
@@ -783,13 +923,13 @@ def _read_goal(g: _Reader, alliance: str, walls: _Walls) -> Goal:
         t[name].allow(keys | {"status"})
     return Goal(
         alliance=alliance,
-        aim_xy_in=(t["aim"].number("x_in"), t["aim"].number("y_in")),
+        aim_xy_in=(walls.coordinate(t["aim"], "x_in", "x"), walls.coordinate(t["aim"], "y_in", "y")),
         target_height_above_launcher_ft=t["target"].number("height_above_launcher_ft"),
         lip_height_in=t["lip"].number("height_in", positive=True),
         opening_width_in=t["opening"].number("width_in", positive=True),
         opening_depth_in=t["opening"].number("depth_in", positive=True),
         opening_height_tolerance_in=t["opening"].number("height_tolerance_in", positive=True),
-        tag_id=t["tag"].integer("id"),
+        tag_id=_tag_id(t["tag"]),
         tag_position_in=(t["tag"].number("x_in"), t["tag"].number("y_in"), t["tag"].number("z_in")),
         tag_size_in=t["tag"].number("size_in", positive=True),
         tag_facing_deg=t["tag"].number("facing_deg", max_abs=MAX_HEADING_DEG),
@@ -798,13 +938,60 @@ def _read_goal(g: _Reader, alliance: str, walls: _Walls) -> Goal:
     )
 
 
+def _tag_id(r: _Reader) -> int:
+    tag = r.integer("id", nonnegative=True)
+    if tag > MAX_TAG_ID:
+        raise r.fail("id", f"must be an AprilTag 36h11 id in [0, {MAX_TAG_ID}], got {tag}")
+    return tag
+
+
 def _read_spike_row(r: _Reader, name: str, alliance: str, diameter_in: float, walls: _Walls) -> SpikeRow:
-    r.allow({"status", "x_in", "ball_y_in"})
+    r.allow({"status", "x_in", "ball_y_in", "colours"})
     status = r.status()
     x_in = walls.coordinate(r, "x_in", "x")
     balls = tuple((x_in, y_in) for y_in in r.numbers("ball_y_in", BALLS_PER_ROW))
     walls.check(r, "ball_y_in", balls)
-    return r.build("ball_y_in", lambda: SpikeRow(name, alliance, balls, diameter_in, status))
+    colours = r.build("colours", lambda: colour_string(r.string("colours"), "colours", BALLS_PER_ROW))
+    return r.build("ball_y_in", lambda: SpikeRow(name, alliance, balls, diameter_in, status, colours))
+
+
+def _read_gate(r: _Reader, alliance: str, walls: _Walls) -> Gate:
+    speeds = ("approach_speed_in_per_s", "collect_speed_in_per_s")
+    times = ("approach_slow_in", "push_time_s", "collect_wait_s")
+    r.allow({"status", "zone_vertices_in", "push_pose", "collect_pose", *speeds, *times})
+    poses = {}
+    for key in ("push_pose", "collect_pose"):
+        x_in, y_in, heading_deg = r.numbers(key, 3)
+        walls.check(r, key, (x_in, y_in))
+        if abs(heading_deg) > MAX_HEADING_DEG:
+            raise r.fail(key, f"heading_deg must be within +-{MAX_HEADING_DEG:g}, got {heading_deg:g}")
+        poses[key] = (x_in, y_in, math.radians(heading_deg))
+    zone = walls.polygon(r, "zone_vertices_in")
+    values = {k: r.number(k, positive=True) for k in speeds} | {
+        k: r.number(k, nonnegative=True) for k in times
+    }
+    return r.build(
+        "",
+        lambda: Gate(alliance, zone, poses["push_pose"], poses["collect_pose"], **values, status=r.status()),
+    )
+
+
+def _read_rules(top: _Reader) -> GameRules:
+    tables = ("ramp", "launch_rule", "motifs", "leave")
+    ramp, launch, motifs, leave = (top.sub(k) for k in tables)
+    ramp.allow({"status", "capacity"})
+    launch.allow({"status", "zone_rule"})
+    leave.allow({"status", "margin_in"})
+    capacity = ramp.integer("capacity", nonnegative=True)
+    if not 1 <= capacity <= 100:
+        raise ramp.fail("capacity", f"must be an integer in [1, 100] artifacts, got {capacity}")
+    zone_rule = launch.string("zone_rule")
+    if zone_rule not in ZONE_RULES:
+        raise launch.fail("zone_rule", f"must be one of {list(ZONE_RULES)}, got {zone_rule!r}")
+    tags = {k: motifs.integer(k, nonnegative=True) for k in motifs.table if k != "status"}
+    margin_in = leave.number("margin_in", nonnegative=True)
+    status = {name: t.status() for name, t in zip(tables, (ramp, launch, motifs, leave), strict=True)}
+    return motifs.build("", lambda: GameRules(capacity, zone_rule, tags, margin_in, status))
 
 
 def _read_start_pose(r: _Reader, name: str, alliance: str, walls: _Walls) -> StartPose:
@@ -846,6 +1033,11 @@ def field_from_mapping(data: dict[str, Any], source: str = "<mapping>") -> Field
             "bases",
             "loading_zones",
             "start_poses",
+            "gates",
+            "ramp",
+            "launch_rule",
+            "motifs",
+            "leave",
         }
     )
     bounds = top.sub("bounds")
@@ -880,6 +1072,8 @@ def field_from_mapping(data: dict[str, Any], source: str = "<mapping>") -> Field
         },
         start_poses=tuple(poses),
         points=_read_points(top.sub("points")),
+        gates={a: _read_gate(r, a, walls) for a, r in top.alliances("gates").items()},
+        rules=_read_rules(top),
         artifact_diameter_in=diameter_in,
         status={"bounds": bounds.status(), "artifact": artifact.status()},
         source=source,

@@ -260,11 +260,15 @@ def plot_routine(
     ax_wheels.set_ylabel("wheel speed (in/s)")
     ax_wheels.legend(ncol=4, fontsize=7)
     ax_rate = fig.add_subplot(grid[2, 1], sharex=ax_speed)
-    ax_rate.plot(t, state.vel_field[:, 2], color="tab:purple", label="angular rate (rad/s)")
+    ax_rate.plot(t, np.degrees(state.vel_field[:, 2]), color="tab:purple", label="angular rate (deg/s)")
     for sign in (1.0, -1.0):
         ax_rate.axhline(
-            sign * limits.max_angular_speed_rad_per_s, color="tab:purple", linestyle=":", linewidth=1.0
+            sign * np.degrees(limits.max_angular_speed_rad_per_s),
+            color="tab:purple",
+            linestyle=":",
+            linewidth=1.0,
         )
+    ax_rate.set_ylabel("angular rate (deg/s)")
     if followed is not None:
         target = followed.target_pose_field[:, :2]
         actual = (
@@ -272,12 +276,15 @@ def plot_routine(
             if followed.true_pose_field is not None
             else followed.estimated_pose_field
         )
-        ax_rate.plot(
+        ax_error = ax_rate.twinx()  # inches beside degrees per second: an axis of its own
+        ax_error.plot(
             followed.time_s,
             np.hypot(*(target - actual[:, :2]).T),
             color="tab:red",
             label="tracking error (in)",
         )
+        ax_error.set_ylabel("tracking error (in)", color="tab:red")
+        ax_error.legend(fontsize=7, loc="lower right")
     ax_rate.set_xlabel("time (s)")
     ax_rate.legend(fontsize=7)
     if path is not None:

@@ -46,8 +46,20 @@ its centre).
 :func:`~basebot_plan.plan.shots.scoring_window`, y = ``robot.shooter.target_height_ft``, the height the
 planner aimed at) and ``|L| <= goal.opening_width_in / 2``.
 
-**Score** of a run: artifacts scored x ``field.points.classified``, plus ``field.points.leave`` when the
-robot's true end pose has its footprint off every launch zone (the planner's LEAVE rule).
+**Score** of a run: the game's (:mod:`~basebot_plan.plan.game`), replayed over the plan's legs with what
+really went in: each volley's artifacts that scored take ramp slots (CLASSIFIED, OVERFLOW once the ramp
+is full), a missed one takes none, each gate visit empties the ramp, PATTERN is counted against the
+routine's motif on the ramp at the end, and LEAVE when the robot's true end pose has its footprint off
+every launch zone (the planner's LEAVE rule). ASSUMPTION: a gate visit collects what the plan says it
+collects, whatever went in before it.
+
+**Workers.** ``workers > 1`` runs the runs in a process pool. On Linux the workers are forked: they start
+at once with everything imported and never run the caller's ``__main__`` again, so a plain script needs
+no ``if __name__ == "__main__":`` guard (the "spawn" method re-runs the script in every worker, which
+then starts a pool of its own and breaks). The parent has only idle BLAS threads when it forks (numpy's
+and casadi's OpenBLAS pools, which re-create themselves in a forked child); 200 simulations of 2 forked
+workers in a row never hung. Elsewhere (macOS, Windows) fork is unsafe and "spawn" is used: there the
+call must be under the guard, and a pool broken by a missing guard is a ParameterError that says so.
 """
 
 from __future__ import annotations
@@ -56,7 +68,9 @@ import math
 import multiprocessing
 import os
 import sys
+import warnings
 from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -69,7 +83,8 @@ from .drive.sim import SimDrive
 from .errors import ParameterError
 from .field import Field, Goal
 from .params import IN_PER_FT, RobotParams, ShooterParams
-from .plan.routine_planner import RoutinePlan
+from .plan.game import GameState
+from .plan.routine_planner import Leg, LegKind, RoutinePlan
 from .plan.trajectory import Trajectory
 from .robot.ballistics import checked_shooter, ticks_per_ft_s
 
@@ -83,6 +98,8 @@ FLYWHEEL_SPEED_ERROR_FRACTION = 0.02
 """Default relative std of the flywheel speed at release (the shot planner's default, docs/design.md §5)."""
 MAX_RUNS = 100_000
 MAX_WORKERS = 256
+MAX_CHUNK_RUNS = 8
+"""Most runs a worker takes at a time, so that the progress bar and its estimate move every second or so."""
 _MAX_MISMATCH = 0.9  # kV and kA must stay positive
 
 
@@ -183,7 +200,7 @@ class RunResult:
         settled: the follow settled.
         scored: per shot, per artifact, whether it scored.
         leaves: the true end footprint is off every launch zone.
-        score: scored artifacts x classified points, + leave points.
+        score: the game's points for what went in (module doc).
     """
 
     kv_scale: float
@@ -249,6 +266,8 @@ class _Setup:
     start_error_in: float
     start_error_rad: float
     flywheel_speed_error_fraction: float
+    legs: tuple[Leg, ...]
+    motif: str | None
 
 
 def release_times_s(plan: RoutinePlan) -> tuple[tuple[float, ...], ...]:
@@ -342,8 +361,7 @@ def _run(setup: _Setup, seed_seq: np.random.SeedSequence, keep_log: bool = False
     leaves = not any(
         bool(zone.polygon.intersects_rectangles(end[:2], end[2], hl, hw)) for zone in setup.field.launch_zones
     )
-    points = setup.field.points
-    score = sum(map(sum, scored_shots)) * points.classified + (points.leave if leaves else 0)
+    score = _game_points(setup, scored_shots, leaves)
     result = RunResult(
         kv_scale,
         ka_scale,
@@ -359,6 +377,21 @@ def _run(setup: _Setup, seed_seq: np.random.SeedSequence, keep_log: bool = False
         float(score),
     )
     return (result, log) if keep_log else result
+
+
+def _game_points(setup: _Setup, scored_shots: list[tuple[bool, ...]], leaves: bool) -> int:
+    """The run's points: the plan's volleys and gate visits replayed with what went in (module doc)."""
+    state, shots = GameState(), iter(scored_shots)
+    capacity = setup.field.rules.ramp_capacity
+    for leg in setup.legs:
+        if leg.kind is LegKind.GATE:
+            state = state.released()
+        elif leg.volley is not None:
+            colours = leg.volley.colours
+            state = replace(state, held=colours).launch(
+                len(colours), capacity, leg.index, leg.label, next(shots)
+            )
+    return state.score(setup.field.points, setup.motif, leaves).total
 
 
 def _run_star(args: tuple[_Setup, np.random.SeedSequence]) -> RunResult:
@@ -387,14 +420,15 @@ def simulate(
         runs: how many runs, in [1, :data:`MAX_RUNS`].
         seed: the root of ``SeedSequence(seed).spawn(runs)``; the same seed gives the same report exactly.
         mismatch: k_V and k_A of the true robot are each scaled by U(1 - mismatch, 1 + mismatch), in [0, 0.9].
-        workers: processes (1 = in this process); > 1 uses a spawn-context process pool; the report does not
-            depend on it. In [1, :data:`MAX_WORKERS`].
+        workers: processes (1 = in this process); > 1 uses a process pool, forked on Linux (no
+            ``__main__`` guard needed), spawned elsewhere (module doc, "Workers"); the report does not depend
+            on it. In [1, :data:`MAX_WORKERS`].
         start_error_in: radius of the uniform start position error (in), in [0, 1] (``follow``'s limit).
         start_error_deg: half-width of the uniform start heading error (deg), in [0, 2].
         noise: False turns off sensor noise, battery sag and the flywheel speed error.
         battery_volts_range: (low, high) of the uniform resting battery voltage (V), 7 < low <= high < 15.
         flywheel_speed_error_fraction: relative std of the flywheel speed at release, in [0, 0.5].
-        progress: show a progress bar of the runs on stderr (tqdm).
+        progress: show a progress bar of the runs on stderr, with the time left (tqdm).
         worst_run_wpilog: write the worst run (largest tracking error, :attr:`MonteCarloReport.worst_run`)
             as a WPILOG here: the plan and that run's simulated true and estimated poses
             (:func:`~basebot_plan.export_wpilog.export_wpilog`; the run is replayed from its seed).
@@ -403,7 +437,8 @@ def simulate(
         A :class:`MonteCarloReport`.
 
     Raises:
-        ParameterError: a bad argument, or a plan whose shot has no ``"feed"`` part.
+        ParameterError: a bad argument, a plan whose shot has no ``"feed"`` part, or (where workers are
+            spawned) a process pool broken because the calling script has no ``__main__`` guard.
     """
     plan = instance_of(plan, RoutinePlan, "plan")
     runs = integer_in(runs, "runs", 1, MAX_RUNS)
@@ -435,25 +470,20 @@ def simulate(
         start_error_in,
         start_error_rad * (1.0 - 1e-9),  # stay inside follow's start check after rounding
         speed_error,
+        plan.timeline,
+        plan.routine.motif,
     )
     if worst_run_wpilog is not None:
         worst_run_wpilog = check_path(worst_run_wpilog, "worst_run_wpilog")  # checked before the runs
     seeds = np.random.SeedSequence(seed).spawn(runs)
-    bar = tqdm(total=runs, desc="simulated runs", unit="run", disable=not progress, file=sys.stderr)
-    with bar:
-        if workers == 1:
+    if workers == 1:
+        with _bar(runs, progress) as bar:
             results = []
             for s in seeds:
                 results.append(_run(setup, s))
                 bar.update()
-        else:
-            context = multiprocessing.get_context("spawn")
-            with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-                chunk = max(1, runs // (4 * workers))
-                results = []
-                for result in pool.map(_run_star, [(setup, s) for s in seeds], chunksize=chunk):
-                    results.append(result)
-                    bar.update()
+    else:
+        results = _pool_runs(setup, seeds, workers, progress)
     report = _report(results, runs, seed, mismatch, len(plan.shots))
     if worst_run_wpilog is not None:
         from .export_wpilog import export_wpilog
@@ -461,6 +491,44 @@ def simulate(
         _, log = _run(setup, seeds[report.worst_run], keep_log=True)
         export_wpilog(plan, worst_run_wpilog, follow_log=log)
     return report
+
+
+class _Bar(tqdm):
+    monitor_interval = 0  # no monitor thread: the pool's workers are forked from this process
+
+
+def _bar(runs: int, progress: bool) -> tqdm:
+    return _Bar(total=runs, desc="simulated runs", unit="run", disable=not progress, file=sys.stderr)
+
+
+def _pool_runs(
+    setup: _Setup, seeds: list[np.random.SeedSequence], workers: int, progress: bool
+) -> list[RunResult]:
+    """The runs on ``workers`` processes, in run order (module doc, "Workers")."""
+    method = "fork" if sys.platform == "linux" else "spawn"
+    chunk = max(1, min(len(seeds) // (4 * workers), MAX_CHUNK_RUNS))
+    sys.stdout.flush()  # a forked worker flushes its copy of what is buffered when it ends
+    sys.stderr.flush()
+    results = []
+    try:
+        with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context(method)) as pool:
+            with warnings.catch_warnings():
+                # Python >= 3.12 warns on any fork of a process with threads; ours are idle BLAS pools
+                warnings.filterwarnings("ignore", "This process .* is multi-threaded", DeprecationWarning)
+                runs = pool.map(_run_star, [(setup, s) for s in seeds], chunksize=chunk)  # forks here
+            with _bar(len(seeds), progress) as bar:
+                for result in runs:
+                    results.append(result)
+                    bar.update()
+    except BrokenProcessPool as exc:
+        if method == "fork":
+            raise
+        raise ParameterError(
+            f"simulate(workers={workers}) lost its worker processes: with the {method!r} start method each "
+            'worker runs the calling script again; call simulate under `if __name__ == "__main__":` or '
+            "pass workers=1"
+        ) from exc
+    return results
 
 
 def _bounded(value: object, name: str, upper: float) -> float:

@@ -84,7 +84,13 @@ def routine_figure(plan: RoutinePlan, *, followed=None, frame_every_s: float = 0
     t = np.linspace(0.0, traj.duration, max(2, int(traj.duration * _SAMPLE_HZ) + 1))
     state = traj.sample(t)
     speed = np.hypot(*state.vel_field[:, :2].T)
-    fig = make_subplots(rows=4, cols=1, row_heights=[0.58, 0.14, 0.14, 0.14], vertical_spacing=0.05)
+    fig = make_subplots(
+        rows=4,
+        cols=1,
+        row_heights=[0.58, 0.14, 0.14, 0.14],
+        vertical_spacing=0.05,
+        specs=[[{}], [{}], [{}], [{"secondary_y": True}]],  # the tracking error (in) beside deg/s
+    )
     _add_field(fig, field)
     _add_path(fig, plan, t, state.pose_field, speed, followed)
     _add_shots(fig, plan)
@@ -104,8 +110,8 @@ def routine_figure(plan: RoutinePlan, *, followed=None, frame_every_s: float = 0
     for row in (3, 4):
         fig.update_xaxes(matches="x2", row=row)
     fig.update_xaxes(title_text="time (s)", row=4)
-    for row, title in ((2, "speed (in/s)"), (3, "wheel speed (in/s)"), (4, "angular rate (rad/s)")):
-        fig.update_yaxes(title_text=title, row=row)
+    for row, title in ((2, "speed (in/s)"), (3, "wheel speed (in/s)"), (4, "angular rate (deg/s)")):
+        fig.update_yaxes(title_text=title, row=row, secondary_y=False)
     fig.update_layout(
         title={"text": _title(plan), "x": 0.5},
         template="plotly_white",
@@ -149,8 +155,11 @@ def _add_path(fig: go.Figure, plan: RoutinePlan, t, pose_field, speed, followed)
                 "size": 4,
                 "colorbar": {"title": {"text": "speed (in/s)"}, "len": 0.36, "y": 0.98, "yanchor": "top"},
             },
-            customdata=np.stack([t, speed], axis=-1),
-            hovertemplate="t = %{customdata[0]:.2f} s<br>%{customdata[1]:.1f} in/s<extra>path</extra>",
+            customdata=np.stack([t, speed, _leg_labels(plan, t)], axis=-1),
+            hovertemplate=(
+                "t = %{customdata[0]:.2f} s<br>%{customdata[1]:.1f} in/s<br>"
+                "%{customdata[2]}<extra>path</extra>"
+            ),
             name="speed",
             showlegend=False,
         ),
@@ -165,6 +174,15 @@ def _add_path(fig: go.Figure, plan: RoutinePlan, t, pose_field, speed, followed)
         row=1,
         col=1,
     )
+
+
+def _leg_labels(plan: RoutinePlan, t: np.ndarray) -> np.ndarray:
+    """The label of the leg each time ``t`` falls in (the plan's typed legs, read as they are)."""
+    starts = np.array([leg.start_s for leg in plan.timeline])
+    labels = np.array([f"action {leg.index}: {leg.label}" for leg in plan.timeline], dtype=object)
+    if not len(starts):
+        return np.full(len(t), "", dtype=object)
+    return labels[np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(starts) - 1)]
 
 
 def _add_robot(fig: go.Figure, plan: RoutinePlan, frame_every_s: float) -> None:
@@ -202,7 +220,7 @@ def _title(plan: RoutinePlan) -> str:
     verdict = "feasible" if plan.feasible else f"NOT feasible ({len(plan.checks)} failing checks)"
     return (
         f"{plan.routine.name} ({plan.routine.alliance}): {plan.total_time_s:.2f} s of "
-        f"{plan.routine.time_limit_s:g} s, {verdict}"
+        f"{plan.routine.time_limit_s:g} s, {verdict}, score {plan.estimated_score}"
     )
 
 
@@ -307,13 +325,18 @@ def _add_profiles(fig: go.Figure, plan: RoutinePlan, t, state, speed, followed) 
             y=sign * limits.max_wheel_speed_in_per_s, line={"color": "black", "dash": "dash"}, row=3, col=1
         )
     fig.add_trace(
-        go.Scatter(x=t, y=state.vel_field[:, 2], line={"color": "rgb(148, 103, 189)"}, name="angular rate"),
+        go.Scatter(
+            x=t,
+            y=np.degrees(state.vel_field[:, 2]),
+            line={"color": "rgb(148, 103, 189)"},
+            name="angular rate (deg/s)",
+        ),
         row=4,
         col=1,
     )
     for sign in (1.0, -1.0):
         fig.add_hline(
-            y=sign * limits.max_angular_speed_rad_per_s,
+            y=sign * np.degrees(limits.max_angular_speed_rad_per_s),
             line={"color": "rgb(148, 103, 189)", "dash": "dot"},
             row=4,
             col=1,
@@ -326,7 +349,9 @@ def _add_profiles(fig: go.Figure, plan: RoutinePlan, t, state, speed, followed) 
             ),
             row=4,
             col=1,
+            secondary_y=True,
         )
+        fig.update_yaxes(title_text="tracking error (in)", row=4, col=1, secondary_y=True)
 
 
 def _followed_pose(followed) -> np.ndarray:

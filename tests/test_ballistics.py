@@ -470,3 +470,19 @@ def test_casadi_expressions_equal_the_ballistics_functions():
         np.testing.assert_allclose(
             np.asarray(dv(dist, height)).ravel(), launch_speed_sensitivity(dist, height), rtol=1e-10
         )
+
+
+def test_a_list_of_targets_is_solved_elementwise_nan_exactly_where_infeasible():
+    # a Python list works like an array: each target as if alone; NaN only where `feasible` is False
+    distances = [2.0, 8.0, 3.0, 12.0]
+    sol = launch_solution(distances)
+    np.testing.assert_array_equal(sol.feasible, [False, True, False, True])
+    np.testing.assert_array_equal(np.isnan(sol.speed_ft_s), ~sol.feasible)
+    for d, speed, margin in zip(distances, sol.speed_ft_s, sol.margin_ft, strict=True):
+        assert margin == pytest.approx(validity_margin_ft(d), rel=1e-15)
+        if d > 3.5:
+            assert speed == pytest.approx(launch_speed_ft_s(d), rel=1e-15)
+    with pytest.raises(InfeasibleShotError, match=r"distance_ft=2, .*\(2 of 4 targets\)"):
+        launch_speed_ft_s(distances)  # the raising form names the worst target
+    with pytest.raises(ParameterError, match="^distance_ft must be > 0 everywhere, got -1"):
+        launch_solution([8.0, -1.0])  # a distance outside the domain is an error, never a NaN

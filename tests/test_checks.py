@@ -22,6 +22,7 @@ from basebot_plan._checks import (
     integer_in,
     items,
     nonnegative_scalar,
+    numeric_array,
     optional_instance,
     params_or_default,
     pose_vector,
@@ -184,3 +185,11 @@ class _BadRepr:
 def test_describe_never_raises_and_stays_short(value):
     text = _describe(value)
     assert isinstance(text, str) and len(text) < 120
+
+
+def test_numeric_array_refuses_what_is_not_numbers_but_keeps_nan():
+    # the shape comes first for callers such as make_path, which then name the bad row themselves
+    np.testing.assert_array_equal(numeric_array([[1, 2.5], [math.nan, Fraction(1, 2)]], "x").shape, (2, 2))
+    for value, what in (([1.0 + 2j], "complex"), ([True], "bool"), (["1"], "str"), (None, "object")):
+        with pytest.raises(ParameterError, match=f"^x must be numeric .*{what}"):
+            numeric_array(value, "x")

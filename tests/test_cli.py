@@ -282,6 +282,7 @@ def test_a_broken_pipe_in_process_returns_1(monkeypatch, capsys):
 # --- routines: plan, check, plot, shoot, turn -------------------------------------------------------
 
 ROUTINES = Path(__file__).resolve().parents[1] / "problems" / "routines"
+TOO_LONG = ROUTINES.parent / "examples" / "infeasible" / "too_long.toml"  # infeasible on purpose
 FEASIBLE_ROUTINES = ["preload_and_leave", "red_goal_two_rows", "audience_far_zone", "example_annotated"]
 
 
@@ -302,13 +303,13 @@ def test_plan_json_mirrored_for_blue(capsys):
 def test_check_exits_0_only_when_every_routine_is_feasible(capsys):
     feasible = [str(ROUTINES / f"{name}.toml") for name in FEASIBLE_ROUTINES]
     assert main(["check", *feasible]) == 0
-    assert main(["check", *feasible, str(ROUTINES / "too_long.toml")]) == 1
+    assert main(["check", *feasible, str(TOO_LONG)]) == 1
     out = capsys.readouterr().out
     assert "FAIL" in out and "over its 30 s limit" in out
 
 
 def test_plan_of_the_over_long_routine_exits_1_with_its_reason(capsys):
-    assert main(["plan", str(ROUTINES / "too_long.toml")]) == 1
+    assert main(["plan", str(TOO_LONG)]) == 1
     assert "NOT feasible" in capsys.readouterr().out
 
 
@@ -341,13 +342,16 @@ def test_shoot_and_turn_commands(capsys):
 
 def test_export_writes_the_sampled_table_of_the_default_routine(tmp_path, capsys):
     from basebot_plan.export_table import read_table
+    from basebot_plan.plan.routine_file import load_routine
+    from basebot_plan.plan.routine_planner import plan_routine
 
+    duration_s = plan_routine(load_routine()).trajectory.duration
     for fmt in ("csv", "json"):
         out = tmp_path / f"plan.{fmt}"
         assert main(["export", "-o", str(out)]) == 0
         table = read_table(out)
         assert table.header["routine"] == "Red goal side: preload and two spike rows"
-        assert table["t_s"][-1] == pytest.approx(16.877, abs=1e-3)
+        assert table["t_s"][-1] == pytest.approx(duration_s, abs=1e-9)
     assert main(["export", "-o", str(tmp_path / "plan.xyz")]) == 1
     assert "plan.xyz" in capsys.readouterr().err
 

@@ -134,10 +134,14 @@ def _quickstart_with(channel: str, index: int, **fields) -> bytes:
     return w.bytes()
 
 
-@pytest.mark.parametrize("volts", [math.nan, 0.0, -12.0, math.inf])
-def test_flight_log_voltages_that_are_not_finite_and_positive_are_log_format_errors(volts):
+@pytest.mark.parametrize("volts", [math.nan, 0.0, -12.0, math.inf, 4.9, 20.1, 1e300])
+def test_flight_log_voltages_that_are_not_plausible_are_log_format_errors(volts):
     log = read_flight_recorder_log(_quickstart_with("MECANUM_COMMAND", 2, voltage=volts))
-    with pytest.raises(LogFormatError, match=f"MECANUM_COMMAND message 2: voltage .* got {volts}") as info:
+    with pytest.raises(
+        LogFormatError,
+        match=f"<bytes>: MECANUM_COMMAND message 2: field 'voltage' must be a battery voltage in "
+        f"\\[5, 20\\] V, got {re.escape(str(volts))}",
+    ) as info:
         drive_log_from_flight_log(log)
     assert info.value.entry_index == 2
 
@@ -150,8 +154,8 @@ def test_a_log_that_is_not_a_decoded_flight_recorder_log_is_a_parameter_error(lo
         drive_log_from_flight_log(log)
 
 
-@pytest.mark.parametrize("volts", [math.nan, 0.0, -1.0, math.inf, "12"])
-def test_a_battery_volts_argument_that_is_not_a_positive_number_is_a_parameter_error(volts):
+@pytest.mark.parametrize("volts", [math.nan, 0.0, -1.0, math.inf, "12", 4.0, 21.0])
+def test_a_battery_volts_argument_that_is_not_a_plausible_voltage_is_a_parameter_error(volts):
     log = read_flight_recorder_log(_quickstart_with("MECANUM_COMMAND", 0))
     log.messages.pop("MECANUM_COMMAND")
     with pytest.raises(ParameterError, match="battery_volts must be"):
@@ -193,9 +197,16 @@ def test_flight_log_fields_that_are_not_numbers_are_log_format_errors():
 
 
 @pytest.mark.parametrize(
-    ("cell", "words"), [("nan", "finite"), ("0", "> 0 V"), ("-12", "> 0 V"), ("inf", "finite")]
+    ("cell", "words"),
+    [
+        ("nan", "finite"),
+        ("0", r"a battery voltage in \[5, 20\] V, got 0"),
+        ("-12", r"a battery voltage in \[5, 20\] V, got -12"),
+        ("20.5", r"a battery voltage in \[5, 20\] V, got 20.5"),
+        ("inf", "finite"),
+    ],
 )
-def test_csv_battery_voltages_that_are_not_finite_and_positive_name_line_column_and_value(
+def test_csv_battery_voltages_that_are_not_finite_and_plausible_name_line_column_and_value(
     tmp_path, cell, words
 ):
     bad = tmp_path / "volts.csv"

@@ -178,7 +178,7 @@ def test_writes_atomically_with_ordinary_permissions(tmp_path, routine_plan):
         export_pedro(routine_plan, tmp_path / "missing" / "A.java")
 
 
-@pytest.mark.parametrize("bad", ["1abc", "has space", "", None])
+@pytest.mark.parametrize("bad", ["1abc", "has space", "", 3])
 def test_rejects_bad_class_name(routine_plan, bad):
     with pytest.raises(ParameterError, match="class_name"):
         export_pedro(routine_plan, class_name=bad)

@@ -225,7 +225,7 @@ def test_writes_atomically(tmp_path, routine_plan, monkeypatch, form):
         export_roadrunner(routine_plan, tmp_path / "missing" / "A.java", form=form)
 
 
-@pytest.mark.parametrize("bad", ["1abc", "has space", "", None, "class", "a-b"])
+@pytest.mark.parametrize("bad", ["1abc", "has space", "", 3, "class", "a-b"])
 def test_rejects_bad_class_name(routine_plan, bad):
     with pytest.raises(ParameterError, match="class_name"):
         export_roadrunner(routine_plan, class_name=bad)

@@ -108,3 +108,87 @@ def test_the_cli_reports_a_file_that_is_not_utf8_in_one_line(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "Traceback" not in err
     assert err.startswith(f"basebot-plan: error: {path}, line 3: robot file is not UTF-8 text: byte 0xff")
+
+
+def test_nesting_up_to_the_bound_is_read_and_brackets_in_strings_and_comments_do_not_count(tmp_path):
+    from basebot_plan._files import MAX_TOML_NESTING
+
+    deep = "[" * MAX_TOML_NESTING + "]" * MAX_TOML_NESTING
+    text = (
+        f"a = {deep}\n"
+        f'b = "{"[" * 100}"  # {"{" * 100}\n'
+        f"c = '{'[' * 100}'\n"
+        f'd = """\n{"[" * 100}\n"""\n'
+        f"e = '''\n{'{' * 100}'''\n"
+        f'f = "\\"{"[" * 100}"\n'
+    )
+    path = tmp_path / "nested.toml"
+    path.write_text(text)
+    assert read_toml(path, "field file") == tomllib.loads(text)
+    path.write_text(text + f"g = [{deep}]\n")
+    with pytest.raises(
+        ProblemFileError, match=f"nests arrays and inline tables more than {MAX_TOML_NESTING}"
+    ) as info:
+        read_toml(path, "field file")
+    assert info.value.line == 10
+
+
+def test_a_byte_order_mark_keeps_byte_offsets_and_lines_of_the_file(tmp_path):
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf" + ROBOT_TEXT)
+    with pytest.raises(ProblemFileError, match=f"byte 0xff at byte offset {BAD_OFFSET + 3} ") as info:
+        read_toml(path, "robot file")
+    assert info.value.line == 3
+    path.write_bytes(b"\xef\xbb\xbfa = 1\nb = = 2\n")
+    with pytest.raises(ProblemFileError, match="not valid TOML") as info:
+        read_toml(path, "robot file")
+    assert info.value.line == 2
+
+
+def test_a_file_of_exactly_the_bound_is_read(tmp_path):
+    from basebot_plan._files import MAX_PROBLEM_FILE_BYTES
+
+    path = tmp_path / "full.toml"
+    path.write_bytes(b"a = 1\n" + b"#" * (MAX_PROBLEM_FILE_BYTES - 7) + b"\n")
+    assert path.stat().st_size == MAX_PROBLEM_FILE_BYTES
+    assert read_toml(path, "robot file") == {"a": 1}
+
+
+@pytest.mark.parametrize(
+    ("key_path", "line"),
+    [("a", 1), ("t", 2), ("t.b", 3), ("t.c.d", 4), ("u.v", 6), ("u.v.w", 7), ("t.x", None), ("nope", None)],
+)
+def test_toml_key_line_finds_keys_tables_and_dotted_keys(tmp_path, key_path, line):
+    from basebot_plan._files import toml_key_line
+
+    path = tmp_path / "keys.toml"
+    path.write_text('a = 1\n[t]\nb = 2\nc.d = 3\n# x = 4\n[ "u" . v ]\n"w" = 5\n')
+    assert toml_key_line(path, key_path) == line
+    assert toml_key_line(tmp_path / "missing.toml", "a") is None
+
+
+def test_unclosed_strings_keep_the_nesting_scan_linear(tmp_path):
+    # a line of `"\` pairs: a string scan that gave up and started again at every later quote was
+    # quadratic (30 s for 80 kB); in a child with a timeout, so a regression fails instead of hanging
+    import subprocess
+    import sys
+
+    from basebot_plan._files import MAX_PROBLEM_FILE_BYTES
+
+    path = tmp_path / "quotes.toml"
+    path.write_text("a = " + '"\\' * ((MAX_PROBLEM_FILE_BYTES - 4) // 2))
+    script = "\n".join(
+        [
+            "import sys",
+            "from basebot_plan import ProblemFileError",
+            "from basebot_plan._files import read_toml",
+            "try:",
+            "    read_toml(sys.argv[1], 'robot file')",
+            "except ProblemFileError as exc:",
+            "    print('not valid TOML' in str(exc))",
+        ]
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", script, str(path)], capture_output=True, text=True, timeout=60
+    )
+    assert done.returncode == 0 and done.stdout.strip() == "True", done.stderr[-2000:]

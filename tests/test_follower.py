@@ -13,6 +13,7 @@ from basebot_plan.drive.follower import AimAssist, follow
 from basebot_plan.drive.interface import DriveReading
 from basebot_plan.drive.replay import ReplayDrive
 from basebot_plan.drive.sim import SimDrive, SimLimelight
+from basebot_plan.errors import DriveCallError
 from basebot_plan.geometry import wrap_angle
 from basebot_plan.params import ControllerGains, FeedforwardParams
 from basebot_plan.plan.timing import plan_path
@@ -102,7 +103,8 @@ def test_starting_three_inches_off_the_path_converges(line_48):
 def test_a_drive_that_cannot_move_times_out(line_48):
     stuck = RobotParams(feedforward=FeedforwardParams(ks_volts=13.0))  # 12 V never overcomes 13 V
     dead = SimDrive(stuck)
-    log = follow(line_48, dead, timeout_after_end_s=0.5)
+    # a drive that cannot keep up passes follow's tracking bound (24 in): None logs it to its timeout
+    log = follow(line_48, dead, timeout_after_end_s=0.5, max_tracking_error_in=None)
     assert not log.settled and log.metrics.settle_time_s is None
     assert log.time_s[-1] == pytest.approx(line_48.duration + 0.5, abs=0.02)
     assert log.metrics.final_position_error_in == pytest.approx(48.0)
@@ -128,7 +130,7 @@ class StillDrive:
 @pytest.mark.parametrize("delay", [0, 1])
 def test_powers_from_loop_k_are_written_at_loop_k_plus_delay(line_48, delay):
     drive = StillDrive()
-    log = follow(line_48, drive, timeout_after_end_s=0.1, delay_loops=delay)
+    log = follow(line_48, drive, timeout_after_end_s=0.1, delay_loops=delay, max_tracking_error_in=None)
     writes = np.array(drive.writes[:-1])  # the last write stops the motors
     assert np.all(drive.writes[-1] == 0.0)
     assert len(writes) == len(log.time_s)
@@ -282,11 +284,15 @@ def test_a_bad_reading_stops_the_drive_and_raises(line_48, reading, fault):
     assert np.any(np.abs(drive.writes[5]) > 0.05)  # it was driving before the fault
 
 
-@pytest.mark.parametrize("exc", [RuntimeError("USB disconnected"), KeyboardInterrupt()])
-def test_an_exception_from_the_drive_leaves_it_at_zero_power(line_48, exc):
+@pytest.mark.parametrize(
+    ("exc", "raised"),
+    [(RuntimeError("USB disconnected"), DriveCallError), (KeyboardInterrupt(), KeyboardInterrupt)],
+)
+def test_an_exception_from_the_drive_leaves_it_at_zero_power(line_48, exc, raised):
     drive = RecordingSim(fault_at_read=11, fault=_raise(exc), initial_pose_field=line_48.start_pose_field)
-    with pytest.raises(type(exc)):
+    with pytest.raises(raised) as info:
         follow(line_48, drive)
+    assert info.value is exc or info.value.__cause__ is exc  # wrapped and chained, or as it is
     assert np.any(np.abs(drive.writes[-2]) > 0.05) and np.all(drive.writes[-1] == 0.0)
     assert np.all(drive.powers == 0.0)  # the simulated motors are off
 

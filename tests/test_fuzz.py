@@ -39,7 +39,14 @@ DATA = SCRATCH
 
 # Documented as unchecked per-loop arithmetic: the caller checks their inputs (docs/design.md §6).
 UNCHECKED = {"HolonomicController.step", "MotorFeedforward.step", "MecanumKinematics.inverse_float"}
-NOT_CALLABLE = {"Drive", "PathConstraint", "HeadingMode", "Action", "IN_PER_FT"}
+NOT_CALLABLE = {
+    "Drive",
+    "PathConstraint",
+    "HeadingMode",
+    "Action",
+    "IN_PER_FT",
+    "LegKind",
+}  # LegKind: an enum
 
 OUTCOMES: collections.Counter[str] = collections.Counter()
 

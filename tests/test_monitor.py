@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from basebot_plan import DriveFaultError, RobotParams
+from basebot_plan import DriveFaultError, ParameterError, RobotParams
 from basebot_plan.drive.interface import DriveReading
 from basebot_plan.drive.monitor import ReadingMonitor
 from basebot_plan.params import SafetyParams
@@ -89,3 +89,40 @@ def test_non_numbers_in_a_reading_are_faults(field):
     with pytest.raises(DriveFaultError) as info:
         ReadingMonitor().check(bad, 0)
     assert info.value.reading == field
+
+
+def test_the_clock_may_advance_at_most_five_loop_periods_between_readings():
+    checked(reading(t=1.0), reading(t=1.099))  # within 5 periods of 20 ms
+    with pytest.raises(DriveFaultError, match=r"at most 0.1 s \(5 loop periods of 0.02 s\)") as info:
+        checked(reading(t=1.0), reading(t=1.1001))
+    assert info.value.reading == "time_s" and info.value.value == 1.1001
+    monitor = ReadingMonitor(loop_period_s=0.01, max_clock_gap_loops=2.0)
+    monitor.check(reading(t=0.0), 0)
+    with pytest.raises(DriveFaultError, match=r"at most 0.02 s"):
+        monitor.check(reading(t=0.03), 1)
+
+
+def test_motion_is_judged_against_the_loop_period_not_the_reported_clock():
+    # 80 ms on the drive's clock would allow 4076 ticks; one 20 ms loop period allows 1034
+    with pytest.raises(DriveFaultError) as info:
+        checked(reading(), reading(t=0.08, par=2000))
+    assert info.value.reading == "par_ticks"
+    with pytest.raises(DriveFaultError) as info:
+        checked(reading(), reading(t=0.08, heading=0.5))
+    assert info.value.reading == "heading_rad"
+    slow = ReadingMonitor(loop_period_s=0.1)  # a 10 Hz loop: 5090 ticks
+    slow.check(reading(), 0)
+    slow.check(reading(t=0.1, par=5000), 1)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [
+        ({"loop_period_s": 0.0}, "loop_period_s"),
+        ({"loop_period_s": math.nan}, "loop_period_s"),
+        ({"max_clock_gap_loops": 0.5}, "max_clock_gap_loops"),
+    ],
+)
+def test_bad_monitor_arguments(kwargs, name):
+    with pytest.raises(ParameterError, match=name):
+        ReadingMonitor(**kwargs)

@@ -385,7 +385,8 @@ def test_ruckig_failures_are_one_line_and_name_the_input(kwargs, names):
     assert "\n" not in message and len(message) < 300, message
     assert all(name in message for name in names), message
     assert info.value.return_code is not None
-    with pytest.raises(InfeasiblePathError, match="current_omega_rad_per_s=100000.0.*the heading") as info:
+    # a turn refuses such a state before ruckig sees it (START_OVER_LIMIT, tests/test_audit_values.py)
+    with pytest.raises(ParameterError, match="current_omega_rad_per_s must be within") as info:
         turn([0.0, 0.0, 0.0], 1.0, current_omega_rad_per_s=1e5)
     assert "\n" not in str(info.value)
 
@@ -420,3 +421,15 @@ def test_phase_extremes_match_dense_sampling_where_ruckig_misses_a_turning_point
             assert -1e-12 <= speed - np.abs(v).max() <= 1e-6 and -1e-12 <= accel - np.abs(a).max() <= 1e-4
             assert -1e-12 <= p.min() - low <= 1e-6 and -1e-12 <= high - p.max() <= 1e-6
     assert segments[0].axes[0].extremes()[2] == pytest.approx(-28.16, abs=0.01)
+
+
+def test_a_turn_from_a_state_up_to_start_over_limit_times_the_limits_is_planned():
+    from basebot_plan.plan.moves import START_OVER_LIMIT
+
+    omega_max, alpha_max = math.pi, math.pi  # the tuned robot: omega_max binds (v_max / w = 4.63 rad/s)
+    for omega0, alpha0 in ((START_OVER_LIMIT * omega_max, 0.0), (-omega_max, START_OVER_LIMIT * alpha_max)):
+        traj = turn([0.0, 0.0, 0.0], 1.0, current_omega_rad_per_s=omega0, current_alpha_rad_per_s2=alpha0)
+        assert traj.duration < 10.0
+        assert wrapped(traj.end_pose_field[2] - 1.0) == pytest.approx(0.0, abs=1e-9)
+    with pytest.raises(ParameterError, match=r"^current_omega_rad_per_s must be within \+-6\.283"):
+        turn([0.0, 0.0, 0.0], 1.0, current_omega_rad_per_s=np.nextafter(START_OVER_LIMIT * omega_max, 10.0))

@@ -213,3 +213,61 @@ def test_motion_limits_beyond_any_robot_are_refused_before_they_overflow(field):
     # a 1e308 wheel-speed limit used to reach the planner and raise a raw OverflowError
     with pytest.raises(ParameterError, match=field):
         MotionLimits(**{field: 1e308})
+
+
+def test_every_field_has_a_plausible_range_that_holds_its_default():
+    from basebot_plan.params import check_plausible
+
+    for section in dataclasses.fields(RobotParams):
+        params = getattr(RobotParams(), section.name)
+        for f in dataclasses.fields(params):
+            low, high = f.metadata["plausible"]
+            assert low <= getattr(params, f.name) <= high, f"{section.name}.{f.name}"
+    assert check_plausible(load_robot(ROBOT_FILE)) == RobotParams()
+
+
+def test_a_fragments_implausible_key_names_the_fragment_and_its_line(tmp_path):
+    robot = tmp_path / "robot.toml"
+    robot.write_text("[feedforward]\nks_volts = 0.5\n")
+    fragment = tmp_path / "tuned.toml"
+    fragment.write_text("# tuned\n[drive]\nin_per_tick = 2.0\n")
+    with pytest.raises(ProblemFileError) as info:
+        load_robot(robot, fragment)
+    assert (info.value.path, info.value.key_path, info.value.line) == (str(fragment), "drive.in_per_tick", 3)
+    assert "in_per_tick=2.0 is outside the plausible range [0.0001, 1] in" in str(info.value)
+
+
+def test_a_rule_only_the_merge_breaks_names_the_file_that_sets_the_key(tmp_path):
+    # each file alone drives (kS 11 V < 11.4 V; 8 V < 9.5 V at a 10 V battery) but not together
+    robot = tmp_path / "robot.toml"
+    robot.write_text("[feedforward]\n\nks_volts = 11.0\n")
+    fragment = tmp_path / "battery.toml"
+    fragment.write_text("[feedforward]\nks_volts = 8.0\n")
+    weak = tmp_path / "weak.toml"
+    weak.write_text("[feedforward]\nnominal_battery_volts = 10.0\n")
+    assert load_robot(robot, fragment, weak).feedforward.ks_volts == 8.0
+    with pytest.raises(ProblemFileError) as info:
+        load_robot(fragment, weak, robot)
+    assert (info.value.path, info.value.key_path, info.value.line) == (str(robot), "feedforward.ks_volts", 3)
+    assert "ks_volts=11.0 leaves the drive no voltage" in str(info.value) and "= 9.5 V" in str(info.value)
+
+
+def test_robot_file_key_errors_carry_the_keys_line(tmp_path):
+    path = tmp_path / "robot.toml"
+    path.write_text("# robot\n[shooter]\nlaunch_angle_deg = 48\n\n[limits]\nmax_accel_in_per_s2 = -5\n")
+    with pytest.raises(ProblemFileError) as info:
+        load_robot(path)
+    assert (info.value.key_path, info.value.line) == ("limits.max_accel_in_per_s2", 6)
+    assert str(info.value).startswith(f"{path}, line 6, key 'limits.max_accel_in_per_s2': MotionLimits.")
+
+
+def test_planning_volts_and_the_drivable_rule():
+    from basebot_plan.params import check_drivable
+
+    assert RobotParams().planning_volts == pytest.approx(0.95 * 12.0)
+    weak = RobotParams(feedforward=FeedforwardParams(nominal_battery_volts=5.0))  # tests/test_moves.py
+    assert check_drivable(weak) is weak
+    with pytest.raises(ParameterError, match=r"^robot\.feedforward\.ks_volts: ks_volts=4\.75 leaves"):
+        check_drivable(RobotParams(feedforward=FeedforwardParams(nominal_battery_volts=5.0, ks_volts=4.75)))
+    with pytest.raises(ParameterError, match="^robot must be a RobotParams"):
+        check_drivable("robot")

@@ -264,10 +264,8 @@ def test_tangents_rad_bad_input():
         make_path(INTERIOR_TANGENT_WPS, tangents_rad=[None, math.inf, None])
     with pytest.raises(ParameterError, match="start_tangent_rad and tangents_rad\\[0\\]"):
         make_path(INTERIOR_TANGENT_WPS, tangents_rad=[0.0, None, None], start_tangent_rad=0.1)
-    np.testing.assert_allclose(  # NaN means automatic, like None
-        make_path(INTERIOR_TANGENT_WPS, tangents_rad=[math.nan, 1.0, None]).eval(np.array([10.0])),
-        make_path(INTERIOR_TANGENT_WPS, tangents_rad=[None, 1.0, None]).eval(np.array([10.0])),
-    )
+    with pytest.raises(ParameterError, match="tangents_rad\\[0\\] must be finite, got nan"):
+        make_path(INTERIOR_TANGENT_WPS, tangents_rad=[math.nan, 1.0, None])  # None, not NaN, is automatic
 
 
 def test_waypoints_that_are_not_numbers_are_a_parameter_error():

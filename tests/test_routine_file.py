@@ -76,7 +76,6 @@ def test_at_least_five_routines_ship_including_the_issue_s():
         "preload_and_leave.toml",
         "red_goal_two_rows.toml",
         "audience_far_zone.toml",
-        "too_long.toml",
         "example_annotated.toml",
     } <= set(SHIPPED)
 
@@ -132,7 +131,7 @@ def test_audience_far_zone_shoots_from_inside_the_far_zone_facing_the_goal_for_b
 
 
 def test_too_long_cannot_fit_in_30_s():
-    routine = load_routine(ROUTINES / "too_long.toml")
+    routine = load_routine(ROUTINES.parent / "examples" / "infeasible" / "too_long.toml")
     kinds = [type(a) for a in routine.actions]
     assert routine.time_limit_s == 30.0
     assert kinds.count(Shoot) == 4 and {a.row for a in routine.actions if isinstance(a, Intake)} == {
@@ -257,7 +256,8 @@ ERRORS = [
         'type = "rotate"',
         "actions[3].type",
         17,
-        "unknown action type 'rotate'; expected one of ['drive', 'intake', 'park', 'shoot', 'turn', 'wait']",
+        "unknown action type 'rotate'; expected one of "
+        "['drive', 'gate', 'intake', 'park', 'shoot', 'turn', 'wait']",
     ),
     ('type = "shoot"', 'type = "Shoot"', "actions[0].type", 6, "did you mean 'shoot'?"),
     ('type = "wait"', "", "actions[4].type", 20, "missing key; the action's type is one of"),
@@ -426,8 +426,8 @@ ERRORS = [
         'name = "Test routine"\nauthor = "me"',
         "author",
         2,
-        "unknown key; a routine's top level takes ['actions', 'alliance', 'name', 'optimize', 'preloaded', "
-        "'start', 'time_limit_s']",
+        "unknown key; a routine's top level takes ['actions', 'alliance', 'motif', 'name', 'optimize', "
+        "'preload_colours', 'preloaded', 'start', 'time_limit_s']",
     ),
     ('start = "goal_side"', 'start = "middle"', "start", 3, "unknown start pose 'middle'"),
     ('start = "goal_side"', "start = [1.0, 2.0]", "start", 3, "must be a pose [x_in, y_in, heading_deg]"),
@@ -440,10 +440,10 @@ ERRORS = [
     ),
     (
         'start = "goal_side"',
-        'start = "goal_side"\npreloaded = 5',
+        'start = "goal_side"\npreloaded = 11',
         "preloaded",
         4,
-        "Routine.preloaded must be an integer in [0, 3], got 5",
+        "Routine.preloaded must be an integer in [0, 10], got 11",
     ),
     (
         'start = "goal_side"',

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from basebot_plan import RoutineInfeasibleError, load_field, plan_path
+from basebot_plan.errors import GameRuleError
 from basebot_plan.plan.field_check import field_collisions
 from basebot_plan.plan.moves import flywheel_spinup
 from basebot_plan.plan.routine import DriveTo, Intake, Park, Routine, Shoot, Wait
@@ -85,7 +86,8 @@ def test_the_blue_plan_is_the_red_plan_mirrored():
 
 
 def test_the_over_long_routine_is_infeasible_with_the_amount_it_is_over():
-    plan = plan_routine(load_routine(ROUTINES / "too_long.toml"), field=FIELD)
+    too_long = ROUTINES.parent / "examples" / "infeasible" / "too_long.toml"
+    plan = plan_routine(load_routine(too_long), field=FIELD)
     assert not plan.feasible
     (over,) = [c for c in plan.checks if c.reason == "over_time_limit"]
     assert over.index == -1 and plan.slack_s < 0.0
@@ -94,12 +96,11 @@ def test_the_over_long_routine_is_infeasible_with_the_amount_it_is_over():
         plan.assert_feasible()
 
 
-def test_shooting_more_than_the_robot_holds_is_a_check_not_a_crash():
+def test_shooting_more_than_the_robot_holds_is_a_game_rule_error_naming_the_action():
     routine = Routine("twice", "red", "goal_side", (Shoot(3), Shoot(3), Park()))
-    plan = plan_routine(routine, field=FIELD)
-    (check,) = [c for c in plan.checks if c.reason == "not_enough_artifacts"]
-    assert check.index == 1 and "holds 0" in check.message
-    assert plan.shots[1].balls == 0
+    with pytest.raises(GameRuleError, match=r"action 1 \(shoot 3\): shoots 3 but the robot holds 0") as info:
+        plan_routine(routine, field=FIELD)
+    assert (info.value.index, info.value.reason) == (1, "not_enough_artifacts")
 
 
 def test_intake_fills_the_robot_up_to_its_capacity():

@@ -129,14 +129,17 @@ def test_shot_feasibility_reports_every_failure_with_amounts():
     r_in = 3.85 * 12.0
     x, y = -62.9 + r_in / math.sqrt(2), 63.3 - r_in / math.sqrt(2)
     assert y > -x
-    res = shot_feasibility(np.array([x, y, 0.0]), keep_out=[(x + 5.0, y - 6.0, 2.0)])
+    res = shot_feasibility(np.array([x, y, 0.0]), keep_out=[(x + 5.0, y - 6.0, 2.0)], zone_rule="center")
     reasons = {f.reason for f in res.failures}
     ticks = ticks_per_s_for_distance(3.85)
     assert {"flywheel_above_max", "outside_launch_zone", "heading_off_goal", "in_keep_out"} == reasons
     amounts = {f.reason: f.amount for f in res.failures}
     assert amounts["flywheel_above_max"] == pytest.approx(ticks - 2800.0 * 0.95)
     bearing = math.atan2(63.3 - y, -62.9 - x)  # 135 deg
-    assert amounts["heading_off_goal"] == pytest.approx(abs(bearing) - math.radians(2.0))
+    # the opening's tolerance at 3.85 ft: the artifact's centre may pass (2/3 * 26.5 - 5) / 2 = 6.33 in
+    # to either side of the aim point (the triangle's width at its centre, less the 5 in artifact)
+    tolerance = math.atan(((2.0 / 3.0) * 26.5 - 5.0) / 2.0 / r_in)
+    assert amounts["heading_off_goal"] == pytest.approx(abs(bearing) - tolerance)
     assert amounts["in_keep_out"] == pytest.approx(2.0 + math.hypot(9, 9) - math.hypot(5, 6))
     assert amounts["outside_launch_zone"] == pytest.approx((y + x) / math.sqrt(2))
     # Too close: below the launch line with the margin.
@@ -152,8 +155,9 @@ def test_shot_feasibility_reports_every_failure_with_amounts():
 
 def test_footprint_rule_accepts_a_centre_just_outside_the_zone():
     pose = np.array([5.0, 0.0, math.atan2(63.3, -67.9)])
-    assert not shot_feasibility(pose).feasible
+    assert not shot_feasibility(pose, zone_rule="center").feasible
     assert shot_feasibility(pose, zone_rule="footprint").feasible
+    assert shot_feasibility(pose).feasible  # the field file's launch rule: footprint
 
 
 def test_feasibility_map_agrees_with_shot_feasibility():

@@ -192,3 +192,35 @@ def test_the_report_plot_shows_every_shot_and_the_spreads():
     heights = [bar.get_height() for bar in shots_axis.patches]
     assert heights == pytest.approx(list(report.shot_probability))
     assert len(fig.axes) == 4
+
+
+def test_the_readme_call_runs_in_a_plain_script(tmp_path):
+    """The README's simulate call, in a script without an ``if __name__ == "__main__":`` guard, run as a user
+    runs it (before: BrokenProcessPool, and every spawned worker printed the script's output again)."""
+    import re
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    repo = Path(__file__).resolve().parents[1]
+    readme = (repo / "README.md").read_text(encoding="utf-8")
+    (call,) = re.findall(r"`basebot_plan\.simulate\.(simulate\(plan, [^`]*workers=2\))`", readme)
+    call = call.replace("runs=100", f"runs={RUNS}")  # fewer runs than the README's 100, for time only
+    (routine,) = [b for b in re.findall(r"```python\n(.*?)```", readme, re.S) if "plan_routine" in b]
+    script = tmp_path / "my_auto_check.py"
+    script.write_text(
+        "import basebot_plan as bp\n"
+        "from basebot_plan.simulate import simulate\n"
+        f"{routine.splitlines()[0]}\n"  # plan = bp.plan_routine(bp.load_routine(...))
+        'print("planned", plan.routine.name)\n'
+        f"report = {call}\n"
+        'print("expected score", report.expected_score)\n'
+    )
+    done = subprocess.run(
+        [sys.executable, str(script)], cwd=repo, capture_output=True, text=True, timeout=300, check=False
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    lines = done.stdout.splitlines()
+    assert len(lines) == 2 and lines[0].startswith("planned ") and lines[1].startswith("expected score ")
+    expected = simulate(default_plan(), runs=RUNS, workers=1).expected_score
+    assert lines[1] == f"expected score {expected}"  # the same numbers as in one process

@@ -156,3 +156,20 @@ def test_a_followed_log_adds_its_path_and_tracking_error(plan, tmp_path):
         assert f"{shot.ticks_per_s:.0f} ticks/s" in text
     with pytest.raises(ParameterError, match="followed must be a FollowLog"):
         view_routine(plan, tmp_path / "x.html", followed="log")
+
+
+def test_the_path_hover_names_each_point_s_leg(plan):
+    """Every marker on the path says which action it belongs to: the leg whose [start, end] holds its
+    time, read from the plan's timeline here independently of the viewer's lookup."""
+    from basebot_plan.viewer import routine_figure
+
+    fig = routine_figure(plan)
+    speed = next(trace for trace in fig.data if trace.name == "speed")
+    times = np.array([float(row[0]) for row in speed.customdata])
+    labels = [str(row[2]) for row in speed.customdata]
+    assert {leg.kind.value for leg in plan.timeline} >= {"shoot", "intake"}
+    for time_s, label in zip(times, labels, strict=True):
+        holding = [leg for leg in plan.timeline if leg.start_s - 1e-9 <= time_s <= leg.end_s + 1e-9]
+        assert holding, f"no leg holds t = {time_s}"
+        assert label in {f"action {leg.index}: {leg.label}" for leg in holding}
+    assert f"score {plan.estimated_score}" in fig.layout.title.text

@@ -16,9 +16,13 @@ par_ticks, perp_ticks, heading_rad`` (any order), optionally ``heading_rate_rad_
 ``par_vel_ticks_per_s`` and ``perp_vel_ticks_per_s``, each once, then one row per control loop. The
 file is UTF-8.
 
-Both readers refuse a battery voltage that is not finite and > 0 V, and times that run backwards: the
-sensor samples' times (``time_s``, TWO_DEAD_WHEEL_INPUTS) must increase, and the other channels' never
-decrease.
+Both readers refuse the same corruption, naming the file, the line or message, the column or field, the
+value and what was expected: a value that is not finite or not plausible (the bounds below, shared with
+the ramp-log reader :mod:`basebot_plan.tune.data`), an encoder that steps further between two samples
+than a wheel can turn (an int32 wrap, a corrupt sample), times more than :data:`MAX_LOG_SPAN_S` from the
+first sample, and times that run backwards: the sensor samples' times (``time_s``,
+TWO_DEAD_WHEEL_INPUTS) must increase, and the other channels' never decrease. Powers are bounded by
+:data:`MAX_COMMAND_POWER` in both (the quickstart logs them before ``setPower`` clips them).
 """
 
 from __future__ import annotations
@@ -34,10 +38,128 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import positive_scalar
+from .._checks import MAX_HEADING_RAD, MAX_POSITION_IN, in_range
 from .._files import check_path, read_csv_lines
 from ..errors import LogFormatError, ParameterError
 from .flight_recorder import FlightRecorderLog
+
+MIN_BATTERY_VOLTS = 5.0
+"""Lowest plausible logged battery voltage (V): an FTC robot runs on a 12 V pack and its Control Hub
+browns out near 7 V, so a reading below 5 V (0 V, a negative, a corrupt field) is no battery's."""
+
+MAX_BATTERY_VOLTS = 20.0
+"""Highest plausible logged battery voltage (V): a full 12 V pack reads about 14.5 V; 20 V leaves room for
+a fresh charge and the sensor's error, while a reading in mV, or 1e300, is refused."""
+
+POWER_TOLERANCE = 1e-3
+"""How far past [-1, 1] a power written to a motor may be logged: a written decimal's rounding. The ramp
+loggers log the powers they write (RoadRunner's stop at 0.9), so |power| > 1 + this is a corrupt field."""
+
+MAX_COMMAND_POWER = 100.0
+"""Largest plausible |power| of a logged drive command. The quickstart logs feedforward / voltage before
+``setPower`` clips it to [-1, 1], so a follower pushed off its path logs a few; a hundred times what the
+battery gives is a corrupt field."""
+
+MAX_ENCODER_TICKS = 2.0**31
+"""Largest plausible |encoder position| (ticks): the hub's ``getCurrentPosition`` and the FlightRecorder's
+position fields are Java ints (int32)."""
+
+MAX_ENCODER_SPEED_TICKS_PER_S = 2e6
+"""Fastest plausible encoder (ticks/s), for a logged velocity and for the step between two samples,
+|x_i - x_{i-1}| <= this * (t_i - t_{i-1}). A REV Through Bore encoder (8192 ticks/rev) on a 35 mm dead
+wheel at 150 in/s (over twice a drive's free speed) counts 280,000 ticks/s, road-runner-ftc's fastest
+recording (tests/data/rr-encoder-overflow) 290,000; an int32 wrap (2^32 ticks) between two samples exceeds
+it unless they are 35 minutes apart."""
+
+MAX_RATE_RAD_PER_S = 100.0
+"""Largest plausible |IMU angular rate| (rad/s): the hub's IMUs (BNO055, BHI260AP) saturate at
+2000 deg/s (34.9 rad/s)."""
+
+MAX_LOG_TIME_S = 1e10
+"""Largest plausible |time| (s) in a log's time column: over 300 years, so Unix time in s fits (at a
+2 us resolution), while a time in ms or ns, or 1e300, is refused: a window of a fit cannot be told from
+its start in float arithmetic there."""
+
+MAX_LOG_SPAN_S = 86400.0
+"""Longest plausible log (s), first sample to last: a day. A ramp lasts seconds to minutes and a match
+2.5 min, so an op mode left running all day still fits, while times scaled by 1e300 do not."""
+
+
+@dataclass(frozen=True)
+class Plausible:
+    """What one kind of logged value may be: finite and in [low, high].
+
+    Attributes:
+        low, high: the bounds (the value's unit).
+        expected: the bound in words, for errors (``"a battery voltage in [5, 20] V"``).
+    """
+
+    low: float
+    high: float
+    expected: str
+
+    def first_bad(self, values: np.ndarray) -> int | None:
+        """The first index along axis 0 of ``values`` (n,) or (n, m) with a value that is not finite or
+        is outside [low, high], or ``None``."""
+        ok = (values >= self.low) & (values <= self.high)  # NaN compares False
+        if ok.all():
+            return None
+        return int(np.argmin(ok.reshape(len(values), -1).all(axis=1)))
+
+
+# The bounds, one per kind of logged value, as every log reader checks them (tune.data's too).
+BATTERY = Plausible(
+    MIN_BATTERY_VOLTS,
+    MAX_BATTERY_VOLTS,
+    f"a battery voltage in [{MIN_BATTERY_VOLTS:g}, {MAX_BATTERY_VOLTS:g}] V",
+)
+MOTOR_POWER = Plausible(-1.0 - POWER_TOLERANCE, 1.0 + POWER_TOLERANCE, "a motor power in [-1, 1]")
+COMMAND_POWER = Plausible(-MAX_COMMAND_POWER, MAX_COMMAND_POWER, f"a power within +-{MAX_COMMAND_POWER:g}")
+TICKS = Plausible(-MAX_ENCODER_TICKS, MAX_ENCODER_TICKS, "an encoder position within +-2^31 ticks (int32)")
+SPEED = Plausible(
+    -MAX_ENCODER_SPEED_TICKS_PER_S,
+    MAX_ENCODER_SPEED_TICKS_PER_S,
+    f"an encoder velocity within +-{MAX_ENCODER_SPEED_TICKS_PER_S:g} ticks/s",
+)
+RATE = Plausible(
+    -MAX_RATE_RAD_PER_S, MAX_RATE_RAD_PER_S, f"an IMU rate within +-{MAX_RATE_RAD_PER_S:g} rad/s"
+)
+HEADING = Plausible(-MAX_HEADING_RAD, MAX_HEADING_RAD, f"a heading within +-{MAX_HEADING_RAD:g} rad")
+FIELD_POSITION = Plausible(-MAX_POSITION_IN, MAX_POSITION_IN, f"a position within +-{MAX_POSITION_IN:g} in")
+TIME = Plausible(-MAX_LOG_TIME_S, MAX_LOG_TIME_S, f"a time within +-{MAX_LOG_TIME_S:g} s")
+SPAN = Plausible(
+    -MAX_LOG_SPAN_S, MAX_LOG_SPAN_S, f"a time within {MAX_LOG_SPAN_S:g} s (a day) of the first sample"
+)
+
+
+def first_encoder_jump(pos_ticks: np.ndarray, t_s: np.ndarray) -> int | None:
+    """The first sample i >= 1 of positions (n,) (ticks) at increasing times (n,) (s) that steps further
+    from sample i - 1 than :data:`MAX_ENCODER_SPEED_TICKS_PER_S` allows, or ``None``."""
+    bad = np.abs(np.diff(pos_ticks)) > MAX_ENCODER_SPEED_TICKS_PER_S * np.diff(t_s)
+    return int(np.argmax(bad)) + 1 if bad.any() else None
+
+
+def encoder_jump_text(pos_ticks: np.ndarray, t_s: np.ndarray, i: int) -> str:
+    """What is wrong with sample ``i`` of :func:`first_encoder_jump`, for an error."""
+    dt = t_s[i] - t_s[i - 1]
+    return (
+        f"{float(pos_ticks[i])} ticks, {float(pos_ticks[i] - pos_ticks[i - 1])} from the previous sample "
+        f"{dt:.6g} s earlier; expected at most {MAX_ENCODER_SPEED_TICKS_PER_S * dt:.6g} ticks "
+        f"({MAX_ENCODER_SPEED_TICKS_PER_S:g} ticks/s, faster than any wheel turns: an int32 wrap or a "
+        "corrupt sample?)"
+    )
+
+
+def csv_cells(line: str, path: object, n: int) -> list[str]:
+    """The cells of line ``n`` (its text ``line``) of the CSV file ``path``.
+
+    Raises:
+        LogFormatError: a line the csv module refuses (a cell longer than ``csv.field_size_limit()``).
+    """
+    try:
+        return next(csv.reader([line]))
+    except csv.Error as exc:
+        raise LogFormatError(f"{path}, line {n}: not a CSV row: {exc}", offset=n) from exc
 
 
 @dataclass(frozen=True)
@@ -146,13 +268,77 @@ def _seconds(stamps_ns: list[int], t0_ns: int) -> np.ndarray:
     return np.array([stamp - t0_ns for stamp in stamps_ns], dtype=float) * 1e-9
 
 
+def _label(log: FlightRecorderLog, channel: str) -> str:
+    """How errors name ``channel`` of ``log``: after its file where the log knows it."""
+    return f"{log.source}: {channel}" if log.source else channel
+
+
+def _checked(messages: list, names: Sequence[str], label: str, plausible: Plausible) -> np.ndarray:
+    """Every message's numeric field ``names`` (n,), each checked :class:`Plausible`."""
+    values = _column(messages, names, label)
+    i = plausible.first_bad(values)
+    if i is not None:
+        raise LogFormatError(
+            f"{label} message {i}: field '{'.'.join(names)}' must be {plausible.expected}, got {values[i]}",
+            entry_index=i,
+        )
+    return values
+
+
+def _times(messages: list, label: str, t0_ns: int | None, *, increasing: bool) -> tuple[int, np.ndarray]:
+    """The messages' first stamp (ns) and times (n,) (s) from ``t0_ns`` (their first stamp where
+    ``None``), checked to run forwards (:func:`_timestamps`) and to lie within :data:`MAX_LOG_SPAN_S`."""
+    stamps = _timestamps(messages, label, increasing=increasing)
+    t0_ns = stamps[0] if t0_ns is None else t0_ns
+    times = _seconds(stamps, t0_ns)
+    i = SPAN.first_bad(times)
+    if i is not None:
+        raise LogFormatError(
+            f"{label} message {i}: field 'timestamp' is {stamps[i]} ns, {times[i]:.6g} s from the first "
+            f"sensor sample; expected {SPAN.expected}",
+            entry_index=i,
+        )
+    return stamps[0], times
+
+
+def _commands(log: FlightRecorderLog, t0_ns: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """MECANUM_COMMAND: times (m,) (s from ``t0_ns``), voltages (m,) (V) and powers (m, 4) FL, BL, BR,
+    FR as logged (unclipped), each checked plausible; (0,), (0,), (0, 4) without the channel."""
+    messages = log.messages.get("MECANUM_COMMAND", [])
+    if not messages:
+        return np.zeros(0), np.zeros(0), np.zeros((0, 4))
+    label = _label(log, "MECANUM_COMMAND")
+    _, times = _times(messages, label, t0_ns, increasing=False)
+    volts = _checked(messages, ["voltage"], label, BATTERY)
+    powers = np.column_stack([_checked(messages, [k], label, COMMAND_POWER) for k in _COMMAND_FIELDS])
+    return times, volts, powers
+
+
+_COMMAND_FIELDS = ("leftFrontPower", "leftBackPower", "rightBackPower", "rightFrontPower")
+
+
 def _poses(log: FlightRecorderLog, channel: str, t0_ns: int) -> tuple[np.ndarray, np.ndarray]:
     msgs = log.messages.get(channel, [])
     if not msgs:
         return np.zeros(0), np.zeros((0, 3))
-    times = _seconds(_timestamps(msgs, channel, increasing=False), t0_ns)
-    pose = np.stack([_column(msgs, [k], channel) for k in ("x", "y", "heading")], axis=-1)
+    label = _label(log, channel)
+    _, times = _times(msgs, label, t0_ns, increasing=False)
+    bounds = (("x", FIELD_POSITION), ("y", FIELD_POSITION), ("heading", HEADING))
+    pose = np.stack([_checked(msgs, [k], label, plausible) for k, plausible in bounds], axis=-1)
     return times, pose
+
+
+def _encoder(messages: list, wheel: str, label: str, time_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A dead wheel's positions and velocities (n,) of TWO_DEAD_WHEEL_INPUTS, checked plausible, the
+    positions' steps too (:func:`first_encoder_jump`)."""
+    pos = _checked(messages, [wheel, "position"], label, TICKS)
+    i = first_encoder_jump(pos, time_s)
+    if i is not None:
+        raise LogFormatError(
+            f"{label} message {i}: field '{wheel}.position' {encoder_jump_text(pos, time_s, i)}",
+            entry_index=i,
+        )
+    return pos, _checked(messages, [wheel, "velocity"], label, SPEED)
 
 
 def drive_log_from_flight_log(log: FlightRecorderLog, *, battery_volts: float | None = None) -> DriveLog:
@@ -160,75 +346,61 @@ def drive_log_from_flight_log(log: FlightRecorderLog, *, battery_volts: float | 
 
     Args:
         log: a decoded log (complete or partial).
-        battery_volts: voltage to use when the log has no ``MECANUM_COMMAND`` (V, > 0); ``None`` =
-            required.
+        battery_volts: voltage to use when the log has no ``MECANUM_COMMAND`` (V, in
+            [:data:`MIN_BATTERY_VOLTS`, :data:`MAX_BATTERY_VOLTS`]); ``None`` = required.
 
     Raises:
-        ParameterError: ``log`` is not a FlightRecorderLog, or ``battery_volts`` not a finite number > 0.
+        ParameterError: ``log`` is not a FlightRecorderLog, or ``battery_volts`` not a plausible voltage.
         LogFormatError: no ``TWO_DEAD_WHEEL_INPUTS`` messages, a message without an expected field or
-            with a non-numeric one, a voltage that is not finite and > 0, times that run backwards
-            (module doc), or no voltage at all; the message names the channel, the message's index in it
-            and the value.
+            with a non-numeric one, a value that is not finite and plausible, an encoder step no wheel
+            makes, times that run backwards or span more than a day (module doc), or no voltage at all;
+            the message names the file (where the log knows it), the channel, the message's index in it,
+            the field and the value.
     """
     if not isinstance(log, FlightRecorderLog):
         raise ParameterError(
             f"log must be a FlightRecorderLog (from read_flight_recorder_log), got {reprlib.repr(log)}"
         )
     if battery_volts is not None:
-        battery_volts = positive_scalar(battery_volts, "battery_volts")
+        battery_volts = in_range(battery_volts, "battery_volts", MIN_BATTERY_VOLTS, MAX_BATTERY_VOLTS, "V")
+    where = f"{log.source}: " if log.source else ""
     inputs = log.messages.get("TWO_DEAD_WHEEL_INPUTS", [])
     if not inputs:
-        raise LogFormatError(f"log has no TWO_DEAD_WHEEL_INPUTS messages; channels: {sorted(log.messages)}")
-    ch = "TWO_DEAD_WHEEL_INPUTS"
-    stamps = _timestamps(inputs, ch, increasing=True)
-    t0 = stamps[0]
-    time_s = _seconds(stamps, t0)
-    commands = log.messages.get("MECANUM_COMMAND", [])
-    cmd_ch = "MECANUM_COMMAND"
-    if commands:
-        command_time = _seconds(_timestamps(commands, cmd_ch, increasing=False), t0)
-        powers = np.stack(
-            [
-                _column(commands, [k], cmd_ch)
-                for k in ("leftFrontPower", "leftBackPower", "rightBackPower", "rightFrontPower")
-            ],
-            axis=-1,
+        raise LogFormatError(
+            f"{where}log has no TWO_DEAD_WHEEL_INPUTS messages; channels: {sorted(log.messages)}"
         )
-        volts = _column(commands, ["voltage"], cmd_ch)
-        bad = ~(np.isfinite(volts) & (volts > 0.0))
-        if np.any(bad):
-            i = int(np.argmax(bad))
-            raise LogFormatError(
-                f"{cmd_ch} message {i}: voltage must be a finite battery voltage > 0 V, got {volts[i]}",
-                entry_index=i,
-            )
+    ch = _label(log, "TWO_DEAD_WHEEL_INPUTS")
+    t0, time_s = _times(inputs, ch, None, increasing=True)
+    command_time, volts, powers = _commands(log, t0)
+    if command_time.size:
         last = np.clip(np.searchsorted(command_time, time_s, side="right") - 1, 0, None)
         battery = volts[last]
     elif battery_volts is not None:
-        command_time, powers = np.zeros(0), np.zeros((0, 4))
         battery = np.full(len(inputs), battery_volts)
     else:
         raise LogFormatError(
-            "log has no MECANUM_COMMAND messages to take the battery voltage from; pass battery_volts"
+            f"{where}log has no MECANUM_COMMAND messages to take the battery voltage from; pass battery_volts"
         )
+    par, par_vel = _encoder(inputs, "par", ch, time_s)
+    perp, perp_vel = _encoder(inputs, "perp", ch, time_s)
     est_t, est = _poses(log, "ESTIMATED_POSE", t0)
     tgt_t, tgt = _poses(log, "TARGET_POSE", t0)
     return DriveLog(
         time_s=time_s,
-        par_ticks=_column(inputs, ["par", "position"], ch),
-        perp_ticks=_column(inputs, ["perp", "position"], ch),
-        heading_rad=_column(inputs, ["yaw"], ch),
-        heading_rate_rad_per_s=_column(inputs, ["zRotationRate"], ch),
+        par_ticks=par,
+        perp_ticks=perp,
+        heading_rad=_checked(inputs, ["yaw"], ch, HEADING),
+        heading_rate_rad_per_s=_checked(inputs, ["zRotationRate"], ch, RATE),
         battery_volts=battery,
         command_time_s=command_time,
         command_powers=powers,
-        par_vel_ticks_per_s=_column(inputs, ["par", "velocity"], ch),
-        perp_vel_ticks_per_s=_column(inputs, ["perp", "velocity"], ch),
+        par_vel_ticks_per_s=par_vel,
+        perp_vel_ticks_per_s=perp_vel,
         estimated_time_s=est_t,
         estimated_pose_field=est,
         target_time_s=tgt_t,
         target_pose_field=tgt,
-        source="FlightRecorder log" + ("" if log.complete else f" (partial: {log.error})"),
+        source=(log.source or "FlightRecorder log") + ("" if log.complete else f" (partial: {log.error})"),
     )
 
 
@@ -244,6 +416,15 @@ CSV_REQUIRED = (
     "heading_rad",
 )
 CSV_OPTIONAL = ("heading_rate_rad_per_s", "par_vel_ticks_per_s", "perp_vel_ticks_per_s")
+_CSV_BOUNDS = {
+    "time_s": TIME,
+    **dict.fromkeys(("fl_power", "bl_power", "br_power", "fr_power"), COMMAND_POWER),
+    "battery_volts": BATTERY,
+    **dict.fromkeys(("par_ticks", "perp_ticks"), TICKS),
+    "heading_rad": HEADING,
+    "heading_rate_rad_per_s": RATE,
+    **dict.fromkeys(("par_vel_ticks_per_s", "perp_vel_ticks_per_s"), SPEED),
+}
 
 
 def read_drive_csv(path: str | os.PathLike) -> DriveLog:
@@ -258,15 +439,15 @@ def read_drive_csv(path: str | os.PathLike) -> DriveLog:
     Raises:
         ParameterError: ``path`` is not a str or os.PathLike.
         LogFormatError: a missing, folder or unreadable file, one that is not UTF-8 (with the byte offset
-            and line), missing, unknown or repeated columns, a non-numeric or non-finite cell, a battery
-            voltage that is not > 0 (with the line and column), fewer than two rows, or times that do not
-            increase.
+            and line), missing, unknown or repeated columns, a non-numeric or non-finite cell, a value
+            that is not plausible (module doc), an encoder step no wheel makes, fewer than two rows, or
+            times that do not increase or span more than a day; with the line, column and value.
     """
     path = check_path(path, "path")
     numbered = read_csv_lines(path, "CSV")
     if not numbered:
         raise LogFormatError(f"{path}: no header row")
-    header_line, header = numbered[0][0], next(csv.reader([numbered[0][1]]))
+    header_line, header = numbered[0][0], csv_cells(numbered[0][1], path, numbered[0][0])
     header = [h.strip() for h in header]
     missing = [c for c in CSV_REQUIRED if c not in header]
     if missing:
@@ -290,7 +471,7 @@ def read_drive_csv(path: str | os.PathLike) -> DriveLog:
         )
     rows = []
     for n, line in numbered[1:]:
-        cells = next(csv.reader([line]))
+        cells = csv_cells(line, path, n)
         if len(cells) != len(header):
             raise LogFormatError(
                 f"{path}, line {n}: expected {len(header)} cells, got {len(cells)}", offset=n
@@ -313,21 +494,36 @@ def read_drive_csv(path: str | os.PathLike) -> DriveLog:
         raise LogFormatError(f"{path}: needs at least two data rows, got {len(rows)}")
     table = np.array(rows)
     col = {name: table[:, header.index(name)] for name in header}
+    lines = [n for n, _ in numbered[1:]]
+    for name in header:
+        bad = _CSV_BOUNDS[name].first_bad(col[name])
+        if bad is not None:
+            raise LogFormatError(
+                f"{path}, line {lines[bad]}: column '{name}' must be {_CSV_BOUNDS[name].expected}, got "
+                f"{float(col[name][bad])}",
+                offset=lines[bad],
+            )
     time_s = col["time_s"]
     if np.any(np.diff(time_s) <= 0.0):
         bad = int(np.argmax(np.diff(time_s) <= 0.0)) + 1
         raise LogFormatError(
-            f"{path}, line {numbered[1 + bad][0]}: time_s must increase, got {time_s[bad]} "
-            f"after {time_s[bad - 1]}",
-            offset=numbered[1 + bad][0],
+            f"{path}, line {lines[bad]}: time_s must increase, got {time_s[bad]} after {time_s[bad - 1]}",
+            offset=lines[bad],
         )
-    if np.any(col["battery_volts"] <= 0.0):
-        bad = int(np.argmax(col["battery_volts"] <= 0.0))
+    bad = SPAN.first_bad(time_s - time_s[0])
+    if bad is not None:
         raise LogFormatError(
-            f"{path}, line {numbered[1 + bad][0]}: column 'battery_volts' must be a battery voltage > 0 V, "
-            f"got {col['battery_volts'][bad]}",
-            offset=numbered[1 + bad][0],
+            f"{path}, line {lines[bad]}: column 'time_s' must be {SPAN.expected}, got {float(time_s[bad])} "
+            f"after {float(time_s[0])}",
+            offset=lines[bad],
         )
+    for name in ("par_ticks", "perp_ticks"):
+        bad = first_encoder_jump(col[name], time_s)
+        if bad is not None:
+            raise LogFormatError(
+                f"{path}, line {lines[bad]}: column '{name}': {encoder_jump_text(col[name], time_s, bad)}",
+                offset=lines[bad],
+            )
     rate = col.get("heading_rate_rad_per_s")
     if rate is None:
         rate = np.gradient(np.unwrap(col["heading_rad"]), time_s)

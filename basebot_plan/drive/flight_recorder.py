@@ -293,12 +293,15 @@ class FlightRecorderLog:
             array -> list, long/int -> int, double -> float).
         error: ``None`` for a complete log, else where and why reading stopped (the messages before it
             are all here).
+        source: the file read (``"<bytes>"`` for bytes), or ``""`` for a log made another way; errors
+            about the log's contents name it.
     """
 
     revision: int
     schemas: dict[str, object]
     messages: dict[str, list]
     error: str | None = None
+    source: str = ""
 
     @property
     def complete(self) -> bool:
@@ -381,13 +384,13 @@ def read_flight_recorder_log(source: str | os.PathLike | bytes, *, strict: bool 
         except (_Truncated, ValueError, struct.error, UnicodeDecodeError) as exc:
             kind_text = "truncated" if isinstance(exc, _Truncated) else "corrupt"
             error = f"{name}: {kind_text} log at entry {entry} (byte offset {start}): {exc}"
-            partial = FlightRecorderLog(revision, schemas, messages, error)
+            partial = FlightRecorderLog(revision, schemas, messages, error, name)
             if strict:
                 raise LogFormatError(error, offset=start, entry_index=entry, partial=partial) from exc
             warnings.warn(error, stacklevel=2)
             return partial
         entry += 1
-    return FlightRecorderLog(revision, schemas, messages, error)
+    return FlightRecorderLog(revision, schemas, messages, error, name)
 
 
 def _header_revision(reader: _Reader, name: str) -> int:

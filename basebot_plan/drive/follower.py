@@ -17,7 +17,11 @@ when the next writes land (``delay_loops=0`` writes at once).
 
 Following ends when the robot has settled after the trajectory's end -- estimated position and heading
 within tolerance of the final pose and speed below the threshold -- or ``timeout_after_end_s`` after the
-end, never merely when the clock passes the duration. The motors are then set to zero.
+end, never merely when the clock passes the duration. The motors are then set to zero. It stops early,
+motors at zero, with a typed error: a reading that is implausible or whose clock jumped (DriveFaultError,
+:mod:`~basebot_plan.drive.monitor`), a drive call that raised (DriveCallError), or an estimated pose
+further from the target than ``max_tracking_error_in`` / ``max_tracking_error_rad`` (TrackingDivergedError,
+with the log so far). Gains beyond the sampled loop's stability limit are refused before it starts.
 
 Aim assist (reference §2.2): while shooting (the :class:`AimAssist` windows), the Limelight's rotation
 modifier r_mod = t_x / t_x,max * k_steer (eq. 16) becomes a heading-rate command
@@ -33,6 +37,7 @@ property test), so a 30 s routine at 50 Hz simulates far faster than real time.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections import deque
 from collections.abc import Iterable
@@ -40,8 +45,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._checks import finite_array, in_range, params_or_default, positive_scalar
-from ..errors import DriveFaultError, ParameterError
+from .._checks import finite_array, in_range, integer_in, params_or_default, positive_scalar
+from ..errors import DriveFaultError, ParameterError, TrackingDivergedError
 from ..geometry import wrap_angle, wrap_angle_float
 from ..params import RobotParams
 from ..plan.trajectory import Trajectory
@@ -51,10 +56,24 @@ from ..robot.kinematics import MecanumKinematics
 from ..robot.odometry import TwoDeadWheelLocalizer
 from ..robot.vision import steering_assist
 from .interface import Drive
-from .monitor import ReadingMonitor
+from .monitor import ReadingMonitor, check_gains, drive_call, stop
 
-MIN_LOOP_HZ, MAX_LOOP_HZ = 1.0, 1000.0
-"""The control loop rates :func:`follow` accepts (Hz); a Control Hub runs 25-100 Hz."""
+MIN_LOOP_HZ, MAX_LOOP_HZ = 5.0, 1000.0
+"""The control loop rates :func:`follow` accepts (Hz); a Control Hub runs 25-100 Hz. Below 5 Hz a loop
+(200 ms, two motor time constants of the tuned drive) is too slow to track anything: the tuned gains
+(up to 7/s) pass the stability bound of :func:`~basebot_plan.drive.monitor.max_position_gain_per_s`
+below 7 Hz, and the robot moves up to 13 in blind between corrections at its free speed. Above 1000 Hz
+the loop is finer than :class:`~basebot_plan.drive.sim.SimDrive`'s 1 ms physics step and any robot's
+sensor updates."""
+
+DEFAULT_MAX_TRACKING_ERROR_IN = 24.0
+"""ASSUMPTION: :func:`follow`'s default bound on |target - estimated| position (in): two robot
+lengths, fifty times the settle tolerance and far beyond any run that still follows its path (the tuned
+robot tracks within 0.5 in, within 2 in with 10 % model mismatch)."""
+
+DEFAULT_MAX_TRACKING_ERROR_RAD = math.radians(90.0)
+"""ASSUMPTION: :func:`follow`'s default bound on |target - estimated| heading (rad): a quarter turn,
+far beyond the Limelight aim assist's +-27.25 deg field of view."""
 
 MAX_TIMEOUT_AFTER_END_S = 60.0
 """The longest :func:`follow` waits after the trajectory's end for the robot to settle (s)."""
@@ -193,6 +212,8 @@ def follow(
     controller: HolonomicController | None = None,
     initial_pose_field=None,
     delay_loops: int = 1,
+    max_tracking_error_in: float | None = DEFAULT_MAX_TRACKING_ERROR_IN,
+    max_tracking_error_rad: float | None = DEFAULT_MAX_TRACKING_ERROR_RAD,
 ) -> FollowLog:
     """Follow ``trajectory`` on ``drive`` with the reference's control loop (module doc) and log it.
 
@@ -201,7 +222,8 @@ def follow(
         drive: any :class:`~basebot_plan.drive.interface.Drive`.
         robot: the tuned values the robot's code uses (feedforward, gains, kinematics, odometry);
             the trajectory's robot by default.
-        loop_hz: control loop rate (Hz; 50 default, 25-100 realistic on a Control Hub).
+        loop_hz: control loop rate (Hz; 50 default, 25-100 realistic on a Control Hub), in
+            [:data:`MIN_LOOP_HZ`, :data:`MAX_LOOP_HZ`] = [5, 1000].
         timeout_after_end_s: stop this long after the trajectory's end if not settled (s).
         position_tol_in, heading_tol_rad, speed_tol_in_per_s: the settle test, on the estimated pose and
             velocity against the trajectory's end pose.
@@ -211,71 +233,57 @@ def follow(
             ``vel_robot`` (3,) attribute; by default the two-dead-wheel localizer of reference §4.7 at
             ``initial_pose_field`` (:class:`~basebot_plan.robot.odometry.TwoDeadWheelLocalizer`'s
             formulas on floats, module doc).
-        controller: the holonomic controller (the robot's tuned gains by default).
+        controller: the holonomic controller (the robot's tuned gains by default). Its position gains
+            must be at most :func:`~basebot_plan.drive.monitor.max_position_gain_per_s` (``loop_hz``,
+            ``delay_loops``), its velocity gains at most
+            :data:`~basebot_plan.drive.monitor.MAX_VELOCITY_GAIN`: beyond them the loop diverges.
         initial_pose_field: (3,) where the default localizer starts (the trajectory's start by default);
             ignored when ``localizer`` is given.
         delay_loops: loops between a reading and the powers computed from it acting (1 default,
             0 to :data:`MAX_DELAY_LOOPS`).
+        max_tracking_error_in, max_tracking_error_rad: end the run with a TrackingDivergedError when the
+            estimated pose is further than this from the target, in position (in, > 0; 24 by default)
+            or heading (rad, in (0, pi]; 90 deg by default); ``None`` does not check. ASSUMPTION: the
+            defaults (:data:`DEFAULT_MAX_TRACKING_ERROR_IN`, :data:`DEFAULT_MAX_TRACKING_ERROR_RAD`)
+            are far beyond any run that still follows its path; a drive that cannot keep up with its
+            trajectory passes them too (pass ``None`` to log such a run to its timeout).
 
     Returns:
         A :class:`FollowLog` with its :class:`FollowMetrics`.
 
     Raises:
-        ParameterError: a bad argument (checked before the drive is touched).
+        ParameterError: a bad argument (checked before the drive is read or written).
         DriveFaultError: a reading that no working robot can give (not finite, a battery voltage
-            outside ``robot.safety``'s range, an encoder or heading jump faster than the robot moves:
+            outside ``robot.safety``'s range, a clock that ran backwards or jumped more than a few loop
+            periods, an encoder or heading jump faster than the robot moves in a loop period:
             :class:`~basebot_plan.drive.monitor.ReadingMonitor`), or powers that came out non-finite.
+        DriveCallError: the drive's ``read``, ``write`` or ``wait_until`` raised (chained ``from`` it; a
+            DriveFaultError too).
+        TrackingDivergedError: the tracking bound was passed (with the partial log).
 
-    Every way out (the end, a fault, an exception from the drive or the localizer, KeyboardInterrupt)
-    writes zero power to the drive first.
+    Every way out (the end, a fault, an exception from the drive or the localizer, KeyboardInterrupt,
+    which propagates unwrapped) writes zero power to the drive first.
     """
-    if not isinstance(trajectory, Trajectory):
-        raise ParameterError(f"trajectory must be a Trajectory, got {type(trajectory).__name__}")
-    for method in ("read", "write", "wait_until"):
-        if not callable(getattr(drive, method, None)):
-            raise ParameterError(
-                f"drive must implement Drive (read, write, wait_until), got "
-                f"{type(drive).__name__} without {method}()"
-            )
-    robot = trajectory.robot if robot is None else params_or_default(robot, RobotParams, "robot")
-    dt = 1.0 / in_range(loop_hz, "loop_hz", MIN_LOOP_HZ, MAX_LOOP_HZ, "Hz")
-    timeout = in_range(timeout_after_end_s, "timeout_after_end_s", 0.0, MAX_TIMEOUT_AFTER_END_S, "s")
-    pos_tol = positive_scalar(position_tol_in, "position_tol_in")
-    heading_tol = positive_scalar(heading_tol_rad, "heading_tol_rad")
-    speed_tol = positive_scalar(speed_tol_in_per_s, "speed_tol_in_per_s")
-    if (
-        isinstance(delay_loops, bool)
-        or not isinstance(delay_loops, int)
-        or not 0 <= delay_loops <= MAX_DELAY_LOOPS
-    ):
-        raise ParameterError(f"delay_loops must be an integer in [0, {MAX_DELAY_LOOPS}], got {delay_loops!r}")
-    if aim is not None and not isinstance(aim, AimAssist):
-        raise ParameterError(f"aim must be an AimAssist or None, got {type(aim).__name__}")
-    if controller is None:
-        controller = HolonomicController(robot.gains)
-    elif not isinstance(controller, HolonomicController):
-        raise ParameterError(
-            f"controller must be a HolonomicController or None, got {type(controller).__name__}"
-        )
-    start = trajectory.start_pose_field if initial_pose_field is None else initial_pose_field
-    if localizer is None:
-        # the localizer checks the pose (and names it initial_pose_field)
-        localizer = TwoDeadWheelLocalizer(robot, start)
-        _check_start(drive, localizer.pose_field)
-    elif not callable(getattr(localizer, "update", None)) or not hasattr(localizer, "vel_robot"):
-        raise ParameterError(
-            f"localizer must have update(...) and vel_robot (like TwoDeadWheelLocalizer), got "
-            f"{type(localizer).__name__}"
-        )
-
-    duration = trajectory.duration
-    n_max = int(math.floor((duration + timeout) / dt + 1e-9)) + 1
-    if n_max > MAX_LOOPS:
-        raise ParameterError(
-            f"loop_hz * (trajectory duration + timeout_after_end_s) must be at most {MAX_LOOPS} loops, got "
-            f"{n_max} ({loop_hz} Hz for {duration + timeout:.1f} s)"
-        )
-    times = np.arange(n_max) * dt
+    args = _follow_arguments(
+        trajectory,
+        drive,
+        robot=robot,
+        loop_hz=loop_hz,
+        timeout_after_end_s=timeout_after_end_s,
+        position_tol_in=position_tol_in,
+        heading_tol_rad=heading_tol_rad,
+        speed_tol_in_per_s=speed_tol_in_per_s,
+        aim=aim,
+        localizer=localizer,
+        controller=controller,
+        initial_pose_field=initial_pose_field,
+        delay_loops=delay_loops,
+        max_tracking_error_in=max_tracking_error_in,
+        max_tracking_error_rad=max_tracking_error_rad,
+    )
+    robot, aim, localizer, controller = args.robot, args.aim, args.localizer, args.controller
+    duration, n_max = trajectory.duration, args.n_loops
+    times = np.arange(n_max) * args.loop_period_s
     sample = trajectory.sample(times)
     target_pose = sample.pose_field
     target_pose_rows, target_vel = target_pose.tolist(), sample.vel_field.tolist()
@@ -293,15 +301,16 @@ def follow(
     volts = np.zeros(n_max)
     written = np.zeros((n_max, 4))
     tx_log = np.full(n_max, np.nan) if aim is not None else None
-    pending: deque[list[float]] = deque([[0.0] * 4] * delay_loops)
-    monitor = ReadingMonitor(robot)
+    pending: deque[list[float]] = deque([[0.0] * 4] * args.delay_loops)
+    monitor = ReadingMonitor(robot, loop_period_s=args.loop_period_s)
     settle_time = None
+    diverged = None
     k = 0
     try:
-        t0 = monitor.check(drive.read(), 0).time_s
+        t0 = monitor.check(drive_call(drive, "read", 0), 0).time_s
         for k in range(n_max):
-            drive.wait_until(t0 + times[k])
-            reading = monitor.check(drive.read(), k)
+            drive_call(drive, "wait_until", k, t0 + times[k])
+            reading = monitor.check(drive_call(drive, "read", k), k)
             pose = localizer.update(
                 reading.par_ticks,
                 reading.perp_ticks,
@@ -314,9 +323,13 @@ def follow(
                 time_s=reading.time_s,
             )
             vel = localizer.vel_robot
-            est[k] = pose
+            est[k], volts[k] = pose, reading.battery_volts
             if truth is not None:
                 truth[k] = drive.true_pose_field
+            diverged = _tracking_error(target_pose_rows[k], pose, args)
+            if diverged is not None:
+                cmd[k], unclipped[k] = math.nan, math.nan  # none computed; the stop writes zero
+                break
             omega_aim = None
             if aim is not None and aim.active(times[k]):
                 seen = aim.camera.read(drive)
@@ -328,7 +341,7 @@ def follow(
             )
             wheel_vel = kinematics.inverse_float(*command)
             powers = feedforward.step(wheel_vel, wheel_acc[k], reading.battery_volts)
-            cmd[k], unclipped[k], volts[k] = command, powers, reading.battery_volts
+            cmd[k], unclipped[k] = command, powers
             if not all(math.isfinite(p) for p in powers):
                 raise DriveFaultError(
                     f"loop {k}: the computed powers {powers} are not finite (localizer pose "
@@ -339,20 +352,20 @@ def follow(
                 )
             pending.append([min(1.0, max(-1.0, p)) for p in powers])
             written[k] = pending.popleft()
-            drive.write(written[k].copy())
+            drive_call(drive, "write", k, written[k].copy())
             if (
                 times[k] >= duration - 1e-9
                 and settle_time is None
-                and _settled(pose, vel, end_pose, pos_tol, heading_tol, speed_tol)
+                and _settled(pose, vel, end_pose, args.position_tol_in, args.heading_tol_rad, args.speed_tol)
             ):
                 settle_time = float(times[k])
                 break
     finally:
-        drive.write(np.zeros(4))
+        stop(drive, k)
     n = k + 1
     clipped = np.abs(unclipped[:n]) > 1.0
     log_truth = None if truth is None else truth[:n]
-    return FollowLog(
+    log = FollowLog(
         time_s=times[:n],
         target_pose_field=target_pose[:n],
         estimated_pose_field=est[:n],
@@ -367,6 +380,160 @@ def follow(
         end_pose_field=end_pose,
         settled=settle_time is not None,
         metrics=_metrics(target_pose[:n], est[:n], log_truth, end_pose, settle_time, clipped),
+    )
+    if diverged is not None:
+        raise _diverged_error(diverged, k, float(times[k]), args, log)
+    return log
+
+
+@dataclass(frozen=True)
+class _FollowArguments:
+    """:func:`follow`'s arguments, checked (:func:`_follow_arguments`)."""
+
+    robot: RobotParams
+    loop_period_s: float
+    n_loops: int
+    position_tol_in: float
+    heading_tol_rad: float
+    speed_tol: float
+    delay_loops: int
+    aim: AimAssist | None
+    localizer: object
+    controller: HolonomicController
+    max_tracking_error_in: float | None
+    max_tracking_error_rad: float | None
+
+
+def _follow_arguments(
+    trajectory,
+    drive,
+    *,
+    robot,
+    loop_hz,
+    timeout_after_end_s,
+    position_tol_in,
+    heading_tol_rad,
+    speed_tol_in_per_s,
+    aim,
+    localizer,
+    controller,
+    initial_pose_field,
+    delay_loops,
+    max_tracking_error_in,
+    max_tracking_error_rad,
+) -> _FollowArguments:
+    """:func:`follow`'s arguments checked (a ParameterError naming the first bad one, before the drive is
+    read or written), with the defaults filled in: the robot, controller and localizer (a default
+    localizer places an unplaced SimDrive at its start, :func:`_check_start`)."""
+    if not isinstance(trajectory, Trajectory):
+        raise ParameterError(f"trajectory must be a Trajectory, got {type(trajectory).__name__}")
+    for method in ("read", "write", "wait_until"):
+        if not callable(getattr(drive, method, None)):
+            raise ParameterError(
+                f"drive must implement Drive (read, write, wait_until), got "
+                f"{type(drive).__name__} without {method}()"
+            )
+    robot = trajectory.robot if robot is None else params_or_default(robot, RobotParams, "robot")
+    loop_hz = in_range(loop_hz, "loop_hz", MIN_LOOP_HZ, MAX_LOOP_HZ, "Hz")
+    timeout = in_range(timeout_after_end_s, "timeout_after_end_s", 0.0, MAX_TIMEOUT_AFTER_END_S, "s")
+    delay_loops = integer_in(delay_loops, "delay_loops", 0, MAX_DELAY_LOOPS)
+    if aim is not None and not isinstance(aim, AimAssist):
+        raise ParameterError(f"aim must be an AimAssist or None, got {type(aim).__name__}")
+    if controller is None:
+        controller = HolonomicController(robot.gains)
+    elif not isinstance(controller, HolonomicController):
+        raise ParameterError(
+            f"controller must be a HolonomicController or None, got {type(controller).__name__}"
+        )
+    check_gains(controller.gains, loop_hz, delay_loops)
+    dt = 1.0 / loop_hz
+    n_loops = int(math.floor((trajectory.duration + timeout) / dt + 1e-9)) + 1
+    if n_loops > MAX_LOOPS:
+        raise ParameterError(
+            f"loop_hz * (trajectory duration + timeout_after_end_s) must be at most {MAX_LOOPS} loops, got "
+            f"{n_loops} ({loop_hz} Hz for {trajectory.duration + timeout:.1f} s)"
+        )
+    args = _FollowArguments(
+        robot=robot,
+        loop_period_s=dt,
+        n_loops=n_loops,
+        position_tol_in=positive_scalar(position_tol_in, "position_tol_in"),
+        heading_tol_rad=positive_scalar(heading_tol_rad, "heading_tol_rad"),
+        speed_tol=positive_scalar(speed_tol_in_per_s, "speed_tol_in_per_s"),
+        delay_loops=delay_loops,
+        aim=aim,
+        localizer=localizer,
+        controller=controller,
+        max_tracking_error_in=(
+            None
+            if max_tracking_error_in is None
+            else positive_scalar(max_tracking_error_in, "max_tracking_error_in")
+        ),
+        max_tracking_error_rad=(
+            None
+            if max_tracking_error_rad is None
+            else _heading_bound(max_tracking_error_rad, "max_tracking_error_rad")
+        ),
+    )
+    if localizer is None:
+        start = trajectory.start_pose_field if initial_pose_field is None else initial_pose_field
+        # the localizer checks the pose (and names it initial_pose_field)
+        localizer = TwoDeadWheelLocalizer(robot, start)
+        _check_start(drive, localizer.pose_field)
+        return dataclasses.replace(args, localizer=localizer)
+    if not callable(getattr(localizer, "update", None)) or not hasattr(localizer, "vel_robot"):
+        raise ParameterError(
+            f"localizer must have update(...) and vel_robot (like TwoDeadWheelLocalizer), got "
+            f"{type(localizer).__name__}"
+        )
+    return args
+
+
+def _heading_bound(value: object, name: str) -> float:
+    number = positive_scalar(value, name)
+    if number > math.pi:
+        raise ParameterError(f"{name} must be in (0, pi] rad (a wrapped heading error), got {number}")
+    return number
+
+
+def _tracking_error(target, pose, args: _FollowArguments) -> tuple[float, float] | None:
+    """``(position_error_in, heading_error_rad)`` of ``pose`` against ``target`` when either passes its
+    bound in ``args``, else ``None``."""
+    max_in, max_rad = args.max_tracking_error_in, args.max_tracking_error_rad
+    position = math.hypot(target[0] - pose[0], target[1] - pose[1])
+    heading = abs(wrap_angle_float(target[2] - pose[2]))
+    if (max_in is not None and position > max_in) or (max_rad is not None and heading > max_rad):
+        return position, heading
+    return None
+
+
+def _diverged_error(
+    errors: tuple[float, float], loop: int, time_s: float, args: _FollowArguments, log: FollowLog
+) -> TrackingDivergedError:
+    position, heading = errors
+    max_in, max_rad = args.max_tracking_error_in, args.max_tracking_error_rad
+    bounds = " and ".join(
+        text
+        for text, bound in (
+            (f"max_tracking_error_in = {max_in:g} in", max_in),
+            (f"max_tracking_error_rad = {max_rad:.4g} rad", max_rad),
+        )
+        if bound is not None
+    )
+    return TrackingDivergedError(
+        f"loop {loop} (t = {time_s:.3f} s): the estimated pose "
+        f"{np.round(log.estimated_pose_field[-1], 3).tolist()} is {position:.3g} in and "
+        f"{math.degrees(heading):.3g} deg from the target {np.round(log.target_pose_field[-1], 3).tolist()}; "
+        f"expected at most {bounds} (follow's options). The follower wrote zero power and stopped: check "
+        "the gains, the motor directions and the localizer, or pass max_tracking_error_in=None to log such "
+        "a run to its end",
+        loop=loop,
+        time_s=time_s,
+        position_error_in=position,
+        heading_error_rad=heading,
+        max_tracking_error_in=max_in,
+        max_tracking_error_rad=max_rad,
+        partial_log=log,
     )
 
 

@@ -5,6 +5,11 @@ FL, BL, BR, FR, each in [-1, 1]). Its clock is its own: :meth:`Drive.wait_until`
 the next control loop, which on a robot is a sleep, on :class:`~basebot_plan.drive.sim.SimDrive` is
 physics integration, and on :class:`~basebot_plan.drive.replay.ReplayDrive` is moving to the next logged
 sample. A hardware port implements these three methods.
+
+What the follower expects of them (:mod:`~basebot_plan.drive.monitor`): each ``wait_until`` lets about
+one loop period pass, so consecutive readings' ``time_s`` never go back and advance by at most a few
+loop periods; an exception from any of the three stops the drive and comes out of the follower as a
+:class:`~basebot_plan.errors.DriveCallError` chained to it.
 """
 
 from __future__ import annotations

@@ -1,31 +1,55 @@
-"""Plausibility checks of every drive reading, before the follower uses it (docs/design.md §6).
+"""The follower's safety checks (docs/design.md §6): of every drive reading, of the controller gains
+against the loop rate, and of every call into the drive.
 
-A reading is a fault when any value is not finite, the battery voltage is outside the robot file's
-plausible range (:class:`~basebot_plan.params.SafetyParams`), the clock runs backwards, or an encoder
-or the heading moved further since the previous reading than the robot can move in that time::
+**Readings** (:class:`ReadingMonitor`). A reading is a fault when any value is not finite, the battery
+voltage is outside the robot file's plausible range (:class:`~basebot_plan.params.SafetyParams`), or,
+against the previous reading, the clock ran backwards or jumped ahead by more than
+:data:`MAX_CLOCK_GAP_LOOPS` loop periods, or an encoder or the heading moved further than the robot can
+move in one loop period T::
 
-    |d_ticks| * inPerTick  <=  max_dead_wheel_speed_in_per_s * dt + slack_in
-    |wrap(d_heading)|      <=  max_heading_rate_rad_per_s * dt + slack_rad
+    0  <=  t - t_prev  <=  MAX_CLOCK_GAP_LOOPS * T
+    |d_ticks| * inPerTick  <=  max_dead_wheel_speed_in_per_s * T + slack_in
+    |wrap(d_heading)|      <=  max_heading_rate_rad_per_s * T + slack_rad
 
-(the slack covers encoder quantisation and sensor noise; both are named constants below). A NaN must
-never reach a power: ``min(1, max(-1, nan))`` is -1, full reverse.
+The motion bounds use the time the loop expects between readings, T, not the drive's own clock: a
+drive whose clock jumps ahead would otherwise excuse any encoder jump (10,000 s of "elapsed" time allows
+10^6 ticks). A late loop is covered by the margin of the speed bound over the drive's free speed (150 in/s
+against about 64 in/s: a loop up to about 2.3 T late at full speed). The slack covers encoder
+quantisation and sensor noise; both are named constants below. A NaN must never reach a power:
+``min(1, max(-1, nan))`` is -1, full reverse.
+
+**Gains** (:func:`check_gains`): position gains within the sampled loop's stability limit
+(:func:`max_position_gain_per_s`), velocity gains within :data:`MAX_VELOCITY_GAIN`.
+
+**Drive calls** (:func:`drive_call`, :func:`stop`): an exception from the drive becomes a
+:class:`~basebot_plan.errors.DriveCallError` chained to it; a KeyboardInterrupt passes as it is.
 """
 
 from __future__ import annotations
 
 import math
 
-from .._checks import params_or_default
-from ..errors import DriveFaultError
+import numpy as np
+
+from .._checks import in_range, params_or_default, positive_scalar
+from ..errors import DriveCallError, DriveFaultError, ParameterError
 from ..geometry import wrap_angle_float
-from ..params import RobotParams
-from .interface import DriveReading
+from ..params import ControllerGains, RobotParams
+from .interface import Drive, DriveReading
 
 COUNT_SLACK_TICKS = 20.0
 """ASSUMPTION: encoder jump allowed on top of the speed bound (quantisation and noise, ticks)."""
 
 HEADING_SLACK_RAD = 0.05
 """ASSUMPTION: heading jump allowed on top of the rate bound (IMU noise, rad)."""
+
+MAX_CLOCK_GAP_LOOPS = 5.0
+"""ASSUMPTION: the most loop periods the drive's clock may advance between two readings (5: 100 ms at
+50 Hz). A longer gap means the loop ran blind that long (a stalled robot controller, a clock that
+jumped): a fault. Larger gaps would fail the encoder bound at speed anyway (module doc)."""
+
+DEFAULT_LOOP_PERIOD_S = 0.02
+"""The loop period T the monitor assumes when not told (s): the follower's default 50 Hz."""
 
 _FIELDS = (
     "time_s",
@@ -45,12 +69,23 @@ class ReadingMonitor:
     Args:
         robot: the drive (inPerTick) and its plausible readings (``robot.safety``); the tuned BaseBot
             by default.
+        loop_period_s: T, the time the loop expects between two readings (s, > 0; 1 / loop_hz).
+        max_clock_gap_loops: how many loop periods the drive's clock may advance between two readings,
+            in [1, 1000] (:data:`MAX_CLOCK_GAP_LOOPS` by default).
     """
 
-    def __init__(self, robot: RobotParams | None = None):
+    def __init__(
+        self,
+        robot: RobotParams | None = None,
+        *,
+        loop_period_s: float = DEFAULT_LOOP_PERIOD_S,
+        max_clock_gap_loops: float = MAX_CLOCK_GAP_LOOPS,
+    ):
         robot = params_or_default(robot, RobotParams, "robot")
         self._safety = robot.safety
         self._in_per_tick = robot.drive.in_per_tick
+        self._period = positive_scalar(loop_period_s, "loop_period_s")
+        self._max_gap_loops = in_range(max_clock_gap_loops, "max_clock_gap_loops", 1.0, 1000.0)
         self._last: DriveReading | None = None
 
     def check(self, reading: object, loop: int) -> DriveReading:
@@ -101,30 +136,41 @@ class ReadingMonitor:
         return reading
 
     def _check_motion(self, reading: DriveReading, loop: int, max_ticks_per_s: float) -> None:
-        last = self._last
+        last, period = self._last, self._period
         dt = reading.time_s - last.time_s
         if dt < 0.0:
             raise self._fault(
                 loop, "time_s", reading.time_s, f"at least the previous reading's {last.time_s} s"
             )
+        max_gap = self._max_gap_loops * period
+        if dt > max_gap:
+            raise self._fault(
+                loop,
+                "time_s",
+                reading.time_s,
+                f"at most {max_gap:.4g} s ({self._max_gap_loops:g} loop periods of {period:.4g} s) after the "
+                f"previous reading's {last.time_s} s; the drive's clock jumped {dt:.4g} s",
+            )
         for name in ("par_ticks", "perp_ticks"):
             jump = abs(getattr(reading, name) - getattr(last, name))
-            bound = max_ticks_per_s * dt + COUNT_SLACK_TICKS
+            bound = max_ticks_per_s * period + COUNT_SLACK_TICKS
             if jump > bound:
                 raise self._fault(
                     loop,
                     name,
                     getattr(reading, name),
-                    f"within {bound:.0f} ticks of the previous {getattr(last, name)} ({dt:.4g} s earlier)",
+                    f"within {bound:.0f} ticks of the previous {getattr(last, name)} (one loop period of "
+                    f"{period:.4g} s at most; the drive's clock says {dt:.4g} s)",
                 )
         turned = abs(wrap_angle_float(reading.heading_rad - last.heading_rad))
-        bound = self._safety.max_heading_rate_rad_per_s * dt + HEADING_SLACK_RAD
+        bound = self._safety.max_heading_rate_rad_per_s * period + HEADING_SLACK_RAD
         if turned > bound:
             raise self._fault(
                 loop,
                 "heading_rad",
                 reading.heading_rad,
-                f"within {bound:.3g} rad of the previous {last.heading_rad} ({dt:.4g} s earlier)",
+                f"within {bound:.3g} rad of the previous {last.heading_rad} (one loop period of "
+                f"{period:.4g} s at most; the drive's clock says {dt:.4g} s)",
             )
 
     @staticmethod
@@ -144,3 +190,85 @@ def _finite(value: object) -> bool:
         return math.isfinite(value)  # type: ignore[arg-type]
     except TypeError:
         return False
+
+
+# --- gains ------------------------------------------------------------------------------------------
+
+MAX_VELOCITY_GAIN = 1.0
+"""The largest velocity gain (axial, lateral, heading; dimensionless) the follower accepts. The velocity
+loop's gain is K_vel times the drive's response to a commanded speed, whose magnitude is at most 1 at
+every frequency for a first-order motor lag, held over a loop and delayed (SimDrive's plant; the
+feedforward makes its DC gain 1): K_vel <= 1 keeps that loop stable whatever the lag and delay (the
+small-gain theorem). ASSUMPTION: larger velocity gains are mistakes (the tuned ones are zero)."""
+
+
+def max_position_gain_per_s(loop_hz: float, delay_loops: int) -> float:
+    """The largest position gain K (1/s, each axis) the follower accepts at ``loop_hz`` and ``delay_loops``.
+
+    With an ideal drive (the commanded speed reached at once) each axis' error, sampled at T = 1 /
+    ``loop_hz`` with the command acting d = ``delay_loops`` loops after its reading, obeys
+    e_{k+1} = e_k - K T e_{k-d}, which is stable iff
+
+        K T  <  2 sin(pi / (2 (2 d + 1)))        (Kuruklis 1994, x_{n+1} - x_n + b x_{n-d} = 0)
+
+    (2 for d = 0, 1 for the default d = 1). The motor lag only lowers the limit, so a gain above it
+    diverges on any drive: a necessary bound, not a tuning guide (the tuning search finds oscillation
+    from a quarter to a fifth of it: :mod:`basebot_plan.tune.feedback`).
+    """
+    return 2.0 * math.sin(math.pi / (2.0 * (2 * delay_loops + 1))) * loop_hz
+
+
+_POSITION_GAINS = ("axial_gain_per_s", "lateral_gain_per_s", "heading_gain_per_s")
+_VELOCITY_GAINS = ("axial_vel_gain", "lateral_vel_gain", "heading_vel_gain")
+
+
+def check_gains(gains: ControllerGains, loop_hz: float, delay_loops: int) -> None:
+    """Position gains within :func:`max_position_gain_per_s`, velocity gains within
+    :data:`MAX_VELOCITY_GAIN`; else a ParameterError naming the gain, its value and the bound."""
+    max_position = max_position_gain_per_s(loop_hz, delay_loops)
+    for name in _POSITION_GAINS:
+        value = getattr(gains, name)
+        if value > max_position:
+            raise ParameterError(
+                f"controller gain {name} = {value:g} 1/s must be at most {max_position:g} 1/s at "
+                f"loop_hz = {loop_hz:g} with delay_loops = {delay_loops} (K / loop_hz <= "
+                f"2 sin(pi / (2 (2 delay_loops + 1))): beyond it the sampled loop diverges on any drive)"
+            )
+    for name in _VELOCITY_GAINS:
+        value = getattr(gains, name)
+        if value > MAX_VELOCITY_GAIN:
+            raise ParameterError(
+                f"controller gain {name} = {value:g} must be at most {MAX_VELOCITY_GAIN:g} (a velocity "
+                "gain, dimensionless; the velocity loop is stable for any motor lag within it)"
+            )
+
+
+# --- drive calls --------------------------------------------------------------------------------------
+
+
+def drive_call(drive: Drive, method: str, loop: int, *args):
+    """``drive.<method>(*args)``, its exception (not a KeyboardInterrupt) as a DriveCallError."""
+    try:
+        return getattr(drive, method)(*args)
+    except Exception as exc:
+        raise DriveCallError(
+            f"loop {loop}: the drive's {method}() raised {type(exc).__name__}: {exc}; expected it to "
+            "return normally. The follower wrote zero power and stopped.",
+            method,
+            exc,
+            loop,
+        ) from exc
+
+
+def stop(drive: Drive, loop: int) -> None:
+    """Write zero power; a drive that cannot is a DriveCallError (the motors may still be powered)."""
+    try:
+        drive.write(np.zeros(4))
+    except Exception as exc:
+        raise DriveCallError(
+            f"loop {loop}: the drive's write() of zero power (the stop) raised {type(exc).__name__}: {exc}; "
+            "the motors may still be powered",
+            "write",
+            exc,
+            loop,
+        ) from exc

@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._checks import (
+    MAX_HEADING_RAD,
     finite_array,
     finite_scalar,
     in_range,
@@ -52,6 +53,11 @@ MIN_PHYSICS_DT_S, MAX_PHYSICS_DT_S = 1e-5, 0.05
 MAX_WAIT_S = 600.0
 """The longest one :meth:`SimDrive.wait_until` may advance the simulation (s)."""
 
+MAX_START_POSITION_IN = 1e4
+"""Largest |x|, |y| of a :class:`SimDrive`'s starting pose (in): a field is 144 in across, so this holds
+any field with room (about 250 m), and a pose this size keeps a float resolution (2e-12 in) far below a
+dead-wheel tick (0.003 in). The heading is bounded by ``_checks.MAX_HEADING_RAD`` (1000 rad)."""
+
 
 class SimDrive:
     """A simulated BaseBot drive implementing the :class:`~basebot_plan.drive.interface.Drive` protocol.
@@ -59,7 +65,8 @@ class SimDrive:
     Args:
         true_robot: the robot as it really is (default: the reference's tuned values). Give different
             feedforward or drive values to test the follower against model mismatch.
-        initial_pose_field: true starting pose (3,) [in, in, rad]; ``None`` (the default): the robot
+        initial_pose_field: true starting pose (3,) [in, in, rad], |x|, |y| <= :data:`MAX_START_POSITION_IN`,
+            |heading| <= 1000 rad; ``None`` (the default): the robot
             is placed where the first trajectory it follows starts (:meth:`place`, which
             :func:`~basebot_plan.drive.follower.follow` calls), so ``follow(trajectory, SimDrive())`` starts
             on the path.
@@ -133,7 +140,7 @@ class SimDrive:
         pose = (
             np.zeros(3)
             if initial_pose_field is None
-            else single_vector(initial_pose_field, "initial_pose_field")
+            else _start_pose(initial_pose_field, "initial_pose_field")
         )
         self._pose = pose.copy()
         self._pose[2] = wrap_angle(pose[2])
@@ -145,10 +152,11 @@ class SimDrive:
         self.time_s = 0.0
 
     def place(self, pose_field) -> None:
-        """Put the robot at ``pose_field`` (3,) before it has moved (a SimDrive made without a pose)."""
+        """Put the robot at ``pose_field`` (3,) before it has moved (a SimDrive made without a pose), within
+        the bounds of ``initial_pose_field``."""
         if not self.needs_placing:
             raise ParameterError("place() is for a SimDrive made without initial_pose_field, before it moves")
-        pose = single_vector(pose_field, "pose_field")
+        pose = _start_pose(pose_field, "pose_field")
         self._pose = np.array([pose[0], pose[1], wrap_angle_float(float(pose[2]))])
         self._heading_unwrapped = float(pose[2])
         self.needs_placing = False
@@ -251,6 +259,14 @@ class SimDrive:
         self._wheel_x = self._wheel_x + x[-1]
         self._wheel_v = v_end
         self.time_s += duration_s
+
+
+def _start_pose(value: object, name: str) -> np.ndarray:
+    """One finite pose (3,) within :data:`MAX_START_POSITION_IN` and ``MAX_HEADING_RAD``."""
+    pose = single_vector(value, name)
+    finite_array(pose[:2], f"{name} x_in, y_in", max_abs=MAX_START_POSITION_IN)
+    finite_array(pose[2], f"{name} heading_rad", max_abs=MAX_HEADING_RAD)
+    return pose
 
 
 def wheel_response(

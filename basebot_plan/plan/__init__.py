@@ -15,6 +15,8 @@ __getattr__, __dir__, __all__ = lazy_exports(
                 "AllianceZone",
                 "ConvexPolygon",
                 "Field",
+                "GameRules",
+                "Gate",
                 "Goal",
                 "KeepOutZone",
                 "LaunchZone",
@@ -40,11 +42,13 @@ __getattr__, __dir__, __all__ = lazy_exports(
             ".optimal",
         ),
         **dict.fromkeys(
-            ["Action", "DriveTo", "Intake", "Park", "Routine", "Shoot", "Turn", "Wait"], ".routine"
+            ["Action", "DriveTo", "GateVisit", "Intake", "Park", "Routine", "Shoot", "Turn", "Wait"],
+            ".routine",
         ),
         **dict.fromkeys(["load_routine", "routine_from_mapping"], ".routine_file"),
+        **dict.fromkeys(["GameState", "ScoreParts", "Volley"], ".game"),
         **dict.fromkeys(
-            ["RoutineCheck", "RoutinePlan", "ShotRecord", "TimelineEntry", "TimelinePart", "plan_routine"],
+            ["Leg", "LegKind", "LegPart", "RoutineCheck", "RoutinePlan", "ShotRecord", "plan_routine"],
             ".routine_planner",
         ),
         **dict.fromkeys(

@@ -53,7 +53,7 @@ from toppra.constraint.linear_constraint import canlinear_colloc_to_interpolate
 from .._checks import finite_array, finite_scalar, nonnegative_scalar, params_or_default, positive_scalar
 from ..errors import ParameterError
 from ..geometry import rotate
-from ..params import RobotParams
+from ..params import RobotParams, check_drivable
 from ..robot.feedforward import MotorFeedforward
 from ..robot.kinematics import MecanumKinematics
 from .paths import PathJet
@@ -497,8 +497,12 @@ def default_constraints(robot: RobotParams | None = None) -> tuple[PathConstrain
     The four of reference §4.5 (wheel speed, tangential acceleration, angular speed and acceleration),
     then what keeps the path drivable (docs/design.md §4): every wheel's feedforward voltage
     (:class:`WheelVoltage`) and the traction limit mu g on the total acceleration (:class:`TractionAccel`).
+
+    Raises:
+        ParameterError: ``robot`` is not a RobotParams, or its drive cannot move within the planning
+            voltage (:func:`~basebot_plan.params.check_drivable`, naming the feedforward value).
     """
-    robot = params_or_default(robot, RobotParams, "robot")
+    robot = check_drivable(params_or_default(robot, RobotParams, "robot"))
     limits = robot.limits
     kinematics = MecanumKinematics.from_drive(robot.drive)
     return (

@@ -31,6 +31,10 @@ Limits (reference §4.5, eq. 38; w = track width, m = lateral multiplier, v_max 
   (p'' ~ kV' j_wheel / V < 12 /s^2), far below the validation's 0.5 % tolerance.
 - Field: the start, the target and every position on the way stay within |x|, |y| <= 72 in, as for a
   path's waypoints (:data:`~.paths.FIELD_HALF_SIZE_IN`).
+- Headings: every heading given (a pose's, a turn's target) is within
+  :data:`~basebot_plan._checks.MAX_HEADING_RAD` (1000 rad, about 159 turns): an unwrapped heading of a
+  whole match stays far below it, and there a float still resolves 1e-13 rad, so the shortest turn
+  wrap(target - heading) is exact; a heading of 1e300 rad has no digits left below 2 pi.
 """
 
 from __future__ import annotations
@@ -43,7 +47,15 @@ from dataclasses import dataclass, field
 import numpy as np
 import ruckig
 
-from .._checks import finite_array, finite_scalar, nonnegative_scalar, params_or_default, single_vector
+from .._checks import (
+    MAX_HEADING_RAD,
+    finite_array,
+    finite_scalar,
+    nonnegative_scalar,
+    params_or_default,
+    pose_vector,
+    single_vector,
+)
 from ..errors import InfeasiblePathError, ParameterError
 from ..field import Field
 from ..geometry import rotate_cos_sin, rotate_float, wrap_angle
@@ -57,6 +69,11 @@ _SPEED_HEADROOM = 0.8  # the current speed may use this fraction of the translat
 _LOAD_CHECK_DT_S = 0.01  # sampling step of the power and traction check
 _SCALE_BISECTIONS = 7
 _MOVE_AXES = ("the axis along the move", "the axis across the move", "the heading")
+START_OVER_LIMIT = 2.0
+"""How far beyond its limit a turn's starting rate and angular acceleration may be, as a factor of the
+limit: a measured state a little over (noise, a push) is braked at the jerk limit, but twice the rate
+limit is beyond what the drive reaches (it spins freely at about 1.9 pi rad/s at 12 V), and ruckig's
+brake from far beyond takes minutes (31 times the rate limit planned a 9-minute turn)."""
 
 
 @dataclass(frozen=True)
@@ -239,7 +256,7 @@ def _load_bound(segment: RuckigSegment, robot: RobotParams) -> tuple[float, tupl
     the speed and acceleration peaks do not coincide, tight enough to pass turns and most moves of the
     tuned robot without sampling.
     """
-    limits, drive, ff = robot.limits, robot.drive, robot.feedforward
+    drive, ff = robot.drive, robot.feedforward
     (speed_u, accel_u, u_lo, u_hi), (speed_n, accel_n, n_lo, n_hi), (omega, alpha, h_lo, h_hi) = (
         axis.extremes() for axis in segment.axes
     )
@@ -252,7 +269,7 @@ def _load_bound(segment: RuckigSegment, robot: RobotParams) -> tuple[float, tupl
     wheel_a = k_line * a + w * alpha + k * omega * v
     volts = ff.ks_volts + robot.kv_volts_per_in_per_s * wheel_v + robot.ka_volts_per_in_per_s2 * wheel_a
     ratio = max(
-        volts / ff.nominal_battery_volts / (1.0 - limits.feedforward_power_margin),
+        volts / robot.planning_volts,
         a / robot.max_traction_accel_in_per_s2,
     )
     c, s = math.cos(segment.frame_angle_rad), math.sin(segment.frame_angle_rad)
@@ -327,6 +344,18 @@ def _state(**named: object) -> Callable[[], str]:
     )
 
 
+def _start_rate(value: object, name: str, limit: float) -> float:
+    """A turn's starting rate or acceleration, within START_OVER_LIMIT times its ``limit``."""
+    bound = START_OVER_LIMIT * limit
+    number = finite_scalar(value, name)
+    if abs(number) > bound:
+        raise ParameterError(
+            f"{name} must be within +-{bound:.4g} ({START_OVER_LIMIT:g} times the limit {limit:.4g}), got "
+            f"{number:g}; a state this far beyond the limits is not one the drive reaches"
+        )
+    return number
+
+
 def max_turn_rate_rad_per_s(limits: MotionLimits, robot: RobotParams) -> float:
     """Omega for a turn in place: min(omega_max, v_max / w), since then every |v_w| = w |omega| (eq. 38).
 
@@ -354,10 +383,12 @@ def turn(
     the given omega and alpha and ends at rest.
 
     Args:
-        pose_field: (3,) where the robot turns (x_in, y_in, heading_rad); x and y stay put.
-        target_heading_rad: the heading to end at (rad, any range).
+        pose_field: (3,) where the robot turns (x_in, y_in, heading_rad); x and y stay put; |heading|
+            <= MAX_HEADING_RAD (module docstring).
+        target_heading_rad: the heading to end at (rad), |target| <= MAX_HEADING_RAD.
         robot: the drive (track width for the wheel bound) and its limits; the tuned BaseBot by default.
-        current_omega_rad_per_s, current_alpha_rad_per_s2: the turn rate and angular acceleration now.
+        current_omega_rad_per_s, current_alpha_rad_per_s2: the turn rate and angular acceleration now,
+            within :data:`START_OVER_LIMIT` times Omega and ``max_angular_accel_rad_per_s2``.
         field: check the robot's footprint (which turns with it) against this field's walls and
             keep-outs; ``None``: no field check.
 
@@ -365,16 +396,22 @@ def turn(
     docstring; with the tuned robot a turn needs at most about 0.68 of the battery, so it never is).
 
     Raises:
-        ParameterError: a non-finite or wrongly shaped input, ``robot`` not a RobotParams.
+        ParameterError: a non-finite or wrongly shaped input, a heading beyond MAX_HEADING_RAD, a
+            starting rate or acceleration beyond START_OVER_LIMIT times its limit, ``robot`` not a
+            RobotParams.
         InfeasiblePathError: ``pose_field`` outside the field, or ruckig fails (with its ``Result``).
     """
     robot = params_or_default(robot, RobotParams, "robot")
     limits = robot.limits
-    pose = single_vector(pose_field, "pose_field")
+    pose = pose_vector(pose_field, "pose_field")
     _check_on_field(pose, "pose_field")
-    target = finite_scalar(target_heading_rad, "target_heading_rad")
-    omega0 = finite_scalar(current_omega_rad_per_s, "current_omega_rad_per_s")
-    alpha0 = finite_scalar(current_alpha_rad_per_s2, "current_alpha_rad_per_s2")
+    target = finite_scalar(target_heading_rad, "target_heading_rad", max_abs=MAX_HEADING_RAD)
+    omega0 = _start_rate(
+        current_omega_rad_per_s, "current_omega_rad_per_s", max_turn_rate_rad_per_s(limits, robot)
+    )
+    alpha0 = _start_rate(
+        current_alpha_rad_per_s2, "current_alpha_rad_per_s2", limits.max_angular_accel_rad_per_s2
+    )
     inputs = _state(current_omega_rad_per_s=omega0, current_alpha_rad_per_s2=alpha0)
 
     def solve(scale: float) -> RuckigSegment:
@@ -578,22 +615,24 @@ def move_to(
     needed (module docstring), and the move must stay on the field.
 
     Args:
-        current_pose_field, target_pose_field: (3,) ``[x_in, y_in, heading_rad]``.
+        current_pose_field, target_pose_field: (3,) ``[x_in, y_in, heading_rad]``, |heading| <=
+            MAX_HEADING_RAD (module docstring).
         current_vel_field, current_acc_field: (3,) field-frame velocity / acceleration now.
         target_vel_field: (3,) field-frame velocity at the target (rest by default).
         robot: the drive and its limits (the tuned BaseBot by default).
         field: check the robot's footprint against this field's walls and keep-outs; ``None``: none.
 
     Raises:
-        ParameterError: a non-finite or wrongly shaped input, ``robot`` not a RobotParams.
+        ParameterError: a non-finite or wrongly shaped input, a heading beyond MAX_HEADING_RAD, ``robot``
+            not a RobotParams.
         InfeasiblePathError: the current or target pose, or the move, outside the field; ruckig fails
             (e.g. a target velocity outside the box, or a state far beyond the limits), with its
             Result; or no slower move keeps the power and traction limits.
     """
     robot = params_or_default(robot, RobotParams, "robot")
     limits = robot.limits
-    start = single_vector(current_pose_field, "current_pose_field")
-    target = single_vector(target_pose_field, "target_pose_field")
+    start = pose_vector(current_pose_field, "current_pose_field")
+    target = pose_vector(target_pose_field, "target_pose_field")
     vel0_f = single_vector(current_vel_field, "current_vel_field")
     acc0_f = single_vector(current_acc_field, "current_acc_field")
     velf_f = single_vector(target_vel_field, "target_vel_field")

@@ -58,7 +58,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import BSpline, CubicSpline, PPoly, make_interp_spline
 
-from .._checks import finite_array, finite_scalar
+from .._checks import MAX_HEADING_RAD, MAX_POSITION_IN, finite_array, finite_scalar, numeric_array
 from ..errors import InfeasiblePathError, ParameterError
 from ..geometry import turn_offset, wrap_angle_float
 
@@ -119,13 +119,13 @@ HeadingMode = Tangent | Constant | Linear | Spline | Face
 def _as_mode(mode: object, name: str) -> HeadingMode:
     if isinstance(mode, (Tangent, Constant, Linear, Spline)):
         if isinstance(mode, Tangent):
-            finite_scalar(mode.offset_rad, f"{name}.offset_rad")
+            finite_scalar(mode.offset_rad, f"{name}.offset_rad", max_abs=MAX_HEADING_RAD)
         return mode
     if isinstance(mode, Face):
-        point = finite_array(mode.point_field, f"{name}.point_field")
+        point = finite_array(mode.point_field, f"{name}.point_field", max_abs=MAX_POSITION_IN)
         if point.shape != (2,):
             raise ParameterError(f"{name}.point_field must be (x_in, y_in), got {mode.point_field!r}")
-        finite_scalar(mode.offset_rad, f"{name}.offset_rad")
+        finite_scalar(mode.offset_rad, f"{name}.offset_rad", max_abs=MAX_HEADING_RAD)
         return mode
     hint = f"; write {mode.capitalize()}()" if isinstance(mode, str) and mode.isalpha() else ""
     raise ParameterError(
@@ -145,20 +145,25 @@ def _modes(heading: object, n_segments: int) -> tuple[HeadingMode, ...]:
 
 
 def _check_waypoints(waypoints: object) -> np.ndarray:
-    try:
-        wp = None if isinstance(waypoints, (str, bytes)) else np.asarray(waypoints, dtype=float)
-    except (TypeError, ValueError):
-        wp = None
-    if wp is None or wp.ndim != 2 or wp.shape[1] != 3:
+    """``waypoints`` as a float (N, 3) array: real numbers (not complex, text or bools), finite, every
+    heading within MAX_HEADING_RAD (ParameterError), N >= 2, on the field, no zero-length segment
+    (InfeasiblePathError)."""
+    wp = numeric_array(waypoints, "waypoints")
+    if wp.ndim != 2 or wp.shape[1] != 3:
         raise ParameterError(
-            f"waypoints must be an (N, 3) array of [x_in, y_in, heading_rad], got "
-            f"{getattr(wp, 'shape', waypoints)!r}"
+            f"waypoints must be an (N, 3) array of [x_in, y_in, heading_rad], got shape {wp.shape}"
         )
     if wp.shape[0] < 2:
         raise InfeasiblePathError(f"waypoints must hold at least two waypoints, got {wp.shape[0]}")
     bad = np.flatnonzero(~np.all(np.isfinite(wp), axis=1))
     if bad.size:
         raise ParameterError(f"waypoints[{bad[0]}] must be finite, got {wp[bad[0]].tolist()}")
+    turned = np.flatnonzero(np.abs(wp[:, 2]) > MAX_HEADING_RAD)
+    if turned.size:
+        raise ParameterError(
+            f"waypoints[{turned[0]}] heading_rad must be within [-{MAX_HEADING_RAD:g}, {MAX_HEADING_RAD:g}] "
+            f"(MAX_HEADING_RAD, about 159 turns), got {wp[turned[0], 2]:g}"
+        )
     outside = np.flatnonzero(np.any(np.abs(wp[:, :2]) > FIELD_HALF_SIZE_IN, axis=1))
     if outside.size:
         raise InfeasiblePathError(
@@ -446,20 +451,26 @@ def make_path(
     """A geometric path through ``waypoints`` (N, 3) ``[x_in, y_in, heading_rad]``, N >= 2.
 
     Args:
-        waypoints: (N, 3) waypoints inside the field (|x|, |y| <= 72 in), no two consecutive equal.
+        waypoints: (N, 3) waypoints inside the field (|x|, |y| <= 72 in), no two consecutive equal,
+            real numbers with |heading| <= MAX_HEADING_RAD (1000 rad: an unwrapped heading never gets
+            near it, and below it a float resolves the heading to 1e-13 rad).
         heading: one heading mode for every segment, or a sequence of N - 1 (one per segment): a
             :class:`Tangent` (``Tangent(math.pi)`` drives backwards), :class:`Constant`, :class:`Linear`,
             :class:`Spline` or :class:`Face`. The path starts at the first waypoint's heading in every
             mode (a tangent or face start blends into its mode's heading: module docstring).
         start_tangent_rad: direction of travel at the first waypoint (None: natural end, p'' = 0).
         end_tangent_rad: direction of travel at the last waypoint (None: natural end).
-        tangents_rad: direction of travel at every waypoint, N entries, ``None`` (or NaN) where the
-            spline chooses; at a given interior tangent the path is C2 with zero curvature there
-            (RoadRunner's convention). Its ends may not also be given as start/end_tangent_rad.
+        tangents_rad: direction of travel at every waypoint, N entries, ``None`` where the spline
+            chooses; at a given interior tangent the path is C2 with zero curvature there (RoadRunner's
+            convention). Its ends may not also be given as start/end_tangent_rad. Every angle given is
+            finite (NaN is refused: it is the trace of a failed computation, not "automatic") and
+            within MAX_HEADING_RAD.
 
     Raises:
-        ParameterError: a waypoint is not finite, a heading mode is malformed, or the headings jump
-            at a waypoint (e.g. a tangent segment meets a face segment at different headings).
+        ParameterError: a waypoint is not a finite real number or its heading is beyond MAX_HEADING_RAD,
+            a tangent is not finite or beyond MAX_HEADING_RAD, a heading mode is malformed, or the
+            headings jump at a waypoint (e.g. a tangent segment meets a face segment at different
+            headings).
         InfeasiblePathError: fewer than two waypoints, coincident consecutive waypoints, a waypoint or
             the spline between two waypoints outside the field, a cusp (|p'| near 0 inside a segment),
             or a face segment passing within 1 in of its point. The message names the waypoints.
@@ -491,9 +502,7 @@ def _tangent_dirs(
                 f"tangents_rad must hold one entry per waypoint ({n}), got {len(tangents_rad)}"
             )
         angles = [
-            None
-            if a is None or (isinstance(a, float) and math.isnan(a))
-            else finite_scalar(a, f"tangents_rad[{i}]")
+            None if a is None else finite_scalar(a, f"tangents_rad[{i}]", max_abs=MAX_HEADING_RAD)
             for i, a in enumerate(tangents_rad)
         ]
     for index, value, name in (
@@ -507,7 +516,7 @@ def _tangent_dirs(
                 f"{name} and tangents_rad[{index}] both give waypoint {index}'s tangent; "
                 f"give one, got {value!r} and {angles[index]!r}"
             )
-        angles[index] = finite_scalar(value, name)
+        angles[index] = finite_scalar(value, name, max_abs=MAX_HEADING_RAD)
     return [None if a is None else np.array([math.cos(a), math.sin(a)]) for a in angles]
 
 

@@ -6,10 +6,12 @@ the artifacts preloaded, and a tuple of actions. Each action is a small frozen o
 - :class:`Shoot`: launch ``balls`` artifacts, from the best pose the shot planner finds (``pose=None``,
   "auto") or from a given pose;
 - :class:`Intake`: drive through one of the alliance's spike rows, intake side leading, at a speed cap;
+- :class:`GateVisit`: drive to the alliance's gate, push its lever (the ramp empties) and collect what it
+  released;
 - :class:`DriveTo`: drive through waypoints (or to a named pose) with a heading mode and a speed cap;
 - :class:`Turn`: turn in place to a heading;
 - :class:`Wait`: stand still;
-- :class:`Park`: end in a named place (``"base"``, ``"leave"``: off the launch line, or a launch zone).
+- :class:`Park`: end in a named place (``"base"``, ``"leave"``: off every launch zone, or a launch zone).
 
 Names (start poses, spike rows, parking places) are looked up in the field file for the routine's
 alliance when it is planned, so one routine serves both alliances: :meth:`Routine.mirrored` maps the
@@ -20,13 +22,14 @@ Angles are radians here; routine files give degrees (``_deg`` keys).
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, replace
 
 import numpy as np
 
 from .._checks import finite_array, in_range, instance_of, items, positive_scalar
 from ..errors import ParameterError
-from ..field import ALLIANCES
+from ..field import ALLIANCES, colour_string
 from .paths import Constant, Face, HeadingMode, Linear, Spline, Tangent
 
 MAX_TIME_LIMIT_S = 600.0
@@ -37,6 +40,10 @@ MAX_ACTIONS = 200
 
 MAX_ARTIFACTS = 10
 """The most artifacts a routine may count (the robot holds 3)."""
+
+DEFAULT_PRELOAD_COLOURS = "GPP"
+"""ASSUMPTION: the preload's colours when a routine does not give them (the field's two purples to one
+green), cut to the number preloaded."""
 
 
 def _pose(value: object, name: str) -> tuple[float, float, float]:
@@ -107,6 +114,24 @@ class Intake:
         object.__setattr__(self, "speed_in_per_s", _speed(self.speed_in_per_s, "Intake.speed_in_per_s"))
 
     def mirrored(self) -> Intake:
+        return self
+
+
+@dataclass(frozen=True)
+class GateVisit:
+    """Drive to the alliance's gate, push its lever (the ramp empties onto the field) and collect up to the
+    robot's capacity of what it released, as the field file's gate describes (poses, caps, times).
+
+    Attributes:
+        speed_in_per_s: the speed cap of the collecting pass, or ``None``: the field file's.
+    """
+
+    speed_in_per_s: float | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "speed_in_per_s", _speed(self.speed_in_per_s, "GateVisit.speed_in_per_s"))
+
+    def mirrored(self) -> GateVisit:
         return self
 
 
@@ -193,19 +218,29 @@ class Wait:
 @dataclass(frozen=True)
 class Park:
     """End the routine in a named place: ``"base"`` (the alliance's base), ``"leave"`` (off the launch
-    line: the robot's footprint outside every launch zone, for the LEAVE points) or a launch zone's name."""
+    line: the robot's footprint outside every launch zone, for the LEAVE points) or a launch zone's name.
+
+    Attributes:
+        where: the place.
+        margin_in: for ``"leave"``, how far the footprint stays from every launch zone (in), so that the
+            tracking error does not put a corner back over one; ``None``: the field file's
+            (``rules.leave_margin_in``, 2 in).
+    """
 
     where: str = "leave"
+    margin_in: float | None = None
 
     def __post_init__(self) -> None:
         instance_of(self.where, str, "Park.where")
+        if self.margin_in is not None:
+            object.__setattr__(self, "margin_in", in_range(self.margin_in, "Park.margin_in", 0.0, 36.0, "in"))
 
     def mirrored(self) -> Park:
         return self
 
 
-Action = Shoot | Intake | DriveTo | Turn | Wait | Park
-ACTIONS = (Shoot, Intake, DriveTo, Turn, Wait, Park)
+Action = Shoot | Intake | GateVisit | DriveTo | Turn | Wait | Park
+ACTIONS = (Shoot, Intake, GateVisit, DriveTo, Turn, Wait, Park)
 
 
 @dataclass(frozen=True)
@@ -220,7 +255,10 @@ class Routine:
         actions: the actions, in order.
         time_limit_s: the time it must fit in (30 s, the autonomous period).
         preloaded: artifacts held at the start (3).
-        capacity: the most artifacts the robot holds (3).
+        preload_colours: their colours (``"GPP"``, in the order they are launched), ``None``:
+            :data:`DEFAULT_PRELOAD_COLOURS` cut to ``preloaded``.
+        motif: the obelisk's motif (``"GPP"``, ``"PGP"``, ``"PPG"``) that PATTERN is scored against, or
+            ``None`` (not known when planning: no PATTERN points counted).
         source: the file it was read from, ``""`` if built in code.
         optimize: plan every leg without a speed cap as a free path
             (:func:`~basebot_plan.plan.optimal.optimize_path`) rather than by toppra on a fixed spline;
@@ -233,9 +271,10 @@ class Routine:
     actions: tuple[Action, ...]
     time_limit_s: float = 30.0
     preloaded: int = 3
-    capacity: int = 3
     source: str = ""
     optimize: bool = False
+    preload_colours: str | None = None
+    motif: str | None = None
 
     def __post_init__(self) -> None:
         instance_of(self.name, str, "Routine.name")
@@ -254,15 +293,23 @@ class Routine:
         object.__setattr__(self, "actions", actions)
         positive_scalar(self.time_limit_s, "Routine.time_limit_s")
         in_range(self.time_limit_s, "Routine.time_limit_s", 1.0, MAX_TIME_LIMIT_S, "s")
-        object.__setattr__(self, "capacity", _count(self.capacity, "Routine.capacity", 1, MAX_ARTIFACTS))
-        object.__setattr__(self, "preloaded", _count(self.preloaded, "Routine.preloaded", 0, self.capacity))
+        object.__setattr__(self, "preloaded", _count(self.preloaded, "Routine.preloaded", 0, MAX_ARTIFACTS))
         instance_of(self.optimize, bool, "Routine.optimize")
+        colours = self.preload_colours
+        if colours is None:
+            colours = DEFAULT_PRELOAD_COLOURS[: self.preloaded].ljust(self.preloaded, "P")
+        colour_string(colours, "Routine.preload_colours", self.preloaded)
+        object.__setattr__(self, "preload_colours", colours)
+        if self.motif is not None:
+            colour_string(self.motif, "Routine.motif", 3)
 
     def mirrored(self) -> Routine:
         """The same routine for the other alliance: given coordinates mapped y -> -y, heading -> -heading."""
+        other = "blue" if self.alliance == "red" else "red"
         return replace(
             self,
-            alliance="blue" if self.alliance == "red" else "red",
+            name=_swap_alliance_words(self.name),
+            alliance=other,
             start=self.start if isinstance(self.start, str) else _mirror_pose(self.start),
             actions=tuple(a.mirrored() for a in self.actions),
         )
@@ -272,6 +319,18 @@ class Routine:
         if alliance not in ALLIANCES:
             raise ParameterError(f"alliance must be one of {ALLIANCES}, got {alliance!r}")
         return self if alliance == self.alliance else self.mirrored()
+
+
+def _swap_alliance_words(name: str) -> str:
+    """``name`` with the words red and blue swapped (case kept), so a mirrored plan's title is right."""
+    swap = {"red": "blue", "blue": "red"}
+
+    def one(match: re.Match) -> str:
+        word = match.group(0)
+        other = swap[word.lower()]
+        return other.upper() if word.isupper() else other.capitalize() if word[0].isupper() else other
+
+    return re.sub(r"\b(?i:red|blue)\b", one, name)
 
 
 def degrees_to_heading(heading_deg: float, name: str) -> float:

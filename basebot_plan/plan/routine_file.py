@@ -8,6 +8,8 @@ routine's header at the top level and one ``[[actions]]`` table per action, in o
     start = "goal_side"         # required: a start pose of the field file, or [x_in, y_in, heading_deg]
     time_limit_s = 30.0         # optional (30 s, the autonomous period)
     preloaded = 3               # optional (3)
+    preload_colours = "GPP"     # optional ("GPP" cut to preloaded): their colours, in launch order
+    motif = "GPP"               # optional (none): the obelisk's motif PATTERN is scored against
     optimize = false            # optional (false): plan every leg as a free path (optimize_path)
 
     [[actions]]
@@ -19,6 +21,10 @@ routine's header at the top level and one ``[[actions]]`` table per action, in o
     type = "intake"
     row = "goal_side"           # required: a spike row of the field file (goal_side, middle, audience_side)
     speed_in_per_s = 20.0       # optional (20 in/s)
+
+    [[actions]]
+    type = "gate"               # push the gate's lever (the ramp empties) and collect what it released
+    speed_in_per_s = 20.0       # optional (the field file's gate): the collecting pass's speed cap
 
     [[actions]]
     type = "drive"
@@ -39,6 +45,7 @@ routine's header at the top level and one ``[[actions]]`` table per action, in o
     [[actions]]
     type = "park"
     where = "leave"             # optional (leave): leave, base, or a launch zone's name (near, far)
+    margin_in = 2.0             # optional (the field file's leave margin): footprint to every zone
 
 Units are in the key names; angles are degrees in files (``heading_deg``, a pose's third number) and
 radians in the model (:func:`~basebot_plan.plan.routine.degrees_to_heading`). The heading modes are
@@ -72,7 +79,18 @@ from .._files import check_path, default_problem_file, read_toml
 from ..errors import ParameterError, ProblemFileError
 from ..field import ALLIANCES, Field, load_field
 from .paths import Constant, Face, HeadingMode, Linear, Spline, Tangent
-from .routine import Action, DriveTo, Intake, Park, Routine, Shoot, Turn, Wait, degrees_to_heading
+from .routine import (
+    Action,
+    DriveTo,
+    GateVisit,
+    Intake,
+    Park,
+    Routine,
+    Shoot,
+    Turn,
+    Wait,
+    degrees_to_heading,
+)
 
 T = TypeVar("T")
 
@@ -92,24 +110,33 @@ _TOP_KEYS = {
     "start": "a start pose of the field file (goal_side, audience_side) or [x_in, y_in, heading_deg]",
     "time_limit_s": None,
     "preloaded": None,
+    "preload_colours": None,
+    "motif": None,
     "optimize": None,
 }
 _ACTION_KEYS: dict[str, set[str]] = {
     "shoot": {"balls", "pose"},
     "intake": {"row", "speed_in_per_s"},
+    "gate": {"speed_in_per_s"},
     "drive": {"waypoints", "to", "heading", "speed_in_per_s", "optimize"},
     "turn": {"heading_deg"},
     "wait": {"duration_s"},
-    "park": {"where"},
+    "park": {"where", "margin_in"},
 }
-_UNITS = {"_in_per_s": "inches per second", "_deg": "degrees", "_s": "seconds"}
+_UNITS = {"_in_per_s": "inches per second", "_deg": "degrees", "_s": "seconds", "_in": "inches"}
 # Other unit endings a user may write: a key with one of these is the same quantity as ours in another unit.
-_OTHER_UNITS = ("_ft_per_s", "_m_per_s", "_per_s", "_rad", "_ms", "_sec", "_in", "_ft", "_m", "_mm")
+_OTHER_UNITS = ("_ft_per_s", "_m_per_s", "_per_s", "_rad", "_ms", "_sec", "_ft", "_m", "_mm", "_cm")
 _HEADING_ADVICE = (
     "to end at a heading, give it as the last waypoint's third number (degrees), or add an action "
     'with type = "turn" and heading_deg'
 )
-_EXAMPLES = {"speed_in_per_s": "30.0", "time_limit_s": "30.0", "duration_s": "0.5", "heading_deg": "90.0"}
+_EXAMPLES = {
+    "speed_in_per_s": "30.0",
+    "time_limit_s": "30.0",
+    "duration_s": "0.5",
+    "heading_deg": "90.0",
+    "margin_in": "2.0",
+}
 _HEADER = re.compile(r"^\s*\[\[?\s*([A-Za-z0-9_.\"' -]+?)\s*\]\]?\s*(#.*)?$")
 
 
@@ -285,8 +312,21 @@ class _Reader:
             options["preloaded"] = self.integer(data["preloaded"], "preloaded")
         if "optimize" in data:
             options["optimize"] = self.boolean(data["optimize"], "optimize")
+        if "preload_colours" in data:
+            options["preload_colours"] = self.string(
+                data["preload_colours"], "preload_colours", 'a string of colours G and P, e.g. "GPP"'
+            )
+        if "motif" in data:
+            motifs = sorted(self.field.rules.motifs)
+            motif = self.string(data["motif"], "motif", f"one of {motifs}")
+            if motif not in motifs:
+                raise self.fail("motif", f"must be one of {motifs} (the obelisk's motifs), got {motif!r}")
+            options["motif"] = motif
         actions = self.actions(data.get("actions"))
-        model_keys = {k: k for k in ("start", "actions", "time_limit_s", "preloaded", "optimize")}
+        model_keys = {
+            k: k
+            for k in ("start", "actions", "time_limit_s", "preloaded", "optimize", "preload_colours", "motif")
+        }
         return self.build(
             lambda: Routine(name, alliance, start, actions, source=self.source, **options), "", model_keys
         )
@@ -349,6 +389,10 @@ class _Reader:
         row = self.name(row, _join(key_path, "row"), self.field.spike_row, "spike row")
         speed = self.speed(table, key_path)
         return self.build(lambda: Intake(row, **speed), key_path, {"speed_in_per_s": "speed_in_per_s"})
+
+    def gate(self, table: dict[str, Any], key_path: str) -> GateVisit:
+        speed = self.speed(table, key_path)
+        return self.build(lambda: GateVisit(**speed), key_path, {"speed_in_per_s": "speed_in_per_s"})
 
     def drive(self, table: dict[str, Any], key_path: str) -> DriveTo:
         if ("waypoints" in table) == ("to" in table):
@@ -430,7 +474,10 @@ class _Reader:
             raise self.fail(
                 _join(key_path, "where"), f"unknown parking place {where!r}; expected one of {places}"
             )
-        return Park(where)
+        margin = {}
+        if "margin_in" in table:
+            margin["margin_in"] = self.number(table["margin_in"], _join(key_path, "margin_in"))
+        return self.build(lambda: Park(where, **margin), key_path, {"margin_in": "margin_in"})
 
 
 def _join(key_path: str, key: str) -> str:

@@ -1,44 +1,53 @@
 """Plan a whole autonomous routine on the field: shots, legs, timeline and checks (docs/design.md §10).
 
 :func:`plan_routine` folds the routine's actions left to right from the start pose, carrying the robot's
-state (pose, artifacts held, flywheel speed, clock). Each action adds trajectory pieces and timeline
-parts and reports its failures instead of raising, so a routine that does not work is an answer:
+state (pose, flywheel speed, clock) and the game's (:class:`~basebot_plan.plan.game.GameState`: what the
+robot holds, the rows taken, the ramp). Each action adds a typed :class:`Leg`: its trajectory parts, its
+speed caps, what it picked up or scored. What the game forbids (a second intake of a row, a gate opened
+on an empty ramp, more artifacts than the robot can hold or holds) raises
+:class:`~basebot_plan.errors.GameRuleError` naming the action; what the drive or the field cannot do is
+a failing check, so a routine that does not work is an answer:
 
 - ``Shoot``: the shot pose from the casadi planner (from where the robot is, in the field's launch
   zones, built once per call) or the given pose; a leg there (heading turned linearly on the way, or a
   turn in place); the flywheel spins up during the leg (ruckig profile), so the robot waits only for
-  the rest; then ``feed_time_per_artifact_s`` per artifact. Checks: the robot holds the artifacts, the
-  pose passes ``shot_feasibility``.
+  the rest; then ``feed_time_per_artifact_s`` per artifact. A fixed pose that fails ``shot_feasibility``
+  still takes all that time, and the routine fails with the reason.
 - ``Intake``: a leg to the spike row's entry, on the field-centre side, facing the wall (ASSUMPTION: the
   intake is at the robot's front); then through the row at the speed cap until the front has passed the
-  last artifact; the robot then holds up to its capacity.
+  last artifact; the robot then holds the row's artifacts.
+- ``GateVisit``: a leg to the gate's push pose (slow over its last inches), the lever push, then the
+  collecting pass to the collect pose at its cap and the wait there (the field file's gate).
 - ``DriveTo``, ``Turn``, ``Wait`` as named; ``Park``: ``"leave"`` drives to the nearest pose (3 in grid,
-  same heading) whose footprint is off every launch zone and clear of the walls and keep-outs,
-  ``"base"`` to the alliance's base, a zone name to the nearest pose inside that zone.
+  same heading) whose footprint, grown by the leave margin, is off every launch zone and clear of the
+  walls and keep-outs, ``"base"`` to the alliance's base, a zone name to the nearest pose inside it.
 
 Every leg is checked with :func:`~basebot_plan.plan.trajectory.validate` (the drive limits) and
 :func:`~basebot_plan.plan.field_check.field_collisions` (walls and keep-outs); the whole routine against
-its time limit.
+its time limit. The score is the game's (:meth:`~basebot_plan.plan.game.GameState.score`): CLASSIFIED and
+OVERFLOW by the ramp, PATTERN against the routine's motif, LEAVE by the footprint at the time limit.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import enum
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .._checks import instance_of, optional_instance
-from ..errors import BasebotError, InfeasibleShotError, RoutineInfeasibleError
+from ..errors import BasebotError, GameRuleError, InfeasibleShotError, RoutineInfeasibleError
 from ..field import Field, load_field
 from ..params import IN_PER_FT, RobotParams
 from .constraints import SpeedCap
 from .field_check import field_collisions, footprint_half_extents_in
+from .game import GameState, ScoreParts, Volley
 from .moves import flywheel_spinup, turn
 from .optimal import optimize_path
 from .paths import Constant, HeadingMode, Linear, Spline
-from .routine import DriveTo, Intake, Park, Routine, Shoot, Turn, Wait
+from .routine import DriveTo, GateVisit, Intake, Park, Routine, Shoot, Turn, Wait
 from .shot_planner import ShotPlanner
 from .shots import shot_feasibility
 from .timing import plan_path
@@ -56,37 +65,82 @@ _PARK_GRID_IN = 3.0
 _WHOLE_PATH_IN = 1e4  # a speed cap's end beyond any path on the field: the cap covers the whole leg
 
 
+class LegKind(enum.Enum):
+    """What kind of action a :class:`Leg` plans."""
+
+    SHOOT = "shoot"
+    INTAKE = "intake"
+    GATE = "gate"
+    DRIVE = "drive"
+    TURN = "turn"
+    WAIT = "wait"
+    PARK = "park"
+
+
+_KINDS = {
+    Shoot: LegKind.SHOOT,
+    Intake: LegKind.INTAKE,
+    GateVisit: LegKind.GATE,
+    DriveTo: LegKind.DRIVE,
+    Turn: LegKind.TURN,
+    Wait: LegKind.WAIT,
+    Park: LegKind.PARK,
+}
+
+
 @dataclass(frozen=True)
-class TimelinePart:
-    """What one stretch of an action's time is spent on: ``"drive"``, ``"turn"``, ``"intake"``,
-    ``"flywheel"`` (waiting for it to reach speed), ``"feed"`` or ``"wait"``; seconds."""
-
-    what: str
-    duration_s: float
-
-
-@dataclass(frozen=True)
-class TimelineEntry:
-    """One action on the timeline.
+class LegPart:
+    """One stretch of a leg: what it is spent on, when, and the trajectory piece that drives it.
 
     Attributes:
-        index: the action's position in the routine; label: a short description.
+        what: ``"drive"``, ``"turn"``, ``"intake"``, ``"push"`` (against the gate's lever), ``"collect"``
+            (a gate's released artifacts), ``"flywheel"`` (waiting for it to reach speed), ``"feed"`` or
+            ``"wait"``.
+        start_s: on the routine's clock (s); duration_s: how long (s).
+        trajectory: the piece of the routine's trajectory it covers (a hold while standing).
+        speed_cap_in_per_s: the speed cap over it, or ``None``; a gate approach caps its last inches only.
+    """
+
+    what: str
+    start_s: float
+    duration_s: float
+    trajectory: Trajectory = field(repr=False)
+    speed_cap_in_per_s: float | None = None
+
+    @property
+    def end_s(self) -> float:
+        return self.start_s + self.duration_s
+
+
+@dataclass(frozen=True)
+class Leg:
+    """One action as planned: the typed record the score, the exports, the viewer and ``simulate`` read.
+
+    Attributes:
+        index: the action's position in the routine; kind: what it is (:class:`LegKind`); label: a
+            short description.
         start_s, end_s: on the routine's clock (s).
-        parts: how the time is spent, in order.
+        parts: how the time is spent, in order (:class:`LegPart`).
+        picked_up: the colours it picked up (an intake or a gate), in order.
+        volley: what it scored (a shot), or ``None``.
         notes: what the planner did on its own (a via point it added to clear an obstacle).
     """
 
     index: int
+    kind: LegKind
     label: str
     start_s: float
     end_s: float
-    parts: tuple[TimelinePart, ...]
+    parts: tuple[LegPart, ...]
+    picked_up: str = ""
+    volley: Volley | None = None
     notes: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
 class ShotRecord:
-    """A planned shot: the action it belongs to, the pose, its distance, flywheel speed and margins."""
+    """A planned shot: the action it belongs to, the pose, its distance, flywheel speed and margins, and
+    what it scored (:class:`~basebot_plan.plan.game.Volley`: colours, classified, overflow, ramp after)."""
 
     index: int
     pose_field: np.ndarray
@@ -95,12 +149,13 @@ class ShotRecord:
     margin_ft: float
     flywheel_headroom_ticks_per_s: float
     balls: int
+    volley: Volley
 
 
 @dataclass(frozen=True)
 class RoutineCheck:
-    """A failing check: the action (``-1`` for the whole routine), a machine-readable reason and the
-    message a person reads."""
+    """A check: the action (``-1`` for the whole routine), a machine-readable reason and the message a
+    person reads (a failing one in :attr:`RoutinePlan.checks`, a passed one in :attr:`RoutinePlan.passed`)."""
 
     index: int
     reason: str
@@ -113,24 +168,33 @@ class RoutinePlan:
 
     Attributes:
         routine: what was planned (for its alliance).
-        timeline: one :class:`TimelineEntry` per action.
+        timeline: one :class:`Leg` per action.
         trajectory: every leg, one after another (holds while shooting and waiting).
         shots: every shot (:class:`ShotRecord`).
         checks: every failure (empty when feasible).
+        passed: every check that passed, a line each (what was checked).
         total_time_s: when the last action ends; slack_s: the time limit less that (negative = over).
-        estimated_score: artifacts launched times the field's points per artifact, plus LEAVE when the
-            routine ends off the launch line (the field file's points, corroborated, not the manual's).
+        score_parts: the points by the field file's rules, every artifact launched taken as scored
+            (:class:`~basebot_plan.plan.game.ScoreParts`: classified, overflow, pattern, leave).
+        game: the game's state at the end (held, rows taken, the ramp, every volley).
     """
 
     routine: Routine
-    timeline: tuple[TimelineEntry, ...]
+    timeline: tuple[Leg, ...]
     trajectory: Trajectory
     shots: tuple[ShotRecord, ...]
     checks: tuple[RoutineCheck, ...]
+    passed: tuple[RoutineCheck, ...]
     total_time_s: float
     slack_s: float
-    estimated_score: float
+    score_parts: ScoreParts
+    game: GameState
     field: Field = field(repr=False)
+
+    @property
+    def estimated_score(self) -> int:
+        """The sum of :attr:`score_parts`."""
+        return self.score_parts.total
 
     @property
     def feasible(self) -> bool:
@@ -153,10 +217,11 @@ class RoutinePlan:
         return follow(self.trajectory, drive, **kwargs)
 
     def to_dict(self) -> dict:
-        """The plan as JSON-able data (degrees for headings, as the CLI prints them)."""
+        """The plan as JSON-able data (headings in degrees wrapped to [-180, 180], as the CLI prints them)."""
 
         def pose(p):
-            return {"x_in": float(p[0]), "y_in": float(p[1]), "heading_deg": math.degrees(float(p[2]))}
+            heading_deg = math.degrees(math.remainder(float(p[2]), math.tau))
+            return {"x_in": float(p[0]), "y_in": float(p[1]), "heading_deg": heading_deg}
 
         return {
             "name": self.routine.name,
@@ -166,15 +231,28 @@ class RoutinePlan:
             "time_limit_s": self.routine.time_limit_s,
             "slack_s": self.slack_s,
             "estimated_score": self.estimated_score,
+            "score_parts": self.score_parts.to_dict(),
+            "motif": self.routine.motif,
             "timeline": [
                 {
                     "index": e.index,
+                    "kind": e.kind.value,
                     "action": e.label,
                     "start_s": e.start_s,
                     "end_s": e.end_s,
-                    "parts": [{"what": p.what, "duration_s": p.duration_s} for p in e.parts],
+                    "parts": [
+                        {"what": p.what, "start_s": p.start_s, "duration_s": p.duration_s}
+                        | (
+                            {}
+                            if p.speed_cap_in_per_s is None
+                            else {"speed_cap_in_per_s": p.speed_cap_in_per_s}
+                        )
+                        for p in e.parts
+                    ],
+                    "picked_up": e.picked_up,
                     "notes": list(e.notes),
                 }
+                | ({} if e.volley is None else {"scored": _volley_dict(e.volley)})
                 for e in self.timeline
             ],
             "shots": [
@@ -186,19 +264,31 @@ class RoutinePlan:
                     "margin_ft": s.margin_ft,
                     "flywheel_headroom_ticks_per_s": s.flywheel_headroom_ticks_per_s,
                     "balls": s.balls,
+                    "ramp_count": len(s.volley.ramp_after),
                 }
                 for s in self.shots
             ],
             "checks": [{"index": c.index, "reason": c.reason, "message": c.message} for c in self.checks],
+            "passed": [{"index": c.index, "reason": c.reason, "message": c.message} for c in self.passed],
             "start_pose": pose(self.trajectory.start_pose_field),
             "end_pose": pose(self.trajectory.end_pose_field),
         }
 
 
+def _volley_dict(volley: Volley) -> dict:
+    return {
+        "colours": volley.colours,
+        "classified": volley.classified,
+        "overflow": volley.overflow,
+        "ramp_after": volley.ramp_after,
+        "ramp_count": len(volley.ramp_after),
+    }
+
+
 @dataclass
 class _State:
     pose: np.ndarray
-    held: int
+    game: GameState
     flywheel_ticks_per_s: float = 0.0
     time_s: float = 0.0
 
@@ -210,11 +300,12 @@ class _Planner:
         self.routine, self.field, self.robot = routine, field, robot
         self.alliance = routine.alliance
         self.pieces: list[Trajectory] = []
-        self.timeline: list[TimelineEntry] = []
+        self.timeline: list[Leg] = []
         self.shots: list[ShotRecord] = []
         self.checks: list[RoutineCheck] = []
-        self.launched = 0
+        self.passed: list[RoutineCheck] = []
         self.notes: list[str] = []
+        self.worst_limit = (0.0, "")  # the worst ratio to a drive limit over every leg, and its name
         self._shot_planner: ShotPlanner | None = None
 
     # --- legs ---------------------------------------------------------------------------------------
@@ -228,33 +319,37 @@ class _Planner:
         speed: float | None,
         what: str,
         optimize: bool | None = None,
-    ) -> list[TimelinePart]:
+        slow_end: tuple[float, float] | None = None,
+    ) -> list[LegPart]:
         """Drive (or turn in place) from ``state.pose`` to ``target``; check it; advance the state.
-        ``optimize``: plan it as a free path (``None``: as the routine says)."""
+        ``speed``: a cap over the whole leg; ``slow_end``: ``(length_in, speed_in_per_s)``, a cap over
+        its last inches only; ``optimize``: plan it as a free path (``None``: as the routine says)."""
         start = state.pose
-        if np.hypot(*(target[:2] - start[:2])) < _SAME_POSITION_IN:
+        length = float(np.hypot(*(target[:2] - start[:2])))
+        if length < _SAME_POSITION_IN:
             if abs(math.remainder(target[2] - start[2], math.tau)) < _SAME_HEADING_RAD:
                 return []
             traj, what = turn(start, float(target[2]), robot=self.robot), "turn"
         else:
             waypoints = np.array([start, target])
             caps = [SpeedCap(0.0, _WHOLE_PATH_IN, speed)] if speed is not None else []
-            traj = self.optimized(waypoints, heading, speed, optimize) or plan_path(
+            if slow_end is not None:
+                caps.append(SpeedCap(max(0.0, length - slow_end[0]), _WHOLE_PATH_IN, slow_end[1]))
+            traj = (None if caps else self.optimized(waypoints, heading, optimize)) or plan_path(
                 waypoints, heading=heading, robot=self.robot, speed_caps=caps
             )
             if field_collisions(traj, self.field, self.robot):
                 traj = self.via(start, target, heading, caps) or traj
-        self.add(index, state, traj)
-        return [TimelinePart(what, traj.duration)]
+        return [self.add(index, state, traj, what, speed)]
 
     def optimized(
-        self, waypoints: np.ndarray, heading: HeadingMode, speed: float | None, optimize: bool | None
+        self, waypoints: np.ndarray, heading: HeadingMode, optimize: bool | None
     ) -> Trajectory | None:
         """The free path through ``waypoints`` (:func:`~.optimal.optimize_path`, with the field's walls and
-        keep-outs) when the leg is to be optimized and has no speed cap, with a note of both durations
-        (where the optimum is not faster, the optimizer's answer is toppra's own, and the note says so);
-        ``None`` (time it with toppra) otherwise, or when the optimizer failed."""
-        if not (self.routine.optimize if optimize is None else optimize) or speed is not None:
+        keep-outs) when the leg is to be optimized, with a note of both durations (where the optimum is
+        not faster, the optimizer's answer is toppra's own, and the note says so); ``None`` (time it
+        with toppra) otherwise, or when the optimizer failed. Legs with a speed cap are never asked."""
+        if not (self.routine.optimize if optimize is None else optimize):
             return None
         try:
             result = optimize_path(waypoints, heading=heading, robot=self.robot, field=self.field)
@@ -304,68 +399,84 @@ class _Planner:
         self.notes.append(f"added a via point ({best[1][0]:.1f}, {best[1][1]:.1f}) in to clear the field")
         return best[0]
 
-    def add(self, index: int, state: _State, traj: Trajectory) -> None:
+    def add(
+        self, index: int, state: _State, traj: Trajectory, what: str, speed_cap: float | None = None
+    ) -> LegPart:
+        """Check ``traj`` (drive limits, field), append it, advance the state; the part it makes."""
         report = validate(traj)
         if not report.ok():
             self.fail(index, "drive_limits", f"a leg breaks the drive limits: {report.violations}")
+        for check in report.checks:
+            if check.worst_ratio > self.worst_limit[0]:
+                self.worst_limit = (check.worst_ratio, check.name)
         for hit in field_collisions(traj, self.field, self.robot):
             self.fail(index, "field_collision", str(hit))
         self.pieces.append(traj)
+        part = LegPart(what, state.time_s, traj.duration, traj, speed_cap)
         state.pose = traj.end_pose_field
         state.time_s += traj.duration
+        return part
 
-    def hold(self, index: int, state: _State, duration_s: float, what: str) -> list[TimelinePart]:
+    def hold(self, index: int, state: _State, duration_s: float, what: str) -> list[LegPart]:
         if duration_s <= 0.0:
             return []
-        self.add(index, state, Trajectory.hold(state.pose, duration_s, self.robot))
-        return [TimelinePart(what, duration_s)]
+        return [self.add(index, state, Trajectory.hold(state.pose, duration_s, self.robot), what)]
 
     def fail(self, index: int, reason: str, message: str) -> None:
         self.checks.append(RoutineCheck(index, reason, message))
 
+    def ok(self, index: int, reason: str, message: str) -> None:
+        self.passed.append(RoutineCheck(index, reason, message))
+
     # --- actions ------------------------------------------------------------------------------------
 
-    def shoot(self, index: int, action: Shoot, state: _State) -> list[TimelinePart]:
-        goal = self.field.goal(self.alliance)
+    def shoot(self, index: int, action: Shoot, state: _State) -> list[LegPart]:
+        goal, zone_rule = self.field.goal(self.alliance), self.field.rules.zone_rule
+        label = _label(action)
         if action.pose_field is None:
             if self._shot_planner is None:
-                self._shot_planner = ShotPlanner(self.field, self.robot, goal)
+                self._shot_planner = ShotPlanner(self.field, self.robot, goal, zone_rule=zone_rule)
             try:
                 plan = self._shot_planner.plan(state.pose, current_ticks_per_s=state.flywheel_ticks_per_s)
             except InfeasibleShotError as exc:
-                self.fail(index, exc.reason, f"no shot pose from {state.pose[:2].round(1).tolist()}: {exc}")
+                self.fail(index, exc.reason, f"no shot pose from {_xy(state.pose)}: {exc}")
+                self.notes.append("not planned: no shot pose, so this shot's time is not counted")
+                state.game = state.game.launch(action.balls, self.field.rules.ramp_capacity, index, label)
                 return []
             pose = plan.pose_field
         else:
             pose = np.array(action.pose_field)
-        check = shot_feasibility(pose, goal=goal, field=self.field, robot=self.robot)
-        if not check.feasible:
-            for failure in check.failures:
-                self.fail(index, failure.reason, f"the shot from {pose.round(1).tolist()}: {failure.message}")
-            return []
-        ticks = check.ticks_per_s
+        check = shot_feasibility(pose, goal=goal, field=self.field, robot=self.robot, zone_rule=zone_rule)
         parts = self.leg(index, state, pose, Linear(), None, "drive")
         driving = sum(p.duration_s for p in parts)
+        ticks = check.ticks_per_s if np.isfinite(check.ticks_per_s) else state.flywheel_ticks_per_s
+        ticks = min(ticks, self.robot.shooter.max_flywheel_ticks_per_s)
         spin = flywheel_spinup(state.flywheel_ticks_per_s, ticks, shooter=self.robot.shooter).duration_s
         parts += self.hold(index, state, max(0.0, spin - driving), "flywheel")
         state.flywheel_ticks_per_s = ticks
-        if state.held < action.balls:
-            self.fail(
+        state.game = state.game.launch(action.balls, self.field.rules.ramp_capacity, index, label)
+        parts += self.hold(index, state, action.balls * self.robot.shooter.feed_time_per_artifact_s, "feed")
+        where = f"the shot from {_pose_deg(pose)}"
+        if check.feasible:
+            self.ok(
                 index,
-                "not_enough_artifacts",
-                f"shoot {action.balls} but the robot holds {state.held} (intake before this shot)",
+                "shot",
+                f"{where}: feasible ({check.distance_ft:.2f} ft, {check.ticks_per_s:.0f} ticks/s, "
+                f"heading {math.degrees(check.heading_error_rad):+.1f} deg off the aim point)",
             )
-        balls = min(action.balls, state.held)
-        parts += self.hold(index, state, balls * self.robot.shooter.feed_time_per_artifact_s, "feed")
-        state.held -= balls
-        self.launched += balls
+        for failure in check.failures:
+            self.fail(index, failure.reason, f"{where}: {failure.message}")
         usable = self.robot.shooter.usable_max_flywheel_ticks_per_s
         distance_ft = float(np.hypot(*(goal.aim_xy_in - pose[:2]))) / IN_PER_FT
-        self.shots.append(ShotRecord(index, pose, distance_ft, ticks, check.margin_ft, usable - ticks, balls))
+        volley = state.game.volleys[-1]
+        self.shots.append(
+            ShotRecord(index, pose, distance_ft, ticks, check.margin_ft, usable - ticks, action.balls, volley)
+        )
         return parts
 
-    def intake(self, index: int, action: Intake, state: _State) -> list[TimelinePart]:
+    def intake(self, index: int, action: Intake, state: _State) -> list[LegPart]:
         row = self.field.spike_row(action.row, self.alliance)
+        state.game = state.game.intake_row(row, self.robot.intake.capacity, index, _label(action))
         balls = np.asarray(row.ball_positions_in)
         toward_wall = 1.0 if balls[:, 1].mean() > 0.0 else -1.0
         heading = math.pi / 2 * toward_wall
@@ -379,44 +490,50 @@ class _Planner:
         )
         parts = self.leg(index, state, entry, Linear(), None, "drive")
         parts += self.leg(index, state, exit_, Constant(), action.speed_in_per_s, "intake")
-        state.held = min(self.routine.capacity, state.held + len(balls))
         return parts
 
-    def drive(self, index: int, action: DriveTo, state: _State) -> list[TimelinePart]:
+    def gate(self, index: int, action: GateVisit, state: _State) -> list[LegPart]:
+        gate = self.field.gate(self.alliance)
+        slow = (gate.approach_slow_in, gate.approach_speed_in_per_s)
+        parts = self.leg(index, state, np.array(gate.push_pose_field), Linear(), None, "drive", slow_end=slow)
+        parts += self.hold(index, state, gate.push_time_s, "push")
+        state.game = state.game.open_gate(self.robot.intake.capacity, index, _label(action))
+        cap = action.speed_in_per_s or gate.collect_speed_in_per_s
+        parts += self.leg(index, state, np.array(gate.collect_pose_field), Linear(), cap, "collect")
+        parts += self.hold(index, state, gate.collect_wait_s, "collect")
+        return parts
+
+    def drive(self, index: int, action: DriveTo, state: _State) -> list[LegPart]:
         heading = action.heading or Spline()
         if action.to is not None:
             targets = [self.field.start_pose(action.to, self.alliance)]
         else:
             targets = [np.array(w) for w in action.waypoints_field]
+        speed = action.speed_in_per_s
         if len(targets) == 1:
-            return self.leg(
-                index, state, targets[0], heading, action.speed_in_per_s, "drive", action.optimize
-            )
-        caps = (
-            [SpeedCap(0.0, _WHOLE_PATH_IN, action.speed_in_per_s)]
-            if action.speed_in_per_s is not None
-            else []
-        )
+            return self.leg(index, state, targets[0], heading, speed, "drive", action.optimize)
+        caps = [SpeedCap(0.0, _WHOLE_PATH_IN, speed)] if speed is not None else []
         waypoints = np.array([state.pose, *targets])
-        traj = self.optimized(waypoints, heading, action.speed_in_per_s, action.optimize)
+        traj = None if caps else self.optimized(waypoints, heading, action.optimize)
         if traj is None:
             traj = plan_path(waypoints, heading=heading, robot=self.robot, speed_caps=caps)
-        self.add(index, state, traj)
-        return [TimelinePart("drive", traj.duration)]
+        return [self.add(index, state, traj, "drive", speed)]
 
-    def park(self, index: int, action: Park, state: _State) -> list[TimelinePart]:
+    def park(self, index: int, action: Park, state: _State) -> list[LegPart]:
         if action.where == "base":
             centre = self.field.base(self.alliance).centroid_in
             target = np.array([centre[0], centre[1], state.pose[2]])
         else:
-            target = self.park_pose(index, action.where, state)
+            margin = self.field.rules.leave_margin_in if action.margin_in is None else action.margin_in
+            target = self.park_pose(index, action.where, state, margin if action.where == "leave" else 0.0)
             if target is None:
                 return []
         return self.leg(index, state, target, Constant(), None, "drive")
 
-    def park_pose(self, index: int, where: str, state: _State) -> np.ndarray | None:
-        """The nearest grid pose (current heading) for ``where``: off every launch zone ("leave"), or
-        with its centre in the named zone; the footprint inside the walls and clear of keep-outs."""
+    def park_pose(self, index: int, where: str, state: _State, margin_in: float) -> np.ndarray | None:
+        """The nearest grid pose (current heading) for ``where``: its footprint grown by ``margin_in`` off
+        every launch zone ("leave"), or its centre in the named zone; the footprint inside the walls and
+        clear of keep-outs."""
         f, heading = self.field, float(state.pose[2])
         xs = np.arange(f.x_min_in, f.x_max_in + 1e-9, _PARK_GRID_IN)
         ys = np.arange(f.y_min_in, f.y_max_in + 1e-9, _PARK_GRID_IN)
@@ -425,7 +542,7 @@ class _Planner:
         ok = np.ones(len(grid), dtype=bool)
         if where == "leave":
             for zone in f.launch_zones:
-                ok &= ~zone.polygon.intersects_rectangles(grid, heading, hl, hw)
+                ok &= ~zone.polygon.intersects_rectangles(grid, heading, hl + margin_in, hw + margin_in)
         else:
             ok &= f.zone(where).polygon.contains(grid)
         for _, polygon in f.keep_outs:
@@ -454,10 +571,24 @@ class _Planner:
             if not isinstance(routine.start, str)
             else self.field.start_pose(routine.start, self.alliance)
         )
-        state = _State(np.asarray(start, dtype=float), routine.preloaded)
-        steps = {Shoot: self.shoot, Intake: self.intake, DriveTo: self.drive, Park: self.park}
+        capacity = self.robot.intake.capacity
+        if routine.preloaded > capacity:
+            raise GameRuleError(
+                -1,
+                "over_capacity",
+                f"the routine preloads {routine.preloaded}, more than the robot's capacity of {capacity} "
+                "(intake.capacity in the robot file)",
+            )
+        state = _State(np.asarray(start, dtype=float), GameState(held=routine.preload_colours))
+        steps = {
+            Shoot: self.shoot,
+            Intake: self.intake,
+            GateVisit: self.gate,
+            DriveTo: self.drive,
+            Park: self.park,
+        }
         for index, action in enumerate(routine.actions):
-            began = state.time_s
+            began, before = state.time_s, state.game
             if isinstance(action, Turn):
                 target = np.array([state.pose[0], state.pose[1], action.heading_rad])
                 parts = self.leg(index, state, target, Constant(), None, "turn")
@@ -465,12 +596,25 @@ class _Planner:
                 parts = self.hold(index, state, action.duration_s, "wait")
             else:
                 parts = steps[type(action)](index, action, state)
+            volley = state.game.volleys[-1] if len(state.game.volleys) > len(before.volleys) else None
+            picked = "" if volley is not None else state.game.held[len(before.held) :]
             self.timeline.append(
-                TimelineEntry(index, _label(action), began, state.time_s, tuple(parts), tuple(self.notes))
+                Leg(
+                    index,
+                    _KINDS[type(action)],
+                    _label(action),
+                    began,
+                    state.time_s,
+                    tuple(parts),
+                    picked,
+                    volley,
+                    tuple(self.notes),
+                )
             )
             self.notes.clear()
         if not self.pieces:
             self.pieces.append(Trajectory.hold(state.pose, 0.0, self.robot))
+        trajectory = self.pieces[0].then(*self.pieces[1:])
         total = state.time_s
         slack = routine.time_limit_s - total
         if slack < 0.0:
@@ -479,24 +623,63 @@ class _Planner:
                 "over_time_limit",
                 f"the routine takes {total:.2f} s, {-slack:.2f} s over its {routine.time_limit_s:g} s limit",
             )
-        points = self.field.points
-        hl, hw = self.robot.footprint.length_in / 2.0, self.robot.footprint.width_in / 2.0
-        leaves = not any(
-            zone.polygon.intersects_rectangles(state.pose[:2], state.pose[2], hl, hw)
-            for zone in self.field.launch_zones
-        )
-        score = self.launched * points.classified + (points.leave if leaves else 0.0)
+        else:
+            self.ok(
+                -1,
+                "time_limit",
+                f"in time: {total:.2f} s of {routine.time_limit_s:g} s ({slack:.2f} s slack)",
+            )
+        if not any(c.reason == "drive_limits" for c in self.checks):
+            ratio, name = self.worst_limit
+            self.ok(-1, "drive_limits", f"every leg within the drive limits (closest: {name} at {ratio:.3f})")
+        if not any(c.reason == "field_collision" for c in self.checks):
+            self.ok(-1, "field", "clear of the walls and the goals' bases")
+        end = trajectory.sample(np.array([min(routine.time_limit_s, trajectory.duration)])).pose_field[0]
+        leaves = self.leave_check(end)
         return RoutinePlan(
             routine,
             tuple(self.timeline),
-            self.pieces[0].then(*self.pieces[1:]),
+            trajectory,
             tuple(self.shots),
             tuple(self.checks),
+            tuple(self.passed),
             total,
             slack,
-            float(score),
+            state.game.score(self.field.points, routine.motif, leaves),
+            state.game,
             self.field,
         )
+
+    def leave_check(self, pose: np.ndarray) -> bool:
+        """LEAVE at the time limit: no part of the footprint over a launch zone (a passed check line)."""
+        hl, hw = self.robot.footprint.length_in / 2.0, self.robot.footprint.width_in / 2.0
+        over = [
+            z.name
+            for z in self.field.launch_zones
+            if z.polygon.intersects_rectangles(pose[:2], pose[2], hl, hw)
+        ]
+        if over:
+            self.ok(
+                -1,
+                "leave",
+                f"no LEAVE: at {self.routine.time_limit_s:g} s the robot is over the {', '.join(over)} zone",
+            )
+        else:
+            self.ok(
+                -1,
+                "leave",
+                f"LEAVE: at {self.routine.time_limit_s:g} s no part of the robot is over a launch zone",
+            )
+        return not over
+
+
+def _xy(pose: np.ndarray) -> str:
+    return f"({pose[0]:.1f}, {pose[1]:.1f}) in"
+
+
+def _pose_deg(pose: np.ndarray) -> str:
+    heading = math.degrees(math.remainder(float(pose[2]), math.tau))
+    return f"({pose[0]:.1f}, {pose[1]:.1f}) in at {heading:.1f} deg"
 
 
 def _label(action: object) -> str:
@@ -504,6 +687,8 @@ def _label(action: object) -> str:
         return f"shoot {action.balls}" + ("" if action.pose_field is None else " (fixed pose)")
     if isinstance(action, Intake):
         return f"intake {action.row}"
+    if isinstance(action, GateVisit):
+        return "gate"
     if isinstance(action, DriveTo):
         return f"drive to {action.to}" if action.to else f"drive ({len(action.waypoints_field)} waypoints)"
     if isinstance(action, Turn):

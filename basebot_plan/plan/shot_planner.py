@@ -47,7 +47,7 @@ from ..robot.ballistics import (
     ticks_per_ft_s,
     validity_margin_expr,
 )
-from .moves import flywheel_spinup
+from .moves import flywheel_spinup, turn
 from .shots import (
     DEFAULT_MARGIN_FT,
     DistanceInterval,
@@ -164,7 +164,8 @@ class ShotPlan:
         ticks_per_s: flywheel speed ticks(d).
         margin_ft: d tan(theta) - y (ft).
         flywheel_headroom_ticks_per_s: usable maximum minus ``ticks_per_s``.
-        objective: J at the solution; travel_time_s, miss_in: its terms (unweighted).
+        objective: J at the solution; travel_time_s, miss_in: its terms (unweighted). ``travel_time_s``
+            is the drive alone (:func:`travel_time_s`); see ``turn_time_s`` and :attr:`time_away_s`.
         spin_up_s: the flywheel's jerk-limited spin-up from the current speed to ``ticks_per_s``,
             exactly :func:`~basebot_plan.plan.moves.flywheel_spinup`'s duration (the objective uses a
             smooth speed-change / acceleration estimate of it, which the solver can differentiate).
@@ -172,6 +173,8 @@ class ShotPlan:
         status: the solver's return status for that zone; iterations: its iteration count.
         attempts: every zone piece tried.
         start_pose_field: (3,) where the robot came from; current_ticks_per_s: the flywheel speed then.
+        turn_time_s: the jerk-limited turn in place from the start heading to the shot's, the shortest
+            way round, within the angular limits (:func:`~basebot_plan.plan.moves.turn`'s duration).
     """
 
     pose_field: np.ndarray
@@ -189,6 +192,13 @@ class ShotPlan:
     attempts: tuple[ZoneAttempt, ...]
     start_pose_field: np.ndarray
     current_ticks_per_s: float
+    turn_time_s: float = 0.0
+
+    @property
+    def time_away_s(self) -> float:
+        """How long until the robot is at the shot pose (s): the longer of the drive and the turn, which
+        overlap (the routine planner turns on the way); a pose already reached still needs its turn."""
+        return max(self.travel_time_s, self.turn_time_s)
 
 
 _PLANNER_RANGE = (1e-100, 1e100)  # the drive and flywheel values the NLP divides by or squares
@@ -289,7 +299,7 @@ class ShotPlanner:
         field: a :class:`Field` (the default DECODE field if None).
         robot: a :class:`~basebot_plan.params.RobotParams` (the tuned BaseBot if None).
         goal: a :class:`Goal` of the field, e.g. ``field.goal("blue")`` (the red goal if None).
-        zone_rule: ``"center"`` or ``"footprint"``.
+        zone_rule: ``"center"``, ``"footprint"``, or ``None``: the field file's launch rule.
         zones: any iterable of :class:`LaunchZone` (the field's if None; ``()`` = anywhere).
         max_keep_out: keep-out circles a solve may take, an integer in [0, MAX_KEEP_OUT].
         height_ft: the aim height above the launcher (ft), in (0, 1e6]; the shooter's if None.
@@ -312,7 +322,7 @@ class ShotPlanner:
         robot: RobotParams | None = None,
         goal: Goal | None = None,
         *,
-        zone_rule: str = "center",
+        zone_rule: str | None = None,
         zones: Iterable[LaunchZone] | None = None,
         max_keep_out: int = 4,
         height_ft: float | None = None,
@@ -322,7 +332,7 @@ class ShotPlanner:
         self.field = _field(field)
         self.robot = _planner_robot(robot)
         self.goal = _goal(goal, self.field)
-        self.zone_rule = _zone_rule(zone_rule)
+        self.zone_rule = _zone_rule(zone_rule, self.field)
         self.zones = _zones(self.field, zones)
         if not isinstance(solver, str) or solver not in _SOLVER_OPTIONS:
             raise ParameterError(f"solver must be one of {sorted(_SOLVER_OPTIONS)}, got {solver!r}")
@@ -655,6 +665,7 @@ class ShotPlanner:
             tuple(attempts),
             start.copy(),
             current,
+            turn(start, float(pose[2]), robot=self.robot).duration,
         )
 
 
@@ -667,7 +678,7 @@ def plan_shot(
     current_ticks_per_s: float = 0.0,
     weights: ShotWeights | None = None,
     keep_out: Iterable[KeepOut | tuple[float, float, float]] = (),
-    zone_rule: str = "center",
+    zone_rule: str | None = None,
     zones: Iterable[LaunchZone] | None = None,
     margin_ft: float = DEFAULT_MARGIN_FT,
     planner: ShotPlanner | None = None,
@@ -689,7 +700,7 @@ def plan_shot(
         current_ticks_per_s: the flywheel's speed now (ticks/s), in [0, MAX_TICKS_FACTOR * maximum].
         weights: the objective's weights (:class:`ShotWeights` defaults).
         keep_out: circles (other robots), any iterable of ``KeepOut`` or ``(x_in, y_in, radius_in)``.
-        zone_rule: ``"center"`` or ``"footprint"`` (see :class:`ShotPlanner`).
+        zone_rule: ``"center"``, ``"footprint"`` or ``None``: the field file's (see :class:`ShotPlanner`).
         zones: zone pieces instead of the field's, any iterable of :class:`LaunchZone`; ``()`` =
             anywhere on the field.
         margin_ft: validity margin (ft), in [0, 1e6].
@@ -708,17 +719,14 @@ def plan_shot(
         planner, ShotPlanner, "planner", "build one with ShotPlanner(field, robot, goal)"
     )
     keep_out = _keep_outs(keep_out)
-    defaults = all(v is None for v in (goal, field, robot, zones)) and isinstance(zone_rule, str)
-    defaults = defaults and zone_rule == "center"
+    defaults = all(v is None for v in (goal, field, robot, zones, zone_rule))
     if planner is None and defaults and len(keep_out) <= _DEFAULT_MAX_KEEP_OUT:
         planner = _default_planner()
     elif planner is None:
         planner = ShotPlanner(
             field, robot, goal, zone_rule=zone_rule, zones=zones, max_keep_out=max(4, len(keep_out))
         )
-    elif any(v is not None for v in (goal, field, robot, zones)) or not (
-        isinstance(zone_rule, str) and zone_rule == "center"
-    ):
+    elif any(v is not None for v in (goal, field, robot, zones, zone_rule)):
         raise ParameterError(
             "with planner= given, goal, field, robot, zone_rule and zones come from the "
             "planner; do not pass them"

@@ -10,7 +10,8 @@ launcher (ft) and d the horizontal distance from the robot's centre to the aim p
 
 A shot is feasible when the margin holds, ``min_flywheel_ticks_per_s <= ticks(d) <= usable maximum``
 (the maximum less the headroom fraction), the robot is in a launch zone (``zone_rule``: its centre, or
-any part of its footprint) and its heading faces the aim point. The launcher fires along the robot's
+any part of its footprint; the field file's ``launch_rule`` by default) and its heading faces the aim
+point within :func:`opening_heading_tolerance_rad`. The launcher fires along the robot's
 +x axis (ASSUMPTION: the BaseBot's shooter faces forward). Field positions are inches; ballistic
 quantities are feet as in the reference (docs/design.md §1).
 
@@ -47,7 +48,7 @@ from .._checks import (
     positive_scalar,
 )
 from ..errors import InfeasibleShotError, ParameterError
-from ..field import Field, Goal, LaunchZone, load_field
+from ..field import ZONE_RULES, Field, Goal, LaunchZone, load_field
 from ..geometry import wrap_angle
 from ..params import IN_PER_FT, RobotParams, ShooterParams
 from ..robot.ballistics import (
@@ -64,12 +65,12 @@ from ..robot.ballistics import (
 )
 from .field_check import footprint_half_extents_in
 
-ZONE_RULES = ("center", "footprint")
-
 DEFAULT_MARGIN_FT = 0.25
 """Default validity margin: the target must be at least 3 in below the launch line (eq. 10)."""
-DEFAULT_HEADING_TOLERANCE_RAD = math.radians(2.0)
-"""Default heading tolerance for "facing the goal"."""
+
+OPENING_WIDTH_AT_AIM = 2.0 / 3.0
+"""The goal opening's width at the aim point, as a fraction of its full width: the opening is roughly
+a triangle (field facts) and the aim point its centre, where a triangle is 2/3 as wide as its base."""
 
 MAX_GRID_CELLS = 2000
 """Largest ``nx`` or ``ny`` of :func:`feasibility_map` (2000 x 2000 cells: about 0.9 GB at the peak, 7 s)."""
@@ -437,10 +438,25 @@ class KeepOut:
         nonnegative_scalar(self.radius_in, "KeepOut.radius_in", max_abs=MAX_POSITION_IN)
 
 
-def _zone_rule(zone_rule: str) -> str:
+def _zone_rule(zone_rule: str | None, field: Field) -> str:
+    """``zone_rule``, or the field file's launch rule for ``None``."""
+    if zone_rule is None:
+        return field.rules.zone_rule
     if not isinstance(zone_rule, str) or zone_rule not in ZONE_RULES:
-        raise ParameterError(f"zone_rule must be one of {list(ZONE_RULES)}, got {zone_rule!r}")
+        raise ParameterError(f"zone_rule must be one of {list(ZONE_RULES)} or None, got {zone_rule!r}")
     return zone_rule
+
+
+def opening_heading_tolerance_rad(goal: Goal, distance_in: float, artifact_diameter_in: float) -> float:
+    """How far the heading may be off the aim point with the artifact still through the opening (rad).
+
+    ``atan(max(0, (w_aim - d_artifact) / 2) / distance)``: the artifact's centre may pass up to half the
+    opening's width at the aim point (``OPENING_WIDTH_AT_AIM`` of ``goal.opening_width_in``) less its
+    radius to either side of the aim point, at the horizontal ``distance_in`` from the robot's centre.
+    About 7.3 deg at 4 ft and 3.0 deg at 10 ft for the DECODE goal.
+    """
+    slack_in = max(0.0, (OPENING_WIDTH_AT_AIM * goal.opening_width_in - artifact_diameter_in) / 2.0)
+    return math.atan2(slack_in, positive_scalar(distance_in, "distance_in"))
 
 
 def _keep_outs(keep_out: Iterable[KeepOut | tuple[float, float, float]]) -> tuple[KeepOut, ...]:
@@ -483,10 +499,10 @@ def shot_feasibility(
     goal: Goal | None = None,
     field: Field | None = None,
     robot: RobotParams | None = None,
-    zone_rule: str = "center",
+    zone_rule: str | None = None,
     zones: Iterable[LaunchZone] | None = None,
     keep_out: Iterable[KeepOut | tuple[float, float, float]] = (),
-    heading_tolerance_rad: float = DEFAULT_HEADING_TOLERANCE_RAD,
+    heading_tolerance_rad: float | None = None,
     margin_ft: float = DEFAULT_MARGIN_FT,
     height_ft: float | None = None,
 ) -> ShotFeasibility:
@@ -495,7 +511,8 @@ def shot_feasibility(
     Conditions: margin d tan(theta) - y >= ``margin_ft`` (eq. 10); ticks(d) within
     [min_flywheel_ticks_per_s, usable maximum] (eq. 9, 13-15); inside a launch zone under ``zone_rule``
     (``"center"``: the robot's centre; ``"footprint"``: any part of its rectangle); heading within
-    ``heading_tolerance_rad`` of the bearing to the aim point; the footprint inside the walls and clear
+    ``heading_tolerance_rad`` of the bearing to the aim point (by default the opening's own,
+    :func:`opening_heading_tolerance_rad` at this distance); the footprint inside the walls and clear
     of the goals' footprints and of the ``keep_out`` circles.
 
     Args:
@@ -504,11 +521,11 @@ def shot_feasibility(
             default.
         field: the default DECODE field if None.
         robot: the tuned BaseBot if None.
-        zone_rule: ``"center"`` or ``"footprint"``.
+        zone_rule: ``"center"``, ``"footprint"``, or ``None``: the field file's launch rule.
         zones: launch zones to accept, any iterable of :class:`LaunchZone` (the field's by default;
             ``()`` = anywhere).
         keep_out: circles, any iterable of ``KeepOut`` or ``(x_in, y_in, radius_in)``.
-        heading_tolerance_rad: >= 0.
+        heading_tolerance_rad: >= 0, or ``None``: the opening's at this distance.
         margin_ft: validity margin (ft), in [0, 1e6].
         height_ft: aim height above the launcher (ft), within +-1e6; the shooter's tuned value by default.
     """
@@ -517,8 +534,12 @@ def shot_feasibility(
     goal = _goal(goal, field)
     robot = _robot(robot)
     shooter = robot.shooter
-    zone_rule = _zone_rule(zone_rule)
-    tol = nonnegative_scalar(heading_tolerance_rad, "heading_tolerance_rad")
+    zone_rule = _zone_rule(zone_rule, field)
+    tol = (
+        None
+        if heading_tolerance_rad is None
+        else nonnegative_scalar(heading_tolerance_rad, "heading_tolerance_rad")
+    )
     margin_req = nonnegative_scalar(margin_ft, "margin_ft", max_abs=MAX_LENGTH_FT)
     y = _height_ft(height_ft, shooter)
     circles = _keep_outs(keep_out)
@@ -529,6 +550,8 @@ def shot_feasibility(
     if dist_in < MIN_DISTANCE_FT * IN_PER_FT:
         raise ParameterError(f"pose_field {pose.tolist()} is on the aim point {goal.aim_xy_in}")
     d = dist_in / IN_PER_FT
+    if tol is None:
+        tol = opening_heading_tolerance_rad(goal, dist_in, field.artifact_diameter_in)
     sol = launch_solution(d, y, shooter=shooter)
     margin = float(sol.margin_ft)
     ticks = float(ticks_per_ft_s(shooter) * sol.speed_ft_s)
@@ -580,7 +603,8 @@ def shot_feasibility(
                 "heading_off_goal",
                 abs(heading_error) - tol,
                 "rad",
-                f"heading is {heading_error:+.4f} rad off the goal (tolerance {tol:g})",
+                f"heading is {math.degrees(heading_error):+.1f} deg off the aim point (the opening allows "
+                f"{math.degrees(tol):.1f} deg at {d:.2f} ft)",
             )
         )
     ex, ey = footprint_half_extents_in(robot, np.asarray(heading))
@@ -662,7 +686,7 @@ def feasibility_map(
     nx: int = 200,
     ny: int = 200,
     *,
-    zone_rule: str = "center",
+    zone_rule: str | None = None,
     margin_ft: float = DEFAULT_MARGIN_FT,
     height_ft: float | None = None,
 ) -> FeasibilityMap:
@@ -682,7 +706,7 @@ def feasibility_map(
     goal = _goal(goal, field)
     robot = _robot(robot)
     shooter = robot.shooter
-    zone_rule = _zone_rule(zone_rule)
+    zone_rule = _zone_rule(zone_rule, field)
     margin_req = nonnegative_scalar(margin_ft, "margin_ft", max_abs=MAX_LENGTH_FT)
     y = _height_ft(height_ft, shooter)
     dx, dy = (field.x_max_in - field.x_min_in) / nx, (field.y_max_in - field.y_min_in) / ny

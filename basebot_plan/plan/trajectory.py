@@ -38,6 +38,9 @@ VALIDATE_DT_RANGE_S = (1e-4, 0.1)
 """The sampling steps :func:`validate` accepts (s)."""
 VALIDATE_MAX_SAMPLES = 1_000_000
 """Most samples :func:`validate` takes (about 400 MB of working arrays): 1000 s at 1 ms."""
+MAX_SAMPLE_COUNT = 10_000_000
+"""Most times one :meth:`Trajectory.sample` call takes (about 2 GB of working arrays and 20 s; sample a
+longer array in chunks)."""
 JOIN_TOL = 1e-6
 """Largest gap (in, rad, in/s, rad/s) at a join that :meth:`Trajectory.then` accepts and :func:`validate`
 counts as continuous by default."""
@@ -301,8 +304,15 @@ class Trajectory:
         Times are clamped to [0, duration]. Each time goes to the segment it falls in
         (``np.searchsorted`` on the segment start times), and each segment is sampled once for all
         of its times.
+
+        Raises:
+            ParameterError: a time that is not finite, or more than :data:`MAX_SAMPLE_COUNT` times
+                (checked before anything is computed).
         """
+        if isinstance(t_s, np.ndarray):  # before finite_array's copies; a list is already in memory
+            _check_sample_count(t_s.size)
         t_in = finite_array(t_s, "t_s")
+        _check_sample_count(t_in.size)
         t = np.clip(t_in.reshape(-1), 0.0, self.duration)
         index = np.clip(np.searchsorted(self._starts, t, side="right") - 1, 0, len(self._segments) - 1)
         pose = np.empty((t.size, 3))
@@ -334,6 +344,13 @@ class Trajectory:
     def __repr__(self) -> str:
         kinds = ", ".join(type(seg).__name__.lstrip("_") for seg in self._segments)
         return f"Trajectory(duration={self.duration:.4f} s, segments=[{kinds}])"
+
+
+def _check_sample_count(count: int) -> None:
+    if count > MAX_SAMPLE_COUNT:
+        raise ParameterError(
+            f"t_s has {count} times, more than MAX_SAMPLE_COUNT = {MAX_SAMPLE_COUNT:,}; sample them in chunks"
+        )
 
 
 # --- validation -------------------------------------------------------------------------------
@@ -438,27 +455,49 @@ class ValidationReport:
         )
 
     def __str__(self) -> str:
+        """The report for a person: angles in degrees, headings wrapped to (-180, 180] (the fields keep
+        radians), and what a pass allows."""
         lines = [
             f"validation of a {self.duration_s:.3f} s trajectory ({self.n_samples} samples)",
-            f"{'limit':<18}{'worst':>12}{'limit':>10}  {'unit':<9}{'ratio':>7}{'t (s)':>9}  pose",
+            f"passes when every ratio <= {self.ratio_tol:g}: the timing holds each limit at its grid "
+            "points and refines the grid where it slips",
+            f"more than 0.2 % between them (docs/design.md §4), so a limit may be passed by up to "
+            f"{100 * (self.ratio_tol - 1):.1f} % at the samples",
+            f"{'limit':<18}{'worst':>12}{'limit':>10}  {'unit':<9}{'ratio':>7}{'t (s)':>9}  "
+            "pose (in, in, deg)",
         ]
         for c in self.checks:
-            pose = ", ".join(f"{v:.2f}" for v in c.pose_field)
-            flag = "  <-- over" if c.worst_ratio > self.ratio_tol else ""
+            scale, unit = _DEGREE_UNITS.get(c.unit, (1.0, c.unit))
+            x, y, heading = c.pose_field
+            pose = f"{x:.2f}, {y:.2f}, {heading_deg(heading):.1f}"
+            flag = ""
+            if c.worst_ratio > self.ratio_tol:
+                flag = "  <-- over"
+            elif round(c.worst_ratio, 4) > 1.0:
+                flag = "  (over 1, within the tolerance)"
             lines.append(
-                f"{c.name:<18}{c.worst_value:>12.4f}{c.limit:>10.4f}  {c.unit:<9}"
+                f"{c.name:<18}{scale * c.worst_value:>12.4f}{scale * c.limit:>10.4f}  {unit:<9}"
                 f"{c.worst_ratio:>7.4f}{c.t_s:>9.4f}  ({pose}){flag}"
             )
         for j in self.joins:
             state = "ok" if j.continuous else "DISCONTINUOUS"
             lines.append(
                 f"join {j.index}->{j.index + 1} at {j.t_s:.4f} s: position gap "
-                f"{j.position_gap_in:.2e} in, heading {j.heading_gap_rad:.2e} rad, velocity "
-                f"{j.velocity_gap_in_per_s:.2e} in/s, omega {j.angular_velocity_gap_rad_per_s:.2e} "
-                f"rad/s: {state}"
+                f"{j.position_gap_in:.2e} in, heading {math.degrees(j.heading_gap_rad):.2e} deg, velocity "
+                f"{j.velocity_gap_in_per_s:.2e} in/s, omega "
+                f"{math.degrees(j.angular_velocity_gap_rad_per_s):.2e} deg/s: {state}"
             )
         lines += [f"field: {c}" for c in self.collisions]
         return "\n".join(lines)
+
+
+_DEGREE_UNITS = {"rad/s": (180.0 / math.pi, "deg/s"), "rad/s^2": (180.0 / math.pi, "deg/s^2")}
+
+
+def heading_deg(heading_rad: float) -> float:
+    """A heading in degrees wrapped to (-180, 180], as a person reads it (7.89 rad is 92.1 deg)."""
+    deg = math.degrees(math.remainder(float(heading_rad), 2.0 * math.pi))
+    return 180.0 if deg <= -180.0 else deg
 
 
 def _worst(

@@ -4,7 +4,9 @@ Each kind prints the fitted values with their fit quality (``--json`` for JSON),
 robot-file fragment (``--toml``, the keys of ``problems/robots/basebot.toml``; lay it over the robot file
 with ``--robot basebot.toml --robot fragment.toml`` or ``load_robot(robot_file, fragment)``) and a plot
 of data, fit and residuals (``-o``). Several files of one kind are fitted one by one and the values
-averaged, with each file's value and the spread printed (docs/design.md §13).
+averaged, with each file's value and the spread printed (docs/design.md §13). The outputs follow the
+rule of every command that writes: written only once everything has succeeded, never over an input,
+over an existing file only with --force.
 
 This module imports only argparse at the top, so ``basebot-plan --help`` stays fast.
 """
@@ -192,16 +194,17 @@ def _feedback(args: argparse.Namespace):
 
 
 def _cmd_tune(args: argparse.Namespace) -> int:
-    from ..cli import _check_folder, _check_output
+    from ..cli import _check_output
     from .report import combine
 
     _check_output(args.output)
-    _check_folder(args.toml, "--toml")
+    fragment = args.outputs.stage(args.toml, "--toml")  # the command's output rule (cli._Outputs)
+    image = args.outputs.stage(args.output, "-o/--output")
     report = combine(args.run(args))
-    if args.toml:
-        report.write_fragment(args.toml)
-    if args.output:
-        report.plot(args.output)
+    if fragment:
+        report.write_fragment(fragment)
+    if image:
+        report.plot(image)
     if args.json:
         print(json.dumps({**report.to_dict(), "fragment": report.fragment()}, indent=2))
         return 0
@@ -215,7 +218,7 @@ def _cmd_tune(args: argparse.Namespace) -> int:
 
 def add_tune(sub: argparse._SubParsersAction) -> None:
     """Register ``tune`` and its kinds on the main parser's subcommands."""
-    from ..cli import _add_robot_option
+    from ..cli import _add_force_option, _add_robot_option
 
     p = sub.add_parser(
         "tune",
@@ -233,6 +236,7 @@ def add_tune(sub: argparse._SubParsersAction) -> None:
         k.add_argument(
             "-o", "--output", metavar="PNG", help="plot data, fit and residuals to this image file"
         )
+        _add_force_option(k)
         k.add_argument("--json", action="store_true", help="print JSON instead of text")
         _add_robot_option(k)
         k.set_defaults(handler=_cmd_tune, run=run)

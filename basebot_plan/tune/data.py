@@ -15,15 +15,27 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from .._checks import finite_array
-from .._files import read_log_text
+from .._files import check_path, read_json_log, read_log_text
+from ..drive.drive_log import (
+    BATTERY,
+    MOTOR_POWER,
+    RATE,
+    SPAN,
+    SPEED,
+    TICKS,
+    TIME,
+    Plausible,
+    encoder_jump_text,
+    first_encoder_jump,
+)
 from ..errors import LogFormatError, ParameterError
 
 #: The hub's velocity register is 16 bits wide: a reported velocity is the true one modulo this (ticks/s).
@@ -31,6 +43,16 @@ VELOCITY_WRAP_TICKS_PER_S = 65536
 
 #: Fewest samples a log must hold (a central difference needs three; a fit needs many more).
 MIN_SAMPLES = 3
+
+MAX_RAMP_LOG_BYTES = 64 * 2**20
+"""Largest ramp log read (bytes, 64 MiB), JSON or CSV: RoadRunner's loggers write a few MB at most (the
+simulator's angular ramp, 5 s at 50 Hz with 13 signals, is 107 kB; 20 s at 100 Hz would be under 1 MB), so
+a larger file is refused before it is read whole or parsed."""
+
+MAX_JSON_DEPTH = 16
+"""Deepest nesting of arrays and objects a JSON ramp log may have: RoadRunner's is 4 (the object, a list
+of signals, a signal, its times). Deeper files are refused before parsing, where Python's parser would
+end in a RecursionError."""
 
 # kind -> (power keys, encoder groups); a group's keys are <group>EncPositions, <group>EncVels,
 # <group>EncFixVels. Forward ramp: one power signal per motor under "powers".
@@ -55,6 +77,9 @@ class EncoderTrack:
         vel_ticks_per_s: the velocity to use (n,) (ticks/s): ``raw_vel_ticks_per_s`` corrected with
             :func:`corrected_velocity` where ``fix_vel``, as logged otherwise, or
             :func:`velocity_from_positions` where none was logged.
+
+    Raises:
+        ParameterError: an array that is not numeric and finite.
     """
 
     name: str
@@ -63,6 +88,9 @@ class EncoderTrack:
     raw_vel_ticks_per_s: np.ndarray
     fix_vel: bool
     vel_ticks_per_s: np.ndarray
+
+    def __post_init__(self) -> None:
+        _check_finite(self, ("t_s", "pos_ticks", "raw_vel_ticks_per_s", "vel_ticks_per_s"))
 
 
 @dataclass(frozen=True)
@@ -85,6 +113,9 @@ class RampLog:
             robot writes them one call apart, before it reads the battery and the encoders), or a CSV's
             ``power_t_s`` column; ``None`` (a CSV without it): the ``t_s`` stamps. A power acts from its
             write to the next (zero-order hold).
+
+    Raises:
+        ParameterError: an array that is not numeric and finite (:func:`read_ramp_log` checks more).
     """
 
     kind: str
@@ -98,6 +129,9 @@ class RampLog:
     source: str
     power_t_s: np.ndarray | None = None
 
+    def __post_init__(self) -> None:
+        _check_finite(self, ("t_s", "power", "voltage_volts", "ang_vel_rad_per_s", "power_t_s"))
+
     @property
     def power_times(self) -> np.ndarray:
         """When each power was written (n,) (s): :attr:`power_t_s`, or the voltage's stamps without it."""
@@ -106,6 +140,14 @@ class RampLog:
     def group(self, prefix: str) -> tuple[EncoderTrack, ...]:
         """The encoders whose name starts with ``prefix`` (``"forward"``, ``"par"``)."""
         return tuple(e for e in self.encoders if e.name.startswith(prefix))
+
+
+def _check_finite(value: object, fields: tuple[str, ...]) -> None:
+    """Every array field of ``value`` named in ``fields`` (or ``None``) numeric and finite, so that no fit
+    meets a NaN (read_ramp_log's logs are; a log made another way is checked here)."""
+    for name in fields:
+        if getattr(value, name) is not None:
+            finite_array(getattr(value, name), f"{type(value).__name__}.{name}")
 
 
 def velocity_from_positions(pos_ticks: np.ndarray, t_s: np.ndarray) -> np.ndarray:
@@ -185,16 +227,29 @@ def read_ramp_log(path: str | Path) -> RampLog:
 
     Other columns are ignored. At least :data:`MIN_SAMPLES` rows.
 
+    Both formats refuse the same corruption (the bounds of :mod:`basebot_plan.drive.drive_log`): a power
+    outside [-1, 1] (:data:`~basebot_plan.drive.drive_log.POWER_TOLERANCE`), a battery voltage outside
+    [:data:`~basebot_plan.drive.drive_log.MIN_BATTERY_VOLTS`,
+    :data:`~basebot_plan.drive.drive_log.MAX_BATTERY_VOLTS`], an encoder position past int32, a velocity
+    or an encoder step faster than :data:`~basebot_plan.drive.drive_log.MAX_ENCODER_SPEED_TICKS_PER_S`
+    (an int32 wrap), an IMU rate past :data:`~basebot_plan.drive.drive_log.MAX_RATE_RAD_PER_S`, a time
+    past :data:`~basebot_plan.drive.drive_log.MAX_LOG_TIME_S` or a signal spanning more than
+    :data:`~basebot_plan.drive.drive_log.MAX_LOG_SPAN_S`; and a file larger than
+    :data:`MAX_RAMP_LOG_BYTES`, or JSON nested deeper than :data:`MAX_JSON_DEPTH`.
+
     Raises:
         ParameterError: ``path`` is not a str or os.PathLike.
-        LogFormatError: the file cannot be read or is not UTF-8, JSON or CSV; a key or column is missing
-            or of the wrong type; a signal's times and values, or two signals, differ in length; a value
-            is not finite; times do not increase; fewer than :data:`MIN_SAMPLES` samples. The message
-            names the file and the key or column.
+        LogFormatError: the file cannot be read, is too large or not UTF-8, JSON or CSV; a key or column
+            is missing or of the wrong type; a signal's times and values, or two signals, differ in
+            length; a value is not finite or not plausible (above); times do not increase; fewer than
+            :data:`MIN_SAMPLES` samples. The message names the file, the key or column, the value (its
+            index or line) and what was expected.
     """
-    path, text = read_log_text(path, "ramp log")
+    path = check_path(path, "path")
     if path.suffix.lower() == ".json":
-        return _from_json(text, str(path))
+        path, root = read_json_log(path, "ramp log", max_bytes=MAX_RAMP_LOG_BYTES, max_depth=MAX_JSON_DEPTH)
+        return _from_json(root, str(path))
+    path, text = read_log_text(path, "ramp log", max_bytes=MAX_RAMP_LOG_BYTES)
     return _from_csv(text, str(path))
 
 
@@ -202,22 +257,37 @@ def _fail(source: str, key: str, message: str) -> LogFormatError:
     return LogFormatError(f"{source}: key '{key}': {message}")
 
 
-def _array(values: object, source: str, key: str) -> np.ndarray:
+def _array(values: object, source: str, key: str, plausible: Plausible) -> np.ndarray:
     # exact types, read in C (bool is an int subclass and would pass isinstance)
     if not isinstance(values, list) or not set(map(type, values)) <= {int, float}:
         raise _fail(source, key, "must be a list of numbers")
-    out = np.asarray(values, dtype=float)
-    bad = np.flatnonzero(~np.isfinite(out))
-    if bad.size:
-        raise _fail(source, key, f"value {bad[0]} is {out[bad[0]]}, expected a finite number")
+    try:
+        out = np.asarray(values, dtype=float)
+    except OverflowError:  # an int past the float range: name the first one
+        i = next(i for i, v in enumerate(values) if not _fits_float(v))
+        bits = values[i].bit_length()
+        raise _fail(
+            source, key, f"value {i} is an integer of {bits} bits, expected {plausible.expected}"
+        ) from None
+    bad = plausible.first_bad(out)
+    if bad is not None:
+        raise _fail(source, key, f"value {bad} is {float(out[bad])}, expected {plausible.expected}")
     return out
 
 
-def _signal(obj: object, source: str, key: str) -> tuple[np.ndarray, np.ndarray]:
+def _fits_float(value: int | float) -> bool:
+    try:
+        float(value)
+    except OverflowError:
+        return False
+    return True
+
+
+def _signal(obj: object, source: str, key: str, plausible: Plausible) -> tuple[np.ndarray, np.ndarray]:
     if not isinstance(obj, dict) or "times" not in obj or "values" not in obj:
         raise _fail(source, key, 'must be a signal {"times": [...], "values": [...]}')
-    times = _array(obj["times"], source, f"{key}.times")
-    values = _array(obj["values"], source, f"{key}.values")
+    times = _array(obj["times"], source, f"{key}.times", TIME)
+    values = _array(obj["values"], source, f"{key}.values", plausible)
     if times.size != values.size:
         raise _fail(source, key, f"has {times.size} times but {values.size} values")
     return times, values
@@ -236,11 +306,7 @@ def _signal_list(root: dict, key: str, source: str) -> list[object]:
     return value
 
 
-def _from_json(text: str, source: str) -> RampLog:
-    try:
-        root = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise LogFormatError(f"{source}: not valid JSON: {exc}", offset=exc.lineno) from exc
+def _from_json(root: object, source: str) -> RampLog:
     if not isinstance(root, dict):
         raise LogFormatError(f"{source}: expected a JSON object, got {type(root).__name__}")
     kind = next((k for k, (power_keys, _) in _KINDS.items() if power_keys[0] in root), None)
@@ -265,12 +331,12 @@ def _from_json(text: str, source: str) -> RampLog:
         signals = _signal_list(root, key, source) if key in ("powers", "leftPowers", "rightPowers") else None
         for i, obj in enumerate(signals if signals is not None else [_get(root, key, source)]):
             name = f"{key}{i}" if signals is not None else key
-            times, values = _signal(obj, source, name)
+            times, values = _signal(obj, source, name, MOTOR_POWER)
             power_times.append(times)
             powers.append(values)
             names.append(name)
             lengths[name] = values.size
-    t_s, volts = _signal(_get(root, "voltages", source), source, "voltages")
+    t_s, volts = _signal(_get(root, "voltages", source), source, "voltages", BATTERY)
     lengths["voltages"] = volts.size
     encoders = []
     for group in groups:
@@ -286,18 +352,19 @@ def _from_json(text: str, source: str) -> RampLog:
         ):
             raise _fail(source, f"{group}EncFixVels", f"must be a list of {len(positions)} booleans")
         for i, (pos_obj, vel_obj, fix) in enumerate(zip(positions, vels, fixes, strict=True)):
-            t, pos = _signal(pos_obj, source, f"{group}EncPositions[{i}]")
-            _, vel = _signal(vel_obj, source, f"{group}EncVels[{i}]")
+            t, pos = _signal(pos_obj, source, f"{group}EncPositions[{i}]", TICKS)
+            _, vel = _signal(vel_obj, source, f"{group}EncVels[{i}]", SPEED)
             if vel.size not in (0, pos.size):
                 raise _fail(source, f"{group}EncVels[{i}]", f"has {vel.size} samples, positions {pos.size}")
             lengths[f"{group}EncPositions[{i}]"] = pos.size
-            encoders.append((f"{group}{i}", t, pos, vel, fix, f"{group}EncPositions[{i}].times"))
+            key = f"{group}EncPositions[{i}]"
+            encoders.append((f"{group}{i}", t, pos, vel, fix, f"key '{key}.times'", _json_where(key)))
     ang = None
     if kind == "angular-ramp":
         rates = _signal_list(root, "angVels", source)
         if len(rates) != 3:
             raise _fail(source, "angVels", f"must hold 3 signals (x, y, z), got {len(rates)}")
-        ang = np.column_stack([_signal(r, source, f"angVels[{i}]")[1] for i, r in enumerate(rates)])
+        ang = np.column_stack([_signal(r, source, f"angVels[{i}]", RATE)[1] for i, r in enumerate(rates)])
         lengths["angVels"] = ang.shape[0]
     _common_length(lengths, source, "key")
     _check_times(t_s, source, "key 'voltages.times'")
@@ -346,14 +413,32 @@ def _common_length(lengths: dict[str, int], source: str, what: str) -> None:
 
 
 def _check_times(t: np.ndarray, source: str, where: str) -> None:
+    """Times (n,) that increase strictly and span at most
+    :data:`~basebot_plan.drive.drive_log.MAX_LOG_SPAN_S`; ``where`` names them."""
     dt = np.diff(t)
     if not np.all(dt > 0.0):
         i = int(np.argmin(dt > 0.0)) + 1
         raise LogFormatError(f"{source}: {where}: sample {i} at {t[i]} s does not follow {t[i - 1]} s")
+    i = SPAN.first_bad(t - t[0])
+    if i is not None:
+        raise LogFormatError(
+            f"{source}: {where}: sample {i} at {float(t[i])} s after {float(t[0])} s; "
+            f"expected {SPAN.expected}"
+        )
 
 
-def _track(name, t, pos, vel, fix, where, source) -> EncoderTrack:
+def _json_where(key: str) -> Callable[[int], str]:
+    return lambda i: f"key '{key}.values', value {i}"
+
+
+def _track(name, t, pos, vel, fix, where, pos_where: Callable[[int], str], source) -> EncoderTrack:
+    """An encoder's track from its times, positions and logged velocities (or none), checked: times as
+    :func:`_check_times` (``where`` names them), no step of the positions further than a wheel turns
+    (``pos_where(i)`` names sample i)."""
     _check_times(t, source, where)
+    jump = first_encoder_jump(pos, t)
+    if jump is not None:
+        raise LogFormatError(f"{source}: {pos_where(jump)}: {encoder_jump_text(pos, t, jump)}")
     if vel.size == 0:
         use = velocity_from_positions(pos, t)
     elif fix:
@@ -364,19 +449,24 @@ def _track(name, t, pos, vel, fix, where, source) -> EncoderTrack:
 
 
 def _from_csv(text: str, source: str) -> RampLog:
-    rows = list(csv.reader(io.StringIO(text)))
+    reader = csv.reader(io.StringIO(text))
+    try:
+        rows = [(reader.line_num, row) for row in reader]
+    except csv.Error as exc:  # a cell longer than csv.field_size_limit()
+        n = reader.line_num
+        raise LogFormatError(f"{source}, line {n}: not a CSV row: {exc}", offset=n) from exc
     if not rows:
         raise LogFormatError(f"{source}: empty CSV, expected a header row t_s,power,voltage,...")
-    header = [h.strip() for h in rows[0]]
-    body = [r for r in rows[1:] if any(cell.strip() for cell in r)]
+    header = [h.strip() for h in rows[0][1]]
+    body = [(n, r) for n, r in rows[1:] if any(cell.strip() for cell in r)]
 
-    def column(name: str, *, optional: bool = False) -> np.ndarray | None:
+    def column(name: str, plausible: Plausible, *, optional: bool = False) -> np.ndarray | None:
         if name not in header:
             if optional:
                 return None
             raise LogFormatError(f"{source}: column '{name}' missing (header: {','.join(header)})")
         j = header.index(name)
-        cells = [r[j].strip() if j < len(r) else "" for r in body]
+        cells = [r[j].strip() if j < len(r) else "" for _, r in body]
         if optional and not any(cells):
             return None
         out = np.empty(len(cells))
@@ -387,15 +477,22 @@ def _from_csv(text: str, source: str) -> RampLog:
                 out[i] = math.nan
             if not math.isfinite(out[i]):
                 raise LogFormatError(
-                    f"{source}: column '{name}', line {i + 2}: {cell!r} is not a finite number", offset=i + 2
+                    f"{source}: column '{name}', line {body[i][0]}: {cell!r} is not a finite number",
+                    offset=body[i][0],
                 )
+        bad = plausible.first_bad(out)
+        if bad is not None:
+            raise LogFormatError(
+                f"{source}: column '{name}', line {body[bad][0]}: {cells[bad]!r} is not {plausible.expected}",
+                offset=body[bad][0],
+            )
         return out
 
     if len(body) < MIN_SAMPLES:
         raise LogFormatError(f"{source}: {len(body)} data rows, need at least {MIN_SAMPLES}")
-    t_s, power, volts = column("t_s"), column("power"), column("voltage")
+    t_s, power, volts = column("t_s", TIME), column("power", MOTOR_POWER), column("voltage", BATTERY)
     _check_times(t_s, source, "column 't_s'")
-    power_t_s = column("power_t_s", optional=True)
+    power_t_s = column("power_t_s", TIME, optional=True)
     if power_t_s is not None:
         _check_times(power_t_s, source, "column 'power_t_s'")
     names = [h[: -len("_pos_ticks")] for h in header if h.endswith("_pos_ticks")]
@@ -403,10 +500,11 @@ def _from_csv(text: str, source: str) -> RampLog:
         raise LogFormatError(f"{source}: no encoder column '<name>_pos_ticks' (header: {','.join(header)})")
     encoders = []
     for name in names:
-        pos = column(f"{name}_pos_ticks")
-        vel = column(f"{name}_vel_ticks_per_s", optional=True)
+        pos = column(f"{name}_pos_ticks", TICKS)
+        vel = column(f"{name}_vel_ticks_per_s", SPEED, optional=True)
         raw = np.empty(0) if vel is None else vel
-        encoders.append(_track(name, t_s, pos, raw, vel is not None, "column 't_s'", source))
+        where = _csv_where(f"{name}_pos_ticks", [n for n, _ in body])
+        encoders.append(_track(name, t_s, pos, raw, vel is not None, "column 't_s'", where, source))
     return RampLog(
         kind="forward-ramp",
         drive_type="",
@@ -419,3 +517,7 @@ def _from_csv(text: str, source: str) -> RampLog:
         source=source,
         power_t_s=power_t_s,
     )
+
+
+def _csv_where(column: str, lines: list[int]) -> Callable[[int], str]:
+    return lambda i: f"column '{column}', line {lines[i]}"

@@ -116,7 +116,7 @@ class TuningSim:
     found gains depend on them (latency most).
 
     Attributes:
-        loop_hz: ASSUMPTION: control loop rate (Hz), ``follow``'s 50 Hz, in [1, 1000].
+        loop_hz: ASSUMPTION: control loop rate (Hz), ``follow``'s 50 Hz, in [5, 1000].
         delay_loops: ASSUMPTION: loops from a reading to the powers computed from it acting (``follow``'s
             1), in [0, 100].
         encoder_noise_ticks: ASSUMPTION: dead-wheel reading noise std (ticks; ticks/s on velocities).

@@ -297,10 +297,11 @@ def held_volts(
 
 def window_indices(t_s: np.ndarray, kept: np.ndarray, window_s: float) -> tuple[np.ndarray, np.ndarray]:
     """The windows [t_i, t_j] of the windowed fits, t_j the first time >= t_i + ``window_s``, that end
-    inside the data and hold only kept samples: their start and end indices (rows,), (rows,)."""
+    inside the data and hold only kept samples: their start and end indices (rows,), (rows,). A window
+    too short to tell from its start in float arithmetic (t_i + window_s == t_i) is none."""
     i = np.arange(t_s.size)
     j = np.searchsorted(t_s, t_s + window_s)
-    ok = j < t_s.size
+    ok = (j < t_s.size) & (j > i)
     i, j = i[ok], j[ok]
     dropped = np.concatenate([[0], np.cumsum(~kept)])
     ok = (dropped[j + 1] - dropped[i]) == 0

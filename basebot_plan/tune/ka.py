@@ -76,7 +76,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .._checks import params_or_default, positive_scalar
-from ..drive.drive_log import _column, _seconds, _timestamps
+from ..drive.drive_log import RATE, SPEED, _checked, _commands, _label, _times
 from ..drive.flight_recorder import FlightRecorderLog, read_flight_recorder_log
 from ..errors import LogFormatError, ParameterError
 from ..params import RobotParams
@@ -98,7 +98,6 @@ from .forward import (
 LOCALIZER_CHANNELS = ("MECANUM_LOCALIZER_INPUTS", "TWO_DEAD_WHEEL_INPUTS")
 
 _WHEELS = ("leftFront", "leftBack", "rightBack", "rightFront")  # FL, BL, BR, FR, the kinematics' order
-_POWERS = tuple(f"{w}Power" for w in _WHEELS)
 
 
 def _stacked_fit(t, x, v, sign, volts, kept, window_s, source) -> tuple[FeedforwardFit | None, str]:
@@ -251,59 +250,36 @@ class FlightLogFit(BestOfTwoFits):
     source: str
 
 
-def _stamps(log: FlightRecorderLog, channel: str) -> list[int]:
-    return _timestamps(log.messages[channel], channel, increasing=channel != "MECANUM_COMMAND")
-
-
-def _commands(log: FlightRecorderLog, t0_ns: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """MECANUM_COMMAND: times (m,) (s from t0), voltages (m,) (V) and powers (m, 4) FL, BL, BR, FR
-    clipped to [-1, 1]."""
-    messages = log.messages.get("MECANUM_COMMAND", [])
-    if not messages:
-        raise LogFormatError(f"log has no MECANUM_COMMAND messages; channels: {sorted(log.messages)}")
-    channel = "MECANUM_COMMAND"
-    times = _seconds(_stamps(log, channel), t0_ns)
-    volts = _column(messages, ["voltage"], channel)
-    bad = ~(np.isfinite(volts) & (volts > 0.0))
-    if np.any(bad):
-        i = int(np.argmax(bad))
-        raise LogFormatError(
-            f"{channel} message {i}: voltage must be a finite battery voltage > 0 V, got {volts[i]}",
-            entry_index=i,
-        )
-    powers = np.column_stack([_column(messages, [k], channel) for k in _POWERS])
-    if not np.all(np.isfinite(powers)):
-        i = int(np.argmax(~np.isfinite(powers).all(axis=1)))
-        raise LogFormatError(f"{channel} message {i}: powers must be finite, got {powers[i].tolist()}")
-    return times, volts, np.clip(powers, -1.0, 1.0)
-
-
 def _drive_encoders(log: FlightRecorderLog):
     """Times (n,) (s from the first sample) and wheel velocities (n, 4) (drive-encoder ticks/s) of
     MECANUM_LOCALIZER_INPUTS, its first stamp (ns), and no projection."""
-    channel = "MECANUM_LOCALIZER_INPUTS"
-    stamps = _stamps(log, channel)
-    messages = log.messages[channel]
-    vel = np.column_stack([_column(messages, [w, "velocity"], channel) for w in _WHEELS])
-    return stamps[0], _seconds(stamps, stamps[0]), vel, None
+    messages = log.messages["MECANUM_LOCALIZER_INPUTS"]
+    label = _label(log, "MECANUM_LOCALIZER_INPUTS")
+    t0_ns, t = _times(messages, label, None, increasing=True)
+    vel = np.column_stack([_checked(messages, [w, "velocity"], label, SPEED) for w in _WHEELS])
+    return t0_ns, t, vel, None
 
 
 def _dead_wheels(log: FlightRecorderLog, robot: RobotParams):
     """Times, wheel velocities (n, 4) (dead-wheel ticks/s) from TWO_DEAD_WHEEL_INPUTS by the odometry
     formula and the kinematics, the first stamp, and the projection P = M M^+ (4, 4)."""
-    channel = "TWO_DEAD_WHEEL_INPUTS"
-    stamps = _stamps(log, channel)
-    messages = log.messages[channel]
+    messages = log.messages["TWO_DEAD_WHEEL_INPUTS"]
+    label = _label(log, "TWO_DEAD_WHEEL_INPUTS")
+    t0_ns, t = _times(messages, label, None, increasing=True)
     twist = TwoDeadWheelLocalizer(robot)._twist(
         *(
-            _column(messages, names, channel)
-            for names in (["par", "velocity"], ["perp", "velocity"], ["zRotationRate"])
+            _checked(messages, names, label, plausible)
+            for names, plausible in (
+                (["par", "velocity"], SPEED),
+                (["perp", "velocity"], SPEED),
+                (["zRotationRate"], RATE),
+            )
         )
     )
     kinematics = MecanumKinematics.from_drive(robot.drive)
     vel = kinematics.inverse(np.column_stack(twist)) / robot.drive.in_per_tick
     projection = kinematics.inverse(kinematics.forward(np.eye(4)))
-    return stamps[0], _seconds(stamps, stamps[0]), vel, projection
+    return t0_ns, t, vel, projection
 
 
 def fit_feedforward_flight_log(
@@ -339,8 +315,9 @@ def fit_feedforward_flight_log(
         ParameterError: bad arguments; too few kept loops; no motion; k_V <= 0; with ``require_ka``,
             k_A cannot be told (the reason).
         LogFormatError: the file cannot be read; no localizer channel of :data:`LOCALIZER_CHANNELS`; no
-            MECANUM_COMMAND; a missing or non-numeric field, a voltage that is not > 0, times that run
-            backwards (naming the channel and message).
+            MECANUM_COMMAND; a missing or non-numeric field, a value that is not plausible (a voltage,
+            a power, a velocity or a rate past the bounds of :mod:`basebot_plan.drive.drive_log`), times
+            that run backwards or span more than a day (naming the file, channel, message and field).
     """
     robot = params_or_default(robot, RobotParams, "robot")
     min_speed_fraction = _check_fraction("min_speed_fraction", min_speed_fraction, low_open=False)
@@ -348,7 +325,7 @@ def fit_feedforward_flight_log(
     window = _optional_positive("window_s", window_s)
     hold = _optional_positive("max_hold_s", max_hold_s)
     if isinstance(path_or_log, FlightRecorderLog):
-        log, source = path_or_log, "FlightRecorder log"
+        log, source = path_or_log, path_or_log.source or "FlightRecorder log"
     elif isinstance(path_or_log, bytes | bytearray | str | os.PathLike):
         log = read_flight_recorder_log(path_or_log)
         source = "<bytes>" if isinstance(path_or_log, bytes | bytearray) else str(path_or_log)
@@ -370,6 +347,9 @@ def fit_feedforward_flight_log(
     # the wheels' travel, the running trapezoid of their velocities (module doc, "Travel")
     pos = np.vstack([np.zeros(4), np.cumsum(0.5 * (vel[1:] + vel[:-1]) * np.diff(t)[:, None], axis=0)])
     cmd_t, cmd_volts, cmd_powers = _commands(log, t0_ns)
+    if cmd_t.size == 0:
+        raise LogFormatError(f"{source}: no MECANUM_COMMAND messages; channels: {sorted(log.messages)}")
+    cmd_powers = np.clip(cmd_powers, -1.0, 1.0)  # as setPower clips them (module doc)
     span = (cmd_t >= t[0]) & (cmd_t < t[-1])
     if not span.any():
         raise ParameterError(f"{source}: no MECANUM_COMMAND inside the {channel} samples' time span")

@@ -17,7 +17,6 @@ power fraction), in any order, each once; other columns are ignored. Then one ro
 
 from __future__ import annotations
 
-import csv
 import math
 import os
 from pathlib import Path
@@ -25,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from .._files import check_path, read_csv_lines
+from ..drive.drive_log import csv_cells
 from ..errors import LogFormatError, ParameterError
 from ..robot.vision import CurveFit, fit_empirical_curve
 
@@ -52,7 +52,7 @@ def read_limelight_csv(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray]
     if not numbered:
         raise LogFormatError(f"{path}: no header row; expected the columns {','.join(LIMELIGHT_COLUMNS)}")
     header_line, header_text = numbered[0]
-    header = [h.strip() for h in next(csv.reader([header_text]))]
+    header = [h.strip() for h in csv_cells(header_text, path, header_line)]
     index = {}
     for name in LIMELIGHT_COLUMNS:
         count = header.count(name)
@@ -66,7 +66,7 @@ def read_limelight_csv(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray]
         index[name] = header.index(name)
     values = {name: [] for name in LIMELIGHT_COLUMNS}
     for n, text in numbered[1:]:
-        cells = next(csv.reader([text]))
+        cells = csv_cells(text, path, n)
         for name, j in index.items():
             cell = cells[j].strip() if j < len(cells) else ""
             try:
