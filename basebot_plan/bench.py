@@ -206,8 +206,8 @@ def _bare_ruckig(inputs: dict[str, list[float]]) -> Callable[[], object]:
 
 
 def _ruckig_turn() -> tuple[Callable[[], object], Callable[[], object]]:
+    from .motion.moves import max_turn_rate_rad_per_s, turn
     from .params import RobotParams
-    from .plan.moves import max_turn_rate_rad_per_s, turn
 
     robot = RobotParams()
     limits = robot.limits
@@ -228,8 +228,8 @@ def _ruckig_turn() -> tuple[Callable[[], object], Callable[[], object]]:
 
 
 def _ruckig_move() -> tuple[Callable[[], object], Callable[[], object]]:
+    from .motion.moves import move_to
     from .params import RobotParams
-    from .plan.moves import move_to
 
     robot = RobotParams()
     start, target = np.array([-12.0, -63.0, 1.57]), np.array([-12.0, 12.0, 2.36])
@@ -252,9 +252,10 @@ def _ruckig_move() -> tuple[Callable[[], object], Callable[[], object]]:
 
 
 def _validate_5s() -> tuple[Callable[[], object], None]:
+    from .motion.moves import move_to, turn
+    from .motion.trajectory import Trajectory
+    from .motion.validation import validate
     from .params import RobotParams
-    from .plan.moves import move_to, turn
-    from .plan.trajectory import Trajectory, validate
 
     robot = RobotParams()
     first = move_to([-48.0, -48.0, 0.0], [0.0, -12.0, 1.0], robot=robot)
@@ -270,7 +271,7 @@ def _validate_5s() -> tuple[Callable[[], object], None]:
 
 
 def _shot_solve() -> tuple[Callable[[], object], Callable[[], object]]:
-    from .plan.shot_planner import ShotPlanner
+    from .shots.planner import ShotPlanner
 
     planner = ShotPlanner()
     ipopt = ShotPlanner(solver="ipopt")
@@ -279,7 +280,7 @@ def _shot_solve() -> tuple[Callable[[], object], Callable[[], object]]:
 
 
 def _plan_shot_default() -> tuple[Callable[[], object], Callable[[], object]]:
-    from .plan.shot_planner import ShotPlanner, plan_shot
+    from .shots.planner import ShotPlanner, plan_shot
 
     start = np.array([-40.0, -40.0, 0.0])
     planner = ShotPlanner()
@@ -288,8 +289,8 @@ def _plan_shot_default() -> tuple[Callable[[], object], Callable[[], object]]:
 
 def _routine() -> tuple[Callable[[], object], None]:
     from .field import load_field
-    from .plan.routine_file import load_routine
-    from .plan.routine_planner import plan_routine
+    from .routines.planner import plan_routine
+    from .routines.routine_file import load_routine
 
     field = load_field()
     routine = load_routine(field=field)
@@ -298,8 +299,8 @@ def _routine() -> tuple[Callable[[], object], None]:
 
 def _routine_followed() -> tuple[Callable[[], object], None]:
     from .field import load_field
-    from .plan.routine_file import load_routine
-    from .plan.routine_planner import plan_routine
+    from .routines.planner import plan_routine
+    from .routines.routine_file import load_routine
 
     field = load_field()
     routine = load_routine(field=field)
@@ -308,18 +309,18 @@ def _routine_followed() -> tuple[Callable[[], object], None]:
 
 def _export(fmt: str) -> Callable[[], tuple[Callable[[], object], None]]:
     def setup() -> tuple[Callable[[], object], None]:
-        from .export_pedro import export_pedro
-        from .export_roadrunner import export_roadrunner
-        from .export_table import export_table
-        from .plan.routine_file import load_routine
-        from .plan.routine_planner import plan_routine
+        from .outputs.table import export_table
+        from .robot_code.pedro import export_pedro
+        from .robot_code.roadrunner import export_roadrunner
+        from .routines.planner import plan_routine
+        from .routines.routine_file import load_routine
 
         plan = plan_routine(load_routine())
         folder = _scratch(f"export-{fmt}")
         if fmt == "pedro":
             return (lambda: export_pedro(plan, folder / "BasebotAuto.java")), None
         if fmt == "wpilog":
-            from .export_wpilog import export_wpilog
+            from .outputs.wpilog import export_wpilog
 
             return (lambda: export_wpilog(plan, folder / "plan.wpilog")), None
         if fmt.startswith("roadrunner"):
@@ -331,8 +332,8 @@ def _export(fmt: str) -> Callable[[], tuple[Callable[[], object], None]]:
 
 
 def _monte_carlo_100() -> tuple[Callable[[], object], None]:
-    from .plan.routine_file import load_routine
-    from .plan.routine_planner import plan_routine
+    from .routines.planner import plan_routine
+    from .routines.routine_file import load_routine
     from .simulate import simulate
 
     plan = plan_routine(load_routine())
@@ -341,7 +342,7 @@ def _monte_carlo_100() -> tuple[Callable[[], object], None]:
 
 def _feasibility_map_200() -> tuple[Callable[[], object], None]:
     from .field import load_field
-    from .plan.shots import feasibility_map
+    from .shots.feasibility import feasibility_map
 
     field = load_field()
     goal = field.goal("red")
@@ -350,7 +351,7 @@ def _feasibility_map_200() -> tuple[Callable[[], object], None]:
 
 def _feasible_interval() -> tuple[Callable[[], object], None]:
     from .params import ShooterParams
-    from .plan.shots import feasible_distance_interval
+    from .shots.feasibility import feasible_distance_interval
 
     shooter = ShooterParams()
     return (lambda: feasible_distance_interval(shooter=shooter)), None
@@ -361,8 +362,8 @@ def _follow_30s() -> tuple[Callable[[], object], Callable[[], object]]:
 
     from .drive.follower import follow
     from .drive.sim import SimDrive
-    from .plan.timing import plan_path
-    from .plan.trajectory import Trajectory
+    from .motion.timing import plan_path
+    from .motion.trajectory import Trajectory
 
     corners = [(0.0, 0.0, 0.0), (48.0, 0.0, math.pi / 2), (48.0, 48.0, math.pi), (0.0, 48.0, -math.pi / 2)]
     legs = [plan_path(np.array([corners[i], corners[(i + 1) % 4]])) for i in range(4)]
@@ -388,10 +389,10 @@ def _follow_30s() -> tuple[Callable[[], object], Callable[[], object]]:
 
 
 def _toppra_5_waypoints() -> tuple[Callable[[], object], Callable[[], object]]:
-    from .plan.constraints import default_constraints
-    from .plan.paths import make_path
-    from .plan.standard_paths import STANDARD_PATHS
-    from .plan.timing import time_path, time_piece
+    from .motion.constraints import default_constraints
+    from .motion.paths import make_path
+    from .motion.standard_paths import STANDARD_PATHS
+    from .motion.timing import time_path, time_piece
 
     (five,) = [p for p in STANDARD_PATHS if p.name.startswith("5 waypoints")]
     path = make_path(np.array(five.waypoints))
@@ -535,8 +536,8 @@ def _optimal_leg(warm: bool) -> Callable[[], tuple[Callable[[], object], Callabl
         import math
 
         from .field import load_field
-        from .plan.optimal import optimize_path
-        from .plan.timing import plan_path
+        from .motion.optimal import optimize_path
+        from .motion.timing import plan_path
 
         field = load_field()
         leg = np.array([[-12.0, -63.0, math.pi / 2], [-12.0, 12.0, 0.75 * math.pi]])

@@ -24,7 +24,7 @@ import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from . import __version__
+from ._version import __version__
 from .errors import BasebotError, ParameterError
 
 Handler = Callable[[argparse.Namespace], int]
@@ -84,7 +84,7 @@ class _Outputs:
             for path in [value] if isinstance(value, str) else value or []:
                 named.append((what, Path(path)))
         if getattr(self._args, "routine", "") is None:
-            from .plan.routine_file import DEFAULT_ROUTINE_PATH
+            from .routines.routine_file import DEFAULT_ROUTINE_PATH
 
             named.append(("default routine file", Path(str(DEFAULT_ROUTINE_PATH))))
         if getattr(self._args, "field", "") is None:
@@ -275,9 +275,9 @@ def _add_shot(sub: argparse._SubParsersAction) -> None:
 
 def _cmd_feasibility(args: argparse.Namespace) -> int:
     from .field import load_field
+    from .outputs.plots import plot_feasibility_map
     from .params import load_robot
-    from .plan.shots import feasibility_map, feasible_distance_interval
-    from .plots import plot_feasibility_map
+    from .shots.feasibility import feasibility_map, feasible_distance_interval
 
     _check_output(args.output)
     image = args.outputs.stage(args.output, "-o/--output")
@@ -365,11 +365,11 @@ def _cmd_path(args: argparse.Namespace) -> int:
     import numpy as np
 
     from .field import load_field
+    from .motion.paths import Constant, Face, Linear, Spline, Tangent
+    from .motion.timing import plan_path
+    from .motion.validation import validate
+    from .outputs.plots import plot_trajectory
     from .params import load_robot
-    from .plan.paths import Constant, Face, Linear, Spline, Tangent
-    from .plan.timing import plan_path
-    from .plan.trajectory import validate
-    from .plots import plot_trajectory
 
     _check_output(args.output)
     for i, w in enumerate(args.waypoint):
@@ -398,7 +398,7 @@ def _cmd_path(args: argparse.Namespace) -> int:
     toppra_s = trajectory.duration
     optimal = None
     if args.optimize:
-        from .plan.optimal import optimize_path
+        from .motion.optimal import optimize_path
 
         optimal = optimize_path(
             waypoints, heading=heading, robot=robot, field=None if args.no_field else field
@@ -493,8 +493,8 @@ def _add_path(sub: argparse._SubParsersAction) -> None:
 def _routine_plan(args: argparse.Namespace, routine_path: str | None):
     from .field import load_field
     from .params import load_robot
-    from .plan.routine_file import load_routine
-    from .plan.routine_planner import plan_routine
+    from .routines.planner import plan_routine
+    from .routines.routine_file import load_routine
 
     field = load_field(args.field)
     robot = load_robot(*args.robot) if args.robot else None
@@ -638,7 +638,7 @@ def _add_check(sub: argparse._SubParsersAction) -> None:
 
 
 def _cmd_plot(args: argparse.Namespace) -> int:
-    from .plots import plot_routine
+    from .outputs.plots import plot_routine
 
     _check_output(args.output)
     image = args.outputs.stage(args.output, "-o/--output")
@@ -673,7 +673,7 @@ def _pose_deg(text: str) -> tuple[float, float, float]:
 
 def _wrapped_deg(angle_rad: float) -> float:
     """An angle as the tables print it: degrees, wrapped to (-180, 180]."""
-    from .plan.trajectory import heading_deg
+    from .geometry import heading_deg
 
     return heading_deg(angle_rad)
 
@@ -683,7 +683,7 @@ def _cmd_shoot(args: argparse.Namespace) -> int:
 
     from .field import load_field
     from .params import load_robot
-    from .plan.shot_planner import ShotPlanner
+    from .shots.planner import ShotPlanner
 
     field = load_field(args.field)
     robot = load_robot(*args.robot) if args.robot else None
@@ -757,8 +757,8 @@ def _add_shoot(sub: argparse._SubParsersAction) -> None:
 def _cmd_turn(args: argparse.Namespace) -> int:
     import math
 
+    from .motion.moves import turn
     from .params import load_robot
-    from .plan.moves import turn
 
     robot = load_robot(*args.robot) if args.robot else None
     x, y, heading_deg = args.from_pose
@@ -810,10 +810,10 @@ def _export_format(args: argparse.Namespace) -> str:
 
 
 def _cmd_export(args: argparse.Namespace) -> int:
-    from ._java_export import class_name_for_file
-    from .export_pedro import export_pedro
-    from .export_roadrunner import export_roadrunner
-    from .export_table import export_table
+    from .outputs.table import export_table
+    from .robot_code.java import class_name_for_file
+    from .robot_code.pedro import export_pedro
+    from .robot_code.roadrunner import export_roadrunner
 
     fmt = _export_format(args)
     if fmt in _JAVA_FORMATS:
@@ -826,7 +826,7 @@ def _cmd_export(args: argparse.Namespace) -> int:
     if fmt == "pedro":
         export_pedro(plan, target, class_name=class_name)
     elif fmt == "wpilog":
-        from .export_wpilog import export_wpilog
+        from .outputs.wpilog import export_wpilog
 
         export_wpilog(plan, target, period_s=args.period_s, follow_log=plan.follow() if args.follow else None)
     elif fmt in ("roadrunner", "roadrunner-sampled"):
@@ -883,7 +883,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         worst_run_wpilog=wpilog,
     )
     if image:
-        from .plots import plot_monte_carlo
+        from .outputs.plots import plot_monte_carlo
 
         plot_monte_carlo(report, image)
     if args.json:
@@ -930,7 +930,7 @@ def _add_simulate(sub: argparse._SubParsersAction) -> None:
 
 
 def _cmd_view(args: argparse.Namespace) -> int:
-    from .viewer import view_routine
+    from .outputs.viewer import view_routine
 
     page = args.outputs.stage(args.output, "-o/--output")
     plan = _routine_plan(args, args.routine)

@@ -31,13 +31,11 @@ from ._checks import (
     in_range,
     instance_of,
     items,
-    nonnegative_scalar,
     pose_vector,
     positive_scalar,
 )
 from ._files import check_path, default_problem_file, read_toml
 from .errors import ParameterError, ProblemFileError
-from .geometry import rotate
 
 STATUSES = ("confirmed", "corroborated", "estimated", "tuned")
 """How sure a value is: an official source; several team sources agree; one source or a derivation;
@@ -153,46 +151,6 @@ class ConvexPolygon:
         outside = np.linalg.norm(p - self.closest_boundary_point_in(p), axis=-1)
         sd = np.where(inside_depth <= 0.0, inside_depth, outside)
         return float(sd) if np.ndim(sd) == 0 else sd
-
-    def intersects_rectangles(
-        self,
-        center_in: np.ndarray,
-        heading_rad: np.ndarray | float,
-        half_length_in: float,
-        half_width_in: float,
-    ) -> np.ndarray:
-        """True where a rectangle (robot footprint) overlaps the polygon (separating-axis test).
-
-        Args:
-            center_in: rectangle centres (..., 2), in.
-            heading_rad: rectangle headings (...), rad; the length runs along the heading.
-            half_length_in, half_width_in: half sizes (in), >= 0.
-
-        Returns:
-            bool array (...). Touching counts as overlapping.
-        """
-        c = finite_array(center_in, "center_in", last_dim=2, max_abs=MAX_POSITION_IN)
-        half_length_in = nonnegative_scalar(half_length_in, "half_length_in", max_abs=MAX_POSITION_IN)
-        half_width_in = nonnegative_scalar(half_width_in, "half_width_in", max_abs=MAX_POSITION_IN)
-        heading = finite_array(heading_rad, "heading_rad")
-        try:
-            h = np.broadcast_to(heading, c.shape[:-1])
-        except ValueError as exc:
-            raise ParameterError(
-                f"heading_rad must broadcast against center_in's {c.shape[:-1]}, got shape {heading.shape}"
-            ) from exc
-        u, w = rotate(np.array([1.0, 0.0]), h), rotate(np.array([0.0, 1.0]), h)  # the rectangle's axes
-        normals, offsets = self.halfplanes
-        # Polygon edge normals: the rectangle's lowest point along n must not be beyond the edge.
-        support = half_length_in * np.abs(u @ normals.T) + half_width_in * np.abs(w @ normals.T)
-        overlap = np.all(c @ normals.T - support <= offsets, axis=-1)
-        # Rectangle axes: the polygon's projection must meet the rectangle's.
-        v = self.vertices
-        for axis, half in ((u, half_length_in), (w, half_width_in)):
-            proj = np.einsum("...j,kj->...k", axis, v)
-            mid = np.einsum("...j,...j->...", axis, c)
-            overlap &= (proj.min(axis=-1) <= mid + half) & (proj.max(axis=-1) >= mid - half)
-        return overlap
 
 
 @dataclass(frozen=True)

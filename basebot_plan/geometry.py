@@ -177,3 +177,9 @@ def compose_exp_float(
     a, b = exp_coefficients_float(dh)
     lx, ly = rotate_float(a * dx - b * dy, b * dx + a * dy, pose[2])
     return pose[0] + lx, pose[1] + ly, wrap_angle_float(pose[2] + dh)
+
+
+def heading_deg(heading_rad: float) -> float:
+    """A heading in degrees wrapped to (-180, 180], as a person reads it (7.89 rad is 92.1 deg)."""
+    deg = math.degrees(math.remainder(float(heading_rad), 2.0 * math.pi))
+    return 180.0 if deg <= -180.0 else deg

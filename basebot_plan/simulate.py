@@ -1,6 +1,6 @@
 """Monte Carlo simulation of a planned routine: how often each shot scores on a robot that is not the model.
 
-:func:`simulate` follows the whole :class:`~basebot_plan.plan.routine_planner.RoutinePlan` ``runs`` times,
+:func:`simulate` follows the whole :class:`~basebot_plan.routines.planner.RoutinePlan` ``runs`` times,
 each on a :class:`~basebot_plan.drive.sim.SimDrive` whose true robot and conditions are drawn around the
 tuned ones, and flies every artifact from where the robot truly is when it is released.
 
@@ -43,10 +43,10 @@ reaches the aim point's distance along its flight D = r . e after t = D / s at h
 its centre).
 
 **Scored** when D > 0, ``|z - y| <= goal.opening_height_tolerance_in`` (the band of
-:func:`~basebot_plan.plan.shots.scoring_window`, y = ``robot.shooter.target_height_ft``, the height the
+:func:`~basebot_plan.shots.feasibility.scoring_window`, y = ``robot.shooter.target_height_ft``, the height the
 planner aimed at) and ``|L| <= goal.opening_width_in / 2``.
 
-**Score** of a run: the game's (:mod:`~basebot_plan.plan.game`), replayed over the plan's legs with what
+**Score** of a run: the game's (:mod:`~basebot_plan.routines.game`), replayed over the plan's legs with what
 really went in: each volley's artifacts that scored take ramp slots (CLASSIFIED, OVERFLOW once the ramp
 is full), a missed one takes none, each gate visit empties the ramp, PATTERN is counted against the
 routine's motif on the ramp at the end, and LEAVE when the robot's true end pose has its footprint off
@@ -82,11 +82,12 @@ from .drive.follower import MAX_START_OFFSET_IN, MAX_START_OFFSET_RAD, follow
 from .drive.sim import SimDrive
 from .errors import ParameterError
 from .field import Field, Goal
+from .footprint import over_zone
+from .motion.trajectory import Trajectory
 from .params import IN_PER_FT, RobotParams, ShooterParams
-from .plan.game import GameState
-from .plan.routine_planner import Leg, LegKind, RoutinePlan
-from .plan.trajectory import Trajectory
 from .robot.ballistics import checked_shooter, ticks_per_ft_s
+from .routines.game import GameState
+from .routines.planner import Leg, LegKind, RoutinePlan
 
 ENCODER_NOISE_TICKS = 1.0
 """ASSUMPTION: std of the dead-wheel reading noise (ticks, and ticks/s on the velocity readings)."""
@@ -357,9 +358,8 @@ def _run(setup: _Setup, seed_seq: np.random.SeedSequence, keep_log: bool = False
     end = pose[-1]
     planned_end = traj.end_pose_field
     heading_error = math.remainder(float(end[2] - planned_end[2]), 2.0 * math.pi)
-    hl, hw = robot.footprint.length_in / 2.0, robot.footprint.width_in / 2.0
     leaves = not any(
-        bool(zone.polygon.intersects_rectangles(end[:2], end[2], hl, hw)) for zone in setup.field.launch_zones
+        bool(over_zone(end, zone.polygon, robot, "footprint")[0]) for zone in setup.field.launch_zones
     )
     score = _game_points(setup, scored_shots, leaves)
     result = RunResult(
@@ -416,7 +416,7 @@ def simulate(
     """Follow ``plan`` ``runs`` times on drawn robots and fly every artifact (module doc for the model).
 
     Args:
-        plan: a planned routine (:func:`~basebot_plan.plan.routine_planner.plan_routine`).
+        plan: a planned routine (:func:`~basebot_plan.routines.planner.plan_routine`).
         runs: how many runs, in [1, :data:`MAX_RUNS`].
         seed: the root of ``SeedSequence(seed).spawn(runs)``; the same seed gives the same report exactly.
         mismatch: k_V and k_A of the true robot are each scaled by U(1 - mismatch, 1 + mismatch), in [0, 0.9].
@@ -431,7 +431,7 @@ def simulate(
         progress: show a progress bar of the runs on stderr, with the time left (tqdm).
         worst_run_wpilog: write the worst run (largest tracking error, :attr:`MonteCarloReport.worst_run`)
             as a WPILOG here: the plan and that run's simulated true and estimated poses
-            (:func:`~basebot_plan.export_wpilog.export_wpilog`; the run is replayed from its seed).
+            (:func:`~basebot_plan.outputs.wpilog.export_wpilog`; the run is replayed from its seed).
 
     Returns:
         A :class:`MonteCarloReport`.
@@ -486,7 +486,7 @@ def simulate(
         results = _pool_runs(setup, seeds, workers, progress)
     report = _report(results, runs, seed, mismatch, len(plan.shots))
     if worst_run_wpilog is not None:
-        from .export_wpilog import export_wpilog
+        from .outputs.wpilog import export_wpilog
 
         _, log = _run(setup, seeds[report.worst_run], keep_log=True)
         export_wpilog(plan, worst_run_wpilog, follow_log=log)

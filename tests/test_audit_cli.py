@@ -14,7 +14,7 @@ import pytest
 
 from basebot_plan.cli import main
 from basebot_plan.errors import ParameterError
-from basebot_plan.plan.routine_file import DEFAULT_ROUTINE_PATH
+from basebot_plan.routines.routine_file import DEFAULT_ROUTINE_PATH
 
 DATA = Path(__file__).resolve().parent / "data"
 
@@ -70,7 +70,7 @@ def test_turn_reports_its_end_heading_wrapped(capsys):
 
 
 def test_shoot_counts_the_turn_in_how_far_away_the_pose_is(capsys):
-    from basebot_plan.plan.moves import turn
+    from basebot_plan.motion.moves import turn
 
     assert main(["shoot", "--from=-40,-40,0", "--json"]) == 0
     shot = json.loads(capsys.readouterr().out)
@@ -140,9 +140,9 @@ def test_export_without_format_names_what_the_suffix_means(name, words, tmp_path
 
 
 def test_the_library_names_the_class_after_the_file_too(tmp_path):
-    from basebot_plan.export_pedro import export_pedro
-    from basebot_plan.export_roadrunner import export_roadrunner
-    from basebot_plan.plan.moves import turn
+    from basebot_plan.motion.moves import turn
+    from basebot_plan.robot_code.pedro import export_pedro
+    from basebot_plan.robot_code.roadrunner import export_roadrunner
 
     traj = turn([0.0, 0.0, 0.0], 1.0)
     assert "public class RedAutoPedro {" in export_pedro(traj, tmp_path / "RedAutoPedro.java")
@@ -232,7 +232,7 @@ def test_a_tune_that_fails_after_the_fit_writes_nothing(tmp_path, capsys, monkey
 def test_a_write_that_fails_half_way_leaves_the_old_file(tmp_path, capsys, monkeypatch):
     import errno
 
-    import basebot_plan.export_table as export_table
+    import basebot_plan.outputs.table as export_table
 
     out = tmp_path / "plan.csv"
     out.write_text("the old table\n")
@@ -281,8 +281,8 @@ def test_every_writing_command_has_force():
 
 
 def test_sampling_more_than_the_maximum_is_a_typed_error_before_any_work():
-    from basebot_plan.plan.moves import turn
-    from basebot_plan.plan.trajectory import MAX_SAMPLE_COUNT
+    from basebot_plan.motion.moves import turn
+    from basebot_plan.motion.trajectory import MAX_SAMPLE_COUNT
 
     traj = turn([0.0, 0.0, 0.0], 1.0)
     huge = np.broadcast_to(0.5, (MAX_SAMPLE_COUNT + 1,))  # no memory: one value, broadcast
@@ -296,7 +296,7 @@ def test_sampling_more_than_the_maximum_is_a_typed_error_before_any_work():
 
 @pytest.mark.parametrize("json_flag", [[], ["--json"]])
 def test_a_follow_that_does_not_settle_fails(json_flag, capsys, monkeypatch):
-    from basebot_plan.plan.routine_planner import RoutinePlan
+    from basebot_plan.routines.planner import RoutinePlan
 
     metrics = SimpleNamespace(max_position_error_in=7.5, final_position_error_in=3.25)
     monkeypatch.setattr(RoutinePlan, "follow", lambda self: SimpleNamespace(settled=False, metrics=metrics))

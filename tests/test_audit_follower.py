@@ -16,8 +16,8 @@ from basebot_plan.drive.follower import FollowLog, follow
 from basebot_plan.drive.monitor import max_position_gain_per_s
 from basebot_plan.drive.sim import SimDrive
 from basebot_plan.errors import BasebotError, DriveCallError, TrackingDivergedError
+from basebot_plan.motion.timing import plan_path
 from basebot_plan.params import ControllerGains, FeedforwardParams
-from basebot_plan.plan.timing import plan_path
 from basebot_plan.robot import HolonomicController
 
 

@@ -18,12 +18,12 @@ import pytest
 
 from basebot_plan import ParameterError, ProblemFileError, RobotParams, load_robot
 from basebot_plan.field import DEFAULT_FIELD_PATH, load_field
+from basebot_plan.motion.moves import move_to, turn
+from basebot_plan.motion.paths import Tangent
+from basebot_plan.motion.timing import plan_path
 from basebot_plan.params import FeedforwardParams, ShooterParams
-from basebot_plan.plan.moves import move_to, turn
-from basebot_plan.plan.paths import Tangent
-from basebot_plan.plan.routine_file import load_routine
-from basebot_plan.plan.timing import plan_path
 from basebot_plan.robot.ballistics import launch_solution, launch_speed_ft_s
+from basebot_plan.routines.routine_file import load_routine
 
 ROUTINE_PATH = Path(__file__).resolve().parents[1] / "problems" / "routines" / "preload_and_leave.toml"
 LINE = np.array([[0.0, 0.0, 0.0], [30.0, 0.0, 0.0]])
@@ -86,7 +86,7 @@ def test_an_endless_stream_is_refused_not_read_until_memory_runs_out(kind):
     # before: MemoryError (or the machine's memory gone); run in a child limited to 2 GB of address space
     loader = LOADERS[kind].__name__
     module = {"load_robot": "basebot_plan", "load_field": "basebot_plan.field"}.get(
-        loader, "basebot_plan.plan.routine_file"
+        loader, "basebot_plan.routines.routine_file"
     )
     script = textwrap.dedent(
         f"""

@@ -341,9 +341,9 @@ def test_shoot_and_turn_commands(capsys):
 
 
 def test_export_writes_the_sampled_table_of_the_default_routine(tmp_path, capsys):
-    from basebot_plan.export_table import read_table
-    from basebot_plan.plan.routine_file import load_routine
-    from basebot_plan.plan.routine_planner import plan_routine
+    from basebot_plan.outputs.table import read_table
+    from basebot_plan.routines.planner import plan_routine
+    from basebot_plan.routines.routine_file import load_routine
 
     duration_s = plan_routine(load_routine()).trajectory.duration
     for fmt in ("csv", "json"):

@@ -7,8 +7,7 @@ import pytest
 from toppra.constraint import LinearConstraint
 
 from basebot_plan.errors import ParameterError
-from basebot_plan.params import DriveModel, FeedforwardParams, MotionLimits, RobotParams
-from basebot_plan.plan.constraints import (
+from basebot_plan.motion.constraints import (
     AngularAccel,
     AngularSpeed,
     LateralAccel,
@@ -22,7 +21,8 @@ from basebot_plan.plan.constraints import (
     to_toppra,
     worst_ratio,
 )
-from basebot_plan.plan.paths import Face, make_path
+from basebot_plan.motion.paths import Face, make_path
+from basebot_plan.params import DriveModel, FeedforwardParams, MotionLimits, RobotParams
 from basebot_plan.robot.feedforward import MotorFeedforward
 from basebot_plan.robot.kinematics import MecanumKinematics
 
@@ -142,7 +142,7 @@ def test_defaults_come_from_motion_limits_and_bad_values_are_rejected():
 
 def test_tangential_row_on_a_path_not_parameterised_by_arc_length():
     # p(s) = (s^2 / 2, 0) at s = 2: |p_dot| = s s_dot, so d|p_dot|/dt = s_dot^2 + s s_ddot = x + 2 u
-    from basebot_plan.plan.paths import PathJet
+    from basebot_plan.motion.paths import PathJet
 
     jet = PathJet(
         s=np.array([2.0]),

@@ -10,13 +10,13 @@ import numpy as np
 import pytest
 
 from basebot_plan.errors import ParameterError
-from basebot_plan.export_pedro import bezier_pieces, export_pedro, field_to_pedro, pedro_to_field
-from basebot_plan.plan.moves import turn
-from basebot_plan.plan.paths import Constant, Linear, Spline, Tangent
-from basebot_plan.plan.routine_file import load_routine
-from basebot_plan.plan.routine_planner import plan_routine
-from basebot_plan.plan.timing import PathSegment, plan_path
-from basebot_plan.plan.trajectory import Trajectory
+from basebot_plan.motion.moves import turn
+from basebot_plan.motion.paths import Constant, Linear, Spline, Tangent
+from basebot_plan.motion.timing import PathSegment, plan_path
+from basebot_plan.motion.trajectory import Trajectory
+from basebot_plan.robot_code.pedro import bezier_pieces, export_pedro, field_to_pedro, pedro_to_field
+from basebot_plan.routines.planner import plan_routine
+from basebot_plan.routines.routine_file import load_routine
 
 
 @pytest.fixture(scope="module")
@@ -190,7 +190,7 @@ def test_rejects_non_trajectory():
 
 
 def test_a_free_path_is_exported_as_its_exact_quadratic_pieces():
-    from basebot_plan.plan.optimal import OptimalSegment, optimize_path
+    from basebot_plan.motion.optimal import OptimalSegment, optimize_path
 
     result = optimize_path(np.array([[-12.0, -63.0, math.pi / 2], [-12.0, 12.0, 0.75 * math.pi]]))
     assert result.optimized

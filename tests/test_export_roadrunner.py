@@ -10,14 +10,14 @@ import pytest
 
 from basebot_plan import _files
 from basebot_plan.errors import ParameterError
-from basebot_plan.export_roadrunner import SAMPLED_COLUMNS, export_roadrunner
-from basebot_plan.export_table import sample_table
-from basebot_plan.plan.moves import turn
-from basebot_plan.plan.paths import Constant, Linear, Spline
-from basebot_plan.plan.routine_file import load_routine
-from basebot_plan.plan.routine_planner import plan_routine
-from basebot_plan.plan.timing import PathSegment, plan_path
-from basebot_plan.plan.trajectory import Trajectory
+from basebot_plan.motion.moves import turn
+from basebot_plan.motion.paths import Constant, Linear, Spline
+from basebot_plan.motion.timing import PathSegment, plan_path
+from basebot_plan.motion.trajectory import Trajectory
+from basebot_plan.outputs.table import sample_table
+from basebot_plan.robot_code.roadrunner import SAMPLED_COLUMNS, export_roadrunner
+from basebot_plan.routines.planner import plan_routine
+from basebot_plan.routines.routine_file import load_routine
 
 _POSE_CALLS = (
     "strafeToLinearHeading",
@@ -212,7 +212,7 @@ def test_writes_atomically(tmp_path, routine_plan, monkeypatch, form):
         calls.append(path)
         return real(path, write)
 
-    monkeypatch.setattr("basebot_plan.export_roadrunner.write_atomic", spy)
+    monkeypatch.setattr("basebot_plan.robot_code.roadrunner.write_atomic", spy)
     target = tmp_path / "BasebotAuto.java"
     source = export_roadrunner(routine_plan, target, form=form)
     assert calls == [target]
@@ -247,7 +247,7 @@ def test_rejects_non_trajectory(bad):
 
 
 def test_a_free_path_is_a_spline_through_its_knots():
-    from basebot_plan.plan.optimal import OptimalSegment, optimize_path
+    from basebot_plan.motion.optimal import OptimalSegment, optimize_path
 
     result = optimize_path(np.array([[-12.0, -63.0, math.pi / 2], [-12.0, 12.0, 0.75 * math.pi]]))
     (segment,) = [s for s in result.trajectory.segments if isinstance(s, OptimalSegment)]

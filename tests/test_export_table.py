@@ -1,4 +1,4 @@
-"""Tests of basebot_plan.export_table: round trips in both formats, independent oracles for the
+"""Tests of basebot_plan.outputs.table: round trips in both formats, independent oracles for the
 powers and the flywheel column, bad files, and atomic writes."""
 
 import dataclasses
@@ -13,16 +13,16 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import basebot_plan
-from basebot_plan import export_table as et
 from basebot_plan.errors import LogFormatError, ParameterError
+from basebot_plan.motion.moves import turn
+from basebot_plan.motion.timing import plan_path
+from basebot_plan.motion.trajectory import Trajectory
+from basebot_plan.outputs import table as et
 from basebot_plan.params import RobotParams
-from basebot_plan.plan.moves import turn
-from basebot_plan.plan.routine_file import load_routine
-from basebot_plan.plan.routine_planner import plan_routine
-from basebot_plan.plan.timing import plan_path
-from basebot_plan.plan.trajectory import Trajectory
 from basebot_plan.robot.feedforward import MotorFeedforward
 from basebot_plan.robot.kinematics import MecanumKinematics
+from basebot_plan.routines.planner import plan_routine
+from basebot_plan.routines.routine_file import load_routine
 
 FORMATS = ("csv", "json")
 

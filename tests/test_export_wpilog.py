@@ -1,4 +1,4 @@
-"""Tests of basebot_plan.export_wpilog: the file read back with wpiutil's DataLogReader against the sampled
+"""Tests of basebot_plan.outputs.wpilog: the file read back with wpiutil's DataLogReader against the sampled
 table and the follow log (names, types, values, timestamps), the schemas, bad arguments, the missing
 extra, and atomic writes."""
 
@@ -13,12 +13,12 @@ import wpiutil.log
 import wpiutil.wpistruct
 from wpimath.geometry import Pose2d
 
-from basebot_plan import export_wpilog as ew
 from basebot_plan.errors import ParameterError
-from basebot_plan.export_table import sample_table
-from basebot_plan.plan.routine_file import load_routine
-from basebot_plan.plan.routine_planner import plan_routine
-from basebot_plan.plan.timing import plan_path
+from basebot_plan.motion.timing import plan_path
+from basebot_plan.outputs import wpilog as ew
+from basebot_plan.outputs.table import sample_table
+from basebot_plan.routines.planner import plan_routine
+from basebot_plan.routines.routine_file import load_routine
 
 PLAN_ENTRIES = [n for n in ew.ENTRIES if n.startswith("/Plan/")]
 SCHEMAS = {f"/.schema/struct:{n}" for n in ("Pose2d", "Translation2d", "Rotation2d")}
@@ -192,7 +192,9 @@ def test_missing_extra_says_what_to_install(tmp_path, routine_plan, monkeypatch)
 
 
 def test_import_does_not_load_wpiutil():
-    code = "import sys, basebot_plan.export_wpilog; print('wpiutil' in sys.modules, 'wpimath' in sys.modules)"
+    code = (
+        "import sys, basebot_plan.outputs.wpilog; print('wpiutil' in sys.modules, 'wpimath' in sys.modules)"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.split() == ["False", "False"]
 

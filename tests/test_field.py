@@ -20,7 +20,8 @@ from basebot_plan.field import (
     field_from_mapping,
     load_field,
 )
-from basebot_plan.params import Footprint, ShooterParams
+from basebot_plan.footprint import polygon_depths_in
+from basebot_plan.params import Footprint, RobotParams, ShooterParams
 
 
 def test_default_field_has_the_reference_values():
@@ -65,23 +66,6 @@ def test_polygon_contains_and_signed_distance_match_brute_force():
     inside = np.all(edges[None, :, 0] * rel[..., 1] - edges[None, :, 1] * rel[..., 0] >= 0, axis=1)
     assert np.array_equal(poly.contains(pts), inside)
     np.testing.assert_allclose(poly.signed_distance_in(pts), np.where(inside, -dist, dist), atol=0.01)
-
-
-def test_rectangle_overlap_matches_sampling():
-    zone = load_field().zone("far").polygon
-    rng = np.random.default_rng(2)
-    centres = rng.uniform([20, -50], [90, 50], size=(300, 2))
-    headings = rng.uniform(-np.pi, np.pi, size=300)
-    got = zone.intersects_rectangles(centres, headings, 9.0, 6.0)
-    u, w = np.meshgrid(np.linspace(-9, 9, 61), np.linspace(-6, 6, 41))
-    local = np.stack([u.ravel(), w.ravel()], axis=1)
-    for c, h, g in zip(centres, headings, got, strict=True):
-        rot = np.array([[np.cos(h), -np.sin(h)], [np.sin(h), np.cos(h)]])
-        sd = zone.signed_distance_in(c + local @ rot.T)
-        if np.min(sd) < -0.2:
-            assert g
-        elif np.min(sd) > 0.2:
-            assert not g
 
 
 def _data():
@@ -266,9 +250,6 @@ BAD_CALLS = [
     (lambda: NEAR.contains([1e308, 0.0]), "points_in"),
     (lambda: NEAR.signed_distance_in([1e308, 1e308]), "points_in"),
     (lambda: NEAR.closest_boundary_point_in([1e308, 1e308]), "points_in"),
-    (lambda: NEAR.intersects_rectangles([0.0, 0.0], 0.0, "9", 9.0), "half_length_in"),
-    (lambda: NEAR.intersects_rectangles([0.0, 0.0], 0.0, 9.0, -1.0), "half_width_in"),
-    (lambda: NEAR.intersects_rectangles([[0.0, 0.0], [1.0, 1.0]], [0.0, 1.0, 2.0], 9.0, 9.0), "heading_rad"),
     (lambda: LaunchZone("x", "poly", "estimated"), "LaunchZone.polygon"),
     (lambda: LaunchZone("x", NEAR, "sure"), "LaunchZone.status"),
     (lambda: LaunchZone(3, NEAR, "estimated"), "LaunchZone.name"),
@@ -400,12 +381,11 @@ def _distance_to_polygon(points: np.ndarray, vertices: np.ndarray) -> np.ndarray
 @pytest.mark.parametrize(("name", "alliance"), sorted(START_POSES))
 def test_start_pose_footprints_are_inside_the_walls_and_off_the_goals(name, alliance):
     pose = FIELD.start_pose(name, alliance)
-    hl, hw = ROBOT.length_in / 2, ROBOT.width_in / 2
     samples = _rectangle_samples(pose, ROBOT)
     # Inside the walls (the audience-side poses have their back against the wall: touching is inside).
     assert np.all(np.abs(samples) <= 72.0 + 1e-9)
     for keep_out in FIELD.keep_outs:
-        assert not keep_out.polygon.intersects_rectangles(pose[:2], pose[2], hl, hw)  # the library
+        assert polygon_depths_in(pose, keep_out.polygon, RobotParams())[0] < 0.0  # the library
         clearance = _distance_to_polygon(samples, keep_out.polygon.vertices).min()  # independent
         assert clearance >= 0.5 - 1e-6, (keep_out.name, clearance)
 
@@ -414,7 +394,7 @@ def test_the_example_goal_side_pose_touched_the_goal():
     # Why the goal-side poses moved: decode-field.md's (-52.9, 50.8) at 125 deg overlaps the red goal's base.
     pose = np.array([-52.9, 50.8, math.radians(125.0)])
     red_goal = FIELD.goal("red").footprint
-    assert red_goal.intersects_rectangles(pose[:2], pose[2], 9.0, 9.0)
+    assert polygon_depths_in(pose, red_goal, RobotParams())[0] >= 0.0  # touching
     assert _distance_to_polygon(_rectangle_samples(pose, ROBOT), red_goal.vertices).min() == 0.0
 
 

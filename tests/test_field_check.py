@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 
 from basebot_plan import InfeasiblePathError, ParameterError, RobotParams, Trajectory, load_field, plan_path
+from basebot_plan.footprint import footprint_corners
+from basebot_plan.motion.field_check import field_collisions
+from basebot_plan.motion.validation import validate
 from basebot_plan.params import Footprint
-from basebot_plan.plan.field_check import field_collisions, footprint_corners
-from basebot_plan.plan.trajectory import validate
 
 FIELD = load_field()
 HALF = 9.0  # the robot file's 18 x 18 in footprint
@@ -100,7 +101,7 @@ def test_bad_arguments(kwargs, name):
 
 
 def test_touching_within_the_contact_tolerance_is_not_a_collision():
-    from basebot_plan.plan.field_check import CONTACT_TOL_IN
+    from basebot_plan.footprint import CONTACT_TOL_IN
 
     robot, field = RobotParams(), load_field()
     half = robot.footprint.length_in / 2

@@ -15,8 +15,8 @@ from basebot_plan.drive.replay import ReplayDrive
 from basebot_plan.drive.sim import SimDrive, SimLimelight
 from basebot_plan.errors import DriveCallError
 from basebot_plan.geometry import wrap_angle
+from basebot_plan.motion.timing import plan_path
 from basebot_plan.params import ControllerGains, FeedforwardParams
-from basebot_plan.plan.timing import plan_path
 from basebot_plan.robot import HolonomicController, MecanumKinematics, MotorFeedforward
 
 FACE_GOAL = np.array([[-12.0, -63.0, math.pi / 2], [-12.0, 12.0, math.radians(135.0)]])

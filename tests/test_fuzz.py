@@ -53,7 +53,7 @@ OUTCOMES: collections.Counter[str] = collections.Counter()
 
 def _public_callables():
     seen, out = set(), []
-    for namespace in (bp, bp.robot, bp.plan, bp.drive, bp.tune):
+    for namespace in (bp, bp.robot, bp.shots, bp.motion, bp.routines, bp.drive, bp.tune):
         for name in namespace.__all__:
             value = getattr(namespace, name)
             if (
@@ -78,7 +78,7 @@ class _Pool:
         wp = np.array([[-12.0, -63.0, math.pi / 2], [-12.0, 12.0, 2.356]])
         self.traj = bp.plan_path(wp)
         self.sim = bp.SimDrive(initial_pose_field=self.traj.start_pose_field)
-        self.planner = bp.plan.ShotPlanner()
+        self.planner = bp.shots.ShotPlanner()
         self.log = bp.drive.read_drive_csv(DATA / "sim_follow.csv")
         self.ramps = [bp.tune.read_ramp_log(DATA / f"sim-{k}-ramp.json") for k in ("forward", "angular")]
         self.values = [
@@ -95,7 +95,7 @@ class _Pool:
             [1.0, 2.0, 3.0],
             bp.Face((0.0, 0.0)),
             bp.Tangent(),
-            bp.plan.SpeedCap(0.0, 10.0, 20.0),
+            bp.motion.SpeedCap(0.0, 10.0, 20.0),
             self.robot.limits,
             self.robot.shooter,
             bp.drive.SimLimelight(self.goal.aim_xy_in),

@@ -1,4 +1,4 @@
-"""The game model (basebot_plan.plan.game, docs/design.md §13): sources consumed once, the gate, the ramp,
+"""The game model (basebot_plan.routines.game, docs/design.md §13): sources consumed once, the gate, the ramp,
 and the score by the field file's rules, counted by hand here from the field file's facts."""
 
 import math
@@ -11,11 +11,11 @@ from basebot_plan.cli import main
 from basebot_plan.errors import GameRuleError, ParameterError, ProblemFileError
 from basebot_plan.field import SpikeRow, field_from_mapping, load_field
 from basebot_plan.params import IntakeParams, RobotParams
-from basebot_plan.plan.game import GameState, pattern_matches, row_pickup_order
-from basebot_plan.plan.routine import GateVisit, Intake, Park, Routine, Shoot, Wait
-from basebot_plan.plan.routine_file import load_routine
-from basebot_plan.plan.routine_planner import LegKind, plan_routine
-from basebot_plan.plan.shots import opening_heading_tolerance_rad, shot_feasibility
+from basebot_plan.routines.game import GameState, pattern_matches, row_pickup_order
+from basebot_plan.routines.planner import LegKind, plan_routine
+from basebot_plan.routines.routine import GateVisit, Intake, Park, Routine, Shoot, Wait
+from basebot_plan.routines.routine_file import load_routine
+from basebot_plan.shots.feasibility import opening_heading_tolerance_rad, shot_feasibility
 
 FIELD = load_field()
 ROUTINES = Path(__file__).resolve().parents[1] / "problems" / "routines"

@@ -10,9 +10,17 @@ from hypothesis import strategies as st
 
 from basebot_plan import InfeasiblePathError, ParameterError, Trajectory, move_to, turn, validate
 from basebot_plan.geometry import rotate
+from basebot_plan.motion.moves import (
+    MotionState,
+    _line_factor,
+    _load,
+    _load_bound,
+    _Phases,
+    flywheel_spinup,
+    move_limits,
+    replan,
+)
 from basebot_plan.params import FeedforwardParams, MotionLimits, RobotParams, ShooterParams
-from basebot_plan.plan import MotionState, flywheel_spinup, replan
-from basebot_plan.plan.moves import _line_factor, _load, _load_bound, _Phases, move_limits
 from basebot_plan.robot import MecanumKinematics
 
 IN_PER_TICK = 0.002958762251124946
@@ -424,7 +432,7 @@ def test_phase_extremes_match_dense_sampling_where_ruckig_misses_a_turning_point
 
 
 def test_a_turn_from_a_state_up_to_start_over_limit_times_the_limits_is_planned():
-    from basebot_plan.plan.moves import START_OVER_LIMIT
+    from basebot_plan.motion.moves import START_OVER_LIMIT
 
     omega_max, alpha_max = math.pi, math.pi  # the tuned robot: omega_max binds (v_max / w = 4.63 rad/s)
     for omega0, alpha0 in ((START_OVER_LIMIT * omega_max, 0.0), (-omega_max, START_OVER_LIMIT * alpha_max)):

@@ -1,4 +1,4 @@
-"""Minimum-time free paths (basebot_plan.plan.optimal).
+"""Minimum-time free paths (basebot_plan.motion.optimal).
 
 Oracles: ``plan_path`` (toppra) on the same waypoints, which the optimum may never be slower than; the
 closed-form time of a straight rest-to-rest line; the independent ``validate`` (with the field) on every
@@ -13,9 +13,9 @@ import pytest
 
 from basebot_plan.errors import InfeasiblePathError, ParameterError
 from basebot_plan.field import ConvexPolygon, load_field
-from basebot_plan.params import RobotParams
-from basebot_plan.plan.field_check import field_collisions, footprint_corners
-from basebot_plan.plan.optimal import (
+from basebot_plan.footprint import KeepOut, footprint_corners
+from basebot_plan.motion.field_check import field_collisions
+from basebot_plan.motion.optimal import (
     OptimalSegment,
     PassPoint,
     PassPose,
@@ -23,13 +23,15 @@ from basebot_plan.plan.optimal import (
     _robot_twist_sx,
     circle_depths_in,
     optimize_path,
-    shot_region,
 )
-from basebot_plan.plan.paths import Constant
-from basebot_plan.plan.shot_planner import plan_shot
-from basebot_plan.plan.shots import KeepOut, shot_feasibility
-from basebot_plan.plan.timing import plan_path
-from basebot_plan.plan.trajectory import robot_twist, validate
+from basebot_plan.motion.paths import Constant
+from basebot_plan.motion.timing import plan_path
+from basebot_plan.motion.trajectory import robot_twist
+from basebot_plan.motion.validation import validate
+from basebot_plan.params import RobotParams
+from basebot_plan.shots.feasibility import shot_feasibility
+from basebot_plan.shots.planner import plan_shot
+from basebot_plan.shots.regions import shot_region
 
 FIELD = load_field()
 ROBOT = RobotParams()

@@ -9,7 +9,7 @@ import pytest
 import basebot_plan as bp
 from basebot_plan.cli import main
 from basebot_plan.errors import ProblemFileError
-from basebot_plan.plan.routine_file import routine_from_mapping
+from basebot_plan.routines.routine_file import routine_from_mapping
 
 ROUTINE = """
 name = "optimized"

@@ -170,7 +170,7 @@ def test_wheel_install_finds_its_problem_files(installed, tmp_path):
         _run([str(installed / "bin" / "basebot-plan"), "feasibility", "--json"], tmp_path, env)
     )
     assert 0.0 < result["feasible_fraction"] < 1.0
-    from basebot_plan.plan.routine_file import load_routine
+    from basebot_plan.routines.routine_file import load_routine
 
     assert out["routine"] == load_routine().name  # the default routine ships in the wheel
     plan = json.loads(_run([str(installed / "bin" / "basebot-plan"), "plan", "--json"], tmp_path, env))

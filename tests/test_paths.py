@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from basebot_plan.errors import InfeasiblePathError, ParameterError
-from basebot_plan.plan.paths import Constant, Face, Linear, Spline, Tangent, make_path
+from basebot_plan.motion.paths import Constant, Face, Linear, Spline, Tangent, make_path
 
 WAYPOINTS = np.array(
     [[-12.0, -63.0, math.pi / 2], [-30.0, -20.0, 2.0], [10.0, 0.0, -2.5], [-12.0, 12.0, 3 * math.pi / 4]]

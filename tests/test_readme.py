@@ -36,7 +36,7 @@ def test_routine_example_runs(monkeypatch):
 
 
 def test_routine_file_example_is_a_valid_routine():
-    from basebot_plan.plan.routine_file import routine_from_mapping
+    from basebot_plan.routines.routine_file import routine_from_mapping
 
     (block,) = [b for b in re.findall(r"```toml\n(.*?)```", README, re.S) if "[[actions]]" in b]
     routine = routine_from_mapping(tomllib.loads(block), "README.md")

@@ -13,7 +13,7 @@ from basebot_plan.drive.drive_log import drive_log_from_flight_log
 from basebot_plan.drive.flight_recorder import read_flight_recorder_log
 from basebot_plan.drive.replay import ReplayDrive, replay_localization
 from basebot_plan.errors import LogFormatError
-from basebot_plan.plan.timing import plan_path
+from basebot_plan.motion.timing import plan_path
 
 DATA = Path(__file__).parent / "data"
 IN_PER_TICK = 0.002958762251124946

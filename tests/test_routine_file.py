@@ -8,15 +8,15 @@ import pytest
 
 from basebot_plan.errors import ParameterError, ProblemFileError
 from basebot_plan.field import load_field
-from basebot_plan.plan.paths import Constant, Face, Linear, Spline, Tangent
-from basebot_plan.plan.routine import DriveTo, Intake, Park, Shoot, Turn, Wait
-from basebot_plan.plan.routine_file import (
+from basebot_plan.motion.paths import Constant, Face, Linear, Spline, Tangent
+from basebot_plan.routines.routine import DriveTo, Intake, Park, Shoot, Turn, Wait
+from basebot_plan.routines.routine_file import (
     DEFAULT_ROUTINE_PATH,
     HEADING_MODES,
     load_routine,
     routine_from_mapping,
 )
-from basebot_plan.plan.shots import shot_feasibility
+from basebot_plan.shots.feasibility import shot_feasibility
 
 FIELD = load_field()
 ROUTINES = DEFAULT_ROUTINE_PATH.parent

@@ -8,13 +8,13 @@ import pytest
 
 from basebot_plan import RoutineInfeasibleError, load_field, plan_path
 from basebot_plan.errors import GameRuleError
-from basebot_plan.plan.field_check import field_collisions
-from basebot_plan.plan.moves import flywheel_spinup
-from basebot_plan.plan.routine import DriveTo, Intake, Park, Routine, Shoot, Wait
-from basebot_plan.plan.routine_file import load_routine
-from basebot_plan.plan.routine_planner import plan_routine
-from basebot_plan.plan.shots import shot_feasibility
-from basebot_plan.plan.trajectory import validate
+from basebot_plan.motion.field_check import field_collisions
+from basebot_plan.motion.moves import flywheel_spinup
+from basebot_plan.motion.validation import validate
+from basebot_plan.routines.planner import plan_routine
+from basebot_plan.routines.routine import DriveTo, Intake, Park, Routine, Shoot, Wait
+from basebot_plan.routines.routine_file import load_routine
+from basebot_plan.shots.feasibility import shot_feasibility
 
 ROUTINES = Path(__file__).resolve().parents[1] / "problems" / "routines"
 FEASIBLE = ["preload_and_leave", "red_goal_two_rows", "audience_far_zone", "example_annotated"]
@@ -70,8 +70,11 @@ def test_the_default_routine_scores_and_ends_off_the_launch_line():
     # 9 artifacts x 3 points (CLASSIFIED) + LEAVE 3, the field file's points
     assert plan.estimated_score == 9 * 3 + 3
     end = plan.trajectory.end_pose_field
+    u, w = np.meshgrid(np.linspace(-9.0, 9.0, 37), np.linspace(-9.0, 9.0, 37))  # the 18 in square, sampled
+    c, s = np.cos(end[2]), np.sin(end[2])
+    samples = end[:2] + np.stack([u.ravel(), w.ravel()], axis=1) @ np.array([[c, -s], [s, c]]).T
     for zone in FIELD.launch_zones:
-        assert not zone.polygon.intersects_rectangles(end[:2], end[2], 9.0, 9.0)
+        assert not zone.polygon.contains(samples).any()
     data = plan.to_dict()
     assert data["feasible"] and len(data["timeline"]) == len(plan.routine.actions)
 

@@ -1,7 +1,7 @@
-"""The shot-pose NLP (basebot_plan.plan.shot_planner).
+"""The shot-pose NLP (basebot_plan.shots.planner).
 
 Oracles: a brute-force 0.5 in grid on an independently written objective, the closed-form minimum-speed
-distance, and :func:`~basebot_plan.plan.shots.shot_feasibility` for every returned pose.
+distance, and :func:`~basebot_plan.shots.feasibility.shot_feasibility` for every returned pose.
 """
 
 import dataclasses
@@ -12,17 +12,11 @@ import pytest
 
 from basebot_plan.errors import InfeasibleShotError, ParameterError, SolverError
 from basebot_plan.field import LaunchZone, load_field
+from basebot_plan.motion.moves import flywheel_spinup
 from basebot_plan.params import RobotParams, ShooterParams
-from basebot_plan.plan.moves import flywheel_spinup
-from basebot_plan.plan.shot_planner import (
-    ShotPlanner,
-    ShotWeights,
-    plan_shot,
-    plan_shot_sequence,
-    travel_time_s,
-)
-from basebot_plan.plan.shots import shot_feasibility
 from basebot_plan.robot.ballistics import min_speed_distance_ft
+from basebot_plan.shots.feasibility import shot_feasibility
+from basebot_plan.shots.planner import ShotPlanner, ShotWeights, plan_shot, plan_shot_sequence, travel_time_s
 
 FIELD = load_field()
 RED = FIELD.goal("red")
@@ -322,7 +316,7 @@ def test_spin_up_time_is_the_jerk_limited_spin_up_of_the_moves_module():
 
 
 def test_plan_shot_with_default_arguments_reuses_one_built_planner():
-    from basebot_plan.plan import shot_planner
+    from basebot_plan.shots import planner as shot_planner
 
     first = shot_planner._default_planner()
     plan_shot([-40.0, -40.0, 0.0])

@@ -1,4 +1,4 @@
-"""Shot feasibility, distance interval, scoring window and maps (basebot_plan.plan.shots).
+"""Shot feasibility, distance interval, scoring window and maps (basebot_plan.shots.feasibility).
 
 Oracles: the ballistics module for the casadi expressions, dense scans for the exact interval and the
 scoring windows (eq. 5 evaluated directly), the reference's numbers worked by hand.
@@ -14,18 +14,16 @@ from hypothesis import strategies as st
 from basebot_plan import cli
 from basebot_plan.errors import InfeasibleShotError, ParameterError
 from basebot_plan.field import load_field
+from basebot_plan.footprint import KeepOut
 from basebot_plan.params import RobotParams, ShooterParams
-from basebot_plan.plan.shots import (
+from basebot_plan.robot.ballistics import ticks_per_s_for_distance
+from basebot_plan.shots.feasibility import (
     MAX_GRID_CELLS,
-    KeepOut,
     feasibility_map,
     feasible_distance_interval,
     range_tolerance,
     scoring_window,
     shot_feasibility,
-)
-from basebot_plan.robot.ballistics import (
-    ticks_per_s_for_distance,
 )
 
 FIELD = load_field()
@@ -140,7 +138,9 @@ def test_shot_feasibility_reports_every_failure_with_amounts():
     # to either side of the aim point (the triangle's width at its centre, less the 5 in artifact)
     tolerance = math.atan(((2.0 / 3.0) * 26.5 - 5.0) / 2.0 / r_in)
     assert amounts["heading_off_goal"] == pytest.approx(abs(bearing) - tolerance)
-    assert amounts["in_keep_out"] == pytest.approx(2.0 + math.hypot(9, 9) - math.hypot(5, 6))
+    # The circle's centre is 5 in ahead and 6 in to the right of the centre, inside the 18 in square:
+    # it reaches its radius plus the distance to the nearest side, 2 + (9 - 6) = 5 in.
+    assert amounts["in_keep_out"] == pytest.approx(2.0 + (9.0 - 6.0))
     assert amounts["outside_launch_zone"] == pytest.approx((y + x) / math.sqrt(2))
     # Too close: below the launch line with the margin.
     close = np.array([-62.9 + 40.0, 63.3 - 0.0, math.pi])

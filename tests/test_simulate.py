@@ -8,9 +8,9 @@ import pytest
 
 from basebot_plan.errors import ParameterError
 from basebot_plan.params import IN_PER_FT, ShooterParams
-from basebot_plan.plan.routine_file import load_routine
-from basebot_plan.plan.routine_planner import plan_routine
 from basebot_plan.robot.ballistics import launch_speed_ft_s, ticks_per_ft_s
+from basebot_plan.routines.planner import plan_routine
+from basebot_plan.routines.routine_file import load_routine
 from basebot_plan.simulate import ball_pass, release_times_s, scored, simulate
 
 RUNS = 4
@@ -184,7 +184,7 @@ def test_the_worst_run_is_written_as_a_wpilog_replayed_from_its_seed(tmp_path):
 
 
 def test_the_report_plot_shows_every_shot_and_the_spreads():
-    from basebot_plan.plots import plot_monte_carlo
+    from basebot_plan.outputs.plots import plot_monte_carlo
 
     report = simulate(default_plan(), runs=3, seed=1)
     fig = plot_monte_carlo(report)

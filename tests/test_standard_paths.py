@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from basebot_plan.plan.standard_paths import STANDARD_PATHS
+from basebot_plan.motion.standard_paths import STANDARD_PATHS
 
 
 def test_the_standard_paths_are_the_documented_ones():

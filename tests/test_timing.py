@@ -11,12 +11,13 @@ from toppra.algorithm.algorithm import ParameterizationReturnCode
 
 from basebot_plan.errors import InfeasiblePathError, ParameterError
 from basebot_plan.field import load_field
+from basebot_plan.motion.constraints import LateralAccel, SpeedCap, WheelAccel, default_constraints
+from basebot_plan.motion.moves import turn
+from basebot_plan.motion.paths import Constant, Face, Linear, Spline, Tangent, make_path
+from basebot_plan.motion.timing import GridOptions, PathSegment, plan_path, time_path, time_piece
+from basebot_plan.motion.trajectory import Trajectory
+from basebot_plan.motion.validation import validate
 from basebot_plan.params import DriveModel, MotionLimits, RobotParams
-from basebot_plan.plan.constraints import LateralAccel, SpeedCap, WheelAccel, default_constraints
-from basebot_plan.plan.moves import turn
-from basebot_plan.plan.paths import Constant, Face, Linear, Spline, Tangent, make_path
-from basebot_plan.plan.timing import GridOptions, PathSegment, plan_path, time_path, time_piece
-from basebot_plan.plan.trajectory import Trajectory, validate
 from basebot_plan.robot.kinematics import MecanumKinematics
 
 LIMITS = MotionLimits()
@@ -259,7 +260,7 @@ def test_end_speed_applies_to_the_last_piece_only():
 def test_a_coarse_grid_is_refined_until_the_limits_hold_between_points():
     # 10 in spacing: toppra's solution on the first grid overshoots the wheel limit by about 2 % between
     # grid points; the refinement must bring every limit back within the 0.2 % slip tolerance
-    from basebot_plan.plan.timing import GridOptions
+    from basebot_plan.motion.timing import GridOptions
 
     waypoints = np.array([[-40.0, -40.0, 0.0], [0.0, 0.0, 1.0], [40.0, -30.0, -0.5]])
     coarse = GridOptions(max_spacing_in=10.0, angle_step_rad=0.5, min_points=4)
@@ -309,8 +310,8 @@ def test_our_reachability_passes_equal_toppras_own():
     # the same rows through toppra's TOPPRA.compute_parameterization and through timing._solve
     import toppra.algorithm
 
-    from basebot_plan.plan.constraints import to_toppra
-    from basebot_plan.plan.timing import _solve, _ToppraPathInterval, make_grid
+    from basebot_plan.motion.constraints import to_toppra
+    from basebot_plan.motion.timing import _solve, _ToppraPathInterval, make_grid
 
     path = make_path(
         np.array([[-12.0, -63.0, 1.6], [-30.0, -20.0, 2.0], [10.0, 0.0, -2.5], [-12.0, 12.0, 2.4]])

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from basebot_plan import InfeasiblePathError, ParameterError, Trajectory, validate
+from basebot_plan.motion.trajectory import JOIN_TOL, wheel_powers
 from basebot_plan.params import MotionLimits, RobotParams
-from basebot_plan.plan.trajectory import JOIN_TOL, wheel_powers
 
 # Reference §4.6 drive values, worked by hand here (docs/design.md §3: w = inPerTick * trackWidthTicks).
 IN_PER_TICK = 0.002958762251124946

@@ -9,12 +9,7 @@ import numpy as np
 import pytest
 
 from basebot_plan.errors import LogFormatError, ParameterError
-from basebot_plan.tune import (
-    RampLog,
-    corrected_velocity,
-    read_ramp_log,
-    velocity_from_positions,
-)
+from basebot_plan.tune import RampLog, corrected_velocity, read_ramp_log, velocity_from_positions
 
 ENC_DIR = Path(__file__).resolve().parent / "data" / "rr-encoder-overflow"
 WRAP = 65536

@@ -11,9 +11,9 @@ import pytest
 from basebot_plan.drive.follower import follow
 from basebot_plan.drive.sim import SimDrive
 from basebot_plan.errors import ParameterError
+from basebot_plan.motion.standard_paths import STANDARD_PATHS, StandardPath
+from basebot_plan.motion.trajectory import Trajectory
 from basebot_plan.params import ControllerGains, RobotParams
-from basebot_plan.plan.standard_paths import STANDARD_PATHS, StandardPath
-from basebot_plan.plan.trajectory import Trajectory
 from basebot_plan.tune.feedback import (
     AXES,
     FeedbackTuning,

@@ -27,8 +27,8 @@ from basebot_plan.drive.follower import follow
 from basebot_plan.drive.interface import DriveReading
 from basebot_plan.drive.sim import SimDrive, wheel_response
 from basebot_plan.errors import LogFormatError, ParameterError
+from basebot_plan.motion.timing import plan_path
 from basebot_plan.params import RobotParams
-from basebot_plan.plan.timing import plan_path
 from basebot_plan.simulate import BATTERY_SAG_VOLTS_PER_POWER, ENCODER_NOISE_TICKS, IMU_NOISE_RAD
 from basebot_plan.tune import read_ramp_log
 from basebot_plan.tune.forward import _three_term, held_volts

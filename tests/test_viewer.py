@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from basebot_plan.errors import ParameterError
-from basebot_plan.plan.field_check import footprint_corners
-from basebot_plan.plan.routine_file import load_routine
-from basebot_plan.plan.routine_planner import plan_routine
-from basebot_plan.viewer import DIV_ID, FIELD_RGB, FOOTPRINT_TRACE, view_routine
+from basebot_plan.footprint import footprint_corners
+from basebot_plan.outputs.viewer import DIV_ID, FIELD_RGB, FOOTPRINT_TRACE, view_routine
+from basebot_plan.routines.planner import plan_routine
+from basebot_plan.routines.routine_file import load_routine
 
 CHROMIUM = Path("/usr/bin/chromium")
 CHROMEDRIVER = Path("/usr/bin/chromedriver")
@@ -141,7 +141,7 @@ def test_bad_arguments_are_named(plan, tmp_path):
 
 
 def test_a_followed_log_adds_its_path_and_tracking_error(plan, tmp_path):
-    from basebot_plan.viewer import routine_figure
+    from basebot_plan.outputs.viewer import routine_figure
 
     log = plan.follow()
     fig = routine_figure(plan, followed=log)
@@ -161,7 +161,7 @@ def test_a_followed_log_adds_its_path_and_tracking_error(plan, tmp_path):
 def test_the_path_hover_names_each_point_s_leg(plan):
     """Every marker on the path says which action it belongs to: the leg whose [start, end] holds its
     time, read from the plan's timeline here independently of the viewer's lookup."""
-    from basebot_plan.viewer import routine_figure
+    from basebot_plan.outputs.viewer import routine_figure
 
     fig = routine_figure(plan)
     speed = next(trace for trace in fig.data if trace.name == "speed")

@@ -48,8 +48,8 @@ import numpy as np
 from .._checks import finite_array, in_range, integer_in, params_or_default, positive_scalar
 from ..errors import DriveFaultError, ParameterError, TrackingDivergedError
 from ..geometry import wrap_angle, wrap_angle_float
+from ..motion.trajectory import Trajectory
 from ..params import RobotParams
-from ..plan.trajectory import Trajectory
 from ..robot.feedforward import MotorFeedforward
 from ..robot.holonomic import HolonomicController
 from ..robot.kinematics import MecanumKinematics

@@ -11,7 +11,7 @@ as the reference works; docs/design.md §1). With T = tan(theta) and c = cos(the
 
 Each formula is written once, in an ``*_expr`` function (or a constant of the shooter) made of operators
 only, so the same code evaluates numpy arrays, floats and casadi symbols (SX/MX): the checked functions
-below call them, and :mod:`basebot_plan.plan.shots` and :mod:`basebot_plan.plan.shot_planner` build their
+below call them, and :mod:`basebot_plan.shots.feasibility` and :mod:`basebot_plan.shots.planner` build their
 closed forms and the casadi NLP from them. The ``*_expr`` functions check nothing (a Python float with a
 margin m <= 0 gives a complex or infinite v0).
 

@@ -78,9 +78,9 @@ from ..drive.follower import MAX_DELAY_LOOPS, MAX_LOOP_HZ, MIN_LOOP_HZ, FollowLo
 from ..drive.sim import SimDrive
 from ..errors import ParameterError
 from ..geometry import relative, wrap_angle
+from ..motion.standard_paths import STANDARD_PATHS, StandardPath
+from ..motion.trajectory import Trajectory
 from ..params import ControllerGains, RobotParams
-from ..plan.standard_paths import STANDARD_PATHS, StandardPath
-from ..plan.trajectory import Trajectory
 from ..simulate import BATTERY_SAG_VOLTS_PER_POWER, ENCODER_NOISE_TICKS, IMU_NOISE_RAD
 
 AXES = ("axial", "lateral", "heading")
@@ -464,7 +464,7 @@ def tune_feedback(
         robot: the robot whose controller is tuned (feedforward, kinematics, odometry, and its own gains for
             the comparison); the reference's tuned robot by default.
         paths: the paths to report the tracking on, any iterable of :class:`StandardPath` (planned for
-            ``robot``) or :class:`~basebot_plan.plan.trajectory.Trajectory`; :data:`STANDARD_PATHS` by
+            ``robot``) or :class:`~basebot_plan.motion.trajectory.Trajectory`; :data:`STANDARD_PATHS` by
             default; empty for the search alone.
         sim: the simulation (:class:`TuningSim`, its ASSUMPTION defaults by default).
         start_gain_per_s: the first gain of each axis (1/s), the reference's 1.0; also the other two

@@ -155,7 +155,7 @@ class TuneReport:
         when given. Returns the :class:`matplotlib.figure.Figure`."""
         from matplotlib.figure import Figure
 
-        from ..plots import save_figure_atomic
+        from ..outputs.plots import save_figure_atomic
 
         if not self.panels:
             raise ParameterError(f"the {self.kind} report has nothing to plot")

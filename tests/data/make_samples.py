@@ -28,7 +28,7 @@ from rrlog_writer import MECANUM_COMMAND, POSE, TWO_DEAD_WHEEL_INPUTS, RRLogWrit
 
 from basebot_plan.drive.follower import follow  # noqa: E402
 from basebot_plan.drive.sim import SimDrive  # noqa: E402
-from basebot_plan.plan.timing import plan_path  # noqa: E402
+from basebot_plan.motion.timing import plan_path  # noqa: E402
 
 SOURCE = (
     "made by basebot_plan's SimDrive (simulated BaseBot, tuned values, encoder noise 0.5 ticks, "

@@ -38,7 +38,7 @@ the field-to-robot rotation and M the 4 x 3 matrix of eq. 38 (w and the lateral 
   (docs/design.md §6), at each interval's start, midpoint and end with that interval's control;
 - the footprint (the robot file's rectangle, rotated with the heading) inside the walls at every knot
   but pinned ones, and outside every keep-out of the field (the goal bases) and every circle obstacle
-  (other robots, :class:`~basebot_plan.plan.shots.KeepOut`): per obstacle and interval, a separating
+  (other robots, :class:`~basebot_plan.footprint.KeepOut`): per obstacle and interval, a separating
   direction ``n`` (``|n| <= 1``) and offset ``b`` with ``n . c_j - b >= margin`` for the footprint's
   corners at both ends of the interval and ``n . v - b <= 0`` for the polygon's vertices (a circle:
   ``n . (c_j - o) >= r + margin``), the technique of the shot planner (docs/design.md §5). Keep-outs
@@ -46,7 +46,7 @@ the field-to-robot rotation and M the 4 x 3 matrix of eq. 38 (w and the lateral 
   enters one).
 
 Between knots, wheel speeds, voltages and the footprint can still slip a little: the answer is
-sampled by the independent :func:`~basebot_plan.plan.trajectory.validate` (1 ms, with the field) and by
+sampled by the independent :func:`~basebot_plan.motion.validation.validate` (1 ms, with the field) and by
 a circle-clearance check, and each limit that slipped has its bound tightened by the violation ratio
 (each collision: its margin grown by the depth) and the problem solved again from the last answer,
 at most ``MAX_REFINEMENTS`` times. If that does not make it hold (or a margin would pass
@@ -105,22 +105,25 @@ from .._checks import (
     single_vector,
 )
 from ..errors import InfeasiblePathError, ParameterError, SolverError
-from ..field import ConvexPolygon, Field, load_field
-from ..geometry import rotate_cos_sin, turn_offset, wrap_angle
-from ..params import IN_PER_FT, RobotParams
-from ..robot.kinematics import MecanumKinematics
-from .field_check import (
-    _SIGNS,
+from ..field import ConvexPolygon, Field
+from ..footprint import (
     CONTACT_TOL_IN,
-    FieldCollision,
+    CORNER_SIGNS,
+    KeepOut,
     circle_depths_in,
     field_walls_in,
+    keep_outs,
+    polygon_depths_in,
     wall_depths_in,
 )
+from ..geometry import rotate_cos_sin, turn_offset, wrap_angle
+from ..params import RobotParams
+from ..robot.kinematics import MecanumKinematics
+from .field_check import FieldCollision
 from .paths import FIELD_HALF_SIZE_IN, Spline
-from .shots import KeepOut, _keep_outs, feasible_distance_interval
 from .timing import plan_path
-from .trajectory import LimitCheck, Trajectory, ValidationReport, robot_twist, twist_components, validate
+from .trajectory import Trajectory, robot_twist, twist_components
+from .validation import LimitCheck, ValidationReport, validate
 
 DEFAULT_KNOT_DT_S = 0.06
 """Target knot spacing (s) when ``knots`` is not given: about 50 intervals for a 3 s leg."""
@@ -267,48 +270,6 @@ class PassRegion:
 PassThrough = PassPose | PassPoint | PassRegion
 
 
-def shot_region(
-    field: Field | None = None,
-    *,
-    alliance: str = "red",
-    zone: str = "near",
-    robot: RobotParams | None = None,
-    heading_tol_rad: float = 0.0,
-    stop: bool = True,
-) -> PassRegion:
-    """The shot planner's conditions (docs/design.md §5, center rule) as a :class:`PassRegion`.
-
-    The robot's centre in the launch zone ``zone``, the heading facing ``alliance``'s aim point, at a
-    distance within the feasible shot interval of eq. 9-10 and the flywheel range
-    (:func:`~basebot_plan.plan.shots.feasible_distance_interval`, default margin), at rest by default.
-
-    Args:
-        field: the field (the default DECODE field if None).
-        alliance: whose goal, ``"red"`` or ``"blue"``.
-        zone: the launch zone's name in the field.
-        robot: the shooter values (the tuned BaseBot if None).
-        heading_tol_rad: the largest angle between the heading and the bearing to the aim point.
-        stop: come to rest there (a shot is taken at rest).
-
-    Returns:
-        A :class:`PassRegion` for ``optimize_path``'s ``passes``.
-
-    Raises:
-        ParameterError: an unknown zone or alliance, a bad tolerance.
-        InfeasibleShotError: no distance can score with this shooter.
-    """
-    field = load_field() if field is None else instance_of(field, Field, "field")
-    robot = params_or_default(robot, RobotParams, "robot")
-    interval = feasible_distance_interval(shooter=robot.shooter)
-    return PassRegion(
-        field.zone(zone).polygon,
-        face_in=tuple(field.goal(alliance).aim),
-        heading_tol_rad=heading_tol_rad,
-        distance_range_in=(interval.d_lo_ft * IN_PER_FT, interval.d_hi_ft * IN_PER_FT),
-        stop=stop,
-    )
-
-
 # --- the segment -----------------------------------------------------------------------------------
 
 
@@ -373,8 +334,8 @@ class OptimalSegment:
 
 
 def _robot_twist_sx(theta, vel, acc):
-    """:func:`~basebot_plan.plan.trajectory.robot_twist` on casadi symbols (its one formula,
-    :func:`~basebot_plan.plan.trajectory.twist_components`) for field velocity and acceleration (3,)."""
+    """:func:`~basebot_plan.motion.trajectory.robot_twist` on casadi symbols (its one formula,
+    :func:`~basebot_plan.motion.trajectory.twist_components`) for field velocity and acceleration (3,)."""
     v, a = twist_components(ca.cos(theta), ca.sin(theta), vel[0], vel[1], vel[2], acc[0], acc[1], acc[2])
     return ca.vertcat(*v), ca.vertcat(*a)
 
@@ -575,12 +536,12 @@ class OptimalPlanner:
 
     def _corner_function(self) -> ca.Function:
         """The footprint's four corners (8,) ``x0, y0, ..., x3, y3`` of a state (6,), field frame
-        (:func:`~basebot_plan.plan.field_check.footprint_corners` on casadi symbols)."""
+        (:func:`~basebot_plan.footprint.footprint_corners` on casadi symbols)."""
         state = ca.SX.sym("state", _STATE)
         half = np.array([self.robot.footprint.length_in, self.robot.footprint.width_in]) / 2.0
         c, s = ca.cos(state[2]), ca.sin(state[2])
         out = []
-        for hx, hy in _SIGNS * half:
+        for hx, hy in CORNER_SIGNS * half:
             x, y = rotate_cos_sin(float(hx), float(hy), c, s)
             out += [x + state[0], y + state[1]]
         return ca.Function("corners", [state], [ca.vertcat(*out)])
@@ -926,13 +887,12 @@ def _check_state(
             return_code="walls",
         )
     for obstacle, polygon in () if field is None else field.keep_outs:
-        hl, hw = 0.5 * robot.footprint.length_in, 0.5 * robot.footprint.width_in
-        if polygon.intersects_rectangles(pose[:2], pose[2], hl, hw):
+        if polygon_depths_in(pose, polygon, robot)[0] > CONTACT_TOL_IN:
             raise InfeasiblePathError(
                 f"the {name} pose {pose.tolist()} puts the footprint on {obstacle}", return_code="keep_out"
             )
     depth = circle_depths_in(pose[None, :], circles, robot)
-    if depth.size and depth.max() > 0.0:
+    if depth.size and depth.max() > CONTACT_TOL_IN:
         j = int(np.argmax(depth[0]))
         raise InfeasiblePathError(
             f"the {name} pose {pose.tolist()} puts the footprint {depth[0, j]:.2f} in into obstacle circle "
@@ -1088,7 +1048,7 @@ def optimize_path(
         robot: the robot (the tuned BaseBot if None).
         field: walls and keep-outs for the footprint, and for ``validate`` (``None``: the nominal 144 in
             walls, checked here at 1 ms since ``validate`` then checks no field, and no keep-outs).
-        obstacles: circles to stay out of (other robots): :class:`~basebot_plan.plan.shots.KeepOut` or
+        obstacles: circles to stay out of (other robots): :class:`~basebot_plan.footprint.KeepOut` or
             ``(x_in, y_in, radius_in)``.
         start_vel, end_vel: (3,) field velocities ``[vx, vy, omega]`` at the ends (rest if None).
         passes: one entry per interior waypoint: :class:`PassPose`, :class:`PassPoint`,
@@ -1119,7 +1079,7 @@ def optimize_path(
     waypoints = finite_array(waypoints, "waypoints", last_dim=3, max_abs=MAX_POSITION_IN)
     if waypoints.ndim != 2 or len(waypoints) < 2:
         raise ParameterError(f"waypoints must have shape (N, 3) with N >= 2, got {waypoints.shape}")
-    circles = _keep_outs(obstacles)
+    circles = keep_outs(obstacles)
     start_vel, end_vel = _velocity(start_vel, "start_vel"), _velocity(end_vel, "end_vel")
     specs = _passes(passes, waypoints)
     warm_start = optional_instance(warm_start, OptimalResult, "warm_start")

@@ -1,7 +1,7 @@
 """An interactive viewer of a planned routine: one self-contained HTML file (plotly, issue 9).
 
 The file embeds plotly.js (no CDN, no network: it opens offline from disk) and holds, in the field frame
-of :func:`~basebot_plan.plots.plot_routine`: the walls, launch zones, goals' bases and spike rows; the
+of :func:`~basebot_plan.outputs.plots.plot_routine`: the walls, launch zones, goals' bases and spike rows; the
 path coloured by speed; the shots (flywheel speed, distance and margin in the hover text); and the
 robot's footprint, with a line from its centre to its front, animated along the plan by a time slider
 and a play button (one plotly frame every ``frame_every_s``). Underneath, on one time axis with a cursor
@@ -18,11 +18,11 @@ import numpy as np
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
-from ._checks import in_range, instance_of
-from ._files import check_path, write_atomic
-from .errors import ParameterError
-from .plan.field_check import footprint_corners
-from .plan.routine_planner import RoutinePlan
+from .._checks import in_range, instance_of
+from .._files import check_path, write_atomic
+from ..errors import ParameterError
+from ..footprint import footprint_corners
+from ..routines.planner import RoutinePlan
 
 FIELD_RGB = (222, 226, 214)
 """The field mat's colour in the viewer (a browser test looks for it in a screenshot)."""
@@ -44,7 +44,7 @@ def view_routine(
     """Write the interactive viewer of ``plan`` to ``path`` (an ``.html`` file, written atomically).
 
     Args:
-        plan: a :class:`~basebot_plan.plan.routine_planner.RoutinePlan`.
+        plan: a :class:`~basebot_plan.routines.planner.RoutinePlan`.
         path: the HTML file to write (suffix ``.html`` or ``.htm``); its folder must exist.
         followed: a :class:`~basebot_plan.drive.follower.FollowLog` of the plan: its path (true pose,
             else the estimate) is drawn dashed on the field and its tracking error (in) under the
@@ -77,7 +77,7 @@ def view_routine(
 def routine_figure(plan: RoutinePlan, *, followed=None, frame_every_s: float = 0.1) -> go.Figure:
     """The viewer's :class:`plotly.graph_objects.Figure` (arguments as for :func:`view_routine`)."""
     if followed is not None:
-        from .drive.follower import FollowLog
+        from ..drive.follower import FollowLog
 
         instance_of(followed, FollowLog, "followed", "pass plan.follow()'s log, or None")
     traj, field = plan.trajectory, plan.field

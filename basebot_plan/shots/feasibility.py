@@ -22,7 +22,7 @@ iterable of their items, read once; positions within +-1e6 in and headings withi
 (:func:`~basebot_plan._checks.pose_vector`); distances, heights and margins within the ballistic model's
 ranges (:mod:`basebot_plan.robot.ballistics`); map sizes ``nx``, ``ny`` in [2, :data:`MAX_GRID_CELLS`].
 
-The shot planner that chooses where to shoot from is in :mod:`basebot_plan.plan.shot_planner`.
+The shot planner that chooses where to shoot from is in :mod:`basebot_plan.shots.planner`.
 """
 
 from __future__ import annotations
@@ -49,6 +49,7 @@ from .._checks import (
 )
 from ..errors import InfeasibleShotError, ParameterError
 from ..field import ZONE_RULES, Field, Goal, LaunchZone, load_field
+from ..footprint import CONTACT_TOL_IN, KeepOut, footprint_depths_in, keep_outs, over_zone
 from ..geometry import wrap_angle
 from ..params import IN_PER_FT, RobotParams, ShooterParams
 from ..robot.ballistics import (
@@ -63,7 +64,6 @@ from ..robot.ballistics import (
     ticks_expr,
     ticks_per_ft_s,
 )
-from .field_check import footprint_half_extents_in
 
 DEFAULT_MARGIN_FT = 0.25
 """Default validity margin: the target must be at least 3 in below the launch line (eq. 10)."""
@@ -74,8 +74,6 @@ a triangle (field facts) and the aim point its centre, where a triangle is 2/3 a
 
 MAX_GRID_CELLS = 2000
 """Largest ``nx`` or ``ny`` of :func:`feasibility_map` (2000 x 2000 cells: about 0.9 GB at the peak, 7 s)."""
-
-_BOUNDARY_TOL_IN = 1e-6  # a centre this close to a zone edge, wall or keep-out counts as on the line
 
 
 # --- the arguments every shot function shares ----------------------------------------------------------
@@ -419,25 +417,6 @@ class ShotFeasibility:
             raise InfeasibleShotError(first.reason, "; ".join(f.message for f in self.failures), first.amount)
 
 
-@dataclass(frozen=True)
-class KeepOut:
-    """A keep-out circle (another robot, a structure): the robot's footprint may not enter it.
-
-    Attributes:
-        x_in, y_in: centre (in).
-        radius_in: radius (in), >= 0.
-    """
-
-    x_in: float
-    y_in: float
-    radius_in: float
-
-    def __post_init__(self) -> None:
-        finite_scalar(self.x_in, "KeepOut.x_in", max_abs=MAX_POSITION_IN)
-        finite_scalar(self.y_in, "KeepOut.y_in", max_abs=MAX_POSITION_IN)
-        nonnegative_scalar(self.radius_in, "KeepOut.radius_in", max_abs=MAX_POSITION_IN)
-
-
 def _zone_rule(zone_rule: str | None, field: Field) -> str:
     """``zone_rule``, or the field file's launch rule for ``None``."""
     if zone_rule is None:
@@ -455,22 +434,12 @@ def opening_heading_tolerance_rad(goal: Goal, distance_in: float, artifact_diame
     radius to either side of the aim point, at the horizontal ``distance_in`` from the robot's centre.
     About 7.3 deg at 4 ft and 3.0 deg at 10 ft for the DECODE goal.
     """
+    instance_of(goal, Goal, "goal", "pass field.goal('red') or field.goal('blue')")
+    artifact_diameter_in = nonnegative_scalar(
+        artifact_diameter_in, "artifact_diameter_in", max_abs=MAX_POSITION_IN
+    )
     slack_in = max(0.0, (OPENING_WIDTH_AT_AIM * goal.opening_width_in - artifact_diameter_in) / 2.0)
     return math.atan2(slack_in, positive_scalar(distance_in, "distance_in"))
-
-
-def _keep_outs(keep_out: Iterable[KeepOut | tuple[float, float, float]]) -> tuple[KeepOut, ...]:
-    """Any iterable of :class:`KeepOut` or ``(x_in, y_in, radius_in)``, read once, as KeepOuts."""
-    out = []
-    for i, k in enumerate(items(keep_out, "keep_out", "KeepOut or (x_in, y_in, radius_in) circles")):
-        if isinstance(k, KeepOut):
-            out.append(k)
-        else:
-            arr = finite_array(k, f"keep_out[{i}]")
-            if arr.shape != (3,):
-                raise ParameterError(f"keep_out[{i}] must be (x_in, y_in, radius_in), got {k!r}")
-            out.append(KeepOut(*map(float, arr)))
-    return tuple(out)
 
 
 def _zones(field: Field, zones: Iterable[LaunchZone] | None) -> tuple[LaunchZone, ...]:
@@ -480,16 +449,6 @@ def _zones(field: Field, zones: Iterable[LaunchZone] | None) -> tuple[LaunchZone
     return tuple(
         instance_of(z, LaunchZone, f"zones[{i}]", "get one with field.zone(name), e.g. field.zone('near')")
         for i, z in enumerate(items(zones, "zones", "LaunchZone objects"))
-    )
-
-
-def _zone_mask(
-    zone: LaunchZone, xy: np.ndarray, heading: np.ndarray, robot: RobotParams, zone_rule: str
-) -> np.ndarray:
-    if zone_rule == "center":
-        return zone.polygon.contains(xy, tol_in=_BOUNDARY_TOL_IN)
-    return zone.polygon.intersects_rectangles(
-        xy, heading, 0.5 * robot.footprint.length_in, 0.5 * robot.footprint.width_in
     )
 
 
@@ -542,7 +501,7 @@ def shot_feasibility(
     )
     margin_req = nonnegative_scalar(margin_ft, "margin_ft", max_abs=MAX_LENGTH_FT)
     y = _height_ft(height_ft, shooter)
-    circles = _keep_outs(keep_out)
+    circles = keep_outs(keep_out)
     chosen = _zones(field, zones)
     xy, heading = pose[:2], pose[2]
     offset = goal.aim - xy
@@ -584,7 +543,8 @@ def shot_feasibility(
                 f"needs {ticks:.1f} ticks/s, below the minimum {shooter.min_flywheel_ticks_per_s:.1f}",
             )
         )
-    inside = tuple(z.name for z in chosen if bool(_zone_mask(z, xy, np.asarray(heading), robot, zone_rule)))
+    pose = np.array([xy[0], xy[1], heading])
+    inside = tuple(z.name for z in chosen if bool(over_zone(pose, z.polygon, robot, zone_rule)[0]))
     if chosen and not inside:
         gap = min(float(z.polygon.signed_distance_in(xy)) for z in chosen)
         failures.append(
@@ -607,40 +567,30 @@ def shot_feasibility(
                 f"{math.degrees(tol):.1f} deg at {d:.2f} ft)",
             )
         )
-    ex, ey = footprint_half_extents_in(robot, np.asarray(heading))
-    over = max(
-        field.x_min_in - (xy[0] - ex),
-        xy[0] + ex - field.x_max_in,
-        field.y_min_in - (xy[1] - ey),
-        xy[1] + ey - field.y_max_in,
-    )
-    if over > _BOUNDARY_TOL_IN:
-        failures.append(
-            ShotFailure(
-                "out_of_bounds", float(over), "in", f"the footprint crosses a wall by {float(over):.2f} in"
-            )
-        )
-    hl, hw = 0.5 * robot.footprint.length_in, 0.5 * robot.footprint.width_in
-    for g in field.goals.values():
-        if bool(g.footprint.intersects_rectangles(xy, heading, hl, hw)):
+    depths = footprint_depths_in(pose, field, robot, circles)
+    if depths.walls_in[0] > CONTACT_TOL_IN:
+        over = float(depths.walls_in[0])
+        message = f"the footprint crosses a wall by {over:.2f} in"
+        failures.append(ShotFailure("out_of_bounds", over, "in", message))
+    for name, depth in depths.keep_outs_in.items():
+        if depth[0] > CONTACT_TOL_IN:
             failures.append(
                 ShotFailure(
                     "in_keep_out",
-                    robot.footprint.half_diagonal_in - float(g.footprint.signed_distance_in(xy)),
+                    float(depth[0]),
                     "in",
-                    f"the footprint overlaps the {g.alliance} goal's base",
+                    f"the footprint overlaps {name.replace('_', ' ')}'s base by {float(depth[0]):.2f} in",
                 )
             )
-    for k in circles:
-        overlap = k.radius_in + robot.footprint.half_diagonal_in - math.hypot(xy[0] - k.x_in, xy[1] - k.y_in)
-        if overlap > _BOUNDARY_TOL_IN:
+    for k, depth in zip(circles, depths.circles_in[0], strict=True):
+        if depth > CONTACT_TOL_IN:
             failures.append(
                 ShotFailure(
                     "in_keep_out",
-                    overlap,
+                    float(depth),
                     "in",
-                    f"within {overlap:.2f} in of the keep-out circle at "
-                    f"({k.x_in:g}, {k.y_in:g}) r={k.radius_in:g}",
+                    f"the footprint enters the keep-out circle at ({k.x_in:g}, {k.y_in:g}) r={k.radius_in:g} "
+                    f"by {float(depth):.2f} in",
                 )
             )
     return ShotFeasibility(not failures, tuple(failures), d, margin, ticks, heading_error, inside)
@@ -722,19 +672,11 @@ def feasibility_map(
         flywheel_ok = (ticks <= shooter.usable_max_flywheel_ticks_per_s) & (
             ticks >= shooter.min_flywheel_ticks_per_s
         )
+    poses = np.column_stack([xy.reshape(-1, 2), heading.ravel()])
     in_zone = np.zeros(xy.shape[:-1], dtype=bool)
     for zone in field.launch_zones:
-        in_zone |= _zone_mask(zone, xy, heading, robot, zone_rule)
-    ex, ey = footprint_half_extents_in(robot, heading)
-    clear = (
-        (xy[..., 0] - ex >= field.x_min_in)
-        & (xy[..., 0] + ex <= field.x_max_in)
-        & (xy[..., 1] - ey >= field.y_min_in)
-        & (xy[..., 1] + ey <= field.y_max_in)
-    )
-    hl, hw = 0.5 * robot.footprint.length_in, 0.5 * robot.footprint.width_in
-    for g in field.goals.values():
-        clear &= ~g.footprint.intersects_rectangles(xy, heading, hl, hw)
+        in_zone |= over_zone(poses, zone.polygon, robot, zone_rule).reshape(xy.shape[:-1])
+    clear = footprint_depths_in(poses, field, robot).clear.reshape(xy.shape[:-1])
     feasible = (sol.margin_ft >= margin_req) & flywheel_ok & in_zone & clear
     return FeasibilityMap(
         xs,

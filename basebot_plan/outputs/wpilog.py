@@ -1,6 +1,6 @@
 """Export a plan (and a simulated run of it) as a WPILOG file for AdvantageScope.
 
-:func:`export_wpilog` samples the plan with :func:`~basebot_plan.export_table.sample_table` and writes
+:func:`export_wpilog` samples the plan with :func:`~basebot_plan.outputs.table.sample_table` and writes
 one WPILOG (the WPILib data log format, written with robotpy-wpiutil's ``DataLogWriter``) atomically:
 a temp folder beside the target, then :func:`~basebot_plan._files.write_atomic` (docs/design.md §7).
 
@@ -44,14 +44,14 @@ from pathlib import Path
 
 import numpy as np
 
-from ._checks import optional_instance
-from ._files import check_path, read_error, write_atomic
-from .drive.follower import FollowLog
-from .errors import ParameterError
-from .export_table import ACTIVITY_CODES, sample_table
-from .params import RobotParams
-from .plan.routine_planner import RoutinePlan
-from .plan.trajectory import Trajectory
+from .._checks import optional_instance
+from .._files import check_path, read_error, write_atomic
+from ..drive.follower import FollowLog
+from ..errors import ParameterError
+from ..motion.trajectory import Trajectory
+from ..params import RobotParams
+from ..routines.planner import RoutinePlan
+from .table import ACTIVITY_CODES, sample_table
 
 METRES_PER_INCH = 0.0254
 MIN_TIMESTAMP_US = 1
@@ -107,7 +107,7 @@ def export_wpilog(
         plan_or_trajectory: a :class:`RoutinePlan` or a :class:`Trajectory` (no flywheel, no events).
         path: the file (conventionally ``.wpilog``); its folder must exist.
         period_s: sampling period of the ``/Plan`` entries (s), as for
-            :func:`~basebot_plan.export_table.sample_table`.
+            :func:`~basebot_plan.outputs.table.sample_table`.
         follow_log: a run of the plan (``plan.follow()``): its estimated and true poses as ``/Sim``
             entries, on the same clock; ``None`` writes the plan alone.
         robot: the robot for the wheel speeds and powers (the trajectory's by default).
@@ -155,7 +155,7 @@ def _import_wpilib():
 
 def _write_log(wpiutil, pose2d, filename: str, table, follow_log: FollowLog | None) -> None:
     """Write every record to ``filename`` in time order (ties: the order the entries are listed in)."""
-    from . import __version__
+    from .._version import __version__
 
     header = {"writer": "basebot-plan", "version": __version__, "source": table.header["source"]}
     header |= {"routine": table.header["routine"], "field": table.header["field"], "frame": _FRAME}

@@ -1,4 +1,4 @@
-"""Routine files: a TOML format for :class:`~basebot_plan.plan.routine.Routine` (docs/design.md §10).
+"""Routine files: a TOML format for :class:`~basebot_plan.routines.routine.Routine` (docs/design.md §10).
 
 A routine file (``problems/routines/*.toml``; ``example_annotated.toml`` shows every key) gives the
 routine's header at the top level and one ``[[actions]]`` table per action, in order::
@@ -48,12 +48,12 @@ routine's header at the top level and one ``[[actions]]`` table per action, in o
     margin_in = 2.0             # optional (the field file's leave margin): footprint to every zone
 
 Units are in the key names; angles are degrees in files (``heading_deg``, a pose's third number) and
-radians in the model (:func:`~basebot_plan.plan.routine.degrees_to_heading`). The heading modes are
-those of :mod:`basebot_plan.plan.paths`: ``spline`` :class:`Spline`, ``tangent`` :class:`Tangent`,
+radians in the model (:func:`~basebot_plan.routines.routine.degrees_to_heading`). The heading modes are
+those of :mod:`basebot_plan.motion.paths`: ``spline`` :class:`Spline`, ``tangent`` :class:`Tangent`,
 ``reversed`` ``Tangent(pi)`` (driving backwards), ``constant`` :class:`Constant`, ``linear``
 :class:`Linear`, and ``face-goal`` ``Face`` at the aim point of the routine's alliance's goal, looked
 up in the field when the file is read. A routine serves both alliances:
-:meth:`~basebot_plan.plan.routine.Routine.for_alliance` mirrors the given coordinates (y -> -y,
+:meth:`~basebot_plan.routines.routine.Routine.for_alliance` mirrors the given coordinates (y -> -y,
 heading -> -heading), and with them the face-goal point, which maps one goal's aim point onto the
 other's because the field file's goals are mirrored in y.
 
@@ -78,19 +78,8 @@ from .._checks import instance_of
 from .._files import check_path, default_problem_file, read_toml
 from ..errors import ParameterError, ProblemFileError
 from ..field import ALLIANCES, Field, load_field
-from .paths import Constant, Face, HeadingMode, Linear, Spline, Tangent
-from .routine import (
-    Action,
-    DriveTo,
-    GateVisit,
-    Intake,
-    Park,
-    Routine,
-    Shoot,
-    Turn,
-    Wait,
-    degrees_to_heading,
-)
+from ..motion.paths import Constant, Face, HeadingMode, Linear, Spline, Tangent
+from .routine import Action, DriveTo, GateVisit, Intake, Park, Routine, Shoot, Turn, Wait, degrees_to_heading
 
 T = TypeVar("T")
 
@@ -98,7 +87,7 @@ DEFAULT_ROUTINE_PATH = default_problem_file("routines/red_goal_two_rows.toml")
 """``problems/routines/red_goal_two_rows.toml``, shipped inside the package: the default routine."""
 
 PARK_PLACES = ("leave", "base")
-"""Where :class:`~basebot_plan.plan.routine.Park` may end besides a launch zone."""
+"""Where :class:`~basebot_plan.routines.routine.Park` may end besides a launch zone."""
 
 HEADING_MODES = ("spline", "tangent", "reversed", "constant", "linear", "face-goal")
 """The heading mode names a ``drive`` action's ``heading`` takes."""

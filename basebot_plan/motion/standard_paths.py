@@ -3,7 +3,7 @@ duration table, the feedback search's tracking report, the optimal paths' compar
 
 ::
 
-    from basebot_plan.plan.standard_paths import STANDARD_PATHS
+    from basebot_plan.motion.standard_paths import STANDARD_PATHS
     trajectory = STANDARD_PATHS[1].plan()  # 48 in while turning 90 deg
 """
 
@@ -27,7 +27,7 @@ class StandardPath:
     Attributes:
         name: what the report calls it.
         waypoints: ``((x_in, y_in, heading_rad), ...)``, at least two.
-        heading: the heading mode (:func:`~basebot_plan.plan.timing.plan_path`'s ``heading``).
+        heading: the heading mode (:func:`~basebot_plan.motion.timing.plan_path`'s ``heading``).
         start_tangent_rad, end_tangent_rad: direction of travel at the ends, ``None`` for natural ends.
     """
 
@@ -41,7 +41,7 @@ class StandardPath:
         """The time-optimal trajectory of this path for ``robot`` (the tuned robot by default).
 
         Raises:
-            ParameterError, InfeasiblePathError: as :func:`~basebot_plan.plan.timing.plan_path`.
+            ParameterError, InfeasiblePathError: as :func:`~basebot_plan.motion.timing.plan_path`.
         """
         return plan_path(
             np.array(self.waypoints, dtype=float),

@@ -345,7 +345,7 @@ def time_piece(
 
     Args:
         path: the geometric path.
-        constraints: the limits (see :func:`~basebot_plan.plan.constraints.default_constraints`).
+        constraints: the limits (see :func:`~basebot_plan.motion.constraints.default_constraints`).
         s_start, s_end: the piece of the path (in).
         sd_start, sd_end: path speed s_dot at the ends (0 = at rest).
         options: grid choice and slip tolerance (defaults of :class:`GridOptions`).

@@ -1,7 +1,7 @@
 """The sampled table of a plan: every state at a fixed period, written to CSV or JSON and read back.
 
-:func:`sample_table` samples a :class:`~basebot_plan.plan.routine_planner.RoutinePlan` or a
-:class:`~basebot_plan.plan.trajectory.Trajectory` every ``period_s`` seconds (and at the end) into a
+:func:`sample_table` samples a :class:`~basebot_plan.routines.planner.RoutinePlan` or a
+:class:`~basebot_plan.motion.trajectory.Trajectory` every ``period_s`` seconds (and at the end) into a
 :class:`SampledTable`; :func:`export_table` writes that table atomically (a temp file in the target
 folder, then ``os.replace``, docs/design.md §7) and :func:`read_table` reads either format back, every
 value exactly (floats are written at ``repr`` precision).
@@ -9,7 +9,7 @@ value exactly (floats are written at ``repr`` precision).
 Columns (``COLUMNS``, units in the names and in the header's ``units``): time; pose, velocity and
 acceleration in the field frame; velocity and acceleration in the robot frame (``acc_robot`` includes
 the rotation term, docs/design.md §6); the four wheel speeds and feedforward powers, FL BL BR FR
-(:func:`~basebot_plan.plan.trajectory.wheel_powers`: ``(kS sign(v) + kV' v + kA' a) / V_nominal``,
+(:func:`~basebot_plan.motion.trajectory.wheel_powers`: ``(kS sign(v) + kV' v + kA' a) / V_nominal``,
 reference eq. 28-30, unclipped); the flywheel target; and an ``activity`` code.
 
 - ``flywheel_ticks_per_s``: for a plan, each shot's ``ticks_per_s`` from the start of the action that
@@ -47,13 +47,13 @@ from pathlib import Path
 
 import numpy as np
 
-from ._checks import in_range, optional_instance
-from ._files import check_path, read_error, write_atomic
-from .errors import LogFormatError, ParameterError
-from .params import RobotParams
-from .plan.routine_planner import RoutinePlan
-from .plan.trajectory import Trajectory, wheel_powers
-from .robot.kinematics import MecanumKinematics
+from .._checks import in_range, optional_instance
+from .._files import check_path, read_error, write_atomic
+from ..errors import LogFormatError, ParameterError
+from ..motion.trajectory import Trajectory, wheel_powers
+from ..params import RobotParams
+from ..robot.kinematics import MecanumKinematics
+from ..routines.planner import RoutinePlan
 
 FORMAT_NAME = "basebot-plan sampled table"
 FORMAT_VERSION = 1
@@ -235,7 +235,7 @@ def _header(
     period_s: float,
     n_samples: int,
 ) -> dict:
-    from . import __version__
+    from .._version import __version__
 
     robot_values = dataclasses.asdict(robot)
     canonical = json.dumps(robot_values, sort_keys=True, separators=(",", ":"), allow_nan=False)

@@ -36,7 +36,7 @@ Every constraint implements :class:`PathConstraint`: ``rows(jet)`` gives its row
 is what :func:`to_toppra` discretises and what :func:`worst_ratio` checks between grid points. A limit
 that is not linear in (u, x) (the wheel voltage) is linearised conservatively about a reference profile
 and implements :class:`LinearisedConstraint` as well, so the timing can re-linearise it at its own
-solution (:func:`~basebot_plan.plan.timing.time_piece`).
+solution (:func:`~basebot_plan.motion.timing.time_piece`).
 """
 
 from __future__ import annotations
@@ -113,7 +113,7 @@ class PathConstraint(Protocol):
 
     @property
     def name(self) -> str:
-        """Short name, as in :func:`~basebot_plan.plan.trajectory.validate` where it has one."""
+        """Short name, as in :func:`~basebot_plan.motion.validation.validate` where it has one."""
         ...
 
     def rows(self, jet: PathJet) -> LinearRows:
@@ -295,7 +295,7 @@ class WheelVoltage:
     Both rows imply the true limit (they are conservative) for any v_ref > 0; where c = 0 the wheel
     stands still (volts = kA' d x) and the rows drop kS and g. The tangent is drawn at the reference
     profile ``reference_x`` (x at ``reference_s_in``, linear in s between), by default at the
-    wheel-speed bound x = (v_max / max_i |c_i|)^2; :func:`~basebot_plan.plan.timing.time_piece`
+    wheel-speed bound x = (v_max / max_i |c_i|)^2; :func:`~basebot_plan.motion.timing.time_piece`
     re-linearises at its own solution until the rows that bind are within 0.1 % of the true voltage.
 
     Attributes:

@@ -14,11 +14,11 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Patch, Polygon
 
-from ._files import write_atomic
-from .errors import ParameterError
-from .field import Field, Goal
-from .plan.shots import FeasibilityMap
-from .plan.trajectory import Trajectory
+from .._files import write_atomic
+from ..errors import ParameterError
+from ..field import Field, Goal
+from ..motion.trajectory import Trajectory
+from ..shots.feasibility import FeasibilityMap
 
 
 def save_figure_atomic(fig: Figure, path: str | Path, dpi: int = 150) -> Path:
@@ -165,14 +165,14 @@ def plot_routine(
     and the profiles (speed, wheel speeds against their limit, angular rate, tracking error).
 
     Args:
-        plan: a :class:`~basebot_plan.plan.routine_planner.RoutinePlan`.
+        plan: a :class:`~basebot_plan.routines.planner.RoutinePlan`.
         path: write the figure here (atomically) when given.
         followed: a :class:`~basebot_plan.drive.follower.FollowLog` of the plan, for the tracking error.
         footprint_every_s: outline the robot's footprint every this many seconds.
     """
     from matplotlib.collections import LineCollection
 
-    from .plan.field_check import footprint_corners
+    from ..footprint import footprint_corners
 
     traj, field, robot = plan.trajectory, plan.field, plan.trajectory.robot
     t = np.linspace(0.0, traj.duration, max(2, int(traj.duration * 100) + 1))

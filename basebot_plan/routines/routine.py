@@ -30,7 +30,7 @@ import numpy as np
 from .._checks import finite_array, in_range, instance_of, items, positive_scalar
 from ..errors import ParameterError
 from ..field import ALLIANCES, colour_string
-from .paths import Constant, Face, HeadingMode, Linear, Spline, Tangent
+from ..motion.paths import Constant, Face, HeadingMode, Linear, Spline, Tangent
 
 MAX_TIME_LIMIT_S = 600.0
 """The longest time limit a routine may have (s); a match's autonomous period is 30 s."""
@@ -145,7 +145,7 @@ class DriveTo:
         to: a named pose of the field file (a start pose name), instead of waypoints.
         heading: the heading mode (``None``: a spline through the waypoints' headings).
         speed_in_per_s: a speed cap over the whole drive, or ``None``.
-        optimize: plan this drive as a free path (:func:`~basebot_plan.plan.optimal.optimize_path`:
+        optimize: plan this drive as a free path (:func:`~basebot_plan.motion.optimal.optimize_path`:
             the shape, the heading between the waypoints and the timing chosen together), ``False``:
             toppra on the spline through the waypoints, ``None``: as the routine says
             (:attr:`Routine.optimize`). A drive with a speed cap is always timed by toppra.
@@ -261,7 +261,7 @@ class Routine:
             ``None`` (not known when planning: no PATTERN points counted).
         source: the file it was read from, ``""`` if built in code.
         optimize: plan every leg without a speed cap as a free path
-            (:func:`~basebot_plan.plan.optimal.optimize_path`) rather than by toppra on a fixed spline;
+            (:func:`~basebot_plan.motion.optimal.optimize_path`) rather than by toppra on a fixed spline;
             a :class:`DriveTo` may say otherwise for itself.
     """
 

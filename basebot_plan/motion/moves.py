@@ -1,7 +1,7 @@
 """Jerk-limited state-to-state moves with ruckig: turns, point-to-point moves, re-plans, spin-up.
 
 Every move is one ruckig calculation, wrapped in a :class:`RuckigSegment` (a
-:class:`~basebot_plan.plan.trajectory.Segment`) that evaluates ruckig's piecewise-cubic profiles
+:class:`~basebot_plan.motion.trajectory.Segment`) that evaluates ruckig's piecewise-cubic profiles
 vectorised with numpy. A failed calculation raises :class:`InfeasiblePathError` carrying ruckig's
 ``Result`` (docs/design.md §9).
 
@@ -160,7 +160,7 @@ class _Phases:
 
 @dataclass(frozen=True)
 class RuckigSegment:
-    """A ruckig move as a :class:`~basebot_plan.plan.trajectory.Segment`.
+    """A ruckig move as a :class:`~basebot_plan.motion.trajectory.Segment`.
 
     ruckig moves three axes (u, n, heading): u and n are field coordinates in a frame rotated by
     ``frame_angle_rad`` about ``origin_xy_in`` (u along the move), so the field pose is

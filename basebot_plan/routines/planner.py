@@ -1,7 +1,7 @@
 """Plan a whole autonomous routine on the field: shots, legs, timeline and checks (docs/design.md §10).
 
 :func:`plan_routine` folds the routine's actions left to right from the start pose, carrying the robot's
-state (pose, flywheel speed, clock) and the game's (:class:`~basebot_plan.plan.game.GameState`: what the
+state (pose, flywheel speed, clock) and the game's (:class:`~basebot_plan.routines.game.GameState`: what the
 robot holds, the rows taken, the ramp). Each action adds a typed :class:`Leg`: its trajectory parts, its
 speed caps, what it picked up or scored. What the game forbids (a second intake of a row, a gate opened
 on an empty ramp, more artifacts than the robot can hold or holds) raises
@@ -22,9 +22,9 @@ a failing check, so a routine that does not work is an answer:
   same heading) whose footprint, grown by the leave margin, is off every launch zone and clear of the
   walls and keep-outs, ``"base"`` to the alliance's base, a zone name to the nearest pose inside it.
 
-Every leg is checked with :func:`~basebot_plan.plan.trajectory.validate` (the drive limits) and
-:func:`~basebot_plan.plan.field_check.field_collisions` (walls and keep-outs); the whole routine against
-its time limit. The score is the game's (:meth:`~basebot_plan.plan.game.GameState.score`): CLASSIFIED and
+Every leg is checked with :func:`~basebot_plan.motion.validation.validate` (the drive limits) and
+:func:`~basebot_plan.motion.field_check.field_collisions` (walls and keep-outs); the whole routine against
+its time limit. The score is the game's (:meth:`~basebot_plan.routines.game.GameState.score`): CLASSIFIED and
 OVERFLOW by the ramp, PATTERN against the routine's motif, LEAVE by the footprint at the time limit.
 """
 
@@ -40,18 +40,20 @@ import numpy as np
 from .._checks import instance_of, optional_instance
 from ..errors import BasebotError, GameRuleError, InfeasibleShotError, RoutineInfeasibleError
 from ..field import Field, load_field
+from ..footprint import footprint_depths_in, over_zone
+from ..motion.constraints import SpeedCap
+from ..motion.field_check import field_collisions
+from ..motion.moves import flywheel_spinup, turn
+from ..motion.optimal import optimize_path
+from ..motion.paths import Constant, HeadingMode, Linear, Spline
+from ..motion.timing import plan_path
+from ..motion.trajectory import Trajectory
+from ..motion.validation import validate
 from ..params import IN_PER_FT, RobotParams
-from .constraints import SpeedCap
-from .field_check import field_collisions, footprint_half_extents_in
+from ..shots.feasibility import shot_feasibility
+from ..shots.planner import ShotPlanner
 from .game import GameState, ScoreParts, Volley
-from .moves import flywheel_spinup, turn
-from .optimal import optimize_path
-from .paths import Constant, HeadingMode, Linear, Spline
 from .routine import DriveTo, GateVisit, Intake, Park, Routine, Shoot, Turn, Wait
-from .shot_planner import ShotPlanner
-from .shots import shot_feasibility
-from .timing import plan_path
-from .trajectory import Trajectory, validate
 
 ARTIFACT_RADIUS_IN = 2.5
 """Half the 5 in artifact (decode-field facts, corroborated)."""
@@ -140,7 +142,8 @@ class Leg:
 @dataclass(frozen=True)
 class ShotRecord:
     """A planned shot: the action it belongs to, the pose, its distance, flywheel speed and margins, and
-    what it scored (:class:`~basebot_plan.plan.game.Volley`: colours, classified, overflow, ramp after)."""
+    what it scored (:class:`~basebot_plan.routines.game.Volley`: colours, classified, overflow, ramp
+    after)."""
 
     index: int
     pose_field: np.ndarray
@@ -175,7 +178,7 @@ class RoutinePlan:
         passed: every check that passed, a line each (what was checked).
         total_time_s: when the last action ends; slack_s: the time limit less that (negative = over).
         score_parts: the points by the field file's rules, every artifact launched taken as scored
-            (:class:`~basebot_plan.plan.game.ScoreParts`: classified, overflow, pattern, leave).
+            (:class:`~basebot_plan.routines.game.ScoreParts`: classified, overflow, pattern, leave).
         game: the game's state at the end (held, rows taken, the ramp, every volley).
     """
 
@@ -538,19 +541,14 @@ class _Planner:
         xs = np.arange(f.x_min_in, f.x_max_in + 1e-9, _PARK_GRID_IN)
         ys = np.arange(f.y_min_in, f.y_max_in + 1e-9, _PARK_GRID_IN)
         grid = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
-        hl, hw = self.robot.footprint.length_in / 2.0, self.robot.footprint.width_in / 2.0
-        ok = np.ones(len(grid), dtype=bool)
+        poses = np.column_stack([grid, np.full(len(grid), heading)])
         if where == "leave":
+            ok = np.ones(len(grid), dtype=bool)
             for zone in f.launch_zones:
-                ok &= ~zone.polygon.intersects_rectangles(grid, heading, hl + margin_in, hw + margin_in)
+                ok &= ~over_zone(poses, zone.polygon, self.robot, "footprint", grow_in=margin_in)
         else:
-            ok &= f.zone(where).polygon.contains(grid)
-        for _, polygon in f.keep_outs:
-            ok &= ~polygon.intersects_rectangles(grid, heading, hl, hw)
-        ext_x, ext_y = footprint_half_extents_in(self.robot, heading)
-        clear = self.robot.footprint.wall_clearance_in
-        ok &= (grid[:, 0] - ext_x >= f.x_min_in + clear) & (grid[:, 0] + ext_x <= f.x_max_in - clear)
-        ok &= (grid[:, 1] - ext_y >= f.y_min_in + clear) & (grid[:, 1] + ext_y <= f.y_max_in - clear)
+            ok = over_zone(poses, f.zone(where).polygon, self.robot, "center")
+        ok &= footprint_depths_in(poses, f, self.robot).clear
         if not ok.any():
             self.fail(
                 index,
@@ -652,11 +650,8 @@ class _Planner:
 
     def leave_check(self, pose: np.ndarray) -> bool:
         """LEAVE at the time limit: no part of the footprint over a launch zone (a passed check line)."""
-        hl, hw = self.robot.footprint.length_in / 2.0, self.robot.footprint.width_in / 2.0
         over = [
-            z.name
-            for z in self.field.launch_zones
-            if z.polygon.intersects_rectangles(pose[:2], pose[2], hl, hw)
+            z.name for z in self.field.launch_zones if over_zone(pose, z.polygon, self.robot, "footprint")[0]
         ]
         if over:
             self.ok(
@@ -709,7 +704,7 @@ def plan_routine(
     """Plan ``routine`` on ``field`` (the default DECODE field) for ``robot`` (the tuned BaseBot).
 
     Args:
-        routine: what to plan (:func:`~basebot_plan.plan.routine_file.load_routine` reads a file).
+        routine: what to plan (:func:`~basebot_plan.routines.routine_file.load_routine` reads a file).
         field: the field; robot: the robot.
         alliance: plan it for this alliance (mirrored if the routine is written for the other).
         optimize: plan the legs as free paths (:func:`~.optimal.optimize_path`) or not, whatever the

@@ -5,9 +5,9 @@ current pose, the shot's sensitivity to range and flywheel-speed error, and the 
 Constraints: a launch zone (convex pieces, each solved, the best kept), the field less the robot's
 half-size, keep-out circles, the validity margin (eq. 10) and the flywheel range. The problem is built
 once per zone (:class:`ShotPlanner`) and re-solved with parameters; launch feasibility itself lives in
-:mod:`basebot_plan.plan.shots`, and every answer is re-checked there.
+:mod:`basebot_plan.shots.feasibility`, and every answer is re-checked there.
 
-Arguments are checked as in :mod:`basebot_plan.plan.shots` (types, iterables read once, positions and
+Arguments are checked as in :mod:`basebot_plan.shots.feasibility` (types, iterables read once, positions and
 headings bounded); sizes have documented ranges (``seeds_per_zone`` in [1, :data:`MAX_SEEDS_PER_ZONE`],
 ``max_keep_out`` in [0, :data:`MAX_KEEP_OUT`], ``cycles`` in [1, :data:`MAX_CYCLES`]), and
 ``current_ticks_per_s`` is at most :data:`MAX_TICKS_FACTOR` times the flywheel's maximum. An exception
@@ -38,6 +38,8 @@ from .._checks import (
 )
 from ..errors import InfeasibleShotError, ParameterError, SolverError
 from ..field import Field, Goal, LaunchZone
+from ..footprint import KeepOut, field_walls_in, keep_outs
+from ..motion.moves import flywheel_spinup, turn
 from ..params import IN_PER_FT, RobotParams, ShooterParams
 from ..robot.ballistics import (
     MAX_LENGTH_FT,
@@ -47,14 +49,11 @@ from ..robot.ballistics import (
     ticks_per_ft_s,
     validity_margin_expr,
 )
-from .moves import flywheel_spinup, turn
-from .shots import (
+from .feasibility import (
     DEFAULT_MARGIN_FT,
     DistanceInterval,
-    KeepOut,
     _field,
     _goal,
-    _keep_outs,
     _robot,
     _zone_rule,
     _zones,
@@ -167,14 +166,14 @@ class ShotPlan:
         objective: J at the solution; travel_time_s, miss_in: its terms (unweighted). ``travel_time_s``
             is the drive alone (:func:`travel_time_s`); see ``turn_time_s`` and :attr:`time_away_s`.
         spin_up_s: the flywheel's jerk-limited spin-up from the current speed to ``ticks_per_s``,
-            exactly :func:`~basebot_plan.plan.moves.flywheel_spinup`'s duration (the objective uses a
+            exactly :func:`~basebot_plan.motion.moves.flywheel_spinup`'s duration (the objective uses a
             smooth speed-change / acceleration estimate of it, which the solver can differentiate).
         zone: the launch zone piece it lies in (``"anywhere"`` when planned without zones).
         status: the solver's return status for that zone; iterations: its iteration count.
         attempts: every zone piece tried.
         start_pose_field: (3,) where the robot came from; current_ticks_per_s: the flywheel speed then.
         turn_time_s: the jerk-limited turn in place from the start heading to the shot's, the shortest
-            way round, within the angular limits (:func:`~basebot_plan.plan.moves.turn`'s duration).
+            way round, within the angular limits (:func:`~basebot_plan.motion.moves.turn`'s duration).
     """
 
     pose_field: np.ndarray
@@ -405,10 +404,11 @@ class ShotPlanner:
         ux = ca.sqrt((off[0] / dist_in) ** 2 + _SMOOTH_ABS**2)
         uy = ca.sqrt((off[1] / dist_in) ** 2 + _SMOOTH_ABS**2)
         ex, ey = hl * ux + hw * uy, hl * uy + hw * ux
-        add(c[0] - ex - field.x_min_in, 0.0, ca.inf)
-        add(field.x_max_in - c[0] - ex, 0.0, ca.inf)
-        add(c[1] - ey - field.y_min_in, 0.0, ca.inf)
-        add(field.y_max_in - c[1] - ey, 0.0, ca.inf)
+        x_min, x_max, y_min, y_max = field_walls_in(field, robot)  # with the robot's wall clearance
+        add(c[0] - ex - x_min, 0.0, ca.inf)
+        add(x_max - c[0] - ex, 0.0, ca.inf)
+        add(c[1] - ey - y_min, 0.0, ca.inf)
+        add(y_max - c[1] - ey, 0.0, ca.inf)
         if zone is not None:
             a_mat, b_vec = zone.polygon.halfplanes
             point = c if q is None else q
@@ -529,7 +529,7 @@ class ShotPlanner:
         )
         if warm_start is not None:
             pose_vector(warm_start.pose_field, "warm_start.pose_field")
-        circles = _keep_outs(keep_out)
+        circles = keep_outs(keep_out)
         params = self._params(start[:2], current, weights, margin, circles)
         interval = feasible_distance_interval(self.height_ft, shooter=self.robot.shooter, margin_ft=margin)
         attempts: list[ZoneAttempt] = []
@@ -718,7 +718,7 @@ def plan_shot(
     planner = optional_instance(
         planner, ShotPlanner, "planner", "build one with ShotPlanner(field, robot, goal)"
     )
-    keep_out = _keep_outs(keep_out)
+    keep_out = keep_outs(keep_out)
     defaults = all(v is None for v in (goal, field, robot, zones, zone_rule))
     if planner is None and defaults and len(keep_out) <= _DEFAULT_MAX_KEEP_OUT:
         planner = _default_planner()
@@ -790,7 +790,7 @@ def plan_shot_sequence(
     planner = optional_instance(
         planner, ShotPlanner, "planner", "build one with ShotPlanner(field, robot, goal)"
     )
-    keep_out = _keep_outs(keep_out)
+    keep_out = keep_outs(keep_out)
     if isinstance(cycles, (int, np.integer)) and not isinstance(cycles, (bool, np.bool_)):
         intakes: list[np.ndarray | None] = [None] * (integer_in(cycles, "cycles", 1, MAX_CYCLES) - 1)
     else:
