@@ -16,7 +16,7 @@ of the package::
     bp.drive.read_flight_recorder_log     # the follower, drives and robot logs
     bp.outputs.export_table               # the sampled table, WPILOG, plots, the viewer
     bp.robot_code.export_pedro            # Java for RoadRunner and Pedro Pathing
-    bp.footprint.KeepOut                  # the robot's footprint against the field
+    bp.footprint.KeepOutCircle                  # the robot's footprint against the field
 
 Names are loaded on first use, so importing the package is quick. Units: inches, seconds and
 radians, except where a name says otherwise (``distance_ft``).

@@ -187,7 +187,7 @@ class RoutineInfeasibleError(BasebotError):
     """A planned routine failed its checks (``RoutinePlan.assert_feasible``).
 
     Attributes:
-        plan: the :class:`~basebot_plan.routines.planner.RoutinePlan`.
+        plan: the :class:`~basebot_plan.routines.records.RoutinePlan`.
         checks: every failing check (action index, reason, message).
     """
 

@@ -10,7 +10,7 @@ across it), centred on the pose and rotated with the heading. For any poses:
   the polygon. Depth = the separating-axis overlap, the shortest distance the robot would have to move
   to clear it (in): for convex shapes, min over the edge normals of both of
   ``min(max_A, max_B) - max(min_A, min_B)``.
-- **circles** (:class:`KeepOut`: another robot, a structure): depth = the radius less the distance from
+- **circles** (:class:`KeepOutCircle`: another robot, a structure): depth = the radius less the distance from
   the centre to the rectangle.
 
 The trajectory-level check (:func:`~basebot_plan.motion.field_check.field_collisions`), the shot
@@ -44,7 +44,7 @@ CORNER_SIGNS = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])
 
 
 @dataclass(frozen=True)
-class KeepOut:
+class KeepOutCircle:
     """A keep-out circle (another robot, a structure): the robot's footprint may not enter it.
 
     Attributes:
@@ -57,22 +57,22 @@ class KeepOut:
     radius_in: float
 
     def __post_init__(self) -> None:
-        finite_scalar(self.x_in, "KeepOut.x_in", max_abs=MAX_POSITION_IN)
-        finite_scalar(self.y_in, "KeepOut.y_in", max_abs=MAX_POSITION_IN)
-        nonnegative_scalar(self.radius_in, "KeepOut.radius_in", max_abs=MAX_POSITION_IN)
+        finite_scalar(self.x_in, "KeepOutCircle.x_in", max_abs=MAX_POSITION_IN)
+        finite_scalar(self.y_in, "KeepOutCircle.y_in", max_abs=MAX_POSITION_IN)
+        nonnegative_scalar(self.radius_in, "KeepOutCircle.radius_in", max_abs=MAX_POSITION_IN)
 
 
-def keep_outs(keep_out: Iterable[KeepOut | tuple[float, float, float]]) -> tuple[KeepOut, ...]:
-    """Any iterable of :class:`KeepOut` or ``(x_in, y_in, radius_in)``, read once, as KeepOuts."""
+def keep_outs(keep_out: Iterable[KeepOutCircle | tuple[float, float, float]]) -> tuple[KeepOutCircle, ...]:
+    """Any iterable of :class:`KeepOutCircle` or ``(x_in, y_in, radius_in)``, read once, as KeepOuts."""
     out = []
-    for i, k in enumerate(items(keep_out, "keep_out", "KeepOut or (x_in, y_in, radius_in) circles")):
-        if isinstance(k, KeepOut):
+    for i, k in enumerate(items(keep_out, "keep_out", "KeepOutCircle or (x_in, y_in, radius_in) circles")):
+        if isinstance(k, KeepOutCircle):
             out.append(k)
         else:
             arr = finite_array(k, f"keep_out[{i}]")
             if arr.shape != (3,):
                 raise ParameterError(f"keep_out[{i}] must be (x_in, y_in, radius_in), got {k!r}")
-            out.append(KeepOut(*map(float, arr)))
+            out.append(KeepOutCircle(*map(float, arr)))
     return tuple(out)
 
 
@@ -142,7 +142,7 @@ class FootprintDepths:
     Attributes:
         walls_in: (N,) past the walls less the robot file's ``wall_clearance_in``.
         keep_outs_in: the field's keep-out polygons (the goals' bases) by name, each (N,).
-        circles_in: (N, C) into each :class:`KeepOut` circle.
+        circles_in: (N, C) into each :class:`KeepOutCircle` circle.
     """
 
     walls_in: np.ndarray
@@ -161,7 +161,7 @@ class FootprintDepths:
 
 
 def footprint_depths_in(
-    pose_field: np.ndarray, field: Field, robot: RobotParams, circles: Iterable[KeepOut] = ()
+    pose_field: np.ndarray, field: Field, robot: RobotParams, circles: Iterable[KeepOutCircle] = ()
 ) -> FootprintDepths:
     """The footprint at poses (N, 3) against the field's walls (with the wall clearance), its keep-out
     polygons and any keep-out circles: the one check every planner and :func:`validate` share."""
@@ -204,7 +204,9 @@ def wall_depths_in(
     return past.max(axis=(0, 2))
 
 
-def circle_depths_in(pose_field: np.ndarray, circles: Iterable[KeepOut], robot: RobotParams) -> np.ndarray:
+def circle_depths_in(
+    pose_field: np.ndarray, circles: Iterable[KeepOutCircle], robot: RobotParams
+) -> np.ndarray:
     """How far each circle reaches into the footprint (the robot file's rectangle), for each pose.
 
     The circle's centre in the robot frame, clamped to the rectangle, is the footprint's nearest point:
@@ -212,7 +214,7 @@ def circle_depths_in(pose_field: np.ndarray, circles: Iterable[KeepOut], robot: 
 
     Args:
         pose_field: (N, 3) poses.
-        circles: :class:`~basebot_plan.footprint.KeepOut` circles (C of them).
+        circles: :class:`~basebot_plan.footprint.KeepOutCircle` circles (C of them).
         robot: the footprint.
 
     Returns:

@@ -181,5 +181,5 @@ def compose_exp_float(
 
 def heading_deg(heading_rad: float) -> float:
     """A heading in degrees wrapped to (-180, 180], as a person reads it (7.89 rad is 92.1 deg)."""
-    deg = math.degrees(math.remainder(float(heading_rad), 2.0 * math.pi))
+    deg = math.degrees(wrap_angle_float(float(heading_rad)))
     return 180.0 if deg <= -180.0 else deg

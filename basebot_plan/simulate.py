@@ -1,6 +1,6 @@
 """Monte Carlo simulation of a planned routine: how often each shot scores on a robot that is not the model.
 
-:func:`simulate` follows the whole :class:`~basebot_plan.routines.planner.RoutinePlan` ``runs`` times,
+:func:`simulate` follows the whole :class:`~basebot_plan.routines.records.RoutinePlan` ``runs`` times,
 each on a :class:`~basebot_plan.drive.sim.SimDrive` whose true robot and conditions are drawn around the
 tuned ones, and flies every artifact from where the robot truly is when it is released.
 
@@ -33,7 +33,7 @@ speed is ``ticks = ticks_planned (1 + f e)``, e ~ N(0, 1) per artifact, f = the 
 ASSUMPTION: no speed droop from the previous artifact, no spin or drag.
 
 **Flight** (:func:`ball_pass`, reference §1, eq. 1-5, plus the robot's velocity). The launcher is at the
-robot's centre and fires along its +x axis (the shot planner's ASSUMPTION, plan/shots.py) at the launch
+robot's centre and fires along its +x axis (the shot planner's ASSUMPTION, shots/feasibility.py) at the launch
 angle theta with v0 = ticks / K (K = :func:`~basebot_plan.robot.ballistics.ticks_per_ft_s`). The ball's
 horizontal velocity is ``u = v0 cos(theta) (cos h, sin h) + v_robot_field``, its vertical speed
 ``w = v0 sin(theta)``; with s = |u|, e = u / s and r the aim point relative to the launcher (ft), the ball
@@ -43,7 +43,7 @@ reaches the aim point's distance along its flight D = r . e after t = D / s at h
 its centre).
 
 **Scored** when D > 0, ``|z - y| <= goal.opening_height_tolerance_in`` (the band of
-:func:`~basebot_plan.shots.feasibility.scoring_window`, y = ``robot.shooter.target_height_ft``, the height the
+:func:`~basebot_plan.shots.scoring.scoring_window`, y = ``robot.shooter.target_height_ft``, the height the
 planner aimed at) and ``|L| <= goal.opening_width_in / 2``.
 
 **Score** of a run: the game's (:mod:`~basebot_plan.routines.game`), replayed over the plan's legs with what
@@ -78,16 +78,18 @@ from tqdm import tqdm
 
 from ._checks import instance_of, integer_in, nonnegative_scalar
 from ._files import check_path
-from .drive.follower import MAX_START_OFFSET_IN, MAX_START_OFFSET_RAD, follow
+from .drive.follow_options import MAX_START_OFFSET_IN, MAX_START_OFFSET_RAD
+from .drive.follower import follow
 from .drive.sim import SimDrive
 from .errors import ParameterError
 from .field import Field, Goal
 from .footprint import over_zone
+from .geometry import wrap_angle_float
 from .motion.trajectory import Trajectory
 from .params import IN_PER_FT, RobotParams, ShooterParams
 from .robot.ballistics import checked_shooter, ticks_per_ft_s
 from .routines.game import GameState
-from .routines.planner import Leg, LegKind, RoutinePlan
+from .routines.records import Leg, LegKind, RoutinePlan
 
 ENCODER_NOISE_TICKS = 1.0
 """ASSUMPTION: std of the dead-wheel reading noise (ticks, and ticks/s on the velocity readings)."""
@@ -357,7 +359,7 @@ def _run(setup: _Setup, seed_seq: np.random.SeedSequence, keep_log: bool = False
 
     end = pose[-1]
     planned_end = traj.end_pose_field
-    heading_error = math.remainder(float(end[2] - planned_end[2]), 2.0 * math.pi)
+    heading_error = wrap_angle_float(float(end[2] - planned_end[2]))
     leaves = not any(
         bool(over_zone(end, zone.polygon, robot, "footprint")[0]) for zone in setup.field.launch_zones
     )

@@ -1,6 +1,6 @@
 """The first hour of a new user (the audit issue): what a person reads on the command line is in degrees
 and says what a pass allows, bad input gets one line that says what to do, and no command overwrites a
-user's file by surprise (basebot_plan/cli.py, tune/cli.py)."""
+user's file by surprise (basebot_plan/cli/)."""
 
 import json
 import math
@@ -296,7 +296,7 @@ def test_sampling_more_than_the_maximum_is_a_typed_error_before_any_work():
 
 @pytest.mark.parametrize("json_flag", [[], ["--json"]])
 def test_a_follow_that_does_not_settle_fails(json_flag, capsys, monkeypatch):
-    from basebot_plan.routines.planner import RoutinePlan
+    from basebot_plan.routines.records import RoutinePlan
 
     metrics = SimpleNamespace(max_position_error_in=7.5, final_position_error_in=3.25)
     monkeypatch.setattr(RoutinePlan, "follow", lambda self: SimpleNamespace(settled=False, metrics=metrics))

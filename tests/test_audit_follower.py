@@ -12,8 +12,8 @@ import pytest
 from test_follower import LINE_48, RecordingSim, StillDrive
 
 from basebot_plan import DriveFaultError, ParameterError, RobotParams, Trajectory
+from basebot_plan.drive.follow_options import max_position_gain_per_s
 from basebot_plan.drive.follower import FollowLog, follow
-from basebot_plan.drive.monitor import max_position_gain_per_s
 from basebot_plan.drive.sim import SimDrive
 from basebot_plan.errors import BasebotError, DriveCallError, TrackingDivergedError
 from basebot_plan.motion.timing import plan_path
@@ -179,6 +179,16 @@ def test_the_tracking_bound_can_be_set_or_disabled(line_48):
             max_tracking_error_rad=math.radians(1.0),
         )
     assert info.value.loop == 0
+    # With the position bound off, the heading bound alone still ends the run with the typed error.
+    with pytest.raises(TrackingDivergedError, match="at most max_tracking_error_rad") as info:
+        follow(
+            line_48,
+            SimDrive(initial_pose_field=turned),
+            initial_pose_field=turned,
+            max_tracking_error_in=None,
+            max_tracking_error_rad=math.radians(1.0),
+        )
+    assert info.value.max_tracking_error_in is None and "max_tracking_error_in =" not in str(info.value)
 
 
 @pytest.mark.parametrize(

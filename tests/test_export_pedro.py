@@ -190,7 +190,8 @@ def test_rejects_non_trajectory():
 
 
 def test_a_free_path_is_exported_as_its_exact_quadratic_pieces():
-    from basebot_plan.motion.optimal import OptimalSegment, optimize_path
+    from basebot_plan.motion.optimal import optimize_path
+    from basebot_plan.motion.optimal_segment import OptimalSegment
 
     result = optimize_path(np.array([[-12.0, -63.0, math.pi / 2], [-12.0, 12.0, 0.75 * math.pi]]))
     assert result.optimized

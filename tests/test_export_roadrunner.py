@@ -247,7 +247,8 @@ def test_rejects_non_trajectory(bad):
 
 
 def test_a_free_path_is_a_spline_through_its_knots():
-    from basebot_plan.motion.optimal import OptimalSegment, optimize_path
+    from basebot_plan.motion.optimal import optimize_path
+    from basebot_plan.motion.optimal_segment import OptimalSegment
 
     result = optimize_path(np.array([[-12.0, -63.0, math.pi / 2], [-12.0, 12.0, 0.75 * math.pi]]))
     (segment,) = [s for s in result.trajectory.segments if isinstance(s, OptimalSegment)]

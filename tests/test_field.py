@@ -12,7 +12,7 @@ from basebot_plan.field import (
     DEFAULT_FIELD_PATH,
     AllianceZone,
     ConvexPolygon,
-    KeepOutZone,
+    KeepOutPolygon,
     LaunchZone,
     ScoringPoints,
     SpikeRow,
@@ -331,7 +331,7 @@ def test_bases_and_loading_zones_are_the_facts():
     # Bases are not keep-outs: only the goals are.
     assert [k.name for k in FIELD.keep_outs] == ["red_goal", "blue_goal"]
     for k in FIELD.keep_outs:
-        assert isinstance(k, KeepOutZone)
+        assert isinstance(k, KeepOutPolygon)
         assert k.polygon == FIELD.goal(k.name.removesuffix("_goal")).footprint
     # They unpack as (name, polygon) pairs.
     assert [name for name, _ in FIELD.keep_outs] == ["red_goal", "blue_goal"]

@@ -9,7 +9,8 @@ import pytest
 
 from basebot_plan import DriveFaultError, ParameterError, RobotParams, Trajectory
 from basebot_plan.drive import Drive
-from basebot_plan.drive.follower import AimAssist, follow
+from basebot_plan.drive.follow_options import AimAssist
+from basebot_plan.drive.follower import follow
 from basebot_plan.drive.interface import DriveReading
 from basebot_plan.drive.replay import ReplayDrive
 from basebot_plan.drive.sim import SimDrive, SimLimelight

@@ -13,7 +13,7 @@ from basebot_plan.errors import InfeasiblePathError, ParameterError
 from basebot_plan.field import load_field
 from basebot_plan.footprint import (
     CONTACT_TOL_IN,
-    KeepOut,
+    KeepOutCircle,
     footprint_depths_in,
     over_zone,
     polygon_depths_in,
@@ -184,10 +184,10 @@ def test_keep_out_circles_are_measured_against_the_rectangle():
     """A circle of radius 2 centred 5 in ahead and 6 in to the right of an 18 in square robot at
     heading 0 is inside the rectangle: it reaches 2 + (9 - 6) = 5 in past the nearest side."""
     pose = np.array([0.0, 0.0, 0.0])
-    depths = footprint_depths_in(pose, FIELD, ROBOT, [KeepOut(5.0, -6.0, 2.0)])
+    depths = footprint_depths_in(pose, FIELD, ROBOT, [KeepOutCircle(5.0, -6.0, 2.0)])
     assert depths.circles_in[0, 0] == pytest.approx(5.0)
     # Off the corner: the nearest point is the corner (9, 9); a circle at (12, 13), r = 5 reaches 0.
-    depths = footprint_depths_in(pose, FIELD, ROBOT, [KeepOut(12.0, 13.0, 5.0)])
+    depths = footprint_depths_in(pose, FIELD, ROBOT, [KeepOutCircle(12.0, 13.0, 5.0)])
     assert depths.circles_in[0, 0] == pytest.approx(0.0, abs=1e-12)
 
 

@@ -12,7 +12,8 @@ from basebot_plan.errors import GameRuleError, ParameterError, ProblemFileError
 from basebot_plan.field import SpikeRow, field_from_mapping, load_field
 from basebot_plan.params import IntakeParams, RobotParams
 from basebot_plan.routines.game import GameState, pattern_matches, row_pickup_order
-from basebot_plan.routines.planner import LegKind, plan_routine
+from basebot_plan.routines.planner import plan_routine
+from basebot_plan.routines.records import LegKind
 from basebot_plan.routines.routine import GateVisit, Intake, Park, Routine, Shoot, Wait
 from basebot_plan.routines.routine_file import load_routine
 from basebot_plan.shots.feasibility import opening_heading_tolerance_rad, shot_feasibility

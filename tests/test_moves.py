@@ -15,11 +15,11 @@ from basebot_plan.motion.moves import (
     _line_factor,
     _load,
     _load_bound,
-    _Phases,
-    flywheel_spinup,
     move_limits,
     replan,
 )
+from basebot_plan.motion.ruckig_profiles import Phases as _Phases
+from basebot_plan.motion.spinup import flywheel_spinup
 from basebot_plan.params import FeedforwardParams, MotionLimits, RobotParams, ShooterParams
 from basebot_plan.robot import MecanumKinematics
 

@@ -13,17 +13,12 @@ import pytest
 
 from basebot_plan.errors import InfeasiblePathError, ParameterError
 from basebot_plan.field import ConvexPolygon, load_field
-from basebot_plan.footprint import KeepOut, footprint_corners
+from basebot_plan.footprint import KeepOutCircle, circle_depths_in, footprint_corners
 from basebot_plan.motion.field_check import field_collisions
-from basebot_plan.motion.optimal import (
-    OptimalSegment,
-    PassPoint,
-    PassPose,
-    PassRegion,
-    _robot_twist_sx,
-    circle_depths_in,
-    optimize_path,
-)
+from basebot_plan.motion.optimal import optimize_path
+from basebot_plan.motion.optimal_nlp import _robot_twist_sx
+from basebot_plan.motion.optimal_segment import OptimalSegment
+from basebot_plan.motion.passes import PassPoint, PassPose, PassRegion
 from basebot_plan.motion.paths import Constant
 from basebot_plan.motion.timing import plan_path
 from basebot_plan.motion.trajectory import robot_twist
@@ -321,7 +316,7 @@ def test_random_legs_are_valid_and_never_slower_than_plan_path():
 
 
 def test_circle_depths_by_hand():
-    circles = [KeepOut(20.0, 0.0, 5.0), KeepOut(5.0, 0.0, 5.0)]
+    circles = [KeepOutCircle(20.0, 0.0, 5.0), KeepOutCircle(5.0, 0.0, 5.0)]
     square = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 0.25 * math.pi]])
     depths = circle_depths_in(square, circles, ROBOT)  # an 18 x 18 in footprint
     assert depths[0, 0] == pytest.approx(5.0 - 11.0)  # 11 in from the front face

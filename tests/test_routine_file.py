@@ -1,4 +1,4 @@
-"""Routine files (``plan/routine_file.py``): the shipped routines, degrees and heading modes, mirroring by
+"""Routine files (``routines/routine_file.py``): the shipped routines, degrees and heading modes, mirroring by
 alliance, and an error naming the file, key path and line for every kind of mistake."""
 
 import math

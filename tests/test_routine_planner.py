@@ -9,7 +9,7 @@ import pytest
 from basebot_plan import RoutineInfeasibleError, load_field, plan_path
 from basebot_plan.errors import GameRuleError
 from basebot_plan.motion.field_check import field_collisions
-from basebot_plan.motion.moves import flywheel_spinup
+from basebot_plan.motion.spinup import flywheel_spinup
 from basebot_plan.motion.validation import validate
 from basebot_plan.routines.planner import plan_routine
 from basebot_plan.routines.routine import DriveTo, Intake, Park, Routine, Shoot, Wait

@@ -12,11 +12,12 @@ import pytest
 
 from basebot_plan.errors import InfeasibleShotError, ParameterError, SolverError
 from basebot_plan.field import LaunchZone, load_field
-from basebot_plan.motion.moves import flywheel_spinup
+from basebot_plan.motion.spinup import flywheel_spinup
 from basebot_plan.params import RobotParams, ShooterParams
 from basebot_plan.robot.ballistics import min_speed_distance_ft
 from basebot_plan.shots.feasibility import shot_feasibility
-from basebot_plan.shots.planner import ShotPlanner, ShotWeights, plan_shot, plan_shot_sequence, travel_time_s
+from basebot_plan.shots.planner import ShotPlanner, plan_shot, plan_shot_sequence
+from basebot_plan.shots.shot_nlp import ShotWeights, travel_time_s
 
 FIELD = load_field()
 RED = FIELD.goal("red")

@@ -14,17 +14,16 @@ from hypothesis import strategies as st
 from basebot_plan import cli
 from basebot_plan.errors import InfeasibleShotError, ParameterError
 from basebot_plan.field import load_field
-from basebot_plan.footprint import KeepOut
+from basebot_plan.footprint import KeepOutCircle
 from basebot_plan.params import RobotParams, ShooterParams
 from basebot_plan.robot.ballistics import ticks_per_s_for_distance
 from basebot_plan.shots.feasibility import (
     MAX_GRID_CELLS,
     feasibility_map,
     feasible_distance_interval,
-    range_tolerance,
-    scoring_window,
     shot_feasibility,
 )
+from basebot_plan.shots.scoring import range_tolerance, scoring_window
 
 FIELD = load_field()
 RED = FIELD.goal("red")
@@ -336,9 +335,9 @@ def test_keep_outs_and_zones_take_any_iterable_read_once():
 
 
 def test_keep_out_circles_are_bounded():
-    with pytest.raises(ParameterError, match="^KeepOut.x_in must be within"):
-        KeepOut(1e300, 0.0, 1.0)
-    with pytest.raises(ParameterError, match="^KeepOut.radius_in must be <="):
+    with pytest.raises(ParameterError, match="^KeepOutCircle.x_in must be within"):
+        KeepOutCircle(1e300, 0.0, 1.0)
+    with pytest.raises(ParameterError, match="^KeepOutCircle.radius_in must be <="):
         shot_feasibility(_facing_pose(6.0), keep_out=[(0.0, 0.0, 1e300)])
 
 

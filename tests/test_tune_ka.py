@@ -31,7 +31,8 @@ from basebot_plan.motion.timing import plan_path
 from basebot_plan.params import RobotParams
 from basebot_plan.simulate import BATTERY_SAG_VOLTS_PER_POWER, ENCODER_NOISE_TICKS, IMU_NOISE_RAD
 from basebot_plan.tune import read_ramp_log
-from basebot_plan.tune.forward import _three_term, held_volts
+from basebot_plan.tune.forward import held_volts
+from basebot_plan.tune.forward import three_term_fit as _three_term
 from basebot_plan.tune.ka import FlightLogFit, fit_feedforward_flight_log, fit_ka_step
 from basebot_plan.tune.ramp_sim import MOTOR_TICKS_PER_IN
 

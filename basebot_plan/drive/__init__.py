@@ -10,7 +10,8 @@ from .._lazy import lazy_exports
 __getattr__, __dir__, __all__ = lazy_exports(
     __name__,
     {
-        **dict.fromkeys(["AimAssist", "FollowLog", "FollowMetrics", "follow"], ".follower"),
+        **dict.fromkeys(["FollowLog", "FollowMetrics", "follow"], ".follower"),
+        "AimAssist": ".follow_options",
         **dict.fromkeys(["Drive", "DriveReading"], ".interface"),
         "ReadingMonitor": ".monitor",
         **dict.fromkeys(["LimelightReading", "SimDrive", "SimLimelight"], ".sim"),

@@ -268,12 +268,12 @@ def _seconds(stamps_ns: list[int], t0_ns: int) -> np.ndarray:
     return np.array([stamp - t0_ns for stamp in stamps_ns], dtype=float) * 1e-9
 
 
-def _label(log: FlightRecorderLog, channel: str) -> str:
+def channel_label(log: FlightRecorderLog, channel: str) -> str:
     """How errors name ``channel`` of ``log``: after its file where the log knows it."""
     return f"{log.source}: {channel}" if log.source else channel
 
 
-def _checked(messages: list, names: Sequence[str], label: str, plausible: Plausible) -> np.ndarray:
+def checked_field(messages: list, names: Sequence[str], label: str, plausible: Plausible) -> np.ndarray:
     """Every message's numeric field ``names`` (n,), each checked :class:`Plausible`."""
     values = _column(messages, names, label)
     i = plausible.first_bad(values)
@@ -285,7 +285,9 @@ def _checked(messages: list, names: Sequence[str], label: str, plausible: Plausi
     return values
 
 
-def _times(messages: list, label: str, t0_ns: int | None, *, increasing: bool) -> tuple[int, np.ndarray]:
+def message_times(
+    messages: list, label: str, t0_ns: int | None, *, increasing: bool
+) -> tuple[int, np.ndarray]:
     """The messages' first stamp (ns) and times (n,) (s) from ``t0_ns`` (their first stamp where
     ``None``), checked to run forwards (:func:`_timestamps`) and to lie within :data:`MAX_LOG_SPAN_S`."""
     stamps = _timestamps(messages, label, increasing=increasing)
@@ -301,16 +303,16 @@ def _times(messages: list, label: str, t0_ns: int | None, *, increasing: bool) -
     return stamps[0], times
 
 
-def _commands(log: FlightRecorderLog, t0_ns: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def mecanum_commands(log: FlightRecorderLog, t0_ns: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """MECANUM_COMMAND: times (m,) (s from ``t0_ns``), voltages (m,) (V) and powers (m, 4) FL, BL, BR,
     FR as logged (unclipped), each checked plausible; (0,), (0,), (0, 4) without the channel."""
     messages = log.messages.get("MECANUM_COMMAND", [])
     if not messages:
         return np.zeros(0), np.zeros(0), np.zeros((0, 4))
-    label = _label(log, "MECANUM_COMMAND")
-    _, times = _times(messages, label, t0_ns, increasing=False)
-    volts = _checked(messages, ["voltage"], label, BATTERY)
-    powers = np.column_stack([_checked(messages, [k], label, COMMAND_POWER) for k in _COMMAND_FIELDS])
+    label = channel_label(log, "MECANUM_COMMAND")
+    _, times = message_times(messages, label, t0_ns, increasing=False)
+    volts = checked_field(messages, ["voltage"], label, BATTERY)
+    powers = np.column_stack([checked_field(messages, [k], label, COMMAND_POWER) for k in _COMMAND_FIELDS])
     return times, volts, powers
 
 
@@ -321,24 +323,24 @@ def _poses(log: FlightRecorderLog, channel: str, t0_ns: int) -> tuple[np.ndarray
     msgs = log.messages.get(channel, [])
     if not msgs:
         return np.zeros(0), np.zeros((0, 3))
-    label = _label(log, channel)
-    _, times = _times(msgs, label, t0_ns, increasing=False)
+    label = channel_label(log, channel)
+    _, times = message_times(msgs, label, t0_ns, increasing=False)
     bounds = (("x", FIELD_POSITION), ("y", FIELD_POSITION), ("heading", HEADING))
-    pose = np.stack([_checked(msgs, [k], label, plausible) for k, plausible in bounds], axis=-1)
+    pose = np.stack([checked_field(msgs, [k], label, plausible) for k, plausible in bounds], axis=-1)
     return times, pose
 
 
 def _encoder(messages: list, wheel: str, label: str, time_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """A dead wheel's positions and velocities (n,) of TWO_DEAD_WHEEL_INPUTS, checked plausible, the
     positions' steps too (:func:`first_encoder_jump`)."""
-    pos = _checked(messages, [wheel, "position"], label, TICKS)
+    pos = checked_field(messages, [wheel, "position"], label, TICKS)
     i = first_encoder_jump(pos, time_s)
     if i is not None:
         raise LogFormatError(
             f"{label} message {i}: field '{wheel}.position' {encoder_jump_text(pos, time_s, i)}",
             entry_index=i,
         )
-    return pos, _checked(messages, [wheel, "velocity"], label, SPEED)
+    return pos, checked_field(messages, [wheel, "velocity"], label, SPEED)
 
 
 def drive_log_from_flight_log(log: FlightRecorderLog, *, battery_volts: float | None = None) -> DriveLog:
@@ -369,9 +371,9 @@ def drive_log_from_flight_log(log: FlightRecorderLog, *, battery_volts: float | 
         raise LogFormatError(
             f"{where}log has no TWO_DEAD_WHEEL_INPUTS messages; channels: {sorted(log.messages)}"
         )
-    ch = _label(log, "TWO_DEAD_WHEEL_INPUTS")
-    t0, time_s = _times(inputs, ch, None, increasing=True)
-    command_time, volts, powers = _commands(log, t0)
+    ch = channel_label(log, "TWO_DEAD_WHEEL_INPUTS")
+    t0, time_s = message_times(inputs, ch, None, increasing=True)
+    command_time, volts, powers = mecanum_commands(log, t0)
     if command_time.size:
         last = np.clip(np.searchsorted(command_time, time_s, side="right") - 1, 0, None)
         battery = volts[last]
@@ -389,8 +391,8 @@ def drive_log_from_flight_log(log: FlightRecorderLog, *, battery_volts: float | 
         time_s=time_s,
         par_ticks=par,
         perp_ticks=perp,
-        heading_rad=_checked(inputs, ["yaw"], ch, HEADING),
-        heading_rate_rad_per_s=_checked(inputs, ["zRotationRate"], ch, RATE),
+        heading_rad=checked_field(inputs, ["yaw"], ch, HEADING),
+        heading_rate_rad_per_s=checked_field(inputs, ["zRotationRate"], ch, RATE),
         battery_volts=battery,
         command_time_s=command_time,
         command_powers=powers,
@@ -447,8 +449,33 @@ def read_drive_csv(path: str | os.PathLike) -> DriveLog:
     numbered = read_csv_lines(path, "CSV")
     if not numbered:
         raise LogFormatError(f"{path}: no header row")
-    header_line, header = numbered[0][0], csv_cells(numbered[0][1], path, numbered[0][0])
-    header = [h.strip() for h in header]
+    header = _csv_header(numbered[0][1], path, numbered[0][0])
+    table = _csv_table(numbered[1:], path, header)
+    col = {name: table[:, header.index(name)] for name in header}
+    _check_csv_columns(col, path, [n for n, _ in numbered[1:]])
+    time_s = col["time_s"]
+    rate = col.get("heading_rate_rad_per_s")
+    if rate is None:
+        rate = np.gradient(np.unwrap(col["heading_rad"]), time_s)
+    return DriveLog(
+        time_s=time_s - time_s[0],
+        par_ticks=col["par_ticks"],
+        perp_ticks=col["perp_ticks"],
+        heading_rad=col["heading_rad"],
+        heading_rate_rad_per_s=rate,
+        battery_volts=col["battery_volts"],
+        command_time_s=time_s - time_s[0],
+        command_powers=np.stack([col[k] for k in ("fl_power", "bl_power", "br_power", "fr_power")], axis=-1),
+        par_vel_ticks_per_s=col.get("par_vel_ticks_per_s"),
+        perp_vel_ticks_per_s=col.get("perp_vel_ticks_per_s"),
+        source=str(path),
+    )
+
+
+def _csv_header(line: str, path: object, header_line: int) -> list[str]:
+    """The column names of the header row (line ``header_line``, its text ``line``), refused where one of
+    :data:`CSV_REQUIRED` is missing, one is neither required nor :data:`CSV_OPTIONAL`, or one repeats."""
+    header = [h.strip() for h in csv_cells(line, path, header_line)]
     missing = [c for c in CSV_REQUIRED if c not in header]
     if missing:
         raise LogFormatError(
@@ -469,8 +496,14 @@ def read_drive_csv(path: str | os.PathLike) -> DriveLog:
             "each column may appear once",
             offset=header_line,
         )
+    return header
+
+
+def _csv_table(numbered: list[tuple[int, str]], path: object, header: list[str]) -> np.ndarray:
+    """The data rows ``(line number, text)`` as numbers (rows, columns), each cell a finite number, at
+    least two rows."""
     rows = []
-    for n, line in numbered[1:]:
+    for n, line in numbered:
         cells = csv_cells(line, path, n)
         if len(cells) != len(header):
             raise LogFormatError(
@@ -492,15 +525,18 @@ def read_drive_csv(path: str | os.PathLike) -> DriveLog:
         rows.append(values)
     if len(rows) < 2:
         raise LogFormatError(f"{path}: needs at least two data rows, got {len(rows)}")
-    table = np.array(rows)
-    col = {name: table[:, header.index(name)] for name in header}
-    lines = [n for n, _ in numbered[1:]]
-    for name in header:
-        bad = _CSV_BOUNDS[name].first_bad(col[name])
+    return np.array(rows)
+
+
+def _check_csv_columns(col: dict[str, np.ndarray], path: object, lines: list[int]) -> None:
+    """Refuse the columns (by name, rows on file lines ``lines``) with a value that is not plausible, times
+    that do not increase or span more than a day, or an encoder step no wheel makes (module doc)."""
+    for name, values in col.items():
+        bad = _CSV_BOUNDS[name].first_bad(values)
         if bad is not None:
             raise LogFormatError(
                 f"{path}, line {lines[bad]}: column '{name}' must be {_CSV_BOUNDS[name].expected}, got "
-                f"{float(col[name][bad])}",
+                f"{float(values[bad])}",
                 offset=lines[bad],
             )
     time_s = col["time_s"]
@@ -524,19 +560,3 @@ def read_drive_csv(path: str | os.PathLike) -> DriveLog:
                 f"{path}, line {lines[bad]}: column '{name}': {encoder_jump_text(col[name], time_s, bad)}",
                 offset=lines[bad],
             )
-    rate = col.get("heading_rate_rad_per_s")
-    if rate is None:
-        rate = np.gradient(np.unwrap(col["heading_rad"]), time_s)
-    return DriveLog(
-        time_s=time_s - time_s[0],
-        par_ticks=col["par_ticks"],
-        perp_ticks=col["perp_ticks"],
-        heading_rad=col["heading_rad"],
-        heading_rate_rad_per_s=rate,
-        battery_volts=col["battery_volts"],
-        command_time_s=time_s - time_s[0],
-        command_powers=np.stack([col[k] for k in ("fl_power", "bl_power", "br_power", "fr_power")], axis=-1),
-        par_vel_ticks_per_s=col.get("par_vel_ticks_per_s"),
-        perp_vel_ticks_per_s=col.get("perp_vel_ticks_per_s"),
-        source=str(path),
-    )

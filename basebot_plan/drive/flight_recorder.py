@@ -325,15 +325,7 @@ def read_flight_recorder_log(source: str | os.PathLike | bytes, *, strict: bool 
             magic, unknown revision); or (strict) truncated or corrupt, including a count that cannot fit
             in the bytes left: the error says at which byte offset and entry, and carries the partial log.
     """
-    if isinstance(source, bytes | bytearray):
-        data, name = bytes(source), "<bytes>"
-    else:
-        path = check_path(source, "source", or_else="the log's bytes (bytes or bytearray)")
-        name = str(path)
-        try:
-            data = path.read_bytes()
-        except (OSError, ValueError) as exc:
-            raise LogFormatError(f"{name}: cannot read log file: {read_error(exc)}") from exc
+    data, name = _log_bytes(source)
     if data[:2] != _MAGIC:
         raise LogFormatError(
             f"{name}: not a FlightRecorder log: expected magic b'RR' and a 16-bit revision, got {data[:4]!r}",
@@ -354,31 +346,7 @@ def read_flight_recorder_log(source: str | os.PathLike | bytes, *, strict: bool 
                 revision = _header_revision(reader, name)
                 index = []
                 continue
-            kind = reader.take(">i", 4)
-            if kind == 0:
-                channel = reader.string()
-                schema = reader.schema()
-                if revision == 0:
-                    padding = 4 * _array_count(schema)
-                    if reader.take(f">{padding}s", padding) != bytes(padding):
-                        raise ValueError(
-                            f"expected {padding} zero bytes of revision-0 padding after the "
-                            f"definition of {channel!r}"
-                        )
-                index.append(channel)
-                schemas[channel] = schema
-                messages.setdefault(channel, [])
-            elif kind == 1:
-                channel_index = reader.take(">i", 4)
-                if not 0 <= channel_index < len(index):
-                    raise ValueError(
-                        f"message on channel index {channel_index}, but only {len(index)} "
-                        "channels are defined"
-                    )
-                channel = index[channel_index]
-                messages[channel].append(reader.value(schemas[channel]))
-            else:
-                raise ValueError(f"unknown entry type {kind}")
+            _read_entry(reader, revision, index, schemas, messages)
         except LogFormatError:
             raise
         except (_Truncated, ValueError, struct.error, UnicodeDecodeError) as exc:
@@ -391,6 +359,51 @@ def read_flight_recorder_log(source: str | os.PathLike | bytes, *, strict: bool 
             return partial
         entry += 1
     return FlightRecorderLog(revision, schemas, messages, error, name)
+
+
+def _log_bytes(source: object) -> tuple[bytes, str]:
+    """The log's bytes and the name its errors give it: the file's path, or ``"<bytes>"``."""
+    if isinstance(source, bytes | bytearray):
+        return bytes(source), "<bytes>"
+    path = check_path(source, "source", or_else="the log's bytes (bytes or bytearray)")
+    try:
+        return path.read_bytes(), str(path)
+    except (OSError, ValueError) as exc:
+        raise LogFormatError(f"{path}: cannot read log file: {read_error(exc)}") from exc
+
+
+def _read_entry(
+    reader: _Reader, revision: int, index: list[str], schemas: dict[str, object], messages: dict[str, list]
+) -> None:
+    """Read one entry at the reader's offset: a channel definition (type 0), added to ``index``,
+    ``schemas`` and ``messages``, or a message (type 1), appended to its channel's ``messages``.
+
+    Raises:
+        _Truncated, ValueError, struct.error, UnicodeDecodeError: a truncated or corrupt entry.
+    """
+    kind = reader.take(">i", 4)
+    if kind == 0:
+        channel = reader.string()
+        schema = reader.schema()
+        if revision == 0:
+            padding = 4 * _array_count(schema)
+            if reader.take(f">{padding}s", padding) != bytes(padding):
+                raise ValueError(
+                    f"expected {padding} zero bytes of revision-0 padding after the definition of {channel!r}"
+                )
+        index.append(channel)
+        schemas[channel] = schema
+        messages.setdefault(channel, [])
+    elif kind == 1:
+        channel_index = reader.take(">i", 4)
+        if not 0 <= channel_index < len(index):
+            raise ValueError(
+                f"message on channel index {channel_index}, but only {len(index)} channels are defined"
+            )
+        channel = index[channel_index]
+        messages[channel].append(reader.value(schemas[channel]))
+    else:
+        raise ValueError(f"unknown entry type {kind}")
 
 
 def _header_revision(reader: _Reader, name: str) -> int:

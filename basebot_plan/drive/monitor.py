@@ -1,5 +1,6 @@
-"""The follower's safety checks (docs/design.md §6): of every drive reading, of the controller gains
-against the loop rate, and of every call into the drive.
+"""The follower's safety checks while it runs (docs/design.md §6): of every drive reading and of every
+call into the drive. Its arguments, the controller gains against the loop rate among them, are checked
+before it starts (:mod:`~basebot_plan.drive.follow_options`).
 
 **Readings** (:class:`ReadingMonitor`). A reading is a fault when any value is not finite, the battery
 voltage is outside the robot file's plausible range (:class:`~basebot_plan.params.SafetyParams`), or,
@@ -18,9 +19,6 @@ against about 64 in/s: a loop up to about 2.3 T late at full speed). The slack c
 quantisation and sensor noise; both are named constants below. A NaN must never reach a power:
 ``min(1, max(-1, nan))`` is -1, full reverse.
 
-**Gains** (:func:`check_gains`): position gains within the sampled loop's stability limit
-(:func:`max_position_gain_per_s`), velocity gains within :data:`MAX_VELOCITY_GAIN`.
-
 **Drive calls** (:func:`drive_call`, :func:`stop`): an exception from the drive becomes a
 :class:`~basebot_plan.errors.DriveCallError` chained to it; a KeyboardInterrupt passes as it is.
 """
@@ -32,9 +30,9 @@ import math
 import numpy as np
 
 from .._checks import in_range, params_or_default, positive_scalar
-from ..errors import DriveCallError, DriveFaultError, ParameterError
+from ..errors import DriveCallError, DriveFaultError
 from ..geometry import wrap_angle_float
-from ..params import ControllerGains, RobotParams
+from ..params import RobotParams
 from .interface import Drive, DriveReading
 
 COUNT_SLACK_TICKS = 20.0
@@ -190,57 +188,6 @@ def _finite(value: object) -> bool:
         return math.isfinite(value)  # type: ignore[arg-type]
     except TypeError:
         return False
-
-
-# --- gains ------------------------------------------------------------------------------------------
-
-MAX_VELOCITY_GAIN = 1.0
-"""The largest velocity gain (axial, lateral, heading; dimensionless) the follower accepts. The velocity
-loop's gain is K_vel times the drive's response to a commanded speed, whose magnitude is at most 1 at
-every frequency for a first-order motor lag, held over a loop and delayed (SimDrive's plant; the
-feedforward makes its DC gain 1): K_vel <= 1 keeps that loop stable whatever the lag and delay (the
-small-gain theorem). ASSUMPTION: larger velocity gains are mistakes (the tuned ones are zero)."""
-
-
-def max_position_gain_per_s(loop_hz: float, delay_loops: int) -> float:
-    """The largest position gain K (1/s, each axis) the follower accepts at ``loop_hz`` and ``delay_loops``.
-
-    With an ideal drive (the commanded speed reached at once) each axis' error, sampled at T = 1 /
-    ``loop_hz`` with the command acting d = ``delay_loops`` loops after its reading, obeys
-    e_{k+1} = e_k - K T e_{k-d}, which is stable iff
-
-        K T  <  2 sin(pi / (2 (2 d + 1)))        (Kuruklis 1994, x_{n+1} - x_n + b x_{n-d} = 0)
-
-    (2 for d = 0, 1 for the default d = 1). The motor lag only lowers the limit, so a gain above it
-    diverges on any drive: a necessary bound, not a tuning guide (the tuning search finds oscillation
-    from a quarter to a fifth of it: :mod:`basebot_plan.tune.feedback`).
-    """
-    return 2.0 * math.sin(math.pi / (2.0 * (2 * delay_loops + 1))) * loop_hz
-
-
-_POSITION_GAINS = ("axial_gain_per_s", "lateral_gain_per_s", "heading_gain_per_s")
-_VELOCITY_GAINS = ("axial_vel_gain", "lateral_vel_gain", "heading_vel_gain")
-
-
-def check_gains(gains: ControllerGains, loop_hz: float, delay_loops: int) -> None:
-    """Position gains within :func:`max_position_gain_per_s`, velocity gains within
-    :data:`MAX_VELOCITY_GAIN`; else a ParameterError naming the gain, its value and the bound."""
-    max_position = max_position_gain_per_s(loop_hz, delay_loops)
-    for name in _POSITION_GAINS:
-        value = getattr(gains, name)
-        if value > max_position:
-            raise ParameterError(
-                f"controller gain {name} = {value:g} 1/s must be at most {max_position:g} 1/s at "
-                f"loop_hz = {loop_hz:g} with delay_loops = {delay_loops} (K / loop_hz <= "
-                f"2 sin(pi / (2 (2 delay_loops + 1))): beyond it the sampled loop diverges on any drive)"
-            )
-    for name in _VELOCITY_GAINS:
-        value = getattr(gains, name)
-        if value > MAX_VELOCITY_GAIN:
-            raise ParameterError(
-                f"controller gain {name} = {value:g} must be at most {MAX_VELOCITY_GAIN:g} (a velocity "
-                "gain, dimensionless; the velocity loop is stable for any motor lag within it)"
-            )
 
 
 # --- drive calls --------------------------------------------------------------------------------------

@@ -13,17 +13,9 @@ __getattr__, __dir__, __all__ = lazy_exports(
     {
         **dict.fromkeys(["FieldCollision", "field_collisions"], ".field_check"),
         **dict.fromkeys(["StandardPath", "STANDARD_PATHS"], ".standard_paths"),
-        **dict.fromkeys(
-            [
-                "OptimalResult",
-                "OptimalSegment",
-                "PassPoint",
-                "PassPose",
-                "PassRegion",
-                "optimize_path",
-            ],
-            ".optimal",
-        ),
+        **dict.fromkeys(["OptimalResult", "optimize_path"], ".optimal"),
+        "OptimalSegment": ".optimal_segment",
+        **dict.fromkeys(["PassPoint", "PassPose", "PassRegion"], ".passes"),
         **dict.fromkeys(
             ["Constant", "Face", "GeometricPath", "HeadingMode", "Linear", "Spline", "Tangent", "make_path"],
             ".paths",
@@ -45,7 +37,8 @@ __getattr__, __dir__, __all__ = lazy_exports(
             ".constraints",
         ),
         **dict.fromkeys(["GridOptions", "PathSegment", "plan_path", "time_path"], ".timing"),
-        **dict.fromkeys(["MotionState", "SpinUp", "flywheel_spinup", "move_to", "replan", "turn"], ".moves"),
+        **dict.fromkeys(["MotionState", "move_to", "replan", "turn"], ".moves"),
+        **dict.fromkeys(["SpinUp", "flywheel_spinup"], ".spinup"),
         **dict.fromkeys(["Trajectory", "TrajectorySample"], ".trajectory"),
         **dict.fromkeys(["LimitCheck", "ValidationReport", "validate"], ".validation"),
     },

@@ -58,7 +58,7 @@ from ..robot.feedforward import MotorFeedforward
 from ..robot.kinematics import MecanumKinematics
 from .paths import PathJet
 
-_X_UNBOUNDED = 1e8
+X_UNBOUNDED = 1e8
 """Largest x = s_dot^2 handed to toppra where no row bounds x (its Seidel solver's variable range)."""
 _MIN_REFERENCE_SPEED_IN_PER_S = 0.5
 """Lowest wheel speed a :class:`WheelVoltage` tangent is drawn at (the tangent at 0 is vertical)."""
@@ -105,7 +105,7 @@ class LinearRows:
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             upper = np.where(self.b > 0.0, (self.hi - c) / self.b, np.inf)
             lower = np.where(self.b < 0.0, (self.lo - c) / self.b, np.inf)
-        return np.clip(np.minimum(upper, lower).min(axis=1), 0.0, _X_UNBOUNDED)
+        return np.clip(np.minimum(upper, lower).min(axis=1), 0.0, X_UNBOUNDED)
 
 
 class PathConstraint(Protocol):

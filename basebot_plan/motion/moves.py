@@ -1,9 +1,9 @@
-"""Jerk-limited state-to-state moves with ruckig: turns, point-to-point moves, re-plans, spin-up.
+"""Jerk-limited state-to-state moves of the drive with ruckig: turns, point-to-point moves, re-plans.
 
-Every move is one ruckig calculation, wrapped in a :class:`RuckigSegment` (a
-:class:`~basebot_plan.motion.trajectory.Segment`) that evaluates ruckig's piecewise-cubic profiles
-vectorised with numpy. A failed calculation raises :class:`InfeasiblePathError` carrying ruckig's
-``Result`` (docs/design.md §9).
+Every move is one ruckig calculation (:func:`~.ruckig_profiles.solve_ruckig`), wrapped in a
+:class:`RuckigSegment` (a :class:`~basebot_plan.motion.trajectory.Segment`) that evaluates ruckig's
+piecewise-cubic profiles vectorised with numpy. A failed calculation raises :class:`InfeasiblePathError`
+carrying ruckig's ``Result`` (docs/design.md §9). The flywheel's spin-up is :mod:`.spinup`.
 
 Limits (reference §4.5, eq. 38; w = track width, m = lateral multiplier, v_max = 50 in/s):
 
@@ -40,7 +40,6 @@ Limits (reference §4.5, eq. 38; w = track width, m = lateral multiplier, v_max 
 from __future__ import annotations
 
 import math
-import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -49,9 +48,7 @@ import ruckig
 
 from .._checks import (
     MAX_HEADING_RAD,
-    finite_array,
     finite_scalar,
-    nonnegative_scalar,
     params_or_default,
     pose_vector,
     single_vector,
@@ -59,9 +56,10 @@ from .._checks import (
 from ..errors import InfeasiblePathError, ParameterError
 from ..field import Field
 from ..geometry import rotate_cos_sin, rotate_float, wrap_angle
-from ..params import MotionLimits, RobotParams, ShooterParams
+from ..params import MotionLimits, RobotParams
 from .field_check import require_clear
 from .paths import FIELD_HALF_SIZE_IN
+from .ruckig_profiles import Phases, inputs_text, solve_ruckig
 from .trajectory import Trajectory, TrajectorySample, horizontal_accel, robot_twist, wheel_powers
 
 _LINE_TOL = 1e-9  # in/s, in/s^2: a cross-line component below this counts as none
@@ -74,88 +72,6 @@ START_OVER_LIMIT = 2.0
 limit: a measured state a little over (noise, a push) is braked at the jerk limit, but twice the rate
 limit is beyond what the drive reaches (it spins freely at about 1.9 pi rad/s at 12 V), and ruckig's
 brake from far beyond takes minutes (31 times the rate limit planned a 9-minute turn)."""
-
-
-@dataclass(frozen=True)
-class _Phases:
-    """One ruckig degree of freedom as constant-jerk phases: start times (K,) and start states (K,).
-
-    The last phase starts at the profile's end with the final state and zero jerk.
-    """
-
-    starts: np.ndarray
-    p: np.ndarray
-    v: np.ndarray
-    a: np.ndarray
-    j: np.ndarray
-
-    @classmethod
-    def from_profile(cls, profile: ruckig.Profile, duration_s: float) -> _Phases:
-        """The phases of ``profile``; the final state (ruckig's exact target) holds from ``duration_s``
-        on, so sampling at the trajectory's duration returns the target, not a rounded sum."""
-        brake = profile.brake
-        table = np.array(
-            [
-                [0.0, *brake.t, *profile.t],
-                [*brake.p, *profile.p[:7], profile.pf],
-                [*brake.v, *profile.v[:7], profile.vf],
-                [*brake.a, *profile.a[:7], profile.af],
-                [*brake.j, *profile.j, 0.0],
-            ]
-        )
-        starts = np.cumsum(table[0])
-        starts[-1] = max(duration_s, starts[-2])
-        return cls(starts, table[1], table[2], table[3], table[4])
-
-    @classmethod
-    def constant(cls, position: float) -> _Phases:
-        zero = np.zeros(1)
-        return cls(zero, np.array([position]), zero, zero, zero)
-
-    def evaluate(self, t_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Position, velocity, acceleration (N,) at times (N,): p + v dt + a dt^2/2 + j dt^3/6."""
-        k = np.searchsorted(self.starts, t_s, side="right") - 1
-        np.clip(k, 0, self.starts.size - 1, out=k)
-        dt = t_s - self.starts[k]
-        p0, v0, a0, j = self.p[k], self.v[k], self.a[k], self.j[k]
-        pos = p0 + dt * (v0 + dt * (0.5 * a0 + dt * j / 6.0))
-        vel = v0 + dt * (a0 + 0.5 * dt * j)
-        return pos, vel, a0 + dt * j
-
-    def extremes(self) -> tuple[float, float, float, float]:
-        """The largest |v| and |a| and the lowest and highest position over the profile, exactly.
-
-        a is linear within a phase, so it peaks at phase starts; v peaks there or where a = 0 inside a
-        phase (at v0 - a0^2 / (2 j)); p where v = 0 inside a phase (the roots of v0 + a0 t + j t^2 / 2).
-        Computed here, not taken from ruckig's ``position_extrema``, which can miss a turning point
-        inside a phase (ruckig issue #215). Plain floats: at most 15 phases, too few for numpy to pay.
-        """
-        p, v, a, j, starts = (x.tolist() for x in (self.p, self.v, self.a, self.j, self.starts))
-        speed, accel, low, high = max(map(abs, v)), max(map(abs, a)), min(p), max(p)
-        for k in range(len(starts) - 1):
-            p0, v0, a0, j0, d = p[k], v[k], a[k], j[k], starts[k + 1] - starts[k]
-            if j0 != 0.0 and 0.0 < -a0 / j0 < d:
-                speed = max(speed, abs(v0 - 0.5 * a0 * a0 / j0))
-            if j0 != 0.0:
-                disc = a0 * a0 - 2.0 * j0 * v0
-                roots = () if disc < 0.0 else ((-a0 + math.sqrt(disc)) / j0, (-a0 - math.sqrt(disc)) / j0)
-            else:
-                roots = (-v0 / a0,) if a0 != 0.0 else ()
-            for t in roots:
-                if 0.0 < t < d:
-                    turn_p = p0 + t * (v0 + t * (0.5 * a0 + t * j0 / 6.0))
-                    low, high = min(low, turn_p), max(high, turn_p)
-        return speed, accel, low, high
-
-    def min_velocity(self) -> float:
-        """The lowest velocity over the profile: at phase starts and where a = 0 inside a phase."""
-        durations = np.diff(self.starts)
-        j = self.j[:-1]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t_star = np.where(j != 0.0, -self.a[:-1] / j, -1.0)
-        inside = (t_star > 0.0) & (t_star < durations)
-        v_star = self.v[:-1] + t_star * (self.a[:-1] + 0.5 * t_star * j)
-        return float(min(self.v.min(), v_star[inside].min(initial=np.inf)))
 
 
 @dataclass(frozen=True)
@@ -176,7 +92,7 @@ class RuckigSegment:
     duration: float
     origin_xy_in: np.ndarray
     frame_angle_rad: float
-    axes: tuple[_Phases, _Phases, _Phases] = field(repr=False)
+    axes: tuple[Phases, Phases, Phases] = field(repr=False)
 
     def sample_field(self, t_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Local times (N,) -> pose_field, vel_field, acc_field (N, 3); clamped to [0, duration]."""
@@ -189,39 +105,6 @@ class RuckigSegment:
         vel = np.stack([*rotate_cos_sin(vu, vn, c, s), vh], axis=-1)
         acc = np.stack([*rotate_cos_sin(au, an, c, s), ah], axis=-1)
         return pose, vel, acc
-
-
-def _calculate(
-    inp: ruckig.InputParameter, what: str, inputs: Callable[[], str], axes: tuple[str, ...]
-) -> ruckig.Trajectory:
-    """Run ruckig; any failure becomes a one-line :class:`InfeasiblePathError` naming ``inputs()`` (the
-    caller's arguments, formatted) and the axis ruckig names (``axes``: one name per DoF), and
-    carrying ruckig's ``Result`` (or its integer code where the binding has no member for it, e.g. -101,
-    a duration beyond ruckig's numerical range)."""
-    dofs = inp.degrees_of_freedom
-    traj = ruckig.Trajectory(dofs)
-    try:
-        result = ruckig.Ruckig(dofs).calculate(inp, traj)
-    except ruckig.RuckigError as exc:
-        reason = next((line.strip() for line in str(exc).splitlines() if line.strip()), "invalid input")
-        reason = reason.removeprefix("[ruckig] ").rstrip(":. ").removesuffix(" input")
-        dof = re.search(r"dof:? (\d+)", reason, re.IGNORECASE)
-        if dof and int(dof.group(1)) < len(axes):
-            reason += f"; DoF {dof.group(1)} is {axes[int(dof.group(1))]}"
-        raise InfeasiblePathError(
-            f"{what} from {inputs()}: ruckig rejects it ({reason})",
-            return_code=ruckig.Result.ErrorInvalidInput,
-        ) from None
-    except ValueError as exc:  # a Result code the Python binding has no member for
-        code = str(exc).split()[0]
-        raise InfeasiblePathError(
-            f"{what} from {inputs()}: ruckig fails with code {code} (no trajectory within its numerical "
-            f"range; is a velocity or acceleration far beyond the limits?)",
-            return_code=int(code) if code.lstrip("-").isdigit() else None,
-        ) from None
-    if result not in (ruckig.Result.Working, ruckig.Result.Finished):
-        raise InfeasiblePathError(f"{what} from {inputs()}: ruckig fails with {result}", return_code=result)
-    return traj
 
 
 def _check_on_field(pose: np.ndarray, name: str) -> None:
@@ -245,14 +128,14 @@ def _line_factor(m: float, phi_lo: float, phi_hi: float) -> float:
 
 def _load_bound(segment: RuckigSegment, robot: RobotParams) -> tuple[float, tuple[float, float]]:
     """A bound on the move's worst power/traction ratio from its profiles alone, and the largest |x|
-    and |y| of any position (the corners of the box of u and n positions, :meth:`_Phases.extremes`).
+    and |y| of any position (the corners of the box of u and n positions, :meth:`Phases.extremes`).
 
     Each wheel of eq. 38 obeys |v_w| <= k' |v| + w |omega| and, with acc_robot = B a + omega (v_y, -v_x)
     (docs/design.md §6), |a_w| <= k' |a| + w |alpha| + k |omega| |v|, with k = sqrt(1 + m^2) (any
     heading, as in :func:`move_limits`) and k' = k, or on a straight line the largest |cos phi| +
     m |sin phi| over the directions of travel phi seen from the robot on the way. So |power| <=
     (kS + kV' (k' V + w W) + kA' (k' A + w Al + k W V)) / V_nom with V, A, W, Al the
-    profile's largest |v|, |a|, |omega|, |alpha| (:meth:`_Phases.extremes`); and |a_xy| <= A. Loose where
+    profile's largest |v|, |a|, |omega|, |alpha| (:meth:`Phases.extremes`); and |a_xy| <= A. Loose where
     the speed and acceleration peaks do not coincide, tight enough to pass turns and most moves of the
     tuned robot without sampling.
     """
@@ -337,13 +220,6 @@ def _within_load(solve: Callable[[float], RuckigSegment], robot: RobotParams, wh
     return segment
 
 
-def _state(**named: object) -> Callable[[], str]:
-    """Arguments as ``name=[...]`` for an error message (3 decimals), formatted only if one is raised."""
-    return lambda: ", ".join(
-        f"{k}={np.round(np.asarray(v, dtype=float), 3).tolist()}" for k, v in named.items()
-    )
-
-
 def _start_rate(value: object, name: str, limit: float) -> float:
     """A turn's starting rate or acceleration, within START_OVER_LIMIT times its ``limit``."""
     bound = START_OVER_LIMIT * limit
@@ -412,7 +288,7 @@ def turn(
     alpha0 = _start_rate(
         current_alpha_rad_per_s2, "current_alpha_rad_per_s2", limits.max_angular_accel_rad_per_s2
     )
-    inputs = _state(current_omega_rad_per_s=omega0, current_alpha_rad_per_s2=alpha0)
+    inputs = inputs_text(current_omega_rad_per_s=omega0, current_alpha_rad_per_s2=alpha0)
 
     def solve(scale: float) -> RuckigSegment:
         inp = ruckig.InputParameter(1)
@@ -423,10 +299,10 @@ def turn(
         inp.max_velocity = [math.sqrt(scale) * max_turn_rate_rad_per_s(limits, robot)]
         inp.max_acceleration = [scale * limits.max_angular_accel_rad_per_s2]
         inp.max_jerk = [limits.max_angular_jerk_rad_per_s3]
-        traj = _calculate(inp, "turn", inputs, ("the heading",))
-        heading = _Phases.from_profile(traj.profiles[0][0], traj.duration)
+        traj = solve_ruckig(inp, "turn", inputs, ("the heading",))
+        heading = Phases.from_profile(traj.profiles[0][0], traj.duration)
         return RuckigSegment(
-            traj.duration, pose[:2].copy(), 0.0, (_Phases.constant(0.0), _Phases.constant(0.0), heading)
+            traj.duration, pose[:2].copy(), 0.0, (Phases.constant(0.0), Phases.constant(0.0), heading)
         )
 
     return require_clear(Trajectory([_within_load(solve, robot, "turn")], robot), field, "the turn")
@@ -587,8 +463,8 @@ def _solve_move(
     inp.max_acceleration = list(box.max_acceleration)
     inp.min_acceleration = list(box.min_acceleration)
     inp.max_jerk = list(box.max_jerk)
-    traj = _calculate(inp, "move_to", inputs, _MOVE_AXES)
-    axes = tuple(_Phases.from_profile(p, traj.duration) for p in traj.profiles[0])
+    traj = solve_ruckig(inp, "move_to", inputs, _MOVE_AXES)
+    axes = tuple(Phases.from_profile(p, traj.duration) for p in traj.profiles[0])
     return RuckigSegment(traj.duration, start[:2].copy(), angle, axes)
 
 
@@ -638,7 +514,7 @@ def move_to(
     velf_f = single_vector(target_vel_field, "target_vel_field")
     _check_on_field(start, "current_pose_field")
     _check_on_field(target, "target_pose_field")
-    inputs = _state(current_vel_field=vel0_f, current_acc_field=acc0_f, target_vel_field=velf_f)
+    inputs = inputs_text(current_vel_field=vel0_f, current_acc_field=acc0_f, target_vel_field=velf_f)
     delta = target[:2] - start[:2]
     distance = float(np.hypot(*delta))
     if distance > 0.0:
@@ -727,79 +603,4 @@ def replan(
         current_acc_field=state.acc_field,
         target_vel_field=target_vel_field,
         robot=robot,
-    )
-
-
-@dataclass(frozen=True)
-class SpinUp:
-    """A jerk-limited flywheel speed profile (ticks/s), rest acceleration at both ends.
-
-    Attributes:
-        duration_s: time until the flywheel reaches the target speed (the shooter is ready).
-        current_ticks_per_s, target_ticks_per_s: start and target speeds.
-        max_accel_ticks_per_s2, max_jerk_ticks_per_s3: the limits used (ShooterParams ASSUMPTIONS).
-    """
-
-    duration_s: float
-    current_ticks_per_s: float
-    target_ticks_per_s: float
-    max_accel_ticks_per_s2: float
-    max_jerk_ticks_per_s3: float
-    _phases: _Phases = field(repr=False)
-
-    def sample(self, t_s: np.ndarray | float) -> np.ndarray | float:
-        """Flywheel speed (ticks/s) at times ``t_s`` (...); clamped to [0, duration_s]."""
-        t = finite_array(t_s, "t_s")
-        _, speed, _ = self._phases.evaluate(np.clip(t.reshape(-1), 0.0, self.duration_s))
-        return float(speed[0]) if t.ndim == 0 else speed.reshape(t.shape)
-
-
-def flywheel_spinup(
-    current_ticks_per_s: float, target_ticks_per_s: float, *, shooter: ShooterParams | None = None
-) -> SpinUp:
-    """Time-optimal flywheel speed change under acceleration and jerk limits (ruckig, velocity control).
-
-    From rest acceleration to rest acceleration, the closed form is T = dv / A + A / J when
-    dv >= A^2 / J, else T = 2 sqrt(dv / J) (dv = |target - current|, A and J from ``shooter``:
-    ``flywheel_max_accel_ticks_per_s2``, ``flywheel_max_jerk_ticks_per_s3``, both ASSUMPTIONS).
-
-    Args:
-        current_ticks_per_s: the flywheel's speed now (ticks/s, >= 0).
-        target_ticks_per_s: the speed to shoot at (ticks/s, at most ``max_flywheel_ticks_per_s``).
-        shooter: the flywheel limits; the tuned shooter by default.
-
-    Raises:
-        ParameterError: a speed that is negative, not finite, or a target above
-            ``shooter.max_flywheel_ticks_per_s``.
-        InfeasiblePathError: ruckig fails.
-    """
-    shooter = params_or_default(shooter, ShooterParams, "shooter")
-    current = nonnegative_scalar(current_ticks_per_s, "current_ticks_per_s")
-    target = nonnegative_scalar(target_ticks_per_s, "target_ticks_per_s")
-    if target > shooter.max_flywheel_ticks_per_s:
-        raise ParameterError(
-            f"target_ticks_per_s must be <= max_flywheel_ticks_per_s "
-            f"({shooter.max_flywheel_ticks_per_s}), got {target}"
-        )
-    inp = ruckig.InputParameter(1)
-    inp.control_interface = ruckig.ControlInterface.Velocity
-    inp.current_velocity = [current]
-    inp.target_velocity = [target]
-    inp.max_velocity = [max(shooter.max_flywheel_ticks_per_s, current)]
-    inp.max_acceleration = [shooter.flywheel_max_accel_ticks_per_s2]
-    inp.max_jerk = [shooter.flywheel_max_jerk_ticks_per_s3]
-    traj = _calculate(
-        inp,
-        "flywheel_spinup",
-        _state(current_ticks_per_s=current, target_ticks_per_s=target),
-        ("the flywheel speed",),
-    )
-    phases = _Phases.from_profile(traj.profiles[0][0], traj.duration)
-    return SpinUp(
-        traj.duration,
-        current,
-        target,
-        shooter.flywheel_max_accel_ticks_per_s2,
-        shooter.flywheel_max_jerk_ticks_per_s3,
-        phases,
     )

@@ -481,7 +481,7 @@ def make_path(
     translation, knots = _fit_translation(wp[:, :2], dirs)
     _check_geometry(translation, knots, modes)
     wp[:, 2] = np.unwrap(wp[:, 2])
-    return _with_headings(wp, knots, modes, translation)
+    return _HeadingFit(wp, knots, modes, translation).path()
 
 
 def _tangent_dirs(
@@ -542,115 +542,150 @@ def _check_geometry(translation: BSpline, knots: np.ndarray, modes: tuple[Headin
                 )
 
 
-def _with_headings(
-    wp: np.ndarray, knots: np.ndarray, modes: tuple[HeadingMode, ...], translation: BSpline
-) -> GeometricPath:
-    """Resolve the headings segment by segment (see the module docstring) into a GeometricPath."""
-    n_seg = len(modes)
-    derived = [isinstance(m, (Tangent, Face)) for m in modes]
-    coeffs = np.zeros((4, n_seg))
-    # A provisional path that evaluates derived headings without unwrapping, to read their end values.
-    probe = GeometricPath(
-        wp,
-        knots,
-        modes,
-        translation,
-        PPoly(coeffs.copy(), knots),
-        np.array([0.0, knots[-1]]),
-        np.zeros(2),
-        (),
-    )
+class _HeadingFit:
+    """The headings of a path, resolved segment by segment (see the module docstring) by :meth:`path`:
+    each step fills its segments' heading polynomial (``coeffs``) or unwrap table (``tables``) and their
+    end headings and rates, and returns the index of the next segment."""
 
-    def derived_ends(i: int) -> tuple[np.ndarray, np.ndarray]:
-        s = np.linspace(knots[i], knots[i + 1], _SAMPLES_PER_SEGMENT)
-        p = [translation(s, k) for k in range(4)]
-        h0, h1, _ = probe._derived_heading(s, np.full(s.shape, i), p)
+    def __init__(
+        self, wp: np.ndarray, knots: np.ndarray, modes: tuple[HeadingMode, ...], translation: BSpline
+    ):
+        self.wp, self.knots, self.modes, self.translation = wp, knots, modes, translation
+        self.derived = [isinstance(m, (Tangent, Face)) for m in modes]
+        self.coeffs = np.zeros((4, len(modes)))
+        # A provisional path that evaluates derived headings without unwrapping, to read their end values.
+        self.probe = GeometricPath(
+            wp,
+            knots,
+            modes,
+            translation,
+            PPoly(self.coeffs.copy(), knots),
+            np.array([0.0, knots[-1]]),
+            np.zeros(2),
+            (),
+        )
+        self.start_h, self.end_h, self.start_rate, self.end_rate = (np.zeros(len(modes)) for _ in range(4))
+        self.tables: list[tuple[np.ndarray, np.ndarray]] = []
+        self.previous_end: float | None = None
+
+    def derived_ends(self, i: int) -> tuple[np.ndarray, np.ndarray]:
+        """Derived segment ``i``'s heading (unwrapped along it, not yet shifted) and heading' samples."""
+        s = np.linspace(self.knots[i], self.knots[i + 1], _SAMPLES_PER_SEGMENT)
+        p = [self.translation(s, k) for k in range(4)]
+        h0, h1, _ = self.probe._derived_heading(s, np.full(s.shape, i), p)
         raw = np.unwrap(h0 + turn_offset(h0, 0.0))
         return raw, h1
 
-    start_h = np.zeros(n_seg)
-    end_h = np.zeros(n_seg)
-    start_rate = np.zeros(n_seg)
-    end_rate = np.zeros(n_seg)
-    tables: list[tuple[np.ndarray, np.ndarray]] = []
-    i = 0
-    previous_end: float | None = None
-    while i < n_seg:
-        if derived[i]:
-            raw, h1 = derived_ends(i)
-            anchor = wp[i, 2] if previous_end is None else previous_end
-            shift = turn_offset(raw[0], anchor)
-            if previous_end is not None and abs(raw[0] + shift - previous_end) > 1e-6:
-                raise ParameterError(
-                    f"heading jumps at waypoints[{i}]: segment {i - 1} ends at {previous_end:.6f} rad but "
-                    f"segment {i} ({type(modes[i]).__name__}) starts at {raw[0] + shift:.6f} rad; use a "
-                    f"linear or spline segment between them"
-                )
-            start_h[i], end_h[i] = raw[0] + shift, raw[-1] + shift
-            start_rate[i], end_rate[i] = h1[0], h1[-1]
-            tables.append((np.linspace(knots[i], knots[i + 1], _SAMPLES_PER_SEGMENT), raw + shift))
-            previous_end = end_h[i]
-            i += 1
-            continue
-        if isinstance(modes[i], Spline):
-            j = i
-            while j < n_seg and isinstance(modes[j], Spline):
-                j += 1
-            _spline_run(
-                i,
-                j,
-                wp,
-                knots,
-                modes,
-                coeffs,
-                previous_end,
-                end_rate if i > 0 else None,
-                derived_next=(derived_ends(j) if j < n_seg and derived[j] else None),
+    def derived_segment(self, i: int) -> int:
+        """A tangent or face segment: its samples shifted by whole turns to meet the heading before it."""
+        raw, h1 = self.derived_ends(i)
+        anchor = self.wp[i, 2] if self.previous_end is None else self.previous_end
+        shift = turn_offset(raw[0], anchor)
+        if self.previous_end is not None and abs(raw[0] + shift - self.previous_end) > 1e-6:
+            raise ParameterError(
+                f"heading jumps at waypoints[{i}]: segment {i - 1} ends at {self.previous_end:.6f} rad but "
+                f"segment {i} ({type(self.modes[i]).__name__}) starts at {raw[0] + shift:.6f} rad; use a "
+                f"linear or spline segment between them"
             )
-            for k in range(i, j):
-                start_h[k] = coeffs[3, k]
-                end_h[k] = PPoly(coeffs[:, k : k + 1], knots[k : k + 2])(knots[k + 1])
-            previous_end = end_h[j - 1]
-            i = j
-            continue
-        start = wp[i, 2] if previous_end is None else previous_end
-        if j_next_derived := (i + 1 < n_seg and derived[i + 1]):
-            end_value = derived_ends(i + 1)[0][0]
-            end_value += turn_offset(end_value, wp[i + 1, 2])
+        self.start_h[i], self.end_h[i] = raw[0] + shift, raw[-1] + shift
+        self.start_rate[i], self.end_rate[i] = h1[0], h1[-1]
+        self.tables.append((np.linspace(self.knots[i], self.knots[i + 1], _SAMPLES_PER_SEGMENT), raw + shift))
+        self.previous_end = self.end_h[i]
+        return i + 1
+
+    def spline_run(self, i: int) -> int:
+        """The run of spline segments from ``i``: one C2 heading spline over it, clamped where it meets
+        other modes."""
+        j = i
+        while j < len(self.modes) and isinstance(self.modes[j], Spline):
+            j += 1
+        values = self.wp[i : j + 1, 2].copy()
+        if self.previous_end is not None:
+            values[0] = self.previous_end
+        start_bc: tuple[int, float] = (
+            (2, 0.0) if self.previous_end is None else (1, float(self.end_rate[i - 1]))
+        )
+        end_bc: tuple[int, float] = (2, 0.0)
+        if j < len(self.modes):
+            if self.derived[j]:
+                raw, h1 = self.derived_ends(j)
+                values[-1] = raw[0] + turn_offset(raw[0], values[-1])
+                end_bc = (1, float(h1[0]))
+            elif isinstance(self.modes[j], Constant):
+                end_bc = (1, 0.0)
+        for k in range(1, values.size):
+            values[k] = values[k - 1] + wrap_angle_float(values[k] - values[k - 1])
+        self.coeffs[:, i:j] = CubicSpline(self.knots[i : j + 1], values, bc_type=(start_bc, end_bc)).c
+        for k in range(i, j):
+            self.start_h[k] = self.coeffs[3, k]
+            self.end_h[k] = PPoly(self.coeffs[:, k : k + 1], self.knots[k : k + 2])(self.knots[k + 1])
+        self.previous_end = self.end_h[j - 1]
+        return j
+
+    def polynomial_segment(self, i: int) -> int:
+        """A constant or linear segment: from the heading before it to the next waypoint's (or the next
+        derived segment's start), the shorter way round."""
+        start = self.wp[i, 2] if self.previous_end is None else self.previous_end
+        if j_next_derived := (i + 1 < len(self.modes) and self.derived[i + 1]):
+            end_value = self.derived_ends(i + 1)[0][0]
+            end_value += turn_offset(end_value, self.wp[i + 1, 2])
         else:
-            end_value = wp[i + 1, 2]
+            end_value = self.wp[i + 1, 2]
         turn = wrap_angle_float(end_value - start)
-        end = start if isinstance(modes[i], Constant) else start + turn
-        if isinstance(modes[i], Constant) and j_next_derived and abs(turn) > 1e-6:
+        constant = isinstance(self.modes[i], Constant)
+        end = start if constant else start + turn
+        if constant and j_next_derived and abs(turn) > 1e-6:
             raise ParameterError(
                 f"heading jumps at waypoints[{i + 1}]: constant segment {i} holds {start:.6f} rad but "
-                f"segment {i + 1} ({type(modes[i + 1]).__name__}) starts at {end_value:.6f} rad"
+                f"segment {i + 1} ({type(self.modes[i + 1]).__name__}) starts at {end_value:.6f} rad"
             )
-        coeffs[2, i] = (end - start) / (knots[i + 1] - knots[i])
-        coeffs[3, i] = start
-        start_h[i], end_h[i] = start, end
-        start_rate[i] = end_rate[i] = coeffs[2, i]
-        previous_end = end
-        i += 1
-    heading_poly = PPoly(coeffs, knots)
-    poly_rates = heading_poly(knots[:-1], 1), heading_poly(knots[1:] - 1e-12 * knots[-1], 1)
-    for k in range(n_seg):
-        if not derived[k]:
-            start_rate[k], end_rate[k] = poly_rates[0][k], poly_rates[1][k]
-    breaks = tuple(
-        float(knots[k])
-        for k in range(1, n_seg)
-        if abs(start_rate[k] - end_rate[k - 1]) > _BREAK_TOL_RAD_PER_IN
-    )
-    table_s = np.concatenate([t[0] for t in tables]) if tables else np.array([0.0, knots[-1]])
-    table_h = np.concatenate([t[1] for t in tables]) if tables else np.zeros(2)
-    blend_in, blend_rad = 0.0, 0.0
-    if derived[0]:
-        run_end = knots[derived.index(False)] if False in derived else knots[-1]
-        blend_in, blend_rad = _start_blend(float(wp[0, 2] - start_h[0]), float(run_end))
-    return GeometricPath(
-        wp, knots, modes, translation, heading_poly, table_s, table_h, breaks, blend_in, blend_rad
-    )
+        self.coeffs[2, i] = (end - start) / (self.knots[i + 1] - self.knots[i])
+        self.coeffs[3, i] = start
+        self.start_h[i], self.end_h[i] = start, end
+        self.start_rate[i] = self.end_rate[i] = self.coeffs[2, i]
+        self.previous_end = end
+        return i + 1
+
+    def path(self) -> GeometricPath:
+        """Resolve every segment in order, then the path: its breaks (where heading' jumps), start blend."""
+        knots, derived, n_seg = self.knots, self.derived, len(self.modes)
+        i = 0
+        while i < n_seg:
+            if derived[i]:
+                i = self.derived_segment(i)
+            elif isinstance(self.modes[i], Spline):
+                i = self.spline_run(i)
+            else:
+                i = self.polynomial_segment(i)
+        heading_poly = PPoly(self.coeffs, knots)
+        poly_rates = heading_poly(knots[:-1], 1), heading_poly(knots[1:] - 1e-12 * knots[-1], 1)
+        for k in range(n_seg):
+            if not derived[k]:
+                self.start_rate[k], self.end_rate[k] = poly_rates[0][k], poly_rates[1][k]
+        breaks = tuple(
+            float(knots[k])
+            for k in range(1, n_seg)
+            if abs(self.start_rate[k] - self.end_rate[k - 1]) > _BREAK_TOL_RAD_PER_IN
+        )
+        tables = self.tables
+        table_s = np.concatenate([t[0] for t in tables]) if tables else np.array([0.0, knots[-1]])
+        table_h = np.concatenate([t[1] for t in tables]) if tables else np.zeros(2)
+        blend_in, blend_rad = 0.0, 0.0
+        if derived[0]:
+            run_end = knots[derived.index(False)] if False in derived else knots[-1]
+            blend_in, blend_rad = _start_blend(float(self.wp[0, 2] - self.start_h[0]), float(run_end))
+        return GeometricPath(
+            self.wp,
+            knots,
+            self.modes,
+            self.translation,
+            heading_poly,
+            table_s,
+            table_h,
+            breaks,
+            blend_in,
+            blend_rad,
+        )
 
 
 def _start_blend(delta0_rad: float, run_end_in: float) -> tuple[float, float]:
@@ -660,33 +695,3 @@ def _start_blend(delta0_rad: float, run_end_in: float) -> tuple[float, float]:
     if abs(delta0_rad) <= _BLEND_MIN_RAD:
         return 0.0, 0.0
     return min(run_end_in, max(_BLEND_MIN_IN, _BLEND_IN_PER_RAD * abs(delta0_rad))), delta0_rad
-
-
-def _spline_run(
-    i: int,
-    j: int,
-    wp: np.ndarray,
-    knots: np.ndarray,
-    modes: tuple[HeadingMode, ...],
-    coeffs: np.ndarray,
-    previous_end: float | None,
-    end_rate: np.ndarray | None,
-    derived_next: tuple[np.ndarray, np.ndarray] | None,
-) -> None:
-    """Fit the C2 heading spline over segments i..j-1 into ``coeffs`` (clamped where it meets others)."""
-    values = wp[i : j + 1, 2].copy()
-    if previous_end is not None:
-        values[0] = previous_end
-    start_bc: tuple[int, float] = (2, 0.0) if previous_end is None else (1, float(end_rate[i - 1]))
-    end_bc: tuple[int, float] = (2, 0.0)
-    if j < len(modes):
-        if derived_next is not None:
-            raw, h1 = derived_next
-            values[-1] = raw[0] + turn_offset(raw[0], values[-1])
-            end_bc = (1, float(h1[0]))
-        elif isinstance(modes[j], Constant):
-            end_bc = (1, 0.0)
-    for k in range(1, values.size):
-        values[k] = values[k - 1] + wrap_angle_float(values[k] - values[k - 1])
-    spline = CubicSpline(knots[i : j + 1], values, bc_type=(start_bc, end_bc))
-    coeffs[:, i:j] = spline.c

@@ -42,7 +42,7 @@ from ..errors import InfeasiblePathError, ParameterError
 from ..field import Field
 from ..params import RobotParams
 from .constraints import (
-    _X_UNBOUNDED,
+    X_UNBOUNDED,
     LinearRows,
     PathConstraint,
     SpeedCap,
@@ -299,7 +299,7 @@ def _solve_linearised(
     limits allow at u = 0 (the speed limits and caps, traction in curves), then re-drawn at the solution
     (module docstring); the speeds (K,) and the constraints last used."""
     rows = [None if is_linearised(c) else c.rows(jet) for c in constraints]
-    reference = np.full(len(jet.s), _X_UNBOUNDED)
+    reference = np.full(len(jet.s), X_UNBOUNDED)
     for r in rows:
         if r is not None:
             reference = np.minimum(reference, r.x_upper_bound())

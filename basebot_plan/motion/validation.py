@@ -242,7 +242,6 @@ def validate(
     if not isinstance(trajectory, Trajectory):
         raise ParameterError(f"trajectory must be a Trajectory, got {type(trajectory).__name__}")
     robot = trajectory.robot if robot is None else params_or_default(robot, RobotParams, "robot")
-    limits = robot.limits
     dt_s = positive_scalar(dt_s, "dt_s")
     low, high = VALIDATE_DT_RANGE_S
     if not low <= dt_s <= high:
@@ -256,10 +255,21 @@ def validate(
             f"dt_s = {dt_s:g} s on a {trajectory.duration:.1f} s trajectory needs {n_planned} samples, more "
             f"than {VALIDATE_MAX_SAMPLES}; pass a larger dt_s"
         )
-    kin = MecanumKinematics.from_drive(robot.drive)
+    t, pose, vel, acc, ends = _samples(trajectory, dt_s)
+    checks = _limit_checks(t, pose, vel, acc, robot, speed_eps)
+    joins = _join_checks(trajectory.segment_start_times, ends, join_tol)
+    collisions = ()
+    if field is not None:
+        collisions = field_collisions(trajectory, field, robot, dt_s=dt_s)
+    return ValidationReport(checks, joins, trajectory.duration, int(t.size), tol, collisions)
 
+
+def _samples(
+    trajectory: Trajectory, dt_s: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, list[tuple[np.ndarray, np.ndarray]]]:
+    """``(t, pose, vel, acc, ends)``: the trajectory sampled every ``dt_s`` and at both ends of every
+    segment (t (M,), the rest (M, 3)), and each segment's ``(pose, vel)`` at its two ends, (2, 3) each."""
     starts = trajectory.segment_start_times
-    n_seg = len(trajectory.segments)
     grid = np.arange(0.0, trajectory.duration + 0.5 * dt_s, dt_s)
     grid_t = np.minimum(grid, trajectory.duration)
     gt, gp, gv, ga = [grid_t], [], [], []
@@ -268,7 +278,7 @@ def validate(
     gv.append(sample.vel_field)
     ga.append(sample.acc_field)
     ends = []
-    for i in range(n_seg):
+    for i in range(len(trajectory.segments)):
         duration = starts[i + 1] - starts[i]
         pose, vel, acc = trajectory.sample_segment(i, np.array([0.0, duration]))
         gt.append(np.array([starts[i], starts[i + 1]]))
@@ -276,11 +286,20 @@ def validate(
         gv.append(vel)
         ga.append(acc)
         ends.append((pose, vel))
-    t = np.concatenate(gt)
-    pose = np.concatenate(gp)
-    vel = np.concatenate(gv)
-    acc = np.concatenate(ga)
+    return np.concatenate(gt), np.concatenate(gp), np.concatenate(gv), np.concatenate(ga), ends
 
+
+def _limit_checks(
+    t: np.ndarray,
+    pose: np.ndarray,
+    vel: np.ndarray,
+    acc: np.ndarray,
+    robot: RobotParams,
+    speed_eps: float,
+) -> tuple[LimitCheck, ...]:
+    """The worst sample of each limit (:func:`validate`'s list), a non-finite sample at ratio inf."""
+    limits = robot.limits
+    kin = MecanumKinematics.from_drive(robot.drive)
     broken = ~np.all(np.isfinite(np.concatenate([pose, vel, acc], axis=1)), axis=1)
     samples = (t, pose, broken)  # the poses as sampled, for the report
     if np.any(broken):
@@ -295,7 +314,7 @@ def validate(
     powers = wheel_powers(vel_robot, acc_robot, robot)
     power = np.take_along_axis(powers, np.argmax(np.abs(powers), axis=-1)[:, None], axis=-1)[:, 0]
     ones = np.ones_like(t)
-    checks = (
+    return (
         _worst("wheel_speed", wheel, limits.max_wheel_speed_in_per_s * ones, "in/s", *samples),
         _worst("tangential_accel", a_t, a_bound, "in/s^2", *samples),
         _worst(
@@ -320,12 +339,14 @@ def validate(
         ),
     )
 
+
+def _join_checks(
+    starts: np.ndarray, ends: list[tuple[np.ndarray, np.ndarray]], join_tol: float
+) -> tuple[JoinCheck, ...]:
+    """Continuity at each join: segment ``i``'s end state against segment ``i + 1``'s start state."""
     joins = []
-    for i in range(n_seg - 1):
+    for i in range(len(ends) - 1):
         (p0, v0), (p1, v1) = ends[i], ends[i + 1]
         gaps = join_gaps(p0[1], v0[1], p1[0], v1[0])
         joins.append(JoinCheck(i, float(starts[i + 1]), *gaps, joins_continuous(gaps, join_tol)))
-    collisions = ()
-    if field is not None:
-        collisions = field_collisions(trajectory, field, robot, dt_s=dt_s)
-    return ValidationReport(checks, tuple(joins), trajectory.duration, int(t.size), tol, collisions)
+    return tuple(joins)

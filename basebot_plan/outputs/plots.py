@@ -165,38 +165,50 @@ def plot_routine(
     and the profiles (speed, wheel speeds against their limit, angular rate, tracking error).
 
     Args:
-        plan: a :class:`~basebot_plan.routines.planner.RoutinePlan`.
+        plan: a :class:`~basebot_plan.routines.records.RoutinePlan`.
         path: write the figure here (atomically) when given.
         followed: a :class:`~basebot_plan.drive.follower.FollowLog` of the plan, for the tracking error.
         footprint_every_s: outline the robot's footprint every this many seconds.
     """
-    from matplotlib.collections import LineCollection
-
-    from ..footprint import footprint_corners
-
-    traj, field, robot = plan.trajectory, plan.field, plan.trajectory.robot
+    traj = plan.trajectory
     t = np.linspace(0.0, traj.duration, max(2, int(traj.duration * 100) + 1))
     state = traj.sample(t)
     speed = np.hypot(*state.vel_field[:, :2].T)
     fig = Figure(figsize=(15.0, 8.0), layout="constrained")
     grid = fig.add_gridspec(4, 2, width_ratios=[1.15, 1.0], height_ratios=[1.0, 1.0, 1.0, 0.45])
-    ax = fig.add_subplot(grid[0:3, 0])
-    _draw_field(ax, field, highlight=field.goal(plan.routine.alliance), label_zones=True)
+    _draw_routine_map(
+        fig, fig.add_subplot(grid[0:3, 0]), plan, state.pose_field[:, :2], speed, footprint_every_s
+    )
+    _draw_timeline(fig.add_subplot(grid[3, 0]), plan)
+    _draw_profiles(fig, grid, t, state, speed, traj.robot.limits, followed)
+    if path is not None:
+        save_figure_atomic(fig, path)
+    return fig
+
+
+def _draw_routine_map(fig: Figure, ax, plan, points, speed, footprint_every_s: float) -> None:
+    """The field panel of :func:`plot_routine`: the spike rows, the path (``points`` (M, 2)) coloured by
+    ``speed`` (M,), the footprint every ``footprint_every_s``, the start and the shots, and the verdict."""
+    from matplotlib.collections import LineCollection
+
+    from ..footprint import footprint_corners
+
+    traj, field = plan.trajectory, plan.field
+    goal = field.goal(plan.routine.alliance)
+    _draw_field(ax, field, highlight=goal, label_zones=True)
     for row in getattr(field, "spike_rows", ()):
         colour = "tab:red" if row.alliance == "red" else "tab:blue"
         for x, y in np.asarray(row.ball_positions_in):
             ax.add_patch(_circle((x, y), 2.5, colour))
-    points = state.pose_field[:, :2]
     segments = np.stack([points[:-1], points[1:]], axis=1)
     lines = LineCollection(segments, array=speed[:-1], cmap="viridis", linewidth=2.5)
     ax.add_collection(lines)
     fig.colorbar(lines, ax=ax, label="speed (in/s)", shrink=0.8)
     marks = traj.sample(np.arange(0.0, traj.duration + 1e-9, footprint_every_s)).pose_field
-    for corners in footprint_corners(marks, robot):
+    for corners in footprint_corners(marks, traj.robot):
         ax.add_patch(Polygon(corners, closed=True, fill=False, edgecolor="0.35", linewidth=0.8))
     start = traj.start_pose_field
     ax.plot(*start[:2], marker="o", color="black", linestyle="none", label="start")
-    goal = field.goal(plan.routine.alliance)
     for i, shot in enumerate(plan.shots):
         x, y = shot.pose_field[:2]
         dx, dy = (goal.aim_xy_in - shot.pose_field[:2]) * 0.35
@@ -228,7 +240,9 @@ def plot_routine(
     )
     ax.legend(loc="lower left", fontsize=8)
 
-    strip = fig.add_subplot(grid[3, 0])
+
+def _draw_timeline(strip, plan) -> None:
+    """The timeline strip of :func:`plot_routine`: each step's parts as bars, against the time limit."""
     for entry in plan.timeline:
         at = entry.start_s
         for part in entry.parts:
@@ -246,7 +260,10 @@ def plot_routine(
         handles=handles, ncol=6, fontsize=7, loc="lower right", bbox_to_anchor=(1.0, 1.0), frameon=False
     )
 
-    limits = robot.limits
+
+def _draw_profiles(fig: Figure, grid, t, state, speed, limits, followed) -> None:
+    """The right column of :func:`plot_routine`: speed, wheel speeds against their limit, and angular
+    rate against its limit with, given a follow log, the tracking error beside it."""
     ax_speed = fig.add_subplot(grid[0, 1])
     ax_speed.plot(t, speed, color="tab:green")
     ax_speed.set_ylabel("speed (in/s)")
@@ -270,26 +287,27 @@ def plot_routine(
         )
     ax_rate.set_ylabel("angular rate (deg/s)")
     if followed is not None:
-        target = followed.target_pose_field[:, :2]
-        actual = (
-            followed.true_pose_field
-            if followed.true_pose_field is not None
-            else followed.estimated_pose_field
-        )
-        ax_error = ax_rate.twinx()  # inches beside degrees per second: an axis of its own
-        ax_error.plot(
-            followed.time_s,
-            np.hypot(*(target - actual[:, :2]).T),
-            color="tab:red",
-            label="tracking error (in)",
-        )
-        ax_error.set_ylabel("tracking error (in)", color="tab:red")
-        ax_error.legend(fontsize=7, loc="lower right")
+        _draw_tracking_error(ax_rate, followed)
     ax_rate.set_xlabel("time (s)")
     ax_rate.legend(fontsize=7)
-    if path is not None:
-        save_figure_atomic(fig, path)
-    return fig
+
+
+def _draw_tracking_error(ax_rate, followed) -> None:
+    """The distance (in) from the target to the followed pose (true if logged, else estimated), on an
+    axis of its own beside ``ax_rate``."""
+    target = followed.target_pose_field[:, :2]
+    actual = (
+        followed.true_pose_field if followed.true_pose_field is not None else followed.estimated_pose_field
+    )
+    ax_error = ax_rate.twinx()  # inches beside degrees per second: an axis of its own
+    ax_error.plot(
+        followed.time_s,
+        np.hypot(*(target - actual[:, :2]).T),
+        color="tab:red",
+        label="tracking error (in)",
+    )
+    ax_error.set_ylabel("tracking error (in)", color="tab:red")
+    ax_error.legend(fontsize=7, loc="lower right")
 
 
 def _circle(centre, radius: float, colour: str) -> Circle:

@@ -1,6 +1,6 @@
 """The sampled table of a plan: every state at a fixed period, written to CSV or JSON and read back.
 
-:func:`sample_table` samples a :class:`~basebot_plan.routines.planner.RoutinePlan` or a
+:func:`sample_table` samples a :class:`~basebot_plan.routines.records.RoutinePlan` or a
 :class:`~basebot_plan.motion.trajectory.Trajectory` every ``period_s`` seconds (and at the end) into a
 :class:`SampledTable`; :func:`export_table` writes that table atomically (a temp file in the target
 folder, then ``os.replace``, docs/design.md §7) and :func:`read_table` reads either format back, every
@@ -53,7 +53,7 @@ from ..errors import LogFormatError, ParameterError
 from ..motion.trajectory import Trajectory, wheel_powers
 from ..params import RobotParams
 from ..robot.kinematics import MecanumKinematics
-from ..routines.planner import RoutinePlan
+from ..routines.records import RoutinePlan
 
 FORMAT_NAME = "basebot-plan sampled table"
 FORMAT_VERSION = 1

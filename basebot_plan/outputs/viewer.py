@@ -22,7 +22,7 @@ from .._checks import in_range, instance_of
 from .._files import check_path, write_atomic
 from ..errors import ParameterError
 from ..footprint import footprint_corners
-from ..routines.planner import RoutinePlan
+from ..routines.records import RoutinePlan
 
 FIELD_RGB = (222, 226, 214)
 """The field mat's colour in the viewer (a browser test looks for it in a screenshot)."""
@@ -44,7 +44,7 @@ def view_routine(
     """Write the interactive viewer of ``plan`` to ``path`` (an ``.html`` file, written atomically).
 
     Args:
-        plan: a :class:`~basebot_plan.routines.planner.RoutinePlan`.
+        plan: a :class:`~basebot_plan.routines.records.RoutinePlan`.
         path: the HTML file to write (suffix ``.html`` or ``.htm``); its folder must exist.
         followed: a :class:`~basebot_plan.drive.follower.FollowLog` of the plan: its path (true pose,
             else the estimate) is drawn dashed on the field and its tracking error (in) under the

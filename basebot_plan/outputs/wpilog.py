@@ -50,7 +50,7 @@ from ..drive.follower import FollowLog
 from ..errors import ParameterError
 from ..motion.trajectory import Trajectory
 from ..params import RobotParams
-from ..routines.planner import RoutinePlan
+from ..routines.records import RoutinePlan
 from .table import ACTIVITY_CODES, sample_table
 
 METRES_PER_INCH = 0.0254

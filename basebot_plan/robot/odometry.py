@@ -78,7 +78,9 @@ class TwoDeadWheelLocalizer:
         """(3,) velocity estimate (in/s, in/s, rad/s), robot frame; NaN when it cannot be estimated."""
         return np.array(self._vel)
 
-    def _twist(self, d_par: float, d_perp: float, d_heading: float) -> tuple[float, float, float]:
+    def twist(self, d_par: float, d_perp: float, d_heading: float) -> tuple[float, float, float]:
+        """The robot-frame motion (dx_in, dy_in, dheading) of wheel changes (ticks) and a heading change
+        (rad), the module's dx, dy; with rates (ticks/s, rad/s) it is the robot-frame velocity."""
         return (
             self._in_per_tick * (d_par - self._par_y_ticks * d_heading),
             self._in_per_tick * (d_perp - self._perp_x_ticks * d_heading),
@@ -122,13 +124,13 @@ class TwoDeadWheelLocalizer:
         if self._last is None:
             self._last, self._last_time_s = reading, now
             if rates is not None:
-                self._vel = self._twist(*rates)
+                self._vel = self.twist(*rates)
             return self.pose_field
         d_heading = wrap_angle_float(reading[2] - self._last[2])
-        twist = self._twist(reading[0] - self._last[0], reading[1] - self._last[1], d_heading)
+        twist = self.twist(reading[0] - self._last[0], reading[1] - self._last[1], d_heading)
         self._pose = compose_exp_float(self._pose, twist)
         if rates is not None:
-            self._vel = self._twist(*rates)
+            self._vel = self.twist(*rates)
         elif now is not None and self._last_time_s is not None:
             elapsed = now - self._last_time_s
             self._vel = (twist[0] / elapsed, twist[1] / elapsed, twist[2] / elapsed)

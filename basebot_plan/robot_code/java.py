@@ -14,7 +14,7 @@ import numpy as np
 from .._checks import instance_of
 from ..errors import ParameterError
 from ..motion.trajectory import Trajectory
-from ..routines.planner import RoutinePlan
+from ..routines.records import RoutinePlan
 
 STRAIGHT_TOL_IN = 1e-7
 """A leg is straight when every point of it is within this of its chord (in)."""
@@ -103,7 +103,7 @@ class PlanPart:
 
 def parts_of_segments(plan: RoutinePlan | None) -> dict[int, PlanPart]:
     """``{id(segment): PlanPart}`` for every segment of the plan's trajectory, read off its typed legs
-    (each :class:`~basebot_plan.routines.planner.LegPart` holds the trajectory piece it drives);
+    (each :class:`~basebot_plan.routines.records.LegPart` holds the trajectory piece it drives);
     empty without a plan."""
     if plan is None:
         return {}
@@ -140,7 +140,7 @@ def segment_straight(segment, pose0: np.ndarray, pose1: np.ndarray) -> bool:
 
 
 def free_path_pieces(segment) -> list[tuple[np.ndarray, np.ndarray, np.ndarray, float, float]]:
-    """An :class:`~basebot_plan.motion.optimal.OptimalSegment` as the curve pieces a Java path is built
+    """An :class:`~basebot_plan.motion.OptimalSegment` as the curve pieces a Java path is built
     of: per interval that moves (its chord longer than :data:`STILL_TOL`), the exact quadratic Bezier
     control points of its translation (constant acceleration: P0 = q_k, P1 = q_k + v_k dt / 2,
     P2 = q_{k+1}), each (2,), and its start and end headings (rad)."""
@@ -157,7 +157,7 @@ def free_path_pieces(segment) -> list[tuple[np.ndarray, np.ndarray, np.ndarray, 
 
 
 def free_path_knots(segment, min_step_in: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
-    """Knots of an :class:`~basebot_plan.motion.optimal.OptimalSegment` for a spline through them: the
+    """Knots of an :class:`~basebot_plan.motion.OptimalSegment` for a spline through them: the
     poses (M, 3) about ``min_step_in`` apart (the last always kept) after the first, and the direction
     of travel at each (M,) (rad): the velocity's where the robot moves, else the chord's to the next
     knot. The first entry is the start (its tangent the first direction of travel)."""

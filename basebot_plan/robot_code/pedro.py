@@ -8,8 +8,8 @@ Frame (docs/decode-field facts, "Frame"): Pedro's origin is the audience/red-wal
 a rotation by -90 deg (Pedro's tangent heading of a curve is its field tangent heading less pi/2, as
 for any pose). :func:`field_to_pedro` and :func:`pedro_to_field` are that map and its inverse.
 
-Legs. The path's translation is a quintic B-spline in s (:class:`~.plan.paths.GeometricPath`), one
-polynomial p(s) per knot interval (a knot about every 0.5 in). A leg whose control points all lie on its
+Legs. The path's translation is a quintic B-spline in s (:class:`~basebot_plan.motion.paths.GeometricPath`),
+one polynomial p(s) per knot interval (a knot about every 0.5 in). A leg whose control points all lie on its
 chord is straight and becomes one ``BezierLine``; any other leg becomes one degree-5 ``BezierCurve`` per
 knot interval, exact: with u = (s - s_lo) / h on an interval of length h, the power-basis coefficients
 are a_k = p^(k)(s_lo) h^k / k! and the Bezier control points are (e.g. Farouki, "The Bernstein
@@ -24,13 +24,13 @@ Heading per leg: ``Constant`` -> ``setConstantHeadingInterpolation``; ``Tangent(
 in its parameter t, not in our s, and takes the shorter way round, so between the ends the heading
 differs from the plan's spline heading (the generated code says so where it matters).
 
-A free path (:class:`~.plan.optimal.OptimalSegment`, constant acceleration between knots) becomes one
-quadratic ``BezierCurve`` per interval, exact (P0 = q_k, P1 = q_k + v_k dt / 2, P2 = q_{k+1}), each with a
-linear heading between its ends.
+A free path (:class:`~basebot_plan.motion.optimal_segment.OptimalSegment`, constant acceleration between
+knots) becomes one quadratic ``BezierCurve`` per interval, exact (P0 = q_k, P1 = q_k + v_k dt / 2, P2 =
+q_{k+1}), each with a linear heading between its ends.
 
 Turns in place become ``follower.turnTo(heading_p)`` comments (Pedro has no zero-length path), holds
 become ``// wait`` comments naming what the robot waits for (flywheel spin-up to n ticks/s, feeding n
-artifacts) when a :class:`~.plan.routine_planner.RoutinePlan` is given.
+artifacts) when a :class:`~basebot_plan.routines.records.RoutinePlan` is given.
 """
 
 from __future__ import annotations
@@ -43,12 +43,13 @@ import numpy as np
 
 from .._files import check_path, write_atomic
 from ..errors import ParameterError
+from ..geometry import wrap_angle_float
 from ..motion.moves import RuckigSegment
-from ..motion.optimal import OptimalSegment
+from ..motion.optimal_segment import OptimalSegment
 from ..motion.paths import Constant, Face, GeometricPath, Tangent
 from ..motion.timing import PathSegment
 from ..motion.trajectory import Trajectory
-from ..routines.planner import RoutinePlan
+from ..routines.records import RoutinePlan
 from .java import (
     STILL_TOL,
     PlanPart,
@@ -152,8 +153,8 @@ def export_pedro(
     legs give the order of everything else (waits, turns in place) to put in the OpMode's state machine.
 
     Args:
-        plan_or_trajectory: a :class:`~.plan.routine_planner.RoutinePlan` (its comments name the
-            routine's actions) or a :class:`~.plan.trajectory.Trajectory`.
+        plan_or_trajectory: a :class:`~basebot_plan.routines.records.RoutinePlan` (its comments name the
+            routine's actions) or a :class:`~basebot_plan.motion.trajectory.Trajectory`.
         path: when given, the .java file to write (atomically: a temp file in its folder, then
             ``os.replace``; ordinary permissions); its folder must exist.
         class_name: the Java class's name (a Java identifier; the file name should match it); by default
@@ -192,7 +193,7 @@ def _pose(xy_field: np.ndarray) -> str:
 
 
 def _heading(heading_field_rad: float) -> str:
-    return _num(math.remainder(heading_field_rad - math.pi / 2, math.tau))
+    return _num(wrap_angle_float(heading_field_rad - math.pi / 2))
 
 
 def _java(trajectory: Trajectory, plan: RoutinePlan | None, class_name: str) -> str:
@@ -255,7 +256,7 @@ def _java(trajectory: Trajectory, plan: RoutinePlan | None, class_name: str) -> 
         " */",
         f"public class {class_name} {{",
         f"    public static final Pose START_POSE = new Pose({_num(start[0])}, {_num(start[1])}, "
-        f"{_num(math.remainder(start[2], math.tau))});",
+        f"{_num(wrap_angle_float(start[2]))});",
         f"    public static final int LEG_COUNT = {n_legs};",
         "",
         "    public static PathChain[] buildLegs(Follower follower) {",
@@ -301,7 +302,7 @@ def _path_leg(path: GeometricPath, s0: float, s1: float) -> tuple[list[str], set
             used.add("paths.HeadingInterpolator")
             lines.append("// check facingPoint in your Pedro version: some 2.0.x releases swap x and y in it")
         lines.append(heading_line)
-        if isinstance(mode, Tangent) and abs(math.remainder(mode.offset_rad - math.pi, math.tau)) < 1e-12:
+        if isinstance(mode, Tangent) and abs(wrap_angle_float(mode.offset_rad - math.pi)) < 1e-12:
             lines.append(".setReversed()")
     linear = [
         (lo, hi) for lo, hi, _, mode in spans if _heading_line(path, mode, lo, hi).startswith(".setLin")
@@ -330,7 +331,7 @@ def _heading_line(path: GeometricPath, mode: object, lo: float, hi: float) -> st
         return f".setConstantHeadingInterpolation({_heading(h0)})"
     if (
         isinstance(mode, Tangent)
-        and min(abs(math.remainder(mode.offset_rad - offset, math.tau)) for offset in (0.0, math.pi)) < 1e-12
+        and min(abs(wrap_angle_float(mode.offset_rad - offset)) for offset in (0.0, math.pi)) < 1e-12
         and lo >= path.blend_in
     ):
         return ".setTangentHeadingInterpolation()"

@@ -16,12 +16,12 @@ Two forms (``form=``):
   an ``stopAndAdd(new InstantAction(...))`` placeholder for the intake and is capped by
   ``new MinVelConstraint(drive.defaultVelConstraint, new TranslationalVelConstraint(v))`` (the min keeps
   the wheel and angular limits that a bare ``TranslationalVelConstraint`` would drop). Speed caps are
-  known only from a :class:`~.plan.routine_planner.RoutinePlan` (intake legs, ``DriveTo`` with
+  known only from a :class:`~basebot_plan.routines.records.RoutinePlan` (intake legs, ``DriveTo`` with
   ``speed_in_per_s``); a bare trajectory carries none. RoadRunner re-times the path with its own
   profile (and its splines between the waypoints are its own quintic Hermite curves), so timing, and
   on curves the shape between waypoints, differ from the plan's.
-- ``"sampled"``: the plan's own timing. The class holds :func:`~.export_table.sample_table`'s time,
-  field pose, field velocity and field acceleration (what ``Pose2dDual<Time>`` needs: RoadRunner's
+- ``"sampled"``: the plan's own timing. The class holds :func:`~basebot_plan.outputs.table.sample_table`'s
+  time, field pose, field velocity and field acceleration (what ``Pose2dDual<Time>`` needs: RoadRunner's
   controller derives the robot-frame acceleration from it) and ``follow(drive)`` returns an ``Action``
   whose ``run()`` interpolates the sample at the elapsed time linearly and drives it as the quickstart's
   ``FollowTrajectoryAction`` does (``HolonomicController.compute``, ``kinematics.inverse``,
@@ -42,13 +42,14 @@ import numpy as np
 from .._checks import in_range
 from .._files import check_path, write_atomic
 from ..errors import ParameterError
+from ..geometry import wrap_angle_float
 from ..motion.moves import RuckigSegment
-from ..motion.optimal import OptimalSegment
+from ..motion.optimal_segment import OptimalSegment
 from ..motion.paths import Constant, GeometricPath, Linear, Spline, Tangent
 from ..motion.timing import PathSegment
 from ..motion.trajectory import Trajectory
 from ..outputs.table import PERIOD_RANGE_S, sample_table
-from ..routines.planner import RoutinePlan
+from ..routines.records import RoutinePlan
 from .java import (
     STILL_TOL,
     PlanPart,
@@ -93,9 +94,9 @@ def export_roadrunner(
     """Java source for RoadRunner 1.0 that drives ``plan_or_trajectory`` (module docstring).
 
     Args:
-        plan_or_trajectory: a :class:`~.plan.routine_planner.RoutinePlan` (its shots, intakes and speed
-            caps become placeholders, comments and velocity constraints) or a
-            :class:`~.plan.trajectory.Trajectory`.
+        plan_or_trajectory: a :class:`~basebot_plan.routines.records.RoutinePlan` (its shots, intakes and
+            speed caps become placeholders, comments and velocity constraints) or a
+            :class:`~basebot_plan.motion.trajectory.Trajectory`.
         path: when given, the .java file to write atomically (``_files.write_atomic``); its folder must
             exist.
         form: ``"builder"`` (a ``TrajectoryActionBuilder`` chain, re-timed by RoadRunner) or
@@ -138,7 +139,7 @@ def _num(value: float) -> str:
 
 
 def _angle(heading_rad: float) -> str:
-    return _num(math.remainder(heading_rad, math.tau))
+    return _num(wrap_angle_float(heading_rad))
 
 
 def _title(plan: RoutinePlan | None) -> str:

@@ -1,5 +1,5 @@
-"""Routines: routine files, the game's state and score (spike rows, the gate, the ramp), and the routine
-planner.
+"""Routines: routine files, the game's state and score (spike rows, the gate, the ramp), the routine
+planner and its plan's records.
 
 ::
 
@@ -18,8 +18,8 @@ __getattr__, __dir__, __all__ = lazy_exports(
         **dict.fromkeys(["load_routine", "routine_from_mapping"], ".routine_file"),
         **dict.fromkeys(["GameState", "ScoreParts", "Volley"], ".game"),
         **dict.fromkeys(
-            ["Leg", "LegKind", "LegPart", "RoutineCheck", "RoutinePlan", "ShotRecord", "plan_routine"],
-            ".planner",
+            ["Leg", "LegKind", "LegPart", "RoutineCheck", "RoutinePlan", "ShotRecord"], ".records"
         ),
+        "plan_routine": ".planner",
     },
 )

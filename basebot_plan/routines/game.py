@@ -1,4 +1,4 @@
-"""The game's state and its score (docs/design.md §13): what the robot holds, which spike rows are taken,
+"""The game's state and its score (docs/design.md §10): what the robot holds, which spike rows are taken,
 what the ramp holds, and the points by the field file's rules.
 
 A :class:`GameState` is an immutable value, and each game action is a function from one state to the
@@ -6,7 +6,7 @@ next: :meth:`GameState.intake_row`, :meth:`GameState.open_gate`, :meth:`GameStat
 forbids cannot be written down: an emptied row is among :attr:`GameState.rows_taken`, so a second intake
 of it raises :class:`~basebot_plan.errors.GameRuleError` where it is asked for, naming the action.
 
-The rules as read here (the field file's tables, team sources, not the game manual; docs/design.md §13):
+The rules as read here (the field file's tables, team sources, not the game manual; docs/design.md §10):
 
 - a spike row gives its three artifacts once, picked up in the order the intake pass meets them (from
   the field centre toward the wall);

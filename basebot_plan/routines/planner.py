@@ -2,9 +2,9 @@
 
 :func:`plan_routine` folds the routine's actions left to right from the start pose, carrying the robot's
 state (pose, flywheel speed, clock) and the game's (:class:`~basebot_plan.routines.game.GameState`: what the
-robot holds, the rows taken, the ramp). Each action adds a typed :class:`Leg`: its trajectory parts, its
-speed caps, what it picked up or scored. What the game forbids (a second intake of a row, a gate opened
-on an empty ramp, more artifacts than the robot can hold or holds) raises
+robot holds, the rows taken, the ramp). Each action adds a typed :class:`~.records.Leg`: its trajectory
+parts, its speed caps, what it picked up or scored. What the game forbids (a second intake of a row, a gate
+opened on an empty ramp, more artifacts than the robot can hold or holds) raises
 :class:`~basebot_plan.errors.GameRuleError` naming the action; what the drive or the field cannot do is
 a failing check, so a routine that does not work is an answer:
 
@@ -31,28 +31,30 @@ OVERFLOW by the ramp, PATTERN against the routine's motif, LEAVE by the footprin
 from __future__ import annotations
 
 import dataclasses
-import enum
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from .._checks import instance_of, optional_instance
-from ..errors import BasebotError, GameRuleError, InfeasibleShotError, RoutineInfeasibleError
+from ..errors import BasebotError, GameRuleError, InfeasibleShotError
 from ..field import Field, load_field
 from ..footprint import footprint_depths_in, over_zone
+from ..geometry import heading_deg, wrap_angle_float
 from ..motion.constraints import SpeedCap
 from ..motion.field_check import field_collisions
-from ..motion.moves import flywheel_spinup, turn
+from ..motion.moves import turn
 from ..motion.optimal import optimize_path
 from ..motion.paths import Constant, HeadingMode, Linear, Spline
+from ..motion.spinup import flywheel_spinup
 from ..motion.timing import plan_path
 from ..motion.trajectory import Trajectory
 from ..motion.validation import validate
 from ..params import IN_PER_FT, RobotParams
 from ..shots.feasibility import shot_feasibility
 from ..shots.planner import ShotPlanner
-from .game import GameState, ScoreParts, Volley
+from .game import GameState
+from .records import Leg, LegKind, LegPart, RoutineCheck, RoutinePlan, ShotRecord
 from .routine import DriveTo, GateVisit, Intake, Park, Routine, Shoot, Turn, Wait
 
 ARTIFACT_RADIUS_IN = 2.5
@@ -67,18 +69,6 @@ _PARK_GRID_IN = 3.0
 _WHOLE_PATH_IN = 1e4  # a speed cap's end beyond any path on the field: the cap covers the whole leg
 
 
-class LegKind(enum.Enum):
-    """What kind of action a :class:`Leg` plans."""
-
-    SHOOT = "shoot"
-    INTAKE = "intake"
-    GATE = "gate"
-    DRIVE = "drive"
-    TURN = "turn"
-    WAIT = "wait"
-    PARK = "park"
-
-
 _KINDS = {
     Shoot: LegKind.SHOOT,
     Intake: LegKind.INTAKE,
@@ -88,204 +78,6 @@ _KINDS = {
     Wait: LegKind.WAIT,
     Park: LegKind.PARK,
 }
-
-
-@dataclass(frozen=True)
-class LegPart:
-    """One stretch of a leg: what it is spent on, when, and the trajectory piece that drives it.
-
-    Attributes:
-        what: ``"drive"``, ``"turn"``, ``"intake"``, ``"push"`` (against the gate's lever), ``"collect"``
-            (a gate's released artifacts), ``"flywheel"`` (waiting for it to reach speed), ``"feed"`` or
-            ``"wait"``.
-        start_s: on the routine's clock (s); duration_s: how long (s).
-        trajectory: the piece of the routine's trajectory it covers (a hold while standing).
-        speed_cap_in_per_s: the speed cap over it, or ``None``; a gate approach caps its last inches only.
-    """
-
-    what: str
-    start_s: float
-    duration_s: float
-    trajectory: Trajectory = field(repr=False)
-    speed_cap_in_per_s: float | None = None
-
-    @property
-    def end_s(self) -> float:
-        return self.start_s + self.duration_s
-
-
-@dataclass(frozen=True)
-class Leg:
-    """One action as planned: the typed record the score, the exports, the viewer and ``simulate`` read.
-
-    Attributes:
-        index: the action's position in the routine; kind: what it is (:class:`LegKind`); label: a
-            short description.
-        start_s, end_s: on the routine's clock (s).
-        parts: how the time is spent, in order (:class:`LegPart`).
-        picked_up: the colours it picked up (an intake or a gate), in order.
-        volley: what it scored (a shot), or ``None``.
-        notes: what the planner did on its own (a via point it added to clear an obstacle).
-    """
-
-    index: int
-    kind: LegKind
-    label: str
-    start_s: float
-    end_s: float
-    parts: tuple[LegPart, ...]
-    picked_up: str = ""
-    volley: Volley | None = None
-    notes: tuple[str, ...] = ()
-
-
-@dataclass(frozen=True)
-class ShotRecord:
-    """A planned shot: the action it belongs to, the pose, its distance, flywheel speed and margins, and
-    what it scored (:class:`~basebot_plan.routines.game.Volley`: colours, classified, overflow, ramp
-    after)."""
-
-    index: int
-    pose_field: np.ndarray
-    distance_ft: float
-    ticks_per_s: float
-    margin_ft: float
-    flywheel_headroom_ticks_per_s: float
-    balls: int
-    volley: Volley
-
-
-@dataclass(frozen=True)
-class RoutineCheck:
-    """A check: the action (``-1`` for the whole routine), a machine-readable reason and the message a
-    person reads (a failing one in :attr:`RoutinePlan.checks`, a passed one in :attr:`RoutinePlan.passed`)."""
-
-    index: int
-    reason: str
-    message: str
-
-
-@dataclass(frozen=True)
-class RoutinePlan:
-    """The planned routine.
-
-    Attributes:
-        routine: what was planned (for its alliance).
-        timeline: one :class:`Leg` per action.
-        trajectory: every leg, one after another (holds while shooting and waiting).
-        shots: every shot (:class:`ShotRecord`).
-        checks: every failure (empty when feasible).
-        passed: every check that passed, a line each (what was checked).
-        total_time_s: when the last action ends; slack_s: the time limit less that (negative = over).
-        score_parts: the points by the field file's rules, every artifact launched taken as scored
-            (:class:`~basebot_plan.routines.game.ScoreParts`: classified, overflow, pattern, leave).
-        game: the game's state at the end (held, rows taken, the ramp, every volley).
-    """
-
-    routine: Routine
-    timeline: tuple[Leg, ...]
-    trajectory: Trajectory
-    shots: tuple[ShotRecord, ...]
-    checks: tuple[RoutineCheck, ...]
-    passed: tuple[RoutineCheck, ...]
-    total_time_s: float
-    slack_s: float
-    score_parts: ScoreParts
-    game: GameState
-    field: Field = field(repr=False)
-
-    @property
-    def estimated_score(self) -> int:
-        """The sum of :attr:`score_parts`."""
-        return self.score_parts.total
-
-    @property
-    def feasible(self) -> bool:
-        """True when no check failed (within the drive limits, clear of the field, in time)."""
-        return not self.checks
-
-    def assert_feasible(self) -> None:
-        """Raise :class:`RoutineInfeasibleError` listing every failing check (for a team's pytest)."""
-        if self.checks:
-            raise RoutineInfeasibleError(self)
-
-    def follow(self, drive=None, **kwargs):
-        """The reference's control loop over the whole routine on ``drive`` (a SimDrive at the routine's
-        start by default); keyword arguments go to :func:`~basebot_plan.drive.follower.follow`."""
-        from ..drive.follower import follow
-        from ..drive.sim import SimDrive
-
-        if drive is None:
-            drive = SimDrive(self.trajectory.robot, initial_pose_field=self.trajectory.start_pose_field)
-        return follow(self.trajectory, drive, **kwargs)
-
-    def to_dict(self) -> dict:
-        """The plan as JSON-able data (headings in degrees wrapped to [-180, 180], as the CLI prints them)."""
-
-        def pose(p):
-            heading_deg = math.degrees(math.remainder(float(p[2]), math.tau))
-            return {"x_in": float(p[0]), "y_in": float(p[1]), "heading_deg": heading_deg}
-
-        return {
-            "name": self.routine.name,
-            "alliance": self.routine.alliance,
-            "feasible": self.feasible,
-            "total_time_s": self.total_time_s,
-            "time_limit_s": self.routine.time_limit_s,
-            "slack_s": self.slack_s,
-            "estimated_score": self.estimated_score,
-            "score_parts": self.score_parts.to_dict(),
-            "motif": self.routine.motif,
-            "timeline": [
-                {
-                    "index": e.index,
-                    "kind": e.kind.value,
-                    "action": e.label,
-                    "start_s": e.start_s,
-                    "end_s": e.end_s,
-                    "parts": [
-                        {"what": p.what, "start_s": p.start_s, "duration_s": p.duration_s}
-                        | (
-                            {}
-                            if p.speed_cap_in_per_s is None
-                            else {"speed_cap_in_per_s": p.speed_cap_in_per_s}
-                        )
-                        for p in e.parts
-                    ],
-                    "picked_up": e.picked_up,
-                    "notes": list(e.notes),
-                }
-                | ({} if e.volley is None else {"scored": _volley_dict(e.volley)})
-                for e in self.timeline
-            ],
-            "shots": [
-                {
-                    "index": s.index,
-                    "pose": pose(s.pose_field),
-                    "distance_ft": s.distance_ft,
-                    "ticks_per_s": s.ticks_per_s,
-                    "margin_ft": s.margin_ft,
-                    "flywheel_headroom_ticks_per_s": s.flywheel_headroom_ticks_per_s,
-                    "balls": s.balls,
-                    "ramp_count": len(s.volley.ramp_after),
-                }
-                for s in self.shots
-            ],
-            "checks": [{"index": c.index, "reason": c.reason, "message": c.message} for c in self.checks],
-            "passed": [{"index": c.index, "reason": c.reason, "message": c.message} for c in self.passed],
-            "start_pose": pose(self.trajectory.start_pose_field),
-            "end_pose": pose(self.trajectory.end_pose_field),
-        }
-
-
-def _volley_dict(volley: Volley) -> dict:
-    return {
-        "colours": volley.colours,
-        "classified": volley.classified,
-        "overflow": volley.overflow,
-        "ramp_after": volley.ramp_after,
-        "ramp_count": len(volley.ramp_after),
-    }
 
 
 @dataclass
@@ -330,7 +122,7 @@ class _Planner:
         start = state.pose
         length = float(np.hypot(*(target[:2] - start[:2])))
         if length < _SAME_POSITION_IN:
-            if abs(math.remainder(target[2] - start[2], math.tau)) < _SAME_HEADING_RAD:
+            if abs(wrap_angle_float(target[2] - start[2])) < _SAME_HEADING_RAD:
                 return []
             traj, what = turn(start, float(target[2]), robot=self.robot), "turn"
         else:
@@ -563,6 +355,35 @@ class _Planner:
     # --- the fold -----------------------------------------------------------------------------------
 
     def run(self) -> RoutinePlan:
+        """Fold every action from the start state, then check the whole routine; the plan."""
+        state = self.start_state()
+        for index, action in enumerate(self.routine.actions):
+            self.timeline.append(self.action_leg(index, action, state))
+            self.notes.clear()
+        if not self.pieces:
+            self.pieces.append(Trajectory.hold(state.pose, 0.0, self.robot))
+        trajectory = self.pieces[0].then(*self.pieces[1:])
+        total = state.time_s
+        slack = self.routine.time_limit_s - total
+        self.routine_checks(total, slack)
+        end = trajectory.sample(np.array([min(self.routine.time_limit_s, trajectory.duration)])).pose_field[0]
+        leaves = self.leave_check(end)
+        return RoutinePlan(
+            self.routine,
+            tuple(self.timeline),
+            trajectory,
+            tuple(self.shots),
+            tuple(self.checks),
+            tuple(self.passed),
+            total,
+            slack,
+            state.game.score(self.field.points, self.routine.motif, leaves),
+            state.game,
+            self.field,
+        )
+
+    def start_state(self) -> _State:
+        """The robot at the routine's start pose, holding its preload (at most the intake's capacity)."""
         routine = self.routine
         start = (
             routine.start
@@ -577,76 +398,57 @@ class _Planner:
                 f"the routine preloads {routine.preloaded}, more than the robot's capacity of {capacity} "
                 "(intake.capacity in the robot file)",
             )
-        state = _State(np.asarray(start, dtype=float), GameState(held=routine.preload_colours))
-        steps = {
-            Shoot: self.shoot,
-            Intake: self.intake,
-            GateVisit: self.gate,
-            DriveTo: self.drive,
-            Park: self.park,
-        }
-        for index, action in enumerate(routine.actions):
-            began, before = state.time_s, state.game
-            if isinstance(action, Turn):
-                target = np.array([state.pose[0], state.pose[1], action.heading_rad])
-                parts = self.leg(index, state, target, Constant(), None, "turn")
-            elif isinstance(action, Wait):
-                parts = self.hold(index, state, action.duration_s, "wait")
-            else:
-                parts = steps[type(action)](index, action, state)
-            volley = state.game.volleys[-1] if len(state.game.volleys) > len(before.volleys) else None
-            picked = "" if volley is not None else state.game.held[len(before.held) :]
-            self.timeline.append(
-                Leg(
-                    index,
-                    _KINDS[type(action)],
-                    _label(action),
-                    began,
-                    state.time_s,
-                    tuple(parts),
-                    picked,
-                    volley,
-                    tuple(self.notes),
-                )
-            )
-            self.notes.clear()
-        if not self.pieces:
-            self.pieces.append(Trajectory.hold(state.pose, 0.0, self.robot))
-        trajectory = self.pieces[0].then(*self.pieces[1:])
-        total = state.time_s
-        slack = routine.time_limit_s - total
-        if slack < 0.0:
+        return _State(np.asarray(start, dtype=float), GameState(held=routine.preload_colours))
+
+    def action_leg(self, index: int, action: object, state: _State) -> Leg:
+        """Plan action ``index`` from ``state`` (advancing it); its :class:`~.records.Leg`, with what it
+        picked up or scored and the planner's notes."""
+        began, before = state.time_s, state.game
+        if isinstance(action, Turn):
+            target = np.array([state.pose[0], state.pose[1], action.heading_rad])
+            parts = self.leg(index, state, target, Constant(), None, "turn")
+        elif isinstance(action, Wait):
+            parts = self.hold(index, state, action.duration_s, "wait")
+        else:
+            steps = {
+                Shoot: self.shoot,
+                Intake: self.intake,
+                GateVisit: self.gate,
+                DriveTo: self.drive,
+                Park: self.park,
+            }
+            parts = steps[type(action)](index, action, state)
+        volley = state.game.volleys[-1] if len(state.game.volleys) > len(before.volleys) else None
+        picked = "" if volley is not None else state.game.held[len(before.held) :]
+        return Leg(
+            index,
+            _KINDS[type(action)],
+            _label(action),
+            began,
+            state.time_s,
+            tuple(parts),
+            picked,
+            volley,
+            tuple(self.notes),
+        )
+
+    def routine_checks(self, total_s: float, slack_s: float) -> None:
+        """The whole routine's checks: its time limit, and (where no leg failed them) the drive limits and
+        the field."""
+        limit = self.routine.time_limit_s
+        if slack_s < 0.0:
             self.fail(
                 -1,
                 "over_time_limit",
-                f"the routine takes {total:.2f} s, {-slack:.2f} s over its {routine.time_limit_s:g} s limit",
+                f"the routine takes {total_s:.2f} s, {-slack_s:.2f} s over its {limit:g} s limit",
             )
         else:
-            self.ok(
-                -1,
-                "time_limit",
-                f"in time: {total:.2f} s of {routine.time_limit_s:g} s ({slack:.2f} s slack)",
-            )
+            self.ok(-1, "time_limit", f"in time: {total_s:.2f} s of {limit:g} s ({slack_s:.2f} s slack)")
         if not any(c.reason == "drive_limits" for c in self.checks):
             ratio, name = self.worst_limit
             self.ok(-1, "drive_limits", f"every leg within the drive limits (closest: {name} at {ratio:.3f})")
         if not any(c.reason == "field_collision" for c in self.checks):
             self.ok(-1, "field", "clear of the walls and the goals' bases")
-        end = trajectory.sample(np.array([min(routine.time_limit_s, trajectory.duration)])).pose_field[0]
-        leaves = self.leave_check(end)
-        return RoutinePlan(
-            routine,
-            tuple(self.timeline),
-            trajectory,
-            tuple(self.shots),
-            tuple(self.checks),
-            tuple(self.passed),
-            total,
-            slack,
-            state.game.score(self.field.points, routine.motif, leaves),
-            state.game,
-            self.field,
-        )
 
     def leave_check(self, pose: np.ndarray) -> bool:
         """LEAVE at the time limit: no part of the footprint over a launch zone (a passed check line)."""
@@ -673,7 +475,7 @@ def _xy(pose: np.ndarray) -> str:
 
 
 def _pose_deg(pose: np.ndarray) -> str:
-    heading = math.degrees(math.remainder(float(pose[2]), math.tau))
+    heading = heading_deg(float(pose[2]))
     return f"({pose[0]:.1f}, {pose[1]:.1f}) in at {heading:.1f} deg"
 
 

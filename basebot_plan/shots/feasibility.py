@@ -1,4 +1,4 @@
-"""Shots: launch feasibility, the feasible distance interval, scoring windows, maps and shot poses.
+"""Shots: launch feasibility of a pose, the feasible distance interval, and feasibility maps.
 
 The ballistic model is the reference's §1 (eq. 5, 9, 10, 13-15; :mod:`basebot_plan.robot.ballistics`):
 with theta the launch angle, T = tan(theta), c = cos(theta), y the aim point's height above the
@@ -16,13 +16,14 @@ point within :func:`opening_heading_tolerance_rad`. The launcher fires along the
 quantities are feet as in the reference (docs/design.md §1).
 
 Arguments are checked on entry (a :class:`~basebot_plan.errors.ParameterError` naming the argument):
-``field``, ``goal`` and ``robot`` must be a :class:`Field`, a :class:`Goal` and a
-:class:`~basebot_plan.params.RobotParams` (or ``None`` for the defaults); ``zones`` and ``keep_out`` any
-iterable of their items, read once; positions within +-1e6 in and headings within +-1e3 rad
-(:func:`~basebot_plan._checks.pose_vector`); distances, heights and margins within the ballistic model's
-ranges (:mod:`basebot_plan.robot.ballistics`); map sizes ``nx``, ``ny`` in [2, :data:`MAX_GRID_CELLS`].
+``field``, ``goal``, ``robot``, ``zone_rule``, ``zones`` and ``height_ft`` as
+:mod:`basebot_plan.shots.arguments` says; ``keep_out`` any iterable of its items, read once; positions
+within +-1e6 in and headings within +-1e3 rad (:func:`~basebot_plan._checks.pose_vector`); distances,
+heights and margins within the ballistic model's ranges (:mod:`basebot_plan.robot.ballistics`); map
+sizes ``nx``, ``ny`` in [2, :data:`MAX_GRID_CELLS`].
 
-The shot planner that chooses where to shoot from is in :mod:`basebot_plan.shots.planner`.
+The flywheel speeds and distances that still score (eq. 5) are in :mod:`basebot_plan.shots.scoring`; the
+shot planner that chooses where to shoot from is in :mod:`basebot_plan.shots.planner`.
 """
 
 from __future__ import annotations
@@ -36,33 +37,34 @@ import numpy as np
 from .._checks import (
     MAX_POSITION_IN,
     finite_array,
-    finite_scalar,
     instance_of,
     integer_in,
-    items,
     nonnegative_scalar,
-    optional_instance,
-    params_or_default,
     pose_vector,
-    positive_array,
     positive_scalar,
 )
 from ..errors import InfeasibleShotError, ParameterError
-from ..field import ZONE_RULES, Field, Goal, LaunchZone, load_field
-from ..footprint import CONTACT_TOL_IN, KeepOut, footprint_depths_in, keep_outs, over_zone
+from ..field import Field, Goal, LaunchZone
+from ..footprint import CONTACT_TOL_IN, KeepOutCircle, footprint_depths_in, keep_outs, over_zone
 from ..geometry import wrap_angle
 from ..params import IN_PER_FT, RobotParams, ShooterParams
 from ..robot.ballistics import (
     MAX_LENGTH_FT,
-    MAX_SPEED_FT_S,
     MIN_DISTANCE_FT,
-    checked_distance_ft,
     checked_shooter,
     drop_coefficient_ft_per_s2,
     launch_solution,
     min_speed_distance_ft,
     ticks_expr,
     ticks_per_ft_s,
+)
+from .arguments import (
+    field_or_default,
+    goal_or_default,
+    height_or_default,
+    robot_or_default,
+    zone_rule_or_default,
+    zones_or_default,
 )
 
 DEFAULT_MARGIN_FT = 0.25
@@ -74,39 +76,6 @@ a triangle (field facts) and the aim point its centre, where a triangle is 2/3 a
 
 MAX_GRID_CELLS = 2000
 """Largest ``nx`` or ``ny`` of :func:`feasibility_map` (2000 x 2000 cells: about 0.9 GB at the peak, 7 s)."""
-
-
-# --- the arguments every shot function shares ----------------------------------------------------------
-
-
-def _field(field: object) -> Field:
-    """``field`` (the default DECODE field if None), its walls within +-MAX_POSITION_IN."""
-    field = optional_instance(field, Field, "field", "read one with load_field(path)")
-    if field is None:
-        return load_field()
-    walls = (field.x_min_in, field.x_max_in, field.y_min_in, field.y_max_in)
-    if not all(abs(w) <= MAX_POSITION_IN for w in walls):
-        raise ParameterError(
-            f"field {field.name!r} walls must be within +-{MAX_POSITION_IN:g} in, got {walls}"
-        )
-    return field
-
-
-def _goal(goal: object, field: Field) -> Goal:
-    """``goal``, or the field's red goal if None."""
-    goal = optional_instance(goal, Goal, "goal", "pass field.goal('red') or field.goal('blue')")
-    if goal is None:
-        return field.goal("red")
-    if not all(abs(c) <= MAX_POSITION_IN for c in goal.aim_xy_in):
-        raise ParameterError(f"goal aim_xy_in must be within +-{MAX_POSITION_IN:g} in, got {goal.aim_xy_in}")
-    return goal
-
-
-def _robot(robot: object) -> RobotParams:
-    """``robot`` (the tuned BaseBot if None), its shooter checked as the ballistic model needs."""
-    robot = params_or_default(robot, RobotParams, "robot")
-    checked_shooter(robot.shooter)
-    return robot
 
 
 # --- feasible distance interval ---------------------------------------------------------------------
@@ -146,7 +115,7 @@ class DistanceInterval:
         return inside
 
 
-def _crossings(a, height_ft, shooter: ShooterParams):
+def height_crossings_ft(a, height_ft, shooter: ShooterParams):
     """Where the ball passes height y (ft): the roots of a x^2 - T x + y = 0 (eq. 5), near one first.
 
     ``a`` is :func:`~basebot_plan.robot.ballistics.drop_coefficient_ft_per_s2` / V^2 for launch speed V;
@@ -160,9 +129,9 @@ def _crossings(a, height_ft, shooter: ShooterParams):
 
 
 def _speed_roots(height_ft: float, speed_ft_s: float, shooter: ShooterParams) -> tuple[float, float] | None:
-    """Distances where v0(d) = V (eq. 8 solved for d, see :func:`_crossings`), or None if none."""
+    """Distances where v0(d) = V (eq. 8 solved for d, see :func:`height_crossings_ft`), or None if none."""
     a = drop_coefficient_ft_per_s2(shooter) / (speed_ft_s * speed_ft_s)
-    near, far = _crossings(a, height_ft, shooter)
+    near, far = height_crossings_ft(a, height_ft, shooter)
     return None if np.isnan(far) else (float(near), float(far))
 
 
@@ -222,151 +191,6 @@ def feasible_distance_interval(
     return DistanceInterval(d_lo, d_hi, lo_limit, d_star, ticks_star, excluded, y, margin)
 
 
-# --- scoring window (eq. 5) --------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class ScoringWindow:
-    """Flywheel speeds that still score at each distance, given the opening's height tolerance.
-
-    A ball launched at v passes x = d at height y(d; v) = d tan(theta) - g d^2 / (2 v^2 cos^2(theta))
-    (eq. 5), rising with v; it scores when |y(d; v) - y| <= tol, so v runs from v0(d, y - tol) to
-    v0(d, y + tol) (eq. 9 at the two heights). Arrays have the shape of ``distance_ft``.
-
-    Attributes:
-        distance_ft: d (ft).
-        ticks_per_s: the nominal ticks(d); NaN where the aim point is not below the launch line.
-        ticks_lo_per_s, ticks_hi_per_s: the band; ``inf`` above when every faster shot still passes
-            below y + tol, NaN both when no speed scores.
-        height_tolerance_ft: tol (ft).
-    """
-
-    distance_ft: np.ndarray
-    ticks_per_s: np.ndarray
-    ticks_lo_per_s: np.ndarray
-    ticks_hi_per_s: np.ndarray
-    height_tolerance_ft: float
-
-
-def _tolerance_ft(goal: object, height_tolerance_ft: float | None) -> float:
-    goal = optional_instance(goal, Goal, "goal", "pass field.goal('red') or field.goal('blue')")
-    if height_tolerance_ft is not None:
-        return positive_scalar(height_tolerance_ft, "height_tolerance_ft", max_abs=MAX_LENGTH_FT)
-    goal = goal or load_field().goal("red")
-    return goal.opening_height_tolerance_in / IN_PER_FT
-
-
-def _height_ft(height_ft: object, shooter: ShooterParams) -> float:
-    if height_ft is None:
-        return shooter.target_height_ft
-    return finite_scalar(height_ft, "height_ft", max_abs=MAX_LENGTH_FT)
-
-
-def scoring_window(
-    distance_ft: np.ndarray | float,
-    *,
-    goal: Goal | None = None,
-    height_tolerance_ft: float | None = None,
-    height_ft: float | None = None,
-    shooter: ShooterParams | None = None,
-) -> ScoringWindow:
-    """The band of flywheel ticks/s that scores at each distance (eq. 5 and 9).
-
-    Args:
-        distance_ft: d (ft), in [1e-6, 1e6]; shape (...).
-        goal: supplies ``opening_height_tolerance_in`` (the default field's red goal by default).
-        height_tolerance_ft: overrides the goal's tolerance (ft), in (0, 1e6].
-        height_ft: y above the launcher (ft), within +-1e6; the shooter's by default.
-        shooter: the tuned shooter by default.
-    """
-    shooter = checked_shooter(shooter)
-    tol = _tolerance_ft(goal, height_tolerance_ft)
-    y = _height_ft(height_ft, shooter)
-    k = ticks_per_ft_s(shooter)
-    nominal = launch_solution(distance_ft, y, shooter=shooter)
-    low = launch_solution(distance_ft, y - tol, shooter=shooter)
-    high = launch_solution(distance_ft, y + tol, shooter=shooter)
-    hi = np.where(high.feasible, k * high.speed_ft_s, np.where(low.feasible, np.inf, np.nan))
-    return ScoringWindow(
-        np.asarray(distance_ft, dtype=float) + 0.0 * nominal.margin_ft,
-        k * nominal.speed_ft_s,
-        k * low.speed_ft_s,
-        hi,
-        tol,
-    )
-
-
-@dataclass(frozen=True)
-class RangeTolerance:
-    """Distances from which a ball at a fixed flywheel speed still scores (eq. 5).
-
-    At speed v the height y(x) = x tan(theta) - a x^2, a = g / (2 v^2 cos^2(theta)), is a parabola with
-    its apex at x_a = tan(theta) / (2a). The window is the connected piece of {x : |y(x) - y| <= tol}
-    that holds the planned distance: on the rising side (d <= x_a) or the falling side.
-
-    Attributes:
-        distance_ft: the planned d (ft).
-        ticks_per_s: the flywheel speed (ticks/s).
-        d_lo_ft, d_hi_ft: the window (ft); NaN where the ball does not pass d within the tolerance.
-        short_ft, long_ft: d - d_lo and d_hi - d (ft): how far short or long the robot may stand.
-    """
-
-    distance_ft: np.ndarray
-    ticks_per_s: np.ndarray
-    d_lo_ft: np.ndarray
-    d_hi_ft: np.ndarray
-    short_ft: np.ndarray
-    long_ft: np.ndarray
-
-
-def range_tolerance(
-    distance_ft: np.ndarray | float,
-    ticks_per_s: np.ndarray | float | None = None,
-    *,
-    goal: Goal | None = None,
-    height_tolerance_ft: float | None = None,
-    height_ft: float | None = None,
-    shooter: ShooterParams | None = None,
-) -> RangeTolerance:
-    """The range window at a flywheel speed (the planned distance's ticks(d) by default), from eq. 5.
-
-    Args:
-        distance_ft: planned d (ft), in [1e-6, 1e6]; shape (...).
-        ticks_per_s: flywheel speed (ticks/s), > 0 and at most K * 1e6 (a launch speed of 1e6 ft/s),
-            broadcasting against ``distance_ft``; ticks(d) if None.
-        goal, height_tolerance_ft, height_ft, shooter: as :func:`scoring_window`.
-    """
-    shooter = checked_shooter(shooter)
-    tol = _tolerance_ft(goal, height_tolerance_ft)
-    y = _height_ft(height_ft, shooter)
-    d = checked_distance_ft(distance_ft)
-    k = ticks_per_ft_s(shooter)
-    if ticks_per_s is None:
-        ticks = k * launch_solution(d, y, shooter=shooter).speed_ft_s
-    else:
-        ticks = positive_array(ticks_per_s, "ticks_per_s", max_abs=k * MAX_SPEED_FT_S)
-        try:
-            ticks = ticks + 0.0 * d
-        except ValueError as exc:
-            raise ParameterError(
-                f"ticks_per_s must broadcast against distance_ft {d.shape}, got shape {ticks.shape}"
-            ) from exc
-    v = ticks / k
-    t = math.tan(shooter.launch_angle_rad)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        a = drop_coefficient_ft_per_s2(shooter) / (v * v)
-        apex_x, apex_y = t / (2.0 * a), t * t / (4.0 * a)
-        x1, x2 = _crossings(a, y - tol, shooter)
-        x3, x4 = _crossings(a, y + tol, shooter)
-        whole = apex_y <= y + tol
-        lo = np.where(whole | (d > apex_x), np.where(whole, x1, x4), x1)
-        hi = np.where(whole | (d > apex_x), x2, x3)
-        lo = np.maximum(lo, 0.0)
-        ok = np.isfinite(lo) & np.isfinite(hi) & (d >= lo - 1e-12) & (d <= hi + 1e-12)
-    lo, hi = np.where(ok, lo, np.nan), np.where(ok, hi, np.nan)
-    return RangeTolerance(d + 0.0 * ticks, ticks, lo, hi, d - lo, hi - d)
-
-
 # --- feasibility of one pose ---------------------------------------------------------------------
 
 
@@ -417,15 +241,6 @@ class ShotFeasibility:
             raise InfeasibleShotError(first.reason, "; ".join(f.message for f in self.failures), first.amount)
 
 
-def _zone_rule(zone_rule: str | None, field: Field) -> str:
-    """``zone_rule``, or the field file's launch rule for ``None``."""
-    if zone_rule is None:
-        return field.rules.zone_rule
-    if not isinstance(zone_rule, str) or zone_rule not in ZONE_RULES:
-        raise ParameterError(f"zone_rule must be one of {list(ZONE_RULES)} or None, got {zone_rule!r}")
-    return zone_rule
-
-
 def opening_heading_tolerance_rad(goal: Goal, distance_in: float, artifact_diameter_in: float) -> float:
     """How far the heading may be off the aim point with the artifact still through the opening (rad).
 
@@ -442,16 +257,6 @@ def opening_heading_tolerance_rad(goal: Goal, distance_in: float, artifact_diame
     return math.atan2(slack_in, positive_scalar(distance_in, "distance_in"))
 
 
-def _zones(field: Field, zones: Iterable[LaunchZone] | None) -> tuple[LaunchZone, ...]:
-    """The launch zones to use: the field's by default; ``()`` means anywhere on the field."""
-    if zones is None:
-        return field.launch_zones
-    return tuple(
-        instance_of(z, LaunchZone, f"zones[{i}]", "get one with field.zone(name), e.g. field.zone('near')")
-        for i, z in enumerate(items(zones, "zones", "LaunchZone objects"))
-    )
-
-
 def shot_feasibility(
     pose_field: np.ndarray,
     *,
@@ -460,7 +265,7 @@ def shot_feasibility(
     robot: RobotParams | None = None,
     zone_rule: str | None = None,
     zones: Iterable[LaunchZone] | None = None,
-    keep_out: Iterable[KeepOut | tuple[float, float, float]] = (),
+    keep_out: Iterable[KeepOutCircle | tuple[float, float, float]] = (),
     heading_tolerance_rad: float | None = None,
     margin_ft: float = DEFAULT_MARGIN_FT,
     height_ft: float | None = None,
@@ -483,28 +288,27 @@ def shot_feasibility(
         zone_rule: ``"center"``, ``"footprint"``, or ``None``: the field file's launch rule.
         zones: launch zones to accept, any iterable of :class:`LaunchZone` (the field's by default;
             ``()`` = anywhere).
-        keep_out: circles, any iterable of ``KeepOut`` or ``(x_in, y_in, radius_in)``.
+        keep_out: circles, any iterable of ``KeepOutCircle`` or ``(x_in, y_in, radius_in)``.
         heading_tolerance_rad: >= 0, or ``None``: the opening's at this distance.
         margin_ft: validity margin (ft), in [0, 1e6].
         height_ft: aim height above the launcher (ft), within +-1e6; the shooter's tuned value by default.
     """
     pose = pose_vector(pose_field, "pose_field")
-    field = _field(field)
-    goal = _goal(goal, field)
-    robot = _robot(robot)
+    field = field_or_default(field)
+    goal = goal_or_default(goal, field)
+    robot = robot_or_default(robot)
     shooter = robot.shooter
-    zone_rule = _zone_rule(zone_rule, field)
+    zone_rule = zone_rule_or_default(zone_rule, field)
     tol = (
         None
         if heading_tolerance_rad is None
         else nonnegative_scalar(heading_tolerance_rad, "heading_tolerance_rad")
     )
     margin_req = nonnegative_scalar(margin_ft, "margin_ft", max_abs=MAX_LENGTH_FT)
-    y = _height_ft(height_ft, shooter)
+    y = height_or_default(height_ft, shooter)
     circles = keep_outs(keep_out)
-    chosen = _zones(field, zones)
-    xy, heading = pose[:2], pose[2]
-    offset = goal.aim - xy
+    chosen = zones_or_default(field, zones)
+    offset = goal.aim - pose[:2]
     dist_in = float(np.hypot(*offset))
     if dist_in < MIN_DISTANCE_FT * IN_PER_FT:
         raise ParameterError(f"pose_field {pose.tolist()} is on the aim point {goal.aim_xy_in}")
@@ -514,7 +318,22 @@ def shot_feasibility(
     sol = launch_solution(d, y, shooter=shooter)
     margin = float(sol.margin_ft)
     ticks = float(ticks_per_ft_s(shooter) * sol.speed_ft_s)
-    failures: list[ShotFailure] = []
+    inside, zone_failures = _zone_failures(pose, chosen, robot, zone_rule)
+    heading_error = float(wrap_angle(pose[2] - math.atan2(offset[1], offset[0])))
+    failures = [
+        *_launch_failures(d, margin, margin_req, ticks, shooter),
+        *zone_failures,
+        *_heading_failures(heading_error, tol, d),
+        *_footprint_failures(pose, field, robot, circles),
+    ]
+    return ShotFeasibility(not failures, tuple(failures), d, margin, ticks, heading_error, inside)
+
+
+def _launch_failures(
+    d: float, margin: float, margin_req: float, ticks: float, shooter: ShooterParams
+) -> list[ShotFailure]:
+    """The validity margin (eq. 10) and the flywheel range (eq. 9, 13-15) of a shot from ``d`` ft."""
+    failures = []
     if margin < margin_req:
         failures.append(
             ShotFailure(
@@ -543,30 +362,38 @@ def shot_feasibility(
                 f"needs {ticks:.1f} ticks/s, below the minimum {shooter.min_flywheel_ticks_per_s:.1f}",
             )
         )
-    pose = np.array([xy[0], xy[1], heading])
-    inside = tuple(z.name for z in chosen if bool(over_zone(pose, z.polygon, robot, zone_rule)[0]))
-    if chosen and not inside:
-        gap = min(float(z.polygon.signed_distance_in(xy)) for z in chosen)
-        failures.append(
-            ShotFailure(
-                "outside_launch_zone",
-                gap,
-                "in",
-                f"outside every launch zone ({zone_rule} rule); centre {gap:.2f} in from the nearest",
-            )
-        )
-    bearing = math.atan2(offset[1], offset[0])
-    heading_error = float(wrap_angle(heading - bearing))
-    if abs(heading_error) > tol:
-        failures.append(
-            ShotFailure(
-                "heading_off_goal",
-                abs(heading_error) - tol,
-                "rad",
-                f"heading is {math.degrees(heading_error):+.1f} deg off the aim point (the opening allows "
-                f"{math.degrees(tol):.1f} deg at {d:.2f} ft)",
-            )
-        )
+    return failures
+
+
+def _zone_failures(
+    pose: np.ndarray, zones: tuple[LaunchZone, ...], robot: RobotParams, zone_rule: str
+) -> tuple[tuple[str, ...], list[ShotFailure]]:
+    """The names of the ``zones`` the pose (3,) is in under ``zone_rule``, and the failure when there are
+    zones and it is in none."""
+    inside = tuple(z.name for z in zones if bool(over_zone(pose, z.polygon, robot, zone_rule)[0]))
+    if not zones or inside:
+        return inside, []
+    gap = min(float(z.polygon.signed_distance_in(pose[:2])) for z in zones)
+    message = f"outside every launch zone ({zone_rule} rule); centre {gap:.2f} in from the nearest"
+    return inside, [ShotFailure("outside_launch_zone", gap, "in", message)]
+
+
+def _heading_failures(heading_error: float, tol: float, d: float) -> list[ShotFailure]:
+    """The heading's failure when it is more than ``tol`` (rad) off the aim point, ``d`` ft away."""
+    if abs(heading_error) <= tol:
+        return []
+    message = (
+        f"heading is {math.degrees(heading_error):+.1f} deg off the aim point (the opening allows "
+        f"{math.degrees(tol):.1f} deg at {d:.2f} ft)"
+    )
+    return [ShotFailure("heading_off_goal", abs(heading_error) - tol, "rad", message)]
+
+
+def _footprint_failures(
+    pose: np.ndarray, field: Field, robot: RobotParams, circles: tuple[KeepOutCircle, ...]
+) -> list[ShotFailure]:
+    """The footprint at the pose (3,) past the walls, on a goal's base, or in a keep-out circle."""
+    failures = []
     depths = footprint_depths_in(pose, field, robot, circles)
     if depths.walls_in[0] > CONTACT_TOL_IN:
         over = float(depths.walls_in[0])
@@ -593,7 +420,7 @@ def shot_feasibility(
                     f"by {float(depth):.2f} in",
                 )
             )
-    return ShotFeasibility(not failures, tuple(failures), d, margin, ticks, heading_error, inside)
+    return failures
 
 
 # --- feasibility map -------------------------------------------------------------------------------
@@ -652,13 +479,13 @@ def feasibility_map(
     """
     nx = integer_in(nx, "nx", 2, MAX_GRID_CELLS)
     ny = integer_in(ny, "ny", 2, MAX_GRID_CELLS)
-    field = _field(field)
-    goal = _goal(goal, field)
-    robot = _robot(robot)
+    field = field_or_default(field)
+    goal = goal_or_default(goal, field)
+    robot = robot_or_default(robot)
     shooter = robot.shooter
-    zone_rule = _zone_rule(zone_rule, field)
+    zone_rule = zone_rule_or_default(zone_rule, field)
     margin_req = nonnegative_scalar(margin_ft, "margin_ft", max_abs=MAX_LENGTH_FT)
-    y = _height_ft(height_ft, shooter)
+    y = height_or_default(height_ft, shooter)
     dx, dy = (field.x_max_in - field.x_min_in) / nx, (field.y_max_in - field.y_min_in) / ny
     xs = field.x_min_in + dx * (np.arange(nx) + 0.5)
     ys = field.y_min_in + dy * (np.arange(ny) + 0.5)

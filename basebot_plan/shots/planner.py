@@ -4,7 +4,8 @@ Decision: the shot position (the heading faces the aim point). Objective: weight
 current pose, the shot's sensitivity to range and flywheel-speed error, and the flywheel speed change.
 Constraints: a launch zone (convex pieces, each solved, the best kept), the field less the robot's
 half-size, keep-out circles, the validity margin (eq. 10) and the flywheel range. The problem is built
-once per zone (:class:`ShotPlanner`) and re-solved with parameters; launch feasibility itself lives in
+once per zone (:class:`ShotPlanner`; its rows, seeds and casadi functions are
+:mod:`basebot_plan.shots.shot_nlp`'s) and re-solved with parameters; launch feasibility itself lives in
 :mod:`basebot_plan.shots.feasibility`, and every answer is re-checked there.
 
 Arguments are checked as in :mod:`basebot_plan.shots.feasibility` (types, iterables read once, positions and
@@ -26,8 +27,6 @@ import casadi as ca
 import numpy as np
 
 from .._checks import (
-    MAX_POSITION_IN,
-    finite_array,
     integer_in,
     items,
     nonnegative_scalar,
@@ -38,27 +37,22 @@ from .._checks import (
 )
 from ..errors import InfeasibleShotError, ParameterError, SolverError
 from ..field import Field, Goal, LaunchZone
-from ..footprint import KeepOut, field_walls_in, keep_outs
-from ..motion.moves import flywheel_spinup, turn
-from ..params import IN_PER_FT, RobotParams, ShooterParams
-from ..robot.ballistics import (
-    MAX_LENGTH_FT,
-    drop_coefficient_ft_per_s2,
-    launch_speed_squared_expr,
-    target_slope_expr,
-    ticks_per_ft_s,
-    validity_margin_expr,
-)
-from .feasibility import (
-    DEFAULT_MARGIN_FT,
-    DistanceInterval,
-    _field,
-    _goal,
-    _robot,
-    _zone_rule,
-    _zones,
-    feasible_distance_interval,
-    shot_feasibility,
+from ..footprint import KeepOutCircle, keep_outs
+from ..motion.moves import turn
+from ..motion.solver_stats import solver_stats
+from ..motion.spinup import flywheel_spinup
+from ..params import IN_PER_FT, RobotParams
+from ..robot.ballistics import MAX_LENGTH_FT
+from .arguments import field_or_default, goal_or_default, zone_rule_or_default, zones_or_default
+from .feasibility import DEFAULT_MARGIN_FT, DistanceInterval, feasible_distance_interval, shot_feasibility
+from .shot_nlp import (
+    FEAS_TOL,
+    SOLVER_OPTIONS,
+    ShotWeights,
+    build_zone_problem,
+    constraint_violation,
+    full_guess,
+    planner_robot,
 )
 
 MAX_SEEDS_PER_ZONE = 4096
@@ -67,80 +61,8 @@ MAX_KEEP_OUT = 64
 """Largest ``max_keep_out`` of :class:`ShotPlanner` (each circle adds a constraint and 3 parameters)."""
 MAX_CYCLES = 1000
 """Largest integer ``cycles`` of :func:`plan_shot_sequence`."""
-MAX_WEIGHT = 1e6
-"""Largest value of each :class:`ShotWeights` field."""
 MAX_TICKS_FACTOR = 10.0
 """``current_ticks_per_s`` may be at most this times ``max_flywheel_ticks_per_s`` (a measured speed)."""
-
-_SMOOTH_DIST_IN = 0.25  # smoothing of the travel distance at zero (in)
-_SMOOTH_TICKS = 1.0  # smoothing of |ticks change| at zero (ticks/s)
-_SMOOTH_ABS = 1e-3  # smoothing of |cos|, |sin| in the footprint extent (never below |.|)
-_SOLVER_OPTIONS = {
-    "ipopt": {
-        "ipopt.print_level": 0,
-        "print_time": False,
-        "ipopt.sb": "yes",
-        "ipopt.tol": 1e-9,
-        "ipopt.constr_viol_tol": 1e-9,
-        "ipopt.max_iter": 200,
-    },
-    "sqpmethod": {
-        "qpsol": "qrqp",
-        "qpsol_options": {"print_iter": False, "print_header": False, "error_on_fail": False},
-        "print_header": False,
-        "print_iteration": False,
-        "print_time": False,
-        "print_status": False,
-        "hessian_approximation": "limited-memory",
-        "max_iter": 200,
-        "tol_pr": 1e-9,
-        "tol_du": 1e-9,
-    },
-}
-_INFEASIBLE_STATUSES = ("Infeasible_Problem_Detected", "Local_Infeasibility")
-_FEAS_TOL = 1e-6  # constraint tolerance accepted from the solver (in, ft, ticks/s scale)
-
-
-@dataclass(frozen=True)
-class ShotWeights:
-    """Weights of the shot planner's objective, and the error sizes of its sensitivity term.
-
-    J = travel_time_per_s * T_travel + miss_per_in2 * miss_in^2 + spin_up_per_s * T_spin (see
-    :class:`ShotPlanner`). Defaults: one second of driving costs 1; a 2 in RMS miss costs 0.2 (as much as
-    0.2 s of driving); one second of spin-up costs 0.5 (it overlaps the drive, so it counts for less).
-
-    Fields (each in [0, MAX_WEIGHT]; only their ratios matter, and larger ones overflow the objective):
-        travel_time_per_s: weight of the travel-time estimate (1/s).
-        miss_per_in2: weight of the squared vertical miss at the target (1/in^2).
-        spin_up_per_s: weight of the flywheel spin-up time (1/s).
-        range_error_in: sigma_d, the robot's position error along the range (in).
-        speed_error_fraction: sigma_v / v0, the flywheel's relative speed error.
-    """
-
-    travel_time_per_s: float = 1.0
-    miss_per_in2: float = 0.05
-    spin_up_per_s: float = 0.5
-    range_error_in: float = 2.0
-    speed_error_fraction: float = 0.02
-
-    def __post_init__(self) -> None:
-        for name in (
-            "travel_time_per_s",
-            "miss_per_in2",
-            "spin_up_per_s",
-            "range_error_in",
-            "speed_error_fraction",
-        ):
-            nonnegative_scalar(getattr(self, name), f"ShotWeights.{name}", max_abs=MAX_WEIGHT)
-
-    def as_vector(self) -> list[float]:
-        return [
-            self.travel_time_per_s,
-            self.miss_per_in2,
-            self.spin_up_per_s,
-            self.range_error_in,
-            self.speed_error_fraction,
-        ]
 
 
 @dataclass(frozen=True)
@@ -164,9 +86,10 @@ class ShotPlan:
         margin_ft: d tan(theta) - y (ft).
         flywheel_headroom_ticks_per_s: usable maximum minus ``ticks_per_s``.
         objective: J at the solution; travel_time_s, miss_in: its terms (unweighted). ``travel_time_s``
-            is the drive alone (:func:`travel_time_s`); see ``turn_time_s`` and :attr:`time_away_s`.
+            is the drive alone (:func:`~basebot_plan.shots.shot_nlp.travel_time_s`); see ``turn_time_s``
+            and :attr:`time_away_s`.
         spin_up_s: the flywheel's jerk-limited spin-up from the current speed to ``ticks_per_s``,
-            exactly :func:`~basebot_plan.motion.moves.flywheel_spinup`'s duration (the objective uses a
+            exactly :func:`~basebot_plan.motion.spinup.flywheel_spinup`'s duration (the objective uses a
             smooth speed-change / acceleration estimate of it, which the solver can differentiate).
         zone: the launch zone piece it lies in (``"anywhere"`` when planned without zones).
         status: the solver's return status for that zone; iterations: its iteration count.
@@ -200,80 +123,12 @@ class ShotPlan:
         return max(self.travel_time_s, self.turn_time_s)
 
 
-_PLANNER_RANGE = (1e-100, 1e100)  # the drive and flywheel values the NLP divides by or squares
-
-
-def _planner_robot(robot: object) -> RobotParams:
-    """The robot (the tuned BaseBot if None) with the values the NLP uses in a range it can evaluate."""
-    robot = _robot(robot)
-    lo, hi = _PLANNER_RANGE
-    values = {
-        "robot.limits.max_wheel_speed_in_per_s": robot.limits.max_wheel_speed_in_per_s,
-        "robot.limits.max_accel_in_per_s2": robot.limits.max_accel_in_per_s2,
-        "robot.limits.min_accel_in_per_s2": -robot.limits.min_accel_in_per_s2,
-        "robot.shooter.flywheel_max_accel_ticks_per_s2": robot.shooter.flywheel_max_accel_ticks_per_s2,
-    }
-    for name, value in values.items():
-        if not lo <= value <= hi:
-            raise ParameterError(
-                f"{name} must be within [{lo:g}, {hi:g}] in magnitude for the shot planner, got {value:g}"
-            )
-    if robot.footprint.half_diagonal_in > MAX_POSITION_IN:
-        raise ParameterError(
-            f"robot.footprint must fit within {MAX_POSITION_IN:g} in of its centre, got "
-            f"{robot.footprint.length_in:g} x {robot.footprint.width_in:g} in"
-        )
-    return robot
-
-
-def travel_time_s(distance_in: np.ndarray | float, robot: RobotParams | None = None) -> np.ndarray | float:
-    """Smooth trapezoid-profile time (s) for straight moves of ``distance_in`` (...) from rest to rest.
-
-    With v = max wheel speed (in/s), a1 = max accel, a2 = |min accel| and k = (1/a1 + 1/a2) / 2, the
-    exact time of that profile is P(D) = 2 sqrt(k D) for D <= k v^2 (triangle: v is never reached),
-    else D/v + k v; it is C1 at the switch but not differentiable at D = 0. The planner uses
-    T(D) = P(sqrt(D^2 + eps^2)) - P(eps) with eps = 0.25 in: T(0) = 0, smooth everywhere, and within
-    2 sqrt(k eps) (about 0.16 s) of P(D). The straight-line v is optimistic for strafing (mecanum wheels
-    spin faster per in/s sideways) and the turn is assumed to overlap the drive.
-    """
-    d = finite_array(distance_in, "distance_in", max_abs=MAX_LENGTH_FT * IN_PER_FT)
-    out = _travel_time_from_squared(d * d, _planner_robot(robot), np.sqrt, np.where)
-    return float(out) if np.ndim(out) == 0 else out
-
-
-def _travel_time_from_squared(distance_sq_in2, robot: RobotParams, sqrt, if_else):
-    """:func:`travel_time_s` from the squared distance, for numpy or casadi (``ca.sqrt``, ``ca.if_else``)."""
-    lim = robot.limits
-    v = lim.max_wheel_speed_in_per_s
-    k = 0.5 * (1.0 / lim.max_accel_in_per_s2 + 1.0 / -lim.min_accel_in_per_s2)
-
-    def profile(d):
-        return if_else(d <= k * v * v, 2.0 * sqrt(k * d), d / v + k * v)
-
-    return profile(sqrt(distance_sq_in2 + _SMOOTH_DIST_IN**2)) - profile(_SMOOTH_DIST_IN)
-
-
-def miss_in(distance_ft, height_ft, weights_range_error_in, speed_error_fraction, shooter: ShooterParams):
-    """RMS vertical miss at the target (in) from a range error and a flywheel-speed error (eq. 5).
-
-    Differentiating eq. 5 at x = d, v = v0(d) (eq. 9): dy/dx = 2y/d - tan(theta), and
-    dy/dv * v0 = 2 (d tan(theta) - y). With sigma_d = range error, f = relative speed error::
-
-        miss^2 = (sigma_d (2y/d - tan(theta)))^2 + (2 f (d tan(theta) - y) * 12)^2    (in^2)
-
-    The range part vanishes at d* = 2y/tan(theta) (the ball is at its apex there); the speed part grows
-    with distance. Works on casadi symbols too.
-    """
-    rng = weights_range_error_in * target_slope_expr(distance_ft, height_ft, shooter)
-    spd = 2.0 * speed_error_fraction * validity_margin_expr(distance_ft, height_ft, shooter) * IN_PER_FT
-    return (rng * rng + spd * spd) ** 0.5
-
-
 class ShotPlanner:
     """The shot-pose NLP (docs/design.md §5), built once per field, robot, goal and zone rule.
 
     Decision: the robot centre c = (x, y) in inches; the heading faces the aim point g. With
-    D = |c - start|, d = |g - c| / 12 and the terms of :func:`travel_time_s` and :func:`miss_in`::
+    D = |c - start|, d = |g - c| / 12 and the terms of :func:`~basebot_plan.shots.shot_nlp.travel_time_s`
+    and :func:`~basebot_plan.shots.shot_nlp.miss_in`::
 
         min   w_t T_travel(D) + w_m miss(d)^2 + w_s |ticks(d) - current| / flywheel_max_accel
         s.t.  d tan(theta) - y >= margin_ft                           (eq. 10)
@@ -328,13 +183,13 @@ class ShotPlanner:
         seeds_per_zone: int = 64,
         solver: str = "sqpmethod",
     ):
-        self.field = _field(field)
-        self.robot = _planner_robot(robot)
-        self.goal = _goal(goal, self.field)
-        self.zone_rule = _zone_rule(zone_rule, self.field)
-        self.zones = _zones(self.field, zones)
-        if not isinstance(solver, str) or solver not in _SOLVER_OPTIONS:
-            raise ParameterError(f"solver must be one of {sorted(_SOLVER_OPTIONS)}, got {solver!r}")
+        self.field = field_or_default(field)
+        self.robot = planner_robot(robot)
+        self.goal = goal_or_default(goal, self.field)
+        self.zone_rule = zone_rule_or_default(zone_rule, self.field)
+        self.zones = zones_or_default(self.field, zones)
+        if not isinstance(solver, str) or solver not in SOLVER_OPTIONS:
+            raise ParameterError(f"solver must be one of {sorted(SOLVER_OPTIONS)}, got {solver!r}")
         self.solver = solver
         self.max_keep_out = integer_in(max_keep_out, "max_keep_out", 0, MAX_KEEP_OUT)
         seeds_per_zone = integer_in(seeds_per_zone, "seeds_per_zone", 1, MAX_SEEDS_PER_ZONE)
@@ -355,7 +210,21 @@ class ShotPlanner:
         )
         pieces = self.zones or (None,)
         try:
-            self._problems = tuple(self._build(piece, seeds_per_zone) for piece in pieces)
+            self._problems = tuple(
+                build_zone_problem(
+                    piece,
+                    robot=self.robot,
+                    field=self.field,
+                    aim=self.goal.aim,
+                    height_ft=self.height_ft,
+                    zone_rule=self.zone_rule,
+                    polygons=self._polygons,
+                    max_keep_out=self.max_keep_out,
+                    solver=self.solver,
+                    n_seeds=seeds_per_zone,
+                )
+                for piece in pieces
+            )
         except (RuntimeError, ArithmeticError) as exc:
             raise ParameterError(
                 f"the shot NLP cannot be built for field {self.field.name!r}, the {self.goal.alliance} "
@@ -363,132 +232,13 @@ class ShotPlanner:
                 f"limits and shooter values"
             ) from exc
 
-    # The problem for one zone piece (None = no zone constraint).
-    def _build(self, zone: LaunchZone | None, n_seeds: int) -> dict:
-        robot, shooter, field = self.robot, self.robot.shooter, self.field
-        k = ticks_per_ft_s(shooter)
-        c = ca.SX.sym("c", 2)
-        extra = []
-        q = ca.SX.sym("q", 2) if zone is not None and self.zone_rule == "footprint" else None
-        if q is not None:
-            extra.append(q)
-        normals = [ca.SX.sym(f"n{i}", 2) for i in range(len(self._polygons))]
-        z = ca.vertcat(c, *extra, *normals)
-        p = ca.SX.sym("p", 3 + 5 + 1 + 3 * self.max_keep_out)
-        start, current, w, margin_req = p[0:2], p[2], p[3:8], p[8]
-        aim = self.goal.aim
-        off = aim - c
-        dist_in = ca.sqrt(ca.sumsqr(off))
-        d = dist_in / IN_PER_FT
-        y = self.height_ft
-        m = validity_margin_expr(d, y, shooter)
-        ticks = k * ca.sqrt(launch_speed_squared_expr(d, ca.fmax(m, 1e-6), shooter))
-        travel = _travel_time_from_squared(ca.sumsqr(c - start), robot, ca.sqrt, ca.if_else)
-        miss = miss_in(d, y, w[3], w[4], shooter)
-        spin = (
-            ca.sqrt((ticks - current) ** 2 + _SMOOTH_TICKS**2) - _SMOOTH_TICKS
-        ) / shooter.flywheel_max_accel_ticks_per_s2
-        f = w[0] * travel + w[1] * miss * miss + w[2] * spin
-        g, lbg, ubg = [], [], []
-
-        def add(expr, lo, hi):
-            g.append(expr)
-            lbg.append(lo)
-            ubg.append(hi)
-
-        add(m - margin_req, 0.0, ca.inf)
-        speed2 = k * k * drop_coefficient_ft_per_s2(shooter) * d * d  # K^2 v0^2 m (eq. 8 times m)
-        add(shooter.usable_max_flywheel_ticks_per_s**2 * m - speed2, 0.0, ca.inf)
-        add(speed2 - shooter.min_flywheel_ticks_per_s**2 * m, 0.0, ca.inf)
-        hl, hw = 0.5 * robot.footprint.length_in, 0.5 * robot.footprint.width_in
-        ux = ca.sqrt((off[0] / dist_in) ** 2 + _SMOOTH_ABS**2)
-        uy = ca.sqrt((off[1] / dist_in) ** 2 + _SMOOTH_ABS**2)
-        ex, ey = hl * ux + hw * uy, hl * uy + hw * ux
-        x_min, x_max, y_min, y_max = field_walls_in(field, robot)  # with the robot's wall clearance
-        add(c[0] - ex - x_min, 0.0, ca.inf)
-        add(x_max - c[0] - ex, 0.0, ca.inf)
-        add(c[1] - ey - y_min, 0.0, ca.inf)
-        add(y_max - c[1] - ey, 0.0, ca.inf)
-        if zone is not None:
-            a_mat, b_vec = zone.polygon.halfplanes
-            point = c if q is None else q
-            for a_row, b in zip(a_mat, b_vec, strict=True):
-                add(float(b) - ca.dot(ca.DM(a_row), point), 0.0, ca.inf)
-            if q is not None:
-                r_in = 0.5 * min(robot.footprint.length_in, robot.footprint.width_in)
-                add(r_in**2 - ca.sumsqr(c - q), 0.0, ca.inf)
-        radius = robot.footprint.half_diagonal_in
-        for i in range(self.max_keep_out):
-            o, r = p[9 + 3 * i : 11 + 3 * i], p[11 + 3 * i]
-            add(ca.sumsqr(c - o) - (r + radius) ** 2, 0.0, ca.inf)
-        for n, poly in zip(normals, self._polygons, strict=True):
-            for v in poly.vertices:
-                add(ca.dot(n, c - ca.DM(v)) - radius, 0.0, ca.inf)
-            add(1.0 - ca.sumsqr(n), 0.0, ca.inf)
-        g_vec = ca.vertcat(*g)
-        nlp = {"x": z, "p": p, "f": f, "g": g_vec}
-        solvers = [
-            ca.nlpsol("shot", name, nlp, _SOLVER_OPTIONS[name])
-            for name in dict.fromkeys([self.solver, "ipopt"])
-        ]
-        terms = ca.Function("terms", [z, p], [f, g_vec, travel, miss, spin, ticks, m])
-        seeds = self._seeds(zone, n_seeds)
-        return {
-            "zone": zone,
-            "solvers": solvers,
-            "terms": terms,
-            "batch": terms.map(len(seeds)),
-            "seeds": seeds,
-            "lbg": np.array(lbg),
-            "ubg": np.array(ubg),
-            "nz": z.numel(),
-            "has_q": q is not None,
-        }
-
-    def _seeds(self, zone: LaunchZone | None, n: int) -> np.ndarray:
-        """Seed centres (n, 2): a lattice over the zone piece (or the field)."""
-        side = max(2, int(math.ceil(math.sqrt(2 * n))))
-        if zone is None:
-            f = self.field
-            gx, gy = np.meshgrid(
-                np.linspace(f.x_min_in, f.x_max_in, side + 2)[1:-1],
-                np.linspace(f.y_min_in, f.y_max_in, side + 2)[1:-1],
-            )
-            return np.stack([gx.ravel(), gy.ravel()], axis=1)
-        v = zone.polygon.vertices
-        lo, hi = v.min(axis=0), v.max(axis=0)
-        gx, gy = np.meshgrid(
-            np.linspace(lo[0], hi[0], side + 2)[1:-1], np.linspace(lo[1], hi[1], side + 2)[1:-1]
-        )
-        pts = np.stack([gx.ravel(), gy.ravel()], axis=1)
-        inside = pts[zone.polygon.contains(pts)]
-        return np.vstack([inside, zone.polygon.centroid_in[None, :]])
-
-    def _full_guess(self, prob: dict, centres: np.ndarray) -> np.ndarray:
-        """Decision vectors (N, nz) for centres (N, 2): q = c pulled into the zone, n = the unit vector from
-        each goal base's nearest point (the best separating direction when c is outside it)."""
-        parts = [centres]
-        if prob["has_q"]:
-            poly = prob["zone"].polygon
-            cen = poly.centroid_in
-            a_mat, b_vec = poly.halfplanes
-            step = (centres - cen) @ a_mat.T
-            with np.errstate(divide="ignore", invalid="ignore"):
-                s = np.where(step > 0.0, (b_vec - cen @ a_mat.T) / step, np.inf)
-            s = np.clip(np.min(s, axis=1), 0.0, 1.0)
-            parts.append(cen + s[:, None] * (centres - cen))
-        for poly in self._polygons:
-            away = centres - poly.closest_boundary_point_in(centres)
-            parts.append(away / np.maximum(np.linalg.norm(away, axis=1, keepdims=True), 1e-9))
-        return np.hstack(parts)
-
     def _params(
         self,
         start_xy: np.ndarray,
         current_ticks: float,
         weights: ShotWeights,
         margin_ft: float,
-        circles: tuple[KeepOut, ...],
+        circles: tuple[KeepOutCircle, ...],
     ) -> np.ndarray:
         if len(circles) > self.max_keep_out:
             raise ParameterError(
@@ -500,25 +250,19 @@ class ShotPlanner:
         slots += [far] * (self.max_keep_out - len(circles))
         return np.concatenate([start_xy, [current_ticks], weights.as_vector(), [margin_ft], *slots])
 
-    def _violation(self, prob: dict, g: np.ndarray) -> np.ndarray:
-        """Worst constraint violation per column of ``g``; NaN (never feasible) where g has NaN."""
-        lbg, ubg = prob["lbg"][:, None], prob["ubg"][:, None]
-        with np.errstate(invalid="ignore"):
-            return np.max(np.maximum(lbg - g, 0.0) + np.maximum(g - ubg, 0.0), axis=0)
-
     def plan(
         self,
         start_pose_field: np.ndarray,
         *,
         current_ticks_per_s: float = 0.0,
         weights: ShotWeights | None = None,
-        keep_out: Iterable[KeepOut | tuple[float, float, float]] = (),
+        keep_out: Iterable[KeepOutCircle | tuple[float, float, float]] = (),
         margin_ft: float = DEFAULT_MARGIN_FT,
         warm_start: ShotPlan | None = None,
     ) -> ShotPlan:
         """Solve for the best shot pose from ``start_pose_field`` (3,); the arguments are those of
         :func:`plan_shot` (``current_ticks_per_s``: the flywheel's speed now; ``keep_out``: circles
-        ``(x_in, y_in, radius_in)`` or :class:`KeepOut`, at most ``max_keep_out``)."""
+        ``(x_in, y_in, radius_in)`` or :class:`KeepOutCircle`, at most ``max_keep_out``)."""
         start = pose_vector(start_pose_field, "start_pose_field")
         max_ticks = MAX_TICKS_FACTOR * self.robot.shooter.max_flywheel_ticks_per_s
         current = nonnegative_scalar(current_ticks_per_s, "current_ticks_per_s", max_abs=max_ticks)
@@ -544,18 +288,16 @@ class ShotPlanner:
             for solver in prob["solvers"]:
                 sol, stats = self._solve(solver, prob, x0, params, name)
                 z = np.asarray(sol["x"]).ravel()
-                viol = float(self._violation(prob, np.asarray(sol["g"]))[0])
-                solved = bool(stats["success"]) and viol <= _FEAS_TOL
+                viol = float(constraint_violation(prob, np.asarray(sol["g"]))[0])
+                solved = stats.success and viol <= FEAS_TOL
                 if solved:
                     break
-            status, obj = stats["return_status"], float(sol["f"])
-            attempts.append(
-                ZoneAttempt(name, status, obj if solved else math.nan, int(stats.get("iter_count", 0)))
-            )
+            status, obj = stats.status, float(sol["f"])
+            attempts.append(ZoneAttempt(name, status, obj if solved else math.nan, stats.iterations))
             if solved:
                 if best is None or obj < best[0]:
                     best = (obj, prob, z)
-            elif seed_ok and status not in _INFEASIBLE_STATUSES:
+            elif seed_ok and not stats.infeasible:
                 # A feasible start was known, so this is the solver failing, not an empty zone.
                 failed_status, last = failed_status or status, z
         if failed_status:
@@ -565,7 +307,8 @@ class ShotPlanner:
         return self._result(best, params, start, current, attempts, circles, margin)
 
     def _solve(self, solver: ca.Function, prob: dict, x0: np.ndarray, params: np.ndarray, name: str):
-        """One casadi solve, its exceptions (a RuntimeError from a failing plugin) as a SolverError."""
+        """One casadi solve and its :class:`~basebot_plan.motion.solver_stats.SolverStats`, its exceptions (a
+        RuntimeError from a failing plugin) as a SolverError."""
         try:
             sol = solver(x0=x0, p=params, lbg=prob["lbg"], ubg=prob["ubg"])
         except (RuntimeError, ArithmeticError) as exc:
@@ -575,7 +318,7 @@ class ShotPlanner:
                 "exception",
                 x0,
             ) from exc
-        return sol, solver.stats()
+        return sol, solver_stats(solver)
 
     def _zone_in_reach(self, zone: LaunchZone | None, interval: DistanceInterval) -> bool:
         """Whether some point of the piece is at a feasible distance from the aim point (a necessary test)."""
@@ -591,10 +334,10 @@ class ShotPlanner:
         """The best seed (decision vector) and whether it is feasible."""
         centres = prob["seeds"].copy()
         centres[-1] = start_xy if warm_start is None else warm_start.pose_field[:2]
-        guesses = self._full_guess(prob, centres)
+        guesses = full_guess(prob, centres)
         f, g = prob["batch"](guesses.T, params)[:2]
-        f, viol = np.asarray(f).ravel(), self._violation(prob, np.asarray(g))
-        ok = viol <= _FEAS_TOL
+        f, viol = np.asarray(f).ravel(), constraint_violation(prob, np.asarray(g))
+        ok = viol <= FEAS_TOL
         pick = int(np.argmin(np.where(ok, f, np.inf))) if np.any(ok) else int(np.argmin(viol))
         return guesses[pick], bool(np.any(ok))
 
@@ -619,7 +362,7 @@ class ShotPlanner:
         start: np.ndarray,
         current: float,
         attempts: list[ZoneAttempt],
-        circles: tuple[KeepOut, ...],
+        circles: tuple[KeepOutCircle, ...],
         margin_ft: float,
     ) -> ShotPlan:
         obj, prob, z = best
@@ -639,7 +382,7 @@ class ShotPlanner:
             zones=self.zones,
             keep_out=circles,
             heading_tolerance_rad=0.0,
-            margin_ft=margin_ft - _FEAS_TOL,
+            margin_ft=margin_ft - FEAS_TOL,
             height_ft=self.height_ft,
         )
         if not check.feasible:
@@ -677,7 +420,7 @@ def plan_shot(
     robot: RobotParams | None = None,
     current_ticks_per_s: float = 0.0,
     weights: ShotWeights | None = None,
-    keep_out: Iterable[KeepOut | tuple[float, float, float]] = (),
+    keep_out: Iterable[KeepOutCircle | tuple[float, float, float]] = (),
     zone_rule: str | None = None,
     zones: Iterable[LaunchZone] | None = None,
     margin_ft: float = DEFAULT_MARGIN_FT,
@@ -699,7 +442,7 @@ def plan_shot(
         robot: the tuned BaseBot if None.
         current_ticks_per_s: the flywheel's speed now (ticks/s), in [0, MAX_TICKS_FACTOR * maximum].
         weights: the objective's weights (:class:`ShotWeights` defaults).
-        keep_out: circles (other robots), any iterable of ``KeepOut`` or ``(x_in, y_in, radius_in)``.
+        keep_out: circles (other robots), any iterable of ``KeepOutCircle`` or ``(x_in, y_in, radius_in)``.
         zone_rule: ``"center"``, ``"footprint"`` or ``None``: the field file's (see :class:`ShotPlanner`).
         zones: zone pieces instead of the field's, any iterable of :class:`LaunchZone`; ``()`` =
             anywhere on the field.
@@ -771,7 +514,7 @@ def plan_shot_sequence(
     planner: ShotPlanner | None = None,
     current_ticks_per_s: float = 0.0,
     weights: ShotWeights | None = None,
-    keep_out: Iterable[KeepOut | tuple[float, float, float]] = (),
+    keep_out: Iterable[KeepOutCircle | tuple[float, float, float]] = (),
     margin_ft: float = DEFAULT_MARGIN_FT,
 ) -> ShotSequence:
     """Shot poses for several cycles, each starting where the last action ends.

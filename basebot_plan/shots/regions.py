@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from .._checks import instance_of, params_or_default
 from ..field import Field, load_field
-from ..motion.optimal import PassRegion
+from ..motion.passes import PassRegion
 from ..params import IN_PER_FT, RobotParams
 from .feasibility import feasible_distance_interval
 

@@ -60,7 +60,7 @@ from .._checks import positive_scalar
 from ..errors import ParameterError
 from ..params import FeedforwardParams
 from .data import EncoderTrack, RampLog
-from .forward import ForwardFit, _integral, _lstsq, _three_term
+from .forward import ForwardFit, feedforward_lstsq, three_term_fit, trapezoid_integrals
 from .lateral import SlopeFit, check_ramp_args, kept_samples, kept_windows, slope_through_origin
 
 #: c, the share of c * trackWidthTicks * omega each wheel turns at, by drive type (module docstring).
@@ -199,7 +199,7 @@ def fit_angular(
     i, j = kept_windows(t, kept, window_s, log.source)
     t_mid = 0.5 * (t[i] + t[j])
     span = t[j] - t[i]
-    rate = _integral(t, omega, i, j) / span
+    rate = trapezoid_integrals(t, omega, i, j) / span
 
     def dead_wheel(e: EncoderTrack) -> SlopeFit:
         return slope_through_origin(rate, (e.pos_ticks[j] - e.pos_ticks[i]) / (e.t_s[j] - e.t_s[i]), t_mid)
@@ -220,7 +220,9 @@ def fit_angular(
             f"{log.source}: feedforward=None needs the drive encoders (left, right) in the log; give the "
             "robot file's [feedforward] or fit_forward's result"
         )
-    y = (_integral(t, volts, i, j) - ks * _integral(t, np.sign(omega), i, j)) / (share * kv * span)
+    y = (trapezoid_integrals(t, volts, i, j) - ks * trapezoid_integrals(t, np.sign(omega), i, j)) / (
+        share * kv * span
+    )
     if not np.any(y > 0.0):
         raise ParameterError(
             f"{log.source}: the turning volts never exceed k_S = {ks:g} V in the kept windows: the "
@@ -293,9 +295,9 @@ def _drive_feedforward(pos, vel, t, volts, kept, window_s: float, source: str) -
     """k_S, k_V (and k_A) of the drive motors: the forward fit's two- and three-term fits on W."""
     use = kept & (vel != 0.0)
     sign = np.sign(vel)
-    two = _lstsq(np.column_stack([sign[use], vel[use]]), volts[use], source)
+    two = feedforward_lstsq(np.column_stack([sign[use], vel[use]]), volts[use], source)
     two = dataclasses.replace(two, row_t_s=t[use])
-    three, reason = _three_term(t, pos, vel, sign, volts, use, window_s, source)
+    three, reason = three_term_fit(t, pos, vel, sign, volts, use, window_s, source)
     return ForwardFit(
         two_term=two,
         three_term=three,

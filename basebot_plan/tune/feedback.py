@@ -59,7 +59,9 @@ errors against the target and the final errors (true pose, ``follow``'s metrics 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, replace
+from functools import partial
 
 import numpy as np
 
@@ -74,7 +76,8 @@ from .._checks import (
     params_or_default,
     positive_scalar,
 )
-from ..drive.follower import MAX_DELAY_LOOPS, MAX_LOOP_HZ, MIN_LOOP_HZ, FollowLog, follow
+from ..drive.follow_options import MAX_DELAY_LOOPS, MAX_LOOP_HZ, MIN_LOOP_HZ
+from ..drive.follower import FollowLog, follow
 from ..drive.sim import SimDrive
 from ..errors import ParameterError
 from ..geometry import relative, wrap_angle
@@ -86,7 +89,8 @@ from ..simulate import BATTERY_SAG_VOLTS_PER_POWER, ENCODER_NOISE_TICKS, IMU_NOI
 AXES = ("axial", "lateral", "heading")
 """The controller's three axes, in the order of the pose error (x, y, heading) and of the results."""
 
-_GAIN_FIELDS = ("axial_gain_per_s", "lateral_gain_per_s", "heading_gain_per_s")
+GAIN_FIELDS = ("axial_gain_per_s", "lateral_gain_per_s", "heading_gain_per_s")
+"""The :class:`~basebot_plan.params.ControllerGains` field of each axis, in the order of :data:`AXES`."""
 
 BAND_FRACTION = 0.05
 """The detector's hysteresis band, a fraction of the error's largest magnitude (module doc, step 1)."""
@@ -420,8 +424,8 @@ def _step_error(
     ``step`` away along ``axis``, on ``sim``. Unchecked (the search's inner loop; :func:`tune_feedback`
     checks its arguments).
     """
-    gains = dict.fromkeys(_GAIN_FIELDS, other_gains_per_s)
-    gains[_GAIN_FIELDS[axis]] = gain_per_s
+    gains = dict.fromkeys(GAIN_FIELDS, other_gains_per_s)
+    gains[GAIN_FIELDS[axis]] = gain_per_s
     controller_robot = replace(robot, gains=replace(robot.gains, **gains))
     start = np.zeros(3)
     start[axis] = step
@@ -442,6 +446,83 @@ def _paths(paths: object, robot: RobotParams) -> list[tuple[str, Trajectory]]:
                 f"paths[{i}] must be a StandardPath or a Trajectory, got {type(path).__name__}"
             )
     return out
+
+
+def _gain_schedule(
+    start_gain_per_s: object, growth_factor: object, max_gain_per_s: object
+) -> tuple[float, float, float, int]:
+    """The schedule's start gain, growth factor and largest gain (1/s), checked, and the number of gains
+    it tries per axis (module doc, Schedule)."""
+    start = positive_scalar(start_gain_per_s, "start_gain_per_s")
+    growth = in_range(growth_factor, "growth_factor", 1.0, 4.0)
+    top = positive_scalar(max_gain_per_s, "max_gain_per_s")
+    if growth == 1.0:
+        raise ParameterError(f"growth_factor must be in (1, 4], got {growth_factor!r}")
+    if top <= start:
+        raise ParameterError(
+            f"max_gain_per_s must be above start_gain_per_s ({start:g}), got {max_gain_per_s!r}"
+        )
+    steps = int(math.floor((math.log(top) - math.log(start)) / math.log(growth) + 1e-9)) + 1
+    if steps > MAX_SEARCH_STEPS:
+        raise ParameterError(
+            f"start_gain_per_s={start:g}, growth_factor={growth:g} and max_gain_per_s={top:g} give {steps} "
+            f"gains per axis; at most {MAX_SEARCH_STEPS}: raise growth_factor or lower max_gain_per_s"
+        )
+    return start, growth, top, steps
+
+
+def _test_manoeuvre(step_robot: object, test_duration_s: object, sim: TuningSim) -> tuple[np.ndarray, float]:
+    """The test manoeuvre's step per axis (3,) (in, in, rad) and its duration (s), checked (module doc)."""
+    step = finite_array(step_robot, "step_robot")
+    if step.shape != (3,) or np.any(step <= 0.0) or np.any(step > (24.0, 24.0, math.pi / 2)):
+        raise ParameterError(
+            f"step_robot must be (axial_in, lateral_in, heading_rad), each > 0, at most 24 in and pi/2 rad, "
+            f"got {step_robot!r}"
+        )
+    duration = in_range(test_duration_s, "test_duration_s", 0.5, MAX_TEST_DURATION_S, "s")
+    if duration * sim.loop_hz < MIN_TEST_LOOPS:
+        raise ParameterError(
+            f"test_duration_s * sim.loop_hz must give at least {MIN_TEST_LOOPS} loops to see a cycle, got "
+            f"{duration:g} s at {sim.loop_hz:g} Hz"
+        )
+    return step, duration
+
+
+def _search_axis(
+    axis: int,
+    step: float,
+    error: Callable[[float], np.ndarray],
+    check: Callable[[np.ndarray], OscillationCheck],
+    schedule: tuple[float, float, float, int],
+    backoff: float,
+) -> AxisSearch:
+    """One axis' search (module doc, Schedule): the gains of ``schedule`` (:func:`_gain_schedule`) up to
+    the first whose test manoeuvre's ``error`` (by gain) ``check`` finds oscillating, then the found gain.
+
+    Raises:
+        ParameterError: no gain oscillates, or the first already does.
+    """
+    start, growth, top, steps = schedule
+    name = AXES[axis]
+    gains, checks = [], []
+    for n in range(steps):
+        gains.append(start * growth**n)
+        checks.append(check(error(gains[-1])))
+        if checks[-1].oscillates:
+            break
+    else:
+        raise ParameterError(
+            f"the {name} error did not oscillate up to max_gain_per_s={top:g} (last decay ratio "
+            f"{checks[-1].decay_ratio}): raise max_gain_per_s, or make the simulation slower (sim)"
+        )
+    if len(gains) == 1:
+        raise ParameterError(
+            f"the {name} error oscillates already at start_gain_per_s={start:g} (decay ratio "
+            f"{checks[0].decay_ratio:.3g}): lower start_gain_per_s"
+        )
+    found = (1.0 - backoff) * gains[-1]
+    e = error(found)
+    return AxisSearch(name, step, np.array(gains), tuple(checks), gains[-1], found, check(e), e)
 
 
 def tune_feedback(
@@ -487,78 +568,28 @@ def tune_feedback(
     """
     robot = params_or_default(robot, RobotParams, "robot")
     sim = params_or_default(sim, TuningSim, "sim")
-    start = positive_scalar(start_gain_per_s, "start_gain_per_s")
-    growth = in_range(growth_factor, "growth_factor", 1.0, 4.0)
-    top = positive_scalar(max_gain_per_s, "max_gain_per_s")
-    if growth == 1.0:
-        raise ParameterError(f"growth_factor must be in (1, 4], got {growth_factor!r}")
-    if top <= start:
-        raise ParameterError(
-            f"max_gain_per_s must be above start_gain_per_s ({start:g}), got {max_gain_per_s!r}"
-        )
-    steps = int(math.floor((math.log(top) - math.log(start)) / math.log(growth) + 1e-9)) + 1
-    if steps > MAX_SEARCH_STEPS:
-        raise ParameterError(
-            f"start_gain_per_s={start:g}, growth_factor={growth:g} and max_gain_per_s={top:g} give {steps} "
-            f"gains per axis; at most {MAX_SEARCH_STEPS}: raise growth_factor or lower max_gain_per_s"
-        )
+    schedule = _gain_schedule(start_gain_per_s, growth_factor, max_gain_per_s)
     backoff = in_range(backoff_fraction, "backoff_fraction", 0.0, 1.0)
     if not 0.0 < backoff < 1.0:
         raise ParameterError(f"backoff_fraction must be in (0, 1) (the reference: 0.2-0.3), got {backoff!r}")
-    step = finite_array(step_robot, "step_robot")
-    if step.shape != (3,) or np.any(step <= 0.0) or np.any(step > (24.0, 24.0, math.pi / 2)):
-        raise ParameterError(
-            f"step_robot must be (axial_in, lateral_in, heading_rad), each > 0, at most 24 in and pi/2 rad, "
-            f"got {step_robot!r}"
-        )
-    duration = in_range(test_duration_s, "test_duration_s", 0.5, MAX_TEST_DURATION_S, "s")
-    if duration * sim.loop_hz < MIN_TEST_LOOPS:
-        raise ParameterError(
-            f"test_duration_s * sim.loop_hz must give at least {MIN_TEST_LOOPS} loops to see a cycle, got "
-            f"{duration:g} s at {sim.loop_hz:g} Hz"
-        )
+    step, duration = _test_manoeuvre(step_robot, test_duration_s, sim)
     band_fraction, max_decay_ratio = _detector(band_fraction, max_decay_ratio)
     trajectories = _paths(STANDARD_PATHS if paths is None else paths, robot)
 
     def error(axis: int, gain: float) -> np.ndarray:
         return _step_error(
-            robot, axis, gain, float(step[axis]), sim=sim, other_gains_per_s=start, duration_s=duration
+            robot, axis, gain, float(step[axis]), sim=sim, other_gains_per_s=schedule[0], duration_s=duration
         )
 
-    def check(axis: int, gain: float) -> OscillationCheck:
-        return detect_oscillation(
-            error(axis, gain), band_fraction=band_fraction, max_decay_ratio=max_decay_ratio
-        )
+    def check(e: np.ndarray) -> OscillationCheck:
+        return detect_oscillation(e, band_fraction=band_fraction, max_decay_ratio=max_decay_ratio)
 
-    searches = []
-    for axis, name in enumerate(AXES):
-        gains, checks = [], []
-        for n in range(steps):
-            gains.append(start * growth**n)
-            checks.append(check(axis, gains[-1]))
-            if checks[-1].oscillates:
-                break
-        else:
-            raise ParameterError(
-                f"the {name} error did not oscillate up to max_gain_per_s={top:g} (last decay ratio "
-                f"{checks[-1].decay_ratio}): raise max_gain_per_s, or make the simulation slower (sim)"
-            )
-        if len(gains) == 1:
-            raise ParameterError(
-                f"the {name} error oscillates already at start_gain_per_s={start:g} (decay ratio "
-                f"{checks[0].decay_ratio:.3g}): lower start_gain_per_s"
-            )
-        found = (1.0 - backoff) * gains[-1]
-        e = error(axis, found)
-        found_check = detect_oscillation(e, band_fraction=band_fraction, max_decay_ratio=max_decay_ratio)
-        searches.append(
-            AxisSearch(
-                name, float(step[axis]), np.array(gains), tuple(checks), gains[-1], found, found_check, e
-            )
-        )
-
+    searches = [
+        _search_axis(axis, float(step[axis]), partial(error, axis), check, schedule, backoff)
+        for axis in range(len(AXES))
+    ]
     found_gains = replace(
-        robot.gains, **{f: s.found_gain_per_s for f, s in zip(_GAIN_FIELDS, searches, strict=True)}
+        robot.gains, **{f: s.found_gain_per_s for f, s in zip(GAIN_FIELDS, searches, strict=True)}
     )
     found_robot = replace(robot, gains=found_gains)
     return FeedbackTuning(

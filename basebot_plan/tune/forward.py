@@ -206,10 +206,10 @@ def fit_forward(
             f"{speed_max:.0f}): k_V cannot be told from k_S; ramp the power"
         )
     sign = np.sign(v)
-    two = _lstsq(np.column_stack([sign[kept], v[kept]]), volts[kept], log.source)
+    two = feedforward_lstsq(np.column_stack([sign[kept], v[kept]]), volts[kept], log.source)
     two = dataclasses.replace(two, row_t_s=t[kept])
 
-    three, reason = _three_term(t, x, v, sign, volts, kept, window_s, log.source, volts_integral, known_ka)
+    three, reason = three_term_fit(t, x, v, sign, volts, kept, window_s, log.source, volts_integral, known_ka)
     if three is None and require_ka:
         raise ParameterError(f"{log.source}: k_A cannot be fitted: {reason}")
     return ForwardFit(
@@ -308,7 +308,7 @@ def window_indices(t_s: np.ndarray, kept: np.ndarray, window_s: float) -> tuple[
     return i[ok], j[ok]
 
 
-def _three_term(
+def three_term_fit(
     t, x, v, sign, volts, kept, window_s, source, volts_integral=None, known_ka=None
 ) -> tuple[FeedforwardFit | None, str]:
     """Fit (2) over windows [t_i, t_j], t_j the first time >= t_i + window_s; the volts' integral from
@@ -318,13 +318,15 @@ def _three_term(
     if i.size < MIN_FIT_SAMPLES:
         return None, f"{i.size} windows of {window_s:g} s hold only kept samples; need {MIN_FIT_SAMPLES}"
     span = t[j] - t[i]
-    rows = np.column_stack([_integral(t, sign, i, j) / span, (x[j] - x[i]) / span, (v[j] - v[i]) / span])
+    rows = np.column_stack(
+        [trapezoid_integrals(t, sign, i, j) / span, (x[j] - x[i]) / span, (v[j] - v[i]) / span]
+    )
     if volts_integral is None:
-        y = _integral(t, volts, i, j) / span
+        y = trapezoid_integrals(t, volts, i, j) / span
     else:
         y = (volts_integral[j] - volts_integral[i]) / span
     if known_ka is not None:
-        two = _lstsq(rows[:, :2], y - known_ka * rows[:, 2], source)
+        two = feedforward_lstsq(rows[:, :2], y - known_ka * rows[:, 2], source)
         fit = dataclasses.replace(
             two,
             ka_volts_per_tick_per_s2=float(known_ka),
@@ -342,7 +344,7 @@ def _three_term(
             f"{MIN_INDEPENDENT_ACCEL:.0%}): a steady ramp reads k_A a as k_S; include the ramp's start or "
             "its cap, or use ManualFeedforwardTuner"
         )
-    fit = dataclasses.replace(_lstsq(rows, y, source, with_ka=True), row_t_s=0.5 * (t[i] + t[j]))
+    fit = dataclasses.replace(feedforward_lstsq(rows, y, source, with_ka=True), row_t_s=0.5 * (t[i] + t[j]))
     ka = fit.ka_volts_per_tick_per_s2
     # sliding windows overlap: about (samples per window) rows share each sample, so the rows carry that
     # many times fewer independent errors than their count
@@ -358,7 +360,7 @@ def _three_term(
     return fit, ""
 
 
-def _integral(t: np.ndarray, f: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
+def trapezoid_integrals(t: np.ndarray, f: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
     """Trapezoid integrals of f (n,) over [t_i, t_j] (k,)."""
     cumulative = np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(t))])
     return cumulative[j] - cumulative[i]
@@ -370,7 +372,9 @@ def r_squared(y: np.ndarray, residuals: np.ndarray) -> float:
     return 1.0 - float(residuals @ residuals) / total if total > 0.0 else math.nan
 
 
-def _lstsq(a: np.ndarray, y: np.ndarray, source: str, *, with_ka: bool = False) -> FeedforwardFit:
+def feedforward_lstsq(a: np.ndarray, y: np.ndarray, source: str, *, with_ka: bool = False) -> FeedforwardFit:
+    """The least-squares fit of y = a @ (k_S, k_V[, k_A]): rows ``a`` (rows, 2) or, ``with_ka``, (rows, 3)
+    against volts ``y`` (rows,) (V), refused where k_V <= 0 (naming ``source``)."""
     coef = np.linalg.lstsq(a, y, rcond=None)[0]
     residuals = y - a @ coef
     if coef[1] <= 0.0:

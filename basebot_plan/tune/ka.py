@@ -6,7 +6,7 @@ eq. 28-30): per wheel, the applied volts
     V = p * V_batt = k_S sign(v) + k_V v + k_A a                                       (1)
 
 with v in ticks/s and a in ticks/s^2, fitted by forward.py's integrated-window fit (2), the same code
-(``forward._three_term``), over windows [t_i, t_j] on which V is known:
+(``forward.three_term_fit``), over windows [t_i, t_j] on which V is known:
 
     (1/T) int V dt = k_S (1/T) int sign(v) dt + k_V (x_j - x_i) / T + k_A (v_j - v_i) / T      (2)
 
@@ -58,7 +58,7 @@ and k_S high (errors in the variables: 1.3 % and 5 % in the tests), while the tr
 with the volts constant over the loop (the wheel's speed exponential with time constant tau), is
 a dt^2 / (12 tau), which puts k_V dt^2 / (12 tau) into k_A: +0.3 % at 50 Hz.
 
-**Windows.** The fit is forward.py's ``_three_term`` on every wheel's samples together: for each wheel,
+**Windows.** The fit is forward.py's ``three_term_fit`` on every wheel's samples together: for each wheel,
 each run of consecutive known intervals (samples a..b) is followed by a separator sample that is not
 kept, so no window crosses an interval whose volts are unknown, and each wheel's times are shifted past
 the previous wheel's, so no window joins two wheels; the volts' integral is the held volts' running sum.
@@ -76,7 +76,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .._checks import params_or_default, positive_scalar
-from ..drive.drive_log import RATE, SPEED, _checked, _commands, _label, _times
+from ..drive.drive_log import RATE, SPEED, channel_label, checked_field, mecanum_commands, message_times
 from ..drive.flight_recorder import FlightRecorderLog, read_flight_recorder_log
 from ..errors import LogFormatError, ParameterError
 from ..params import RobotParams
@@ -88,10 +88,10 @@ from .forward import (
     BestOfTwoFits,
     FeedforwardFit,
     ForwardFit,
-    _lstsq,
-    _three_term,
+    feedforward_lstsq,
     fit_forward,
     held_volts,
+    three_term_fit,
 )
 
 #: The localizer channels :func:`fit_feedforward_flight_log` reads, in order of preference.
@@ -135,7 +135,7 @@ def _stacked_fit(t, x, v, sign, volts, kept, window_s, source) -> tuple[Feedforw
         )
         offset = t[-1] + shift + 2.0 * window_s + 1.0
     tt, xx, vv, ss, uu, kk, ii = (np.concatenate(c) for c in zip(*columns, strict=True))
-    fit, reason = _three_term(tt, xx, vv, ss, uu, kk, window_s, source, volts_integral=ii)
+    fit, reason = three_term_fit(tt, xx, vv, ss, uu, kk, window_s, source, volts_integral=ii)
     if fit is None or fit.row_t_s is None:
         return fit, reason
     # the rows' times back on the log's clock
@@ -161,7 +161,7 @@ def _two_term(rows: list[tuple[np.ndarray, np.ndarray]], source: str) -> Feedfor
         raise ParameterError(
             f"{source}: {y.size} loops with known volts and kept samples (all wheels); need {MIN_FIT_SAMPLES}"
         )
-    return _lstsq(a, y, source)
+    return feedforward_lstsq(a, y, source)
 
 
 def _check_fraction(name: str, value: object, low_open: bool) -> float:
@@ -254,9 +254,9 @@ def _drive_encoders(log: FlightRecorderLog):
     """Times (n,) (s from the first sample) and wheel velocities (n, 4) (drive-encoder ticks/s) of
     MECANUM_LOCALIZER_INPUTS, its first stamp (ns), and no projection."""
     messages = log.messages["MECANUM_LOCALIZER_INPUTS"]
-    label = _label(log, "MECANUM_LOCALIZER_INPUTS")
-    t0_ns, t = _times(messages, label, None, increasing=True)
-    vel = np.column_stack([_checked(messages, [w, "velocity"], label, SPEED) for w in _WHEELS])
+    label = channel_label(log, "MECANUM_LOCALIZER_INPUTS")
+    t0_ns, t = message_times(messages, label, None, increasing=True)
+    vel = np.column_stack([checked_field(messages, [w, "velocity"], label, SPEED) for w in _WHEELS])
     return t0_ns, t, vel, None
 
 
@@ -264,11 +264,11 @@ def _dead_wheels(log: FlightRecorderLog, robot: RobotParams):
     """Times, wheel velocities (n, 4) (dead-wheel ticks/s) from TWO_DEAD_WHEEL_INPUTS by the odometry
     formula and the kinematics, the first stamp, and the projection P = M M^+ (4, 4)."""
     messages = log.messages["TWO_DEAD_WHEEL_INPUTS"]
-    label = _label(log, "TWO_DEAD_WHEEL_INPUTS")
-    t0_ns, t = _times(messages, label, None, increasing=True)
-    twist = TwoDeadWheelLocalizer(robot)._twist(
+    label = channel_label(log, "TWO_DEAD_WHEEL_INPUTS")
+    t0_ns, t = message_times(messages, label, None, increasing=True)
+    twist = TwoDeadWheelLocalizer(robot).twist(
         *(
-            _checked(messages, names, label, plausible)
+            checked_field(messages, names, label, plausible)
             for names, plausible in (
                 (["par", "velocity"], SPEED),
                 (["perp", "velocity"], SPEED),
@@ -280,6 +280,74 @@ def _dead_wheels(log: FlightRecorderLog, robot: RobotParams):
     vel = kinematics.inverse(np.column_stack(twist)) / robot.drive.in_per_tick
     projection = kinematics.inverse(kinematics.forward(np.eye(4)))
     return t0_ns, t, vel, projection
+
+
+def _flight_log(path_or_log: object) -> tuple[FlightRecorderLog, str]:
+    """The log, read where given as a file (path or bytes), and how errors name it."""
+    if isinstance(path_or_log, FlightRecorderLog):
+        return path_or_log, path_or_log.source or "FlightRecorder log"
+    if isinstance(path_or_log, bytes | bytearray | str | os.PathLike):
+        source = "<bytes>" if isinstance(path_or_log, bytes | bytearray) else str(path_or_log)
+        return read_flight_recorder_log(path_or_log), source
+    raise ParameterError(
+        f"path_or_log must be a FlightRecorderLog, a path or the log's bytes, got {reprlib.repr(path_or_log)}"
+    )
+
+
+def _wheel_velocities(log: FlightRecorderLog, robot: RobotParams, source: str):
+    """The localizer channel read (the first of :data:`LOCALIZER_CHANNELS` in the log), its first stamp
+    (ns), times (n,) (s), wheel velocities (n, 4) (ticks/s) and projection (:func:`_drive_encoders`,
+    :func:`_dead_wheels`), with at least :data:`MIN_FIT_SAMPLES` samples."""
+    channel = next((ch for ch in LOCALIZER_CHANNELS if log.messages.get(ch)), None)
+    if channel is None:
+        raise LogFormatError(
+            f"{source}: no {' or '.join(LOCALIZER_CHANNELS)} messages; channels: {sorted(log.messages)}"
+        )
+    t0_ns, t, vel, projection = (
+        _drive_encoders(log) if channel == LOCALIZER_CHANNELS[0] else _dead_wheels(log, robot)
+    )
+    if t.size < MIN_FIT_SAMPLES:
+        raise ParameterError(f"{source}: {t.size} {channel} samples, need {MIN_FIT_SAMPLES}")
+    return channel, t0_ns, t, vel, projection
+
+
+def _loop_volts(
+    log: FlightRecorderLog,
+    t0_ns: int,
+    t: np.ndarray,
+    max_power: float,
+    hold: float,
+    source: str,
+    channel: str,
+) -> tuple[np.ndarray, int]:
+    """The mean applied volts of each wheel over each interval of the localizer times ``t`` (n - 1, 4)
+    (V), from the logged commands held (module doc), NaN where unknown or saturated (a power at or above
+    ``max_power``); and the number of commands inside the times' span."""
+    cmd_t, cmd_volts, cmd_powers = mecanum_commands(log, t0_ns)
+    if cmd_t.size == 0:
+        raise LogFormatError(f"{source}: no MECANUM_COMMAND messages; channels: {sorted(log.messages)}")
+    cmd_powers = np.clip(cmd_powers, -1.0, 1.0)  # as setPower clips them (module doc)
+    span = (cmd_t >= t[0]) & (cmd_t < t[-1])
+    if not span.any():
+        raise ParameterError(f"{source}: no MECANUM_COMMAND inside the {channel} samples' time span")
+    volts = held_volts(t, cmd_t, cmd_powers * cmd_volts[:, None], hold)
+    saturated = held_volts(t, cmd_t, (np.abs(cmd_powers) >= max_power).astype(float), hold) > 0.0
+    volts[saturated] = np.nan
+    return volts, int(span.sum())
+
+
+def _kept_samples(vel: np.ndarray, min_speed_fraction: float, projected: bool, source: str) -> np.ndarray:
+    """The exclusion rule (module doc) on the wheel velocities (n, 4): each wheel's sample, or with the
+    dead wheels' projection (``projected``) every wheel's, at least ``min_speed_fraction`` of the fastest."""
+    speed_max = float(np.max(np.abs(vel)))
+    if speed_max == 0.0:
+        raise ParameterError(f"{source}: no motion: every wheel velocity is 0")
+    kept = (np.abs(vel) >= min_speed_fraction * speed_max) & (np.abs(vel) > 0.0)
+    if projected:
+        # P couples the wheels: one that is stopped (static friction, not k_S sign(v)) or whose seen
+        # sign may be wrong would leak into the others' rows
+        kept &= kept.all(axis=1, keepdims=True)
+    return kept
 
 
 def fit_feedforward_flight_log(
@@ -324,52 +392,16 @@ def fit_feedforward_flight_log(
     max_power = _check_fraction("max_power", max_power, low_open=True)
     window = _optional_positive("window_s", window_s)
     hold = _optional_positive("max_hold_s", max_hold_s)
-    if isinstance(path_or_log, FlightRecorderLog):
-        log, source = path_or_log, path_or_log.source or "FlightRecorder log"
-    elif isinstance(path_or_log, bytes | bytearray | str | os.PathLike):
-        log = read_flight_recorder_log(path_or_log)
-        source = "<bytes>" if isinstance(path_or_log, bytes | bytearray) else str(path_or_log)
-    else:
-        raise ParameterError(
-            "path_or_log must be a FlightRecorderLog, a path or the log's bytes, got "
-            f"{reprlib.repr(path_or_log)}"
-        )
-    channel = next((ch for ch in LOCALIZER_CHANNELS if log.messages.get(ch)), None)
-    if channel is None:
-        raise LogFormatError(
-            f"{source}: no {' or '.join(LOCALIZER_CHANNELS)} messages; channels: {sorted(log.messages)}"
-        )
-    t0_ns, t, vel, projection = (
-        _drive_encoders(log) if channel == LOCALIZER_CHANNELS[0] else _dead_wheels(log, robot)
-    )
-    if t.size < MIN_FIT_SAMPLES:
-        raise ParameterError(f"{source}: {t.size} {channel} samples, need {MIN_FIT_SAMPLES}")
+    log, source = _flight_log(path_or_log)
+    channel, t0_ns, t, vel, projection = _wheel_velocities(log, robot, source)
     # the wheels' travel, the running trapezoid of their velocities (module doc, "Travel")
     pos = np.vstack([np.zeros(4), np.cumsum(0.5 * (vel[1:] + vel[:-1]) * np.diff(t)[:, None], axis=0)])
-    cmd_t, cmd_volts, cmd_powers = _commands(log, t0_ns)
-    if cmd_t.size == 0:
-        raise LogFormatError(f"{source}: no MECANUM_COMMAND messages; channels: {sorted(log.messages)}")
-    cmd_powers = np.clip(cmd_powers, -1.0, 1.0)  # as setPower clips them (module doc)
-    span = (cmd_t >= t[0]) & (cmd_t < t[-1])
-    if not span.any():
-        raise ParameterError(f"{source}: no MECANUM_COMMAND inside the {channel} samples' time span")
-    hold = _default_hold(t, hold)
-    volts = held_volts(t, cmd_t, cmd_powers * cmd_volts[:, None], hold)
-    saturated = held_volts(t, cmd_t, (np.abs(cmd_powers) >= max_power).astype(float), hold) > 0.0
-    volts[saturated] = np.nan
+    volts, commands = _loop_volts(log, t0_ns, t, max_power, _default_hold(t, hold), source, channel)
     sign = np.sign(vel)
     if projection is not None:
         volts = volts @ projection.T
         sign = sign @ projection.T
-
-    speed_max = float(np.max(np.abs(vel)))
-    if speed_max == 0.0:
-        raise ParameterError(f"{source}: no motion: every wheel velocity is 0")
-    kept = (np.abs(vel) >= min_speed_fraction * speed_max) & (np.abs(vel) > 0.0)
-    if projection is not None:
-        # P couples the wheels: one that is stopped (static friction, not k_S sign(v)) or whose seen
-        # sign may be wrong would leak into the others' rows
-        kept &= kept.all(axis=1, keepdims=True)
+    kept = _kept_samples(vel, min_speed_fraction, projection is not None, source)
     two = _two_term(
         [_two_term_rows(t, pos[:, i], sign[:, i], volts[:, i], kept[:, i]) for i in range(4)], source
     )
@@ -387,7 +419,7 @@ def fit_feedforward_flight_log(
         wheel_vel_ticks_per_s=vel,
         loop_volts=volts,
         kept=kept,
-        commands=int(span.sum()),
+        commands=commands,
         window_s=window,
         source=source,
     )

@@ -47,7 +47,7 @@ from .._checks import positive_scalar
 from ..errors import ParameterError
 from ..params import FeedforwardParams
 from .data import RampLog
-from .forward import MIN_FIT_SAMPLES, ForwardFit, _integral, r_squared, window_indices
+from .forward import MIN_FIT_SAMPLES, ForwardFit, r_squared, trapezoid_integrals, window_indices
 
 #: Strafe sign of each lateral-ramp power (LateralRampLogger: FL -p, BL +p, FR +p, BR -p).
 LATERAL_POWER_SIGNS = {
@@ -171,7 +171,7 @@ def fit_lateral(
     kept = kept_samples(vel, log.power, min_speed_fraction, max_power, log.source, "lateral speed")
     i, j = kept_windows(t, kept, window_s, log.source)
     sign = np.sign(vel)
-    x = (_integral(t, volts, i, j) - ks * _integral(t, sign, i, j)) / (kv * (t[j] - t[i]))
+    x = (trapezoid_integrals(t, volts, i, j) - ks * trapezoid_integrals(t, sign, i, j)) / (kv * (t[j] - t[i]))
     if not np.any(x > 0.0):
         raise ParameterError(
             f"{log.source}: the strafe volts never exceed k_S = {ks:g} V in the kept windows: the "

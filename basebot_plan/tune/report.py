@@ -459,12 +459,12 @@ def report_feedback(tuning) -> TuneReport:
     """The report of a :class:`~basebot_plan.tune.feedback.FeedbackTuning`: the found ``[gains]``, the
     tracking of both sets of gains on each path, and per axis a panel of the decay ratio against the gain
     (above) and the test manoeuvre's error at the found gain (below)."""
-    from .feedback import _GAIN_FIELDS, FeedbackTuning
+    from .feedback import GAIN_FIELDS, FeedbackTuning
 
     if not isinstance(tuning, FeedbackTuning):
         raise ParameterError(f"tuning must be a FeedbackTuning, got {type(tuning).__name__}")
     values = tuple(
-        TunedValue("gains", name, float(getattr(tuning.found_gains, name))) for name in _GAIN_FIELDS
+        TunedValue("gains", name, float(getattr(tuning.found_gains, name))) for name in GAIN_FIELDS
     )
     quality: list[tuple[str, float]] = []
     for axis in tuning.axes:

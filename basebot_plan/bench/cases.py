@@ -1,185 +1,25 @@
-"""``basebot-plan bench``: medians of the planner's hot operations, with ratios against baselines.
+"""The benchmark's cases (:data:`CASES`), in the table's order: the ballistics, ruckig moves,
+validation, toppra, the shot planner, routines, exports, Monte Carlo, feasibility, following, tuning,
+the free-path optimizer and the command's start-up.
 
-Each :class:`BenchCase` times one operation and, optionally, a baseline measured in the same process
-(a plain-numpy or direct-library version of the same work), so the ratio column does not depend on
-how fast the machine is. Each target comes from docs/design.md §8's table or from the issue that asked
-for the feature (the ``target from`` column says which); a row says whether its median meets its target.
-Tests never assert wall-clock time; this table is where speed is measured.
-
-Every case is timed for at most :data:`BUDGET_S` (then again for its baseline), so a large ``repeats``
-bounds the run; :func:`run_all` shows a progress bar with an estimate of the time left on request.
+Each setup builds its inputs once and returns (run, baseline). Keep imports inside the setups so
+`basebot-plan bench --case NAME` pays only for what it runs.
 """
 
 from __future__ import annotations
 
 import functools
-import gc
-import statistics
-import time
 from collections.abc import Callable
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from .errors import ParameterError
-
-
-@dataclass(frozen=True)
-class BenchCase:
-    """One row of the benchmark.
-
-    Attributes:
-        name: what is timed, as it reads in the table.
-        setup: builds the inputs once (untimed) and returns ``(run, baseline)``: zero-argument
-            callables; ``baseline`` may be ``None``.
-        target_s: the target for the median, in seconds (``None`` = no target).
-        target_from: where the target comes from (``"docs/design.md §8"``, ``"issue 9"``); required with a
-            target.
-        baseline_name: what the baseline is, for the table's footnote.
-        max_repeats: at most this many timed repeats, whatever the run asks (slow cases), or ``None``.
-        warm_up: run once untimed first (imports, caches); off for cases that take seconds.
-    """
-
-    name: str
-    setup: Callable[[], tuple[Callable[[], object], Callable[[], object] | None]]
-    target_s: float | None = None
-    baseline_name: str = ""
-    max_repeats: int | None = None
-    warm_up: bool = True
-    target_from: str = ""
-
-    def __post_init__(self) -> None:
-        if self.target_s is not None and not self.target_from:
-            raise ParameterError(f"bench case {self.name!r}: a target needs target_from, where it comes from")
-
-
-@dataclass(frozen=True)
-class BenchRow:
-    """Timings of one case, in seconds."""
-
-    name: str
-    median_s: float
-    min_s: float
-    max_s: float
-    repeats: int
-    baseline_median_s: float | None
-    target_s: float | None
-    baseline_name: str
-    target_from: str = ""
-
-    @property
-    def ratio(self) -> float | None:
-        """median / baseline median (``None`` without a baseline)."""
-        if self.baseline_median_s is None:
-            return None
-        return self.median_s / self.baseline_median_s
-
-    @property
-    def meets_target(self) -> bool | None:
-        return None if self.target_s is None else self.median_s <= self.target_s
-
-
-def _time(fn: Callable[[], object], repeats: int, budget_s: float, warm_up: bool = True) -> list[float]:
-    """Wall times of ``fn``; the garbage collector is off while timing, as in :mod:`timeit`, so one
-    case's leftovers do not bill the next one's collections."""
-    if warm_up:
-        fn()  # imports, first-call caches of the libraries, casadi JIT
-    times: list[float] = []
-    gc.collect()
-    was_enabled = gc.isenabled()
-    gc.disable()
-    try:
-        start = time.perf_counter()
-        while len(times) < repeats:
-            t0 = time.perf_counter()
-            fn()
-            times.append(time.perf_counter() - t0)
-            if time.perf_counter() - start > budget_s and len(times) >= 3:
-                break
-    finally:
-        if was_enabled:
-            gc.enable()
-    return times
-
-
-BUDGET_S = 5.0
-"""Timing of one case (and again of its baseline) stops after this many seconds (and 3 repeats)."""
-
-
-def run_case(case: BenchCase, repeats: int = 20, budget_s: float = BUDGET_S) -> BenchRow:
-    """Time ``case`` ``repeats`` times (fewer if its time budget runs out, at least 3)."""
-    run, baseline = case.setup()
-    repeats = repeats if case.max_repeats is None else min(repeats, case.max_repeats)
-    times = _time(run, repeats, budget_s, case.warm_up)
-    base = statistics.median(_time(baseline, repeats, budget_s)) if baseline is not None else None
-    return BenchRow(
-        case.name,
-        statistics.median(times),
-        min(times),
-        max(times),
-        len(times),
-        base,
-        case.target_s,
-        case.baseline_name,
-        case.target_from,
-    )
-
-
-def _fmt_time(seconds: float | None) -> str:
-    if seconds is None:
-        return "-"
-    if seconds < 1e-3:
-        return f"{seconds * 1e6:.1f} us"
-    if seconds < 1.0:
-        return f"{seconds * 1e3:.2f} ms"
-    return f"{seconds:.3f} s"
-
-
-def format_table(rows: list[BenchRow]) -> str:
-    """A plain-text table of the rows, with the baselines and the targets' sources listed underneath."""
-    header = ["case", "median", "min", "max", "n", "baseline", "ratio", "target", "ok", "target from"]
-    body = [
-        [
-            r.name,
-            _fmt_time(r.median_s),
-            _fmt_time(r.min_s),
-            _fmt_time(r.max_s),
-            str(r.repeats),
-            _fmt_time(r.baseline_median_s),
-            "-" if r.ratio is None else f"{r.ratio:.2f}",
-            _fmt_time(r.target_s),
-            {None: "-", True: "yes", False: "NO"}[r.meets_target],
-            r.target_from or "-",
-        ]
-        for r in rows
-    ]
-    widths = [max(len(line[i]) for line in [header, *body]) for i in range(len(header))]
-    lines = [
-        "  ".join(cell.ljust(width) for cell, width in zip(line, widths, strict=True)).rstrip()
-        for line in [header, [("-" * w) for w in widths], *body]
-    ]
-    notes = [f"  {r.name}: baseline = {r.baseline_name}" for r in rows if r.baseline_name]
-    sources = [
-        "targets: the median each row should meet; 'ok' says whether it does on this machine now.",
-        "  docs/design.md §8: the table of targets there;",
-        "  issue N: the issue that asked for the feature (its commit message has the time measured then).",
-    ]
-    if not any(r.target_s is not None for r in rows):
-        sources = []
-    return "\n".join(
-        lines + (["", "baselines:", *notes] if notes else []) + (["", *sources] if sources else [])
-    )
-
-
-# --- cases -------------------------------------------------------------------------------------
-# Each setup builds its inputs once and returns (run, baseline). Keep imports inside the setups so
-# `basebot-plan bench --case NAME` pays only for what it runs.
+from .measure import BenchCase
 
 
 def _launch_speed_1m() -> tuple[Callable[[], object], Callable[[], object]]:
-    from .params import ShooterParams
-    from .robot.ballistics import flywheel_ticks_per_s, launch_speed_ft_s, ticks_expr
+    from ..params import ShooterParams
+    from ..robot.ballistics import flywheel_ticks_per_s, launch_speed_ft_s, ticks_expr
 
     shooter = ShooterParams()
     distance_ft = np.linspace(4.0, 14.0, 1_000_000)
@@ -206,8 +46,8 @@ def _bare_ruckig(inputs: dict[str, list[float]]) -> Callable[[], object]:
 
 
 def _ruckig_turn() -> tuple[Callable[[], object], Callable[[], object]]:
-    from .motion.moves import max_turn_rate_rad_per_s, turn
-    from .params import RobotParams
+    from ..motion.moves import max_turn_rate_rad_per_s, turn
+    from ..params import RobotParams
 
     robot = RobotParams()
     limits = robot.limits
@@ -228,8 +68,8 @@ def _ruckig_turn() -> tuple[Callable[[], object], Callable[[], object]]:
 
 
 def _ruckig_move() -> tuple[Callable[[], object], Callable[[], object]]:
-    from .motion.moves import move_to
-    from .params import RobotParams
+    from ..motion.moves import move_to
+    from ..params import RobotParams
 
     robot = RobotParams()
     start, target = np.array([-12.0, -63.0, 1.57]), np.array([-12.0, 12.0, 2.36])
@@ -252,10 +92,10 @@ def _ruckig_move() -> tuple[Callable[[], object], Callable[[], object]]:
 
 
 def _validate_5s() -> tuple[Callable[[], object], None]:
-    from .motion.moves import move_to, turn
-    from .motion.trajectory import Trajectory
-    from .motion.validation import validate
-    from .params import RobotParams
+    from ..motion.moves import move_to, turn
+    from ..motion.trajectory import Trajectory
+    from ..motion.validation import validate
+    from ..params import RobotParams
 
     robot = RobotParams()
     first = move_to([-48.0, -48.0, 0.0], [0.0, -12.0, 1.0], robot=robot)
@@ -271,7 +111,7 @@ def _validate_5s() -> tuple[Callable[[], object], None]:
 
 
 def _shot_solve() -> tuple[Callable[[], object], Callable[[], object]]:
-    from .shots.planner import ShotPlanner
+    from ..shots.planner import ShotPlanner
 
     planner = ShotPlanner()
     ipopt = ShotPlanner(solver="ipopt")
@@ -280,7 +120,7 @@ def _shot_solve() -> tuple[Callable[[], object], Callable[[], object]]:
 
 
 def _plan_shot_default() -> tuple[Callable[[], object], Callable[[], object]]:
-    from .shots.planner import ShotPlanner, plan_shot
+    from ..shots.planner import ShotPlanner, plan_shot
 
     start = np.array([-40.0, -40.0, 0.0])
     planner = ShotPlanner()
@@ -288,9 +128,9 @@ def _plan_shot_default() -> tuple[Callable[[], object], Callable[[], object]]:
 
 
 def _routine() -> tuple[Callable[[], object], None]:
-    from .field import load_field
-    from .routines.planner import plan_routine
-    from .routines.routine_file import load_routine
+    from ..field import load_field
+    from ..routines.planner import plan_routine
+    from ..routines.routine_file import load_routine
 
     field = load_field()
     routine = load_routine(field=field)
@@ -298,9 +138,9 @@ def _routine() -> tuple[Callable[[], object], None]:
 
 
 def _routine_followed() -> tuple[Callable[[], object], None]:
-    from .field import load_field
-    from .routines.planner import plan_routine
-    from .routines.routine_file import load_routine
+    from ..field import load_field
+    from ..routines.planner import plan_routine
+    from ..routines.routine_file import load_routine
 
     field = load_field()
     routine = load_routine(field=field)
@@ -309,18 +149,18 @@ def _routine_followed() -> tuple[Callable[[], object], None]:
 
 def _export(fmt: str) -> Callable[[], tuple[Callable[[], object], None]]:
     def setup() -> tuple[Callable[[], object], None]:
-        from .outputs.table import export_table
-        from .robot_code.pedro import export_pedro
-        from .robot_code.roadrunner import export_roadrunner
-        from .routines.planner import plan_routine
-        from .routines.routine_file import load_routine
+        from ..outputs.table import export_table
+        from ..robot_code.pedro import export_pedro
+        from ..robot_code.roadrunner import export_roadrunner
+        from ..routines.planner import plan_routine
+        from ..routines.routine_file import load_routine
 
         plan = plan_routine(load_routine())
         folder = _scratch(f"export-{fmt}")
         if fmt == "pedro":
             return (lambda: export_pedro(plan, folder / "BasebotAuto.java")), None
         if fmt == "wpilog":
-            from .outputs.wpilog import export_wpilog
+            from ..outputs.wpilog import export_wpilog
 
             return (lambda: export_wpilog(plan, folder / "plan.wpilog")), None
         if fmt.startswith("roadrunner"):
@@ -332,17 +172,17 @@ def _export(fmt: str) -> Callable[[], tuple[Callable[[], object], None]]:
 
 
 def _monte_carlo_100() -> tuple[Callable[[], object], None]:
-    from .routines.planner import plan_routine
-    from .routines.routine_file import load_routine
-    from .simulate import simulate
+    from ..routines.planner import plan_routine
+    from ..routines.routine_file import load_routine
+    from ..simulate import simulate
 
     plan = plan_routine(load_routine())
     return (lambda: simulate(plan, runs=100, seed=0, workers=2)), None
 
 
 def _feasibility_map_200() -> tuple[Callable[[], object], None]:
-    from .field import load_field
-    from .shots.feasibility import feasibility_map
+    from ..field import load_field
+    from ..shots.feasibility import feasibility_map
 
     field = load_field()
     goal = field.goal("red")
@@ -350,8 +190,8 @@ def _feasibility_map_200() -> tuple[Callable[[], object], None]:
 
 
 def _feasible_interval() -> tuple[Callable[[], object], None]:
-    from .params import ShooterParams
-    from .shots.feasibility import feasible_distance_interval
+    from ..params import ShooterParams
+    from ..shots.feasibility import feasible_distance_interval
 
     shooter = ShooterParams()
     return (lambda: feasible_distance_interval(shooter=shooter)), None
@@ -360,10 +200,10 @@ def _feasible_interval() -> tuple[Callable[[], object], None]:
 def _follow_30s() -> tuple[Callable[[], object], Callable[[], object]]:
     import math
 
-    from .drive.follower import follow
-    from .drive.sim import SimDrive
-    from .motion.timing import plan_path
-    from .motion.trajectory import Trajectory
+    from ..drive.follower import follow
+    from ..drive.sim import SimDrive
+    from ..motion.timing import plan_path
+    from ..motion.trajectory import Trajectory
 
     corners = [(0.0, 0.0, 0.0), (48.0, 0.0, math.pi / 2), (48.0, 48.0, math.pi), (0.0, 48.0, -math.pi / 2)]
     legs = [plan_path(np.array([corners[i], corners[(i + 1) % 4]])) for i in range(4)]
@@ -389,10 +229,10 @@ def _follow_30s() -> tuple[Callable[[], object], Callable[[], object]]:
 
 
 def _toppra_5_waypoints() -> tuple[Callable[[], object], Callable[[], object]]:
-    from .motion.constraints import default_constraints
-    from .motion.paths import make_path
-    from .motion.standard_paths import STANDARD_PATHS
-    from .motion.timing import time_path, time_piece
+    from ..motion.constraints import default_constraints
+    from ..motion.paths import make_path
+    from ..motion.standard_paths import STANDARD_PATHS
+    from ..motion.timing import time_path, time_piece
 
     (five,) = [p for p in STANDARD_PATHS if p.name.startswith("5 waypoints")]
     path = make_path(np.array(five.waypoints))
@@ -434,7 +274,7 @@ def _scratch(name: str) -> Path:
 def _ramp_file(kind: str) -> Path:
     """A simulated ramp log of about :data:`TUNE_SAMPLES` samples (20 s at 500 Hz: the forward ramp
     reaches its cap at 9 s), written once per run in the bench's scratch folder."""
-    from .tune.ramp_sim import simulate_ramp, write_ramp_json
+    from ..tune.ramp_sim import simulate_ramp, write_ramp_json
 
     return write_ramp_json(
         _scratch("tune") / f"{kind}.json", simulate_ramp(kind, duration_s=20.0, loop_hz=500.0, seed=1)
@@ -447,8 +287,8 @@ def _tune_ramp(kind: str) -> Callable[[], tuple[Callable[[], object], Callable[[
     def setup() -> tuple[Callable[[], object], Callable[[], object]]:
         import json
 
-        from .params import RobotParams
-        from .tune import fit_angular, fit_forward, fit_ka_step, fit_lateral, read_ramp_log
+        from ..params import RobotParams
+        from ..tune import fit_angular, fit_forward, fit_ka_step, fit_lateral, read_ramp_log
 
         robot = RobotParams()
         path = _ramp_file("forward-ramp" if kind == "kA" else kind)
@@ -468,9 +308,9 @@ def _tune_ramp(kind: str) -> Callable[[], tuple[Callable[[], object], Callable[[
 def _tune_flight_log() -> tuple[Callable[[], object], None]:
     """kS, kV, kA from a decoded FlightRecorder log of 10,000 loops (TWO_DEAD_WHEEL_INPUTS and
     MECANUM_COMMAND every 20 ms) of SimDrive driving back and forth with stepped powers."""
-    from .drive.flight_recorder import FlightRecorderLog
-    from .drive.sim import SimDrive
-    from .tune.ka import fit_feedforward_flight_log
+    from ..drive.flight_recorder import FlightRecorderLog
+    from ..drive.sim import SimDrive
+    from ..tune.ka import fit_feedforward_flight_log
 
     sim = SimDrive(initial_pose_field=np.zeros(3), encoder_noise_ticks=1.0, seed=2)
     inputs, commands = [], []
@@ -508,7 +348,7 @@ def _tune_flight_log() -> tuple[Callable[[], object], None]:
 
 def _tune_limelight() -> tuple[Callable[[], object], None]:
     """A, B, C from a 10,000-row Limelight CSV (read and fitted)."""
-    from .tune.limelight import fit_limelight
+    from ..tune.limelight import fit_limelight
 
     rng = np.random.default_rng(3)
     ta = rng.uniform(0.2, 3.0, TUNE_SAMPLES)
@@ -522,7 +362,7 @@ def _tune_limelight() -> tuple[Callable[[], object], None]:
 
 
 def _tune_feedback() -> tuple[Callable[[], object], None]:
-    from .tune.feedback import tune_feedback
+    from ..tune.feedback import tune_feedback
 
     return (lambda: tune_feedback(paths=())), None
 
@@ -535,9 +375,9 @@ def _optimal_leg(warm: bool) -> Callable[[], tuple[Callable[[], object], Callabl
     def setup() -> tuple[Callable[[], object], Callable[[], object]]:
         import math
 
-        from .field import load_field
-        from .motion.optimal import optimize_path
-        from .motion.timing import plan_path
+        from ..field import load_field
+        from ..motion.optimal import optimize_path
+        from ..motion.timing import plan_path
 
         field = load_field()
         leg = np.array([[-12.0, -63.0, math.pi / 2], [-12.0, 12.0, 0.75 * math.pi]])
@@ -560,7 +400,7 @@ def _command(*argv: str) -> tuple[Callable[[], object], Callable[[], object]]:
 
     if argv[0] == "basebot-plan":
         script = Path(sys.executable).with_name("basebot-plan")
-        entry = [str(script)] if script.exists() else [sys.executable, "-m", "basebot_plan.cli"]
+        entry = [str(script)] if script.exists() else [sys.executable, "-m", "basebot_plan"]
         command = [*entry, *argv[1:]]
     else:
         command = [sys.executable, *argv[1:]]
@@ -728,42 +568,3 @@ CASES: list[BenchCase] = [
         )
     ),
 ]
-
-
-MAX_REPEATS = 10_000
-"""Most timed repeats :func:`run_all` takes per case."""
-
-
-def run_all(names: list[str] | None = None, repeats: int = 20, *, progress: bool = False) -> list[BenchRow]:
-    """Run every case (or those whose name contains one of ``names``, case-insensitively).
-
-    With ``progress``, a bar on stderr (tqdm) counts the cases, names the one running and estimates the
-    time left; each case takes at most about ``2 * BUDGET_S`` of timing plus its set-up.
-
-    Raises:
-        ParameterError: ``repeats`` not an integer in [1, MAX_REPEATS], ``names`` not a list of strings,
-            or no case matching ``names`` (the message lists the case names).
-    """
-    from ._checks import integer_in, items
-
-    repeats = integer_in(repeats, "repeats", 1, MAX_REPEATS)
-    if names is not None:
-        names = list(items(names, "names", "strings"))
-        if not all(isinstance(n, str) for n in names):
-            raise ParameterError(f"names must be strings, got {names!r}")
-    chosen = [c for c in CASES if not names or any(n.lower() in c.name.lower() for n in names)]
-    if not chosen:
-        raise ParameterError(
-            f"no benchmark case matches {names!r}; the cases are: {'; '.join(c.name for c in CASES)}"
-        )
-    import sys
-
-    from tqdm import tqdm
-
-    rows = []
-    bar = tqdm(chosen, desc="bench", unit="case", disable=not progress, file=sys.stderr)
-    with bar:
-        for case in bar:
-            bar.set_postfix_str(case.name[:60])
-            rows.append(run_case(case, repeats=repeats))
-    return rows

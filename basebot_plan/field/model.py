@@ -1,30 +1,19 @@
-"""The playing field as typed, frozen objects (the team's DECODE field facts, with their statuses):
-walls, goals, launch zones, spike rows, bases, loading zones, start poses and match points.
+"""The field's game objects as typed, frozen dataclasses, each checking its values on construction:
+goals, launch zones, keep-outs, alliance zones (bases, loading zones), spike rows, start poses, match
+points, gates, the game's rules and the :class:`Field` that holds them all.
 
-A field file (TOML, ``problems/fields/decode.toml`` is the default) gives the walls, one goal per
-alliance (aim point, heights, AprilTag, keep-out footprint), the launch zones, per alliance the spike
-rows of artifacts, the base, the loading zone and named start poses, and the match points, every table
-with the ``status`` of its values (:data:`STATUSES`). :func:`load_field` reads one, rejecting unknown
-keys, missing keys, wrong types, bad statuses, polygons that are not convex and positions outside the
-walls with a :class:`~basebot_plan.errors.ProblemFileError` naming the key path.
-
-Points are ``(..., 2)`` arrays of ``[x_in, y_in]`` in the field frame (docs/design.md §1), each
-coordinate within +-:data:`~basebot_plan._checks.MAX_POSITION_IN`; the geometry methods and the
-constructors raise :class:`~basebot_plan.errors.ParameterError` naming the argument for anything else.
-Headings are radians in the objects and degrees (``_deg`` keys) in the file.
+Headings are radians in the objects; every table carries the ``status`` of its values (:data:`STATUSES`).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
-from pathlib import Path
-from typing import Any, NamedTuple, TypeVar
+from typing import NamedTuple, TypeVar
 
 import numpy as np
 
-from ._checks import (
+from .._checks import (
     MAX_POSITION_IN,
     finite_array,
     finite_scalar,
@@ -34,8 +23,8 @@ from ._checks import (
     pose_vector,
     positive_scalar,
 )
-from ._files import check_path, default_problem_file, read_toml
-from .errors import ParameterError, ProblemFileError
+from ..errors import ParameterError
+from .polygon import ConvexPolygon
 
 STATUSES = ("confirmed", "corroborated", "estimated", "tuned")
 """How sure a value is: an official source; several team sources agree; one source or a derivation;
@@ -61,96 +50,7 @@ MAX_HEADING_DEG = 360.0
 MAX_TAG_ID = 586
 """The largest id of the AprilTag 36h11 family, which FTC uses."""
 
-T = TypeVar("T")
-
-# The default field is problems/fields/decode.toml, shipped inside the package (editable install or wheel).
-DEFAULT_FIELD_PATH = default_problem_file("fields/decode.toml")
-
-_AREA_TOL = 1e-9
 _ROW_TOL_IN = 1e-9
-
-
-@dataclass(frozen=True)
-class ConvexPolygon:
-    """A convex polygon, vertices counter-clockwise.
-
-    Attributes:
-        vertices_in: ``((x_in, y_in), ...)``, at least 3, CCW, strictly convex (no three collinear).
-    """
-
-    vertices_in: tuple[tuple[float, float], ...]
-
-    def __post_init__(self) -> None:
-        problem = _convexity_problem(finite_array(self.vertices_in, "ConvexPolygon.vertices_in"))
-        if problem:
-            raise ParameterError(f"ConvexPolygon.vertices_in {self.vertices_in!r}: {problem}")
-
-    @classmethod
-    def from_points(cls, points: object, name: str = "points") -> ConvexPolygon:
-        """A polygon from a ``(N, 2)`` array in either orientation; clockwise input is reversed."""
-        arr = finite_array(points, name, last_dim=2, max_abs=MAX_POSITION_IN)
-        if arr.ndim != 2:
-            raise ParameterError(f"{name} must have shape (N, 2), got {arr.shape}")
-        if _signed_area(arr) < 0.0:
-            arr = arr[::-1]
-        return cls(tuple((float(x), float(y)) for x, y in arr))
-
-    @property
-    def vertices(self) -> np.ndarray:
-        """Vertices (N, 2), in."""
-        return np.asarray(self.vertices_in, dtype=float)
-
-    @property
-    def halfplanes(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(normals (N, 2), offsets (N,))``: inside iff ``normals @ p <= offsets`` (unit outward)."""
-        v = self.vertices
-        edge = np.roll(v, -1, axis=0) - v
-        normals = np.stack([edge[:, 1], -edge[:, 0]], axis=1)
-        normals /= np.linalg.norm(normals, axis=1, keepdims=True)
-        return normals, np.einsum("ij,ij->i", normals, v)
-
-    @property
-    def area_in2(self) -> float:
-        return _signed_area(self.vertices)
-
-    @property
-    def centroid_in(self) -> np.ndarray:
-        """Area centroid (2,), in."""
-        v = self.vertices
-        w = np.roll(v, -1, axis=0)
-        cross = v[:, 0] * w[:, 1] - w[:, 0] * v[:, 1]
-        return ((v + w) * cross[:, None]).sum(axis=0) / (3.0 * cross.sum())
-
-    def contains(self, points_in: np.ndarray, tol_in: float = 0.0) -> np.ndarray:
-        """True where a point (..., 2) is inside or within ``tol_in`` of the boundary; shape (...)."""
-        p = finite_array(points_in, "points_in", last_dim=2, max_abs=MAX_POSITION_IN)
-        tol_in = finite_scalar(tol_in, "tol_in", max_abs=MAX_POSITION_IN)
-        normals, offsets = self.halfplanes
-        return np.all(p @ normals.T - offsets <= tol_in, axis=-1)
-
-    def closest_boundary_point_in(self, points_in: np.ndarray) -> np.ndarray:
-        """The nearest point on the boundary (..., 2) to each point (..., 2), by projection on each edge."""
-        p = finite_array(points_in, "points_in", last_dim=2, max_abs=MAX_POSITION_IN)
-        a = self.vertices
-        ab = np.roll(a, -1, axis=0) - a
-        ap = p[..., None, :] - a
-        t = np.clip(np.einsum("...ij,ij->...i", ap, ab) / np.einsum("ij,ij->i", ab, ab), 0.0, 1.0)
-        candidates = a + t[..., None] * ab
-        k = np.argmin(np.linalg.norm(p[..., None, :] - candidates, axis=-1), axis=-1)
-        return np.take_along_axis(candidates, k[..., None, None], axis=-2)[..., 0, :]
-
-    def signed_distance_in(self, points_in: np.ndarray) -> np.ndarray | float:
-        """Signed Euclidean distance (in) to the boundary, negative inside; shape (...).
-
-        Inside, a convex polygon's distance is -min over edges of (offset - n.p) = max_i (n_i.p - b_i);
-        outside, it is the distance to the nearest edge segment.
-        """
-        p = finite_array(points_in, "points_in", last_dim=2, max_abs=MAX_POSITION_IN)
-        normals, offsets = self.halfplanes
-        inside_depth = np.max(p @ normals.T - offsets, axis=-1)
-        outside = np.linalg.norm(p - self.closest_boundary_point_in(p), axis=-1)
-        sd = np.where(inside_depth <= 0.0, inside_depth, outside)
-        return float(sd) if np.ndim(sd) == 0 else sd
 
 
 @dataclass(frozen=True)
@@ -199,7 +99,7 @@ class Goal:
         lip_height_in: the opening's lip above the field floor (in), a different quantity.
         opening_width_in, opening_depth_in: the roughly triangular opening's size (in).
         opening_height_tolerance_in: how far above or below the aim point a ball may pass and still
-            score (in), the scoring window of :func:`basebot_plan.plan.shots.scoring_window`.
+            score (in), the scoring window of :func:`basebot_plan.shots.scoring.scoring_window`.
         tag_id: the AprilTag on the goal.
         tag_position_in: the tag's centre ``(x_in, y_in, z_in)``.
         tag_size_in: the tag's printed size (in, the FTC SDK's 6.5 in).
@@ -264,7 +164,7 @@ class Goal:
         return math.radians(self.tag_facing_deg)
 
 
-class KeepOutZone(NamedTuple):
+class KeepOutPolygon(NamedTuple):
     """A polygon the robot's footprint may not overlap (a goal's base); unpacks as ``name, polygon``.
 
     Attributes:
@@ -664,9 +564,11 @@ class Field:
         return self.loading_zones[_alliance(alliance, "alliance", sorted(self.loading_zones))].polygon
 
     @property
-    def keep_outs(self) -> tuple[KeepOutZone, ...]:
+    def keep_outs(self) -> tuple[KeepOutPolygon, ...]:
         """The polygons no part of the robot may overlap: the goals' footprints (``"red_goal"``, ...)."""
-        return tuple(KeepOutZone(f"{alliance}_goal", goal.footprint) for alliance, goal in self.goals.items())
+        return tuple(
+            KeepOutPolygon(f"{alliance}_goal", goal.footprint) for alliance, goal in self.goals.items()
+        )
 
 
 def _by_name(values: tuple[_Named, ...], name: str, alliance: str, what: str) -> _Named:
@@ -676,375 +578,3 @@ def _by_name(values: tuple[_Named, ...], name: str, alliance: str, what: str) ->
     if not isinstance(name, str) or name not in names:
         raise ParameterError(f"name must be one of {names} ({alliance}'s {what}s), got {name!r}")
     return next(v for v in values if (v.name, v.alliance) == (name, alliance))
-
-
-def _signed_area(v: np.ndarray) -> float:
-    w = np.roll(v, -1, axis=0)
-    return 0.5 * float(np.sum(v[:, 0] * w[:, 1] - w[:, 0] * v[:, 1]))
-
-
-def _convexity_problem(v: np.ndarray) -> str:
-    """Why ``v`` (N, 2) is not a strictly convex CCW polygon, or ``""``."""
-    if v.ndim != 2 or v.shape[1] != 2 or v.shape[0] < 3:
-        return f"needs at least 3 points [x, y], got shape {v.shape}"
-    if not np.all(np.isfinite(v)):
-        return "vertices must be finite"
-    if np.any(np.abs(v) > MAX_POSITION_IN):
-        return f"vertices must be within +-{MAX_POSITION_IN:g} in"
-    edge = np.roll(v, -1, axis=0) - v
-    nxt = np.roll(edge, -1, axis=0)
-    cross = edge[:, 0] * nxt[:, 1] - edge[:, 1] * nxt[:, 0]
-    scale = float(np.max(np.abs(v))) ** 2 or 1.0
-    if np.any(np.abs(cross) <= _AREA_TOL * scale):
-        k = int(np.argmin(np.abs(cross)))
-        return f"vertex {(k + 1) % len(v)} is collinear with its neighbours (orientation ambiguous)"
-    if np.all(cross < 0.0):
-        return "vertices are clockwise; list them counter-clockwise"
-    if not np.all(cross > 0.0):
-        k = int(np.argmin(cross))
-        return f"not convex: turns the other way at vertex {(k + 1) % len(v)}"
-    # Locally convex everywhere but winding more than once (a star) is still not convex.
-    turning = np.sum(np.arctan2(cross, np.einsum("ij,ij->i", edge, nxt)))
-    if not math.isclose(turning, 2.0 * math.pi, rel_tol=1e-6):
-        return "not convex: the outline winds around more than once"
-    return ""
-
-
-# --- loading ----------------------------------------------------------------------------------------
-
-
-class _Reader:
-    """Typed access to one TOML table, raising ProblemFileError with the key path."""
-
-    def __init__(self, source: str, table: object, key_path: str):
-        self.source, self.key_path = source, key_path
-        if not isinstance(table, dict):
-            raise ProblemFileError(source, key_path, f"must be a table, got {table!r}")
-        self.table = table
-
-    def path(self, key: str) -> str:
-        return f"{self.key_path}.{key}" if self.key_path and key else self.key_path or key
-
-    def fail(self, key: str, message: str) -> ProblemFileError:
-        return ProblemFileError(self.source, self.path(key), message)
-
-    def allow(self, keys: set[str]) -> None:
-        for key in self.table:
-            if key not in keys:
-                raise self.fail(key, f"unknown key; expected one of {sorted(keys)}")
-
-    def get(self, key: str) -> Any:
-        if key not in self.table:
-            raise ProblemFileError(self.source, self.path(key), "missing key")
-        return self.table[key]
-
-    def sub(self, key: str) -> _Reader:
-        return _Reader(self.source, self.get(key), self.path(key))
-
-    def subs(self) -> dict[str, _Reader]:
-        """Every sub-table, at least one (a table of named tables: zones, rows, poses)."""
-        if not self.table:
-            raise ProblemFileError(self.source, self.key_path, "needs at least one entry")
-        return {name: self.sub(name) for name in self.table}
-
-    def alliances(self, key: str) -> dict[str, _Reader]:
-        """The sub-table ``key`` with one table per alliance, every alliance given."""
-        table = self.sub(key)
-        table.allow(set(ALLIANCES))
-        return {alliance: table.sub(alliance) for alliance in ALLIANCES}
-
-    def number(
-        self, key: str, *, positive: bool = False, nonnegative: bool = False, max_abs: float | None = None
-    ) -> float:
-        value = self.get(key)
-        kind = " positive" if positive else " non-negative" if nonnegative else ""
-        within = "" if max_abs is None else f" <= {max_abs:g}" if kind else f" within +-{max_abs:g}"
-        message = f"must be a finite{kind} number{within}, got {value!r}"
-        try:
-            number = finite_scalar(value, key, max_abs=max_abs)
-        except ParameterError as exc:
-            raise self.fail(key, message) from exc
-        if (positive and number <= 0.0) or (nonnegative and number < 0.0):
-            raise self.fail(key, message)
-        return number
-
-    def numbers(self, key: str, count: int) -> list[float]:
-        value = self.get(key)
-        ok = (
-            isinstance(value, list)
-            and len(value) == count
-            and all(
-                isinstance(c, (int, float)) and not isinstance(c, bool) and math.isfinite(c) for c in value
-            )
-        )
-        if not ok:
-            raise self.fail(key, f"must be a list of {count} finite numbers, got {value!r}")
-        return [float(c) for c in value]
-
-    def integer(self, key: str, *, nonnegative: bool = False) -> int:
-        value = self.get(key)
-        if isinstance(value, bool) or not isinstance(value, int) or (nonnegative and value < 0):
-            raise self.fail(key, f"must be an integer{' >= 0' if nonnegative else ''}, got {value!r}")
-        return value
-
-    def string(self, key: str) -> str:
-        value = self.get(key)
-        if not isinstance(value, str):
-            raise self.fail(key, f"must be a string, got {value!r}")
-        return value
-
-    def status(self) -> str:
-        value = self.string("status")
-        if value not in STATUSES:
-            raise self.fail("status", f"must be one of {list(STATUSES)}, got {value!r}")
-        return value
-
-    def polygon(self, key: str) -> ConvexPolygon:
-        value = self.get(key)
-        ok = isinstance(value, list) and all(
-            isinstance(p, list)
-            and len(p) == 2
-            and all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in p)
-            for p in value
-        )
-        if not ok:
-            raise self.fail(key, f"must be a list of [x_in, y_in] pairs, got {value!r}")
-        problem = _convexity_problem(np.asarray(value, dtype=float).reshape(-1, 2))
-        if problem:
-            raise self.fail(key, problem)
-        return ConvexPolygon(tuple((float(x), float(y)) for x, y in value))
-
-    def build(self, key: str, make: Callable[[], T]) -> T:
-        """``make()``, its ParameterError (a value the constructor refuses) reported at ``key``."""
-        try:
-            return make()
-        except ParameterError as exc:
-            raise self.fail(key, str(exc)) from exc
-
-
-class _Walls:
-    """The walls read from ``[bounds]``: every position a field file gives must lie within them."""
-
-    def __init__(self, bounds: _Reader):
-        self.x_min_in, self.x_max_in, self.y_min_in, self.y_max_in = (
-            bounds.number(k) for k in ("x_min_in", "x_max_in", "y_min_in", "y_max_in")
-        )
-        for lo, hi in (("x_min_in", "x_max_in"), ("y_min_in", "y_max_in")):
-            if getattr(self, lo) >= getattr(self, hi):
-                raise bounds.fail(hi, f"must be above {lo} ({getattr(self, lo)}), got {getattr(self, hi)}")
-
-    def check(self, reader: _Reader, key: str, points_in: object) -> None:
-        p = np.asarray(points_in, dtype=float).reshape(-1, 2)
-        outside = (
-            (p[:, 0] < self.x_min_in)
-            | (p[:, 0] > self.x_max_in)
-            | (p[:, 1] < self.y_min_in)
-            | (p[:, 1] > self.y_max_in)
-        )
-        if np.any(outside):
-            x, y = p[int(np.argmax(outside))]
-            raise reader.fail(
-                key,
-                f"({x:g}, {y:g}) is outside the walls (x in [{self.x_min_in:g}, {self.x_max_in:g}], "
-                f"y in [{self.y_min_in:g}, {self.y_max_in:g}])",
-            )
-
-    def coordinate(self, reader: _Reader, key: str, axis: str) -> float:
-        """The number at ``key``, an ``axis`` (``"x"`` or ``"y"``) coordinate within the walls."""
-        value = reader.number(key)
-        lo, hi = getattr(self, f"{axis}_min_in"), getattr(self, f"{axis}_max_in")
-        if not lo <= value <= hi:
-            raise reader.fail(key, f"{value:g} is outside the walls ({axis} in [{lo:g}, {hi:g}])")
-        return value
-
-    def polygon(self, reader: _Reader, key: str) -> ConvexPolygon:
-        polygon = reader.polygon(key)
-        self.check(reader, key, polygon.vertices)
-        return polygon
-
-    def as_dict(self) -> dict[str, float]:
-        return {k: getattr(self, k) for k in ("x_min_in", "x_max_in", "y_min_in", "y_max_in")}
-
-
-def _read_goal(g: _Reader, alliance: str, walls: _Walls) -> Goal:
-    g.allow(set(GOAL_TABLES))
-    spec = {
-        "aim": {"x_in", "y_in"},
-        "target": {"height_above_launcher_ft"},
-        "lip": {"height_in"},
-        "opening": {"width_in", "depth_in", "height_tolerance_in"},
-        "tag": {"id", "x_in", "y_in", "z_in", "size_in", "facing_deg"},
-        "footprint": {"vertices_in"},
-    }
-    t = {name: g.sub(name) for name in sorted(GOAL_TABLES)}
-    for name, keys in spec.items():
-        t[name].allow(keys | {"status"})
-    return Goal(
-        alliance=alliance,
-        aim_xy_in=(walls.coordinate(t["aim"], "x_in", "x"), walls.coordinate(t["aim"], "y_in", "y")),
-        target_height_above_launcher_ft=t["target"].number("height_above_launcher_ft"),
-        lip_height_in=t["lip"].number("height_in", positive=True),
-        opening_width_in=t["opening"].number("width_in", positive=True),
-        opening_depth_in=t["opening"].number("depth_in", positive=True),
-        opening_height_tolerance_in=t["opening"].number("height_tolerance_in", positive=True),
-        tag_id=_tag_id(t["tag"]),
-        tag_position_in=(t["tag"].number("x_in"), t["tag"].number("y_in"), t["tag"].number("z_in")),
-        tag_size_in=t["tag"].number("size_in", positive=True),
-        tag_facing_deg=t["tag"].number("facing_deg", max_abs=MAX_HEADING_DEG),
-        footprint=walls.polygon(t["footprint"], "vertices_in"),
-        status={name: t[name].status() for name in sorted(GOAL_TABLES)},
-    )
-
-
-def _tag_id(r: _Reader) -> int:
-    tag = r.integer("id", nonnegative=True)
-    if tag > MAX_TAG_ID:
-        raise r.fail("id", f"must be an AprilTag 36h11 id in [0, {MAX_TAG_ID}], got {tag}")
-    return tag
-
-
-def _read_spike_row(r: _Reader, name: str, alliance: str, diameter_in: float, walls: _Walls) -> SpikeRow:
-    r.allow({"status", "x_in", "ball_y_in", "colours"})
-    status = r.status()
-    x_in = walls.coordinate(r, "x_in", "x")
-    balls = tuple((x_in, y_in) for y_in in r.numbers("ball_y_in", BALLS_PER_ROW))
-    walls.check(r, "ball_y_in", balls)
-    colours = r.build("colours", lambda: colour_string(r.string("colours"), "colours", BALLS_PER_ROW))
-    return r.build("ball_y_in", lambda: SpikeRow(name, alliance, balls, diameter_in, status, colours))
-
-
-def _read_gate(r: _Reader, alliance: str, walls: _Walls) -> Gate:
-    speeds = ("approach_speed_in_per_s", "collect_speed_in_per_s")
-    times = ("approach_slow_in", "push_time_s", "collect_wait_s")
-    r.allow({"status", "zone_vertices_in", "push_pose", "collect_pose", *speeds, *times})
-    poses = {}
-    for key in ("push_pose", "collect_pose"):
-        x_in, y_in, heading_deg = r.numbers(key, 3)
-        walls.check(r, key, (x_in, y_in))
-        if abs(heading_deg) > MAX_HEADING_DEG:
-            raise r.fail(key, f"heading_deg must be within +-{MAX_HEADING_DEG:g}, got {heading_deg:g}")
-        poses[key] = (x_in, y_in, math.radians(heading_deg))
-    zone = walls.polygon(r, "zone_vertices_in")
-    values = {k: r.number(k, positive=True) for k in speeds} | {
-        k: r.number(k, nonnegative=True) for k in times
-    }
-    return r.build(
-        "",
-        lambda: Gate(alliance, zone, poses["push_pose"], poses["collect_pose"], **values, status=r.status()),
-    )
-
-
-def _read_rules(top: _Reader) -> GameRules:
-    tables = ("ramp", "launch_rule", "motifs", "leave")
-    ramp, launch, motifs, leave = (top.sub(k) for k in tables)
-    ramp.allow({"status", "capacity"})
-    launch.allow({"status", "zone_rule"})
-    leave.allow({"status", "margin_in"})
-    capacity = ramp.integer("capacity", nonnegative=True)
-    if not 1 <= capacity <= 100:
-        raise ramp.fail("capacity", f"must be an integer in [1, 100] artifacts, got {capacity}")
-    zone_rule = launch.string("zone_rule")
-    if zone_rule not in ZONE_RULES:
-        raise launch.fail("zone_rule", f"must be one of {list(ZONE_RULES)}, got {zone_rule!r}")
-    tags = {k: motifs.integer(k, nonnegative=True) for k in motifs.table if k != "status"}
-    margin_in = leave.number("margin_in", nonnegative=True)
-    status = {name: t.status() for name, t in zip(tables, (ramp, launch, motifs, leave), strict=True)}
-    return motifs.build("", lambda: GameRules(capacity, zone_rule, tags, margin_in, status))
-
-
-def _read_start_pose(r: _Reader, name: str, alliance: str, walls: _Walls) -> StartPose:
-    r.allow({"status", "x_in", "y_in", "heading_deg"})
-    x_in, y_in = walls.coordinate(r, "x_in", "x"), walls.coordinate(r, "y_in", "y")
-    heading_rad = math.radians(r.number("heading_deg", max_abs=MAX_HEADING_DEG))
-    return StartPose(name, alliance, (x_in, y_in, heading_rad), r.status())
-
-
-def _read_alliance_zone(r: _Reader, alliance: str, walls: _Walls) -> AllianceZone:
-    r.allow({"status", "vertices_in"})
-    return AllianceZone(alliance, walls.polygon(r, "vertices_in"), r.status())
-
-
-def _read_points(r: _Reader) -> ScoringPoints:
-    keys = ("leave", "classified", "overflow", "pattern", "base_partial", "base_full")
-    r.allow(set(keys) | {"status"})
-    return ScoringPoints(**{k: r.integer(k, nonnegative=True) for k in keys}, status=r.status())
-
-
-def field_from_mapping(data: dict[str, Any], source: str = "<mapping>") -> Field:
-    """Build a :class:`Field` from a mapping shaped like a field file (see ``problems/fields/decode.toml``).
-
-    Raises:
-        ProblemFileError: naming ``source`` and the key path of an unknown or missing key, a wrong type,
-            a bad status, a polygon that is not convex and counter-clockwise, walls out of order, or a
-            position (polygon vertex, artifact, start pose) outside the walls.
-    """
-    top = _Reader(source, data, "")
-    top.allow(
-        {
-            "name",
-            "bounds",
-            "artifact",
-            "points",
-            "goals",
-            "launch_zones",
-            "spike_rows",
-            "bases",
-            "loading_zones",
-            "start_poses",
-            "gates",
-            "ramp",
-            "launch_rule",
-            "motifs",
-            "leave",
-        }
-    )
-    bounds = top.sub("bounds")
-    bounds.allow({"status", "x_min_in", "x_max_in", "y_min_in", "y_max_in"})
-    walls = _Walls(bounds)
-    artifact = top.sub("artifact")
-    artifact.allow({"status", "diameter_in"})
-    diameter_in = artifact.number("diameter_in", positive=True, max_abs=MAX_POSITION_IN)
-    zones = []
-    for name, z in top.sub("launch_zones").subs().items():
-        z.allow({"status", "vertices_in"})
-        zones.append(LaunchZone(name, walls.polygon(z, "vertices_in"), z.status()))
-    rows = [
-        _read_spike_row(r, name, alliance, diameter_in, walls)
-        for alliance, rows_table in top.alliances("spike_rows").items()
-        for name, r in rows_table.subs().items()
-    ]
-    poses = [
-        _read_start_pose(r, name, alliance, walls)
-        for alliance, poses_table in top.alliances("start_poses").items()
-        for name, r in poses_table.subs().items()
-    ]
-    return Field(
-        name=top.string("name"),
-        **walls.as_dict(),
-        goals={alliance: _read_goal(g, alliance, walls) for alliance, g in top.alliances("goals").items()},
-        launch_zones=tuple(zones),
-        spike_rows=tuple(rows),
-        bases={a: _read_alliance_zone(r, a, walls) for a, r in top.alliances("bases").items()},
-        loading_zones={
-            a: _read_alliance_zone(r, a, walls) for a, r in top.alliances("loading_zones").items()
-        },
-        start_poses=tuple(poses),
-        points=_read_points(top.sub("points")),
-        gates={a: _read_gate(r, a, walls) for a, r in top.alliances("gates").items()},
-        rules=_read_rules(top),
-        artifact_diameter_in=diameter_in,
-        status={"bounds": bounds.status(), "artifact": artifact.status()},
-        source=source,
-    )
-
-
-def load_field(path: str | Path | None = None) -> Field:
-    """Read a field file (TOML) into a :class:`Field`; ``None`` reads the default DECODE field.
-
-    Raises:
-        ProblemFileError: the file is missing or not TOML (with its line), or its content is wrong
-            (with the key path; see :func:`field_from_mapping`).
-    """
-    path = DEFAULT_FIELD_PATH if path is None else check_path(path, "path")
-    data = read_toml(path, "field file")
-    return field_from_mapping(data, source=str(path))

@@ -8,7 +8,8 @@ averaged, with each file's value and the spread printed (docs/design.md §13). T
 rule of every command that writes: written only once everything has succeeded, never over an input,
 over an existing file only with --force.
 
-This module imports only argparse at the top, so ``basebot-plan --help`` stays fast.
+This module imports only argparse and the command line's own helpers at the top, so
+``basebot-plan --help`` stays fast; the fits (:mod:`basebot_plan.tune`) are imported when a kind runs.
 """
 
 from __future__ import annotations
@@ -16,6 +17,9 @@ from __future__ import annotations
 import argparse
 import json
 from collections.abc import Callable
+
+from .options import add_force_option, add_robot_option
+from .output_rule import check_output
 
 # kind -> (help, what the files are ("": none), runner, more options)
 _KINDS: dict[str, tuple[str, str, Callable, Callable | None]] = {}
@@ -52,9 +56,9 @@ def _known_ka_option(k: argparse.ArgumentParser) -> None:
 )
 def _forward(args: argparse.Namespace):
     from ..errors import ParameterError
-    from .data import read_ramp_log
-    from .forward import fit_forward
-    from .report import report_forward
+    from ..tune.data import read_ramp_log
+    from ..tune.forward import fit_forward
+    from ..tune.report import report_forward
 
     known = args.known_ka
     if known == "robot":
@@ -71,8 +75,8 @@ def _feedforward(args: argparse.Namespace, robot):
     """The feedforward for the lateral and angular fits: ``--forward FILE`` fitted now, else the robot's."""
     if not args.forward:
         return robot.feedforward
-    from .data import read_ramp_log
-    from .forward import fit_forward
+    from ..tune.data import read_ramp_log
+    from ..tune.forward import fit_forward
 
     return fit_forward(read_ramp_log(args.forward))
 
@@ -92,8 +96,8 @@ def _forward_option(k: argparse.ArgumentParser) -> None:
     _forward_option,
 )
 def _lateral(args: argparse.Namespace):
-    from .lateral import fit_lateral
-    from .report import report_lateral
+    from ..tune.lateral import fit_lateral
+    from ..tune.report import report_lateral
 
     return _geometry(args, fit_lateral, report_lateral)
 
@@ -106,15 +110,15 @@ def _lateral(args: argparse.Namespace):
     _forward_option,
 )
 def _angular(args: argparse.Namespace):
-    from .angular import fit_angular
-    from .report import report_angular
+    from ..tune.angular import fit_angular
+    from ..tune.report import report_angular
 
     return _geometry(args, fit_angular, report_angular)
 
 
 def _geometry(args: argparse.Namespace, fit: Callable, report: Callable) -> list:
     """Fit each file with the robot's inPerTick and the robot's (or ``--forward``'s) feedforward."""
-    from .data import read_ramp_log
+    from ..tune.data import read_ramp_log
 
     robot = _robot(args)
     feedforward = _feedforward(args, robot)
@@ -131,8 +135,8 @@ def _geometry(args: argparse.Namespace, fit: Callable, report: Callable) -> list
 def _ka(args: argparse.Namespace):
     from pathlib import Path
 
-    from .ka import fit_feedforward_flight_log, fit_ka_step
-    from .report import report_ka
+    from ..tune.ka import fit_feedforward_flight_log, fit_ka_step
+    from ..tune.report import report_ka
 
     robot = _robot(args)
     return [
@@ -152,8 +156,8 @@ def _ka(args: argparse.Namespace):
     "CSV files with columns ta_percent and speed",
 )
 def _limelight(args: argparse.Namespace):
-    from .limelight import fit_limelight, read_limelight_csv
-    from .report import report_limelight
+    from ..tune.limelight import fit_limelight, read_limelight_csv
+    from ..tune.report import report_limelight
 
     reports = []
     for path in args.files:
@@ -186,19 +190,18 @@ def _feedback_options(k: argparse.ArgumentParser) -> None:
     _feedback_options,
 )
 def _feedback(args: argparse.Namespace):
-    from .feedback import TuningSim, tune_feedback
-    from .report import report_feedback
+    from ..tune.feedback import TuningSim, tune_feedback
+    from ..tune.report import report_feedback
 
     sim = TuningSim(loop_hz=args.loop_hz, delay_loops=args.delay_loops, seed=args.seed)
     return [report_feedback(tune_feedback(_robot(args), sim=sim, backoff_fraction=args.backoff))]
 
 
 def _cmd_tune(args: argparse.Namespace) -> int:
-    from ..cli import _check_output
-    from .report import combine
+    from ..tune.report import combine
 
-    _check_output(args.output)
-    fragment = args.outputs.stage(args.toml, "--toml")  # the command's output rule (cli._Outputs)
+    check_output(args.output)
+    fragment = args.outputs.stage(args.toml, "--toml")  # the command's output rule (output_rule.Outputs)
     image = args.outputs.stage(args.output, "-o/--output")
     report = combine(args.run(args))
     if fragment:
@@ -218,8 +221,6 @@ def _cmd_tune(args: argparse.Namespace) -> int:
 
 def add_tune(sub: argparse._SubParsersAction) -> None:
     """Register ``tune`` and its kinds on the main parser's subcommands."""
-    from ..cli import _add_force_option, _add_robot_option
-
     p = sub.add_parser(
         "tune",
         help="fit kS/kV/kA, lateralInPerTick, trackWidthTicks, dead-wheel offsets, gains from tuning files",
@@ -236,7 +237,7 @@ def add_tune(sub: argparse._SubParsersAction) -> None:
         k.add_argument(
             "-o", "--output", metavar="PNG", help="plot data, fit and residuals to this image file"
         )
-        _add_force_option(k)
+        add_force_option(k)
         k.add_argument("--json", action="store_true", help="print JSON instead of text")
-        _add_robot_option(k)
+        add_robot_option(k)
         k.set_defaults(handler=_cmd_tune, run=run)
