@@ -93,20 +93,38 @@ def footprint_half_extents_in(robot: RobotParams, heading_rad: np.ndarray) -> tu
 
 
 def overlap_depth(
-    corners: np.ndarray, headings: np.ndarray, vertices: np.ndarray, normals: np.ndarray
+    centres: np.ndarray,
+    headings: np.ndarray,
+    half_length_in: float,
+    half_width_in: float,
+    vertices: np.ndarray,
+    normals: np.ndarray,
 ) -> np.ndarray:
-    """Separating-axis overlap (N,) of rectangles (N, 4, 2) with one convex polygon; <= 0 = apart."""
-    axes_rect = np.stack([np.cos(headings), np.sin(headings)], axis=-1)
-    axes_rect = np.stack(
-        [axes_rect, np.stack([-axes_rect[:, 1], axes_rect[:, 0]], axis=-1)], axis=1
-    )  # (N,2,2)
-    axes = np.concatenate([np.broadcast_to(normals, (corners.shape[0],) + normals.shape), axes_rect], axis=1)
-    proj_rect = np.einsum("nak,nck->nac", axes, corners)  # (N, A, 4)
-    proj_poly = np.einsum("nak,vk->nav", axes, vertices)  # (N, A, V)
-    overlap = np.minimum(proj_rect.max(-1), proj_poly.max(-1)) - np.maximum(
-        proj_rect.min(-1), proj_poly.min(-1)
-    )
-    return overlap.min(axis=1)
+    """Separating-axis overlap (N,) of rectangles (centres (N, 2), headings (N,), half sizes along and
+    across the heading) with one convex polygon (its vertices and unit edge normals); <= 0 = apart.
+
+    On each axis (the polygon's normals, the rectangle's two axes) the overlap of the two projections is
+    ``min(max_A, max_B) - max(min_A, min_B)``; the rectangle's projection on a unit axis n is its centre's
+    +- (hl |u.n| + hw |w.n|) (u, w its axes), so no corners are formed."""
+    # Arrays are (axes or vertices, N): every reduction runs over a short first axis, vectorised over N.
+    c, s = np.cos(headings), np.sin(headings)
+    nx, ny = normals[:, :1], normals[:, 1:]  # (A, 1)
+    # The polygon's normals: its own projection is fixed, the rectangle's is centre +- radius.
+    centre_n = nx * centres[:, 0] + ny * centres[:, 1]  # (A, N)
+    radius = half_length_in * np.abs(nx * c + ny * s) + half_width_in * np.abs(ny * c - nx * s)
+    proj = vertices @ normals.T  # (V, A)
+    lo, hi = proj.min(axis=0)[:, None], proj.max(axis=0)[:, None]
+    worst = (np.minimum(centre_n + radius, hi) - np.maximum(centre_n - radius, lo)).min(axis=0)
+    # The rectangle's axes u = (c, s), w = (-s, c): the polygon's projection is its vertices'.
+    vx, vy = vertices[:, :1], vertices[:, 1:]  # (V, 1)
+    for ax, ay, half in ((c, s, half_length_in), (-s, c, half_width_in)):
+        centre_a = centres[:, 0] * ax + centres[:, 1] * ay  # (N,)
+        verts = vx * ax + vy * ay  # (V, N)
+        along = np.minimum(centre_a + half, verts.max(axis=0)) - np.maximum(
+            centre_a - half, verts.min(axis=0)
+        )
+        worst = np.minimum(worst, along)
+    return worst
 
 
 def polygon_depths_in(
@@ -115,9 +133,9 @@ def polygon_depths_in(
     """How far the footprint (grown by ``grow_in`` on every side) overlaps a convex polygon, for each
     pose (N,) (in): the separating-axis overlap, > 0 overlapping, 0 touching, < 0 apart."""
     pose = np.asarray(pose_field, dtype=float).reshape(-1, 3)
-    corners = footprint_corners(pose, robot, grow_in)
+    hl, hw = 0.5 * robot.footprint.length_in + grow_in, 0.5 * robot.footprint.width_in + grow_in
     normals, _ = polygon.halfplanes
-    return overlap_depth(corners, pose[:, 2], polygon.vertices, normals)
+    return overlap_depth(pose[:, :2], pose[:, 2], hl, hw, polygon.vertices, normals)
 
 
 def over_zone(
@@ -166,12 +184,8 @@ def footprint_depths_in(
     """The footprint at poses (N, 3) against the field's walls (with the wall clearance), its keep-out
     polygons and any keep-out circles: the one check every planner and :func:`validate` share."""
     pose = np.asarray(pose_field, dtype=float).reshape(-1, 3)
-    corners = footprint_corners(pose, robot)
-    walls = wall_depths_in(pose, field_walls_in(field, robot), robot, corners=corners)
-    polygons = {}
-    for name, polygon in field.keep_outs:
-        normals, _ = polygon.halfplanes
-        polygons[name] = overlap_depth(corners, pose[:, 2], polygon.vertices, normals)
+    walls = wall_depths_in(pose, field_walls_in(field, robot), robot)
+    polygons = {name: polygon_depths_in(pose, polygon, robot) for name, polygon in field.keep_outs}
     return FootprintDepths(walls, polygons, circle_depths_in(pose, circles, robot))
 
 
@@ -182,26 +196,15 @@ def field_walls_in(field: Field, robot: RobotParams) -> tuple[float, float, floa
     return (field.x_min_in + clear, field.x_max_in - clear, field.y_min_in + clear, field.y_max_in - clear)
 
 
-def wall_depths_in(
-    pose_field: np.ndarray, walls_in, robot: RobotParams, *, corners: np.ndarray | None = None
-) -> np.ndarray:
-    """How far the footprint's worst corner is past the walls, for each pose.
-
-    Args:
-        pose_field: (N, 3) poses.
-        walls_in: ``(x_min, x_max, y_min, y_max)`` (in), wall clearance already applied.
-        robot: the footprint.
-        corners: the poses' :func:`footprint_corners` (N, 4, 2), where the caller has them.
-
-    Returns:
-        (N,) depths (in); <= 0 is inside.
-    """
-    corners = footprint_corners(pose_field, robot) if corners is None else corners
+def wall_depths_in(pose_field: np.ndarray, walls_in, robot: RobotParams) -> np.ndarray:
+    """How far the footprint's worst corner is past the walls, for each pose (N, 3): the rotated
+    rectangle's axis-aligned extents (:func:`footprint_half_extents_in`) against ``walls_in``, ``(x_min,
+    x_max, y_min, y_max)`` (in, wall clearance already applied). (N,) depths (in); <= 0 is inside."""
+    pose = np.asarray(pose_field, dtype=float).reshape(-1, 3)
+    ex, ey = footprint_half_extents_in(robot, pose[:, 2])
     x_min, x_max, y_min, y_max = walls_in
-    past = np.stack(
-        [x_min - corners[..., 0], corners[..., 0] - x_max, y_min - corners[..., 1], corners[..., 1] - y_max]
-    )
-    return past.max(axis=(0, 2))
+    x, y = pose[:, 0], pose[:, 1]
+    return np.max(np.stack([x_min - (x - ex), x + ex - x_max, y_min - (y - ey), y + ey - y_max]), axis=0)
 
 
 def circle_depths_in(
