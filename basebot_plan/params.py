@@ -122,6 +122,10 @@ class ShooterParams(_Params):
         flywheel_max_jerk_ticks_per_s3: ASSUMPTION: flywheel spin-up jerk limit.
         feed_time_per_artifact_s: ASSUMPTION: time the feeder takes to launch one artifact once the
             flywheel is at speed (0.4 s), so a three-ball shot holds the robot 1.2 s.
+        launcher_x_in, launcher_y_in: ASSUMPTION: where the artifact leaves the launcher, in the robot
+            frame from the robot's centre (+x forward, +y left; 0, 0: at the centre, as the stationary
+            shot planner and ``simulate`` take it). A shot on the move adds the velocity of this point,
+            v + omega x R(heading) r, to the artifact's (:mod:`basebot_plan.shots.moving`).
 
     Plausible ranges: a launch angle of 5-85 deg (flatter or steeper reaches no goal); a target within
     12 ft above or below the launcher (a field is 12 ft across; also the hard range, so a 10 ft shot
@@ -129,7 +133,9 @@ class ShooterParams(_Params):
     0.6-12 in wheel; k_emp and k_magic within two orders of magnitude of 1.2 and 120; 1 to 1e5 counts
     per revolution (an 8192-count encoder read in quadrature) and a 1:100 to 100:1 gear ratio; up to
     1e6 ticks/s (6000 rpm at 8192 counts is 8.2e5), reached in at least 0.1 s; a headroom of at most
-    half; a feed time of 0.01 to 10 s.
+    half; a feed time of 0.01 to 10 s; a launcher within 18 in of the centre along each axis (an 18 in
+    robot's launcher is within 9 in; twice that for one that reaches out), at most 72 in (half the
+    field) as the hard range.
     """
 
     launch_angle_deg: float = _num(48.0, gt=0.0, lt=90.0, plausible=(5.0, 85.0), unit="deg")
@@ -146,6 +152,8 @@ class ShooterParams(_Params):
     flywheel_max_accel_ticks_per_s2: float = _num(3000.0, gt=0.0, plausible=(1.0, 1e7), unit="ticks/s^2")
     flywheel_max_jerk_ticks_per_s3: float = _num(15000.0, gt=0.0, plausible=(1.0, 1e9), unit="ticks/s^3")
     feed_time_per_artifact_s: float = _num(0.4, gt=0.0, le=10.0, plausible=(0.01, 10.0), unit="s")
+    launcher_x_in: float = _num(0.0, ge=-72.0, le=72.0, plausible=(-18.0, 18.0), unit="in")
+    launcher_y_in: float = _num(0.0, ge=-72.0, le=72.0, plausible=(-18.0, 18.0), unit="in")
 
     def __post_init__(self) -> None:
         super().__post_init__()

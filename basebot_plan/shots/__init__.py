@@ -29,6 +29,12 @@ __getattr__, __dir__, __all__ = lazy_exports(
             ".planner",
         ),
         "ShotWeights": ".shot_nlp",
+        **dict.fromkeys(
+            ["MovingShotSolution", "ReleaseState", "moving_shot_solution", "release_state"], ".moving"
+        ),
+        **dict.fromkeys(
+            ["MovingRelease", "MovingReleasePlan", "ReleaseWeights", "plan_moving_release"], ".moving_plan"
+        ),
         "shot_region": ".regions",
     },
 )
