@@ -343,6 +343,13 @@ def _launch_failures(
                 f"d tan(theta) - y = {margin:.3f} ft at {d:.3f} ft, below the margin {margin_req:g} ft",
             )
         )
+    return failures + flywheel_failures(ticks, shooter)
+
+
+def flywheel_failures(ticks: float, shooter: ShooterParams) -> list[ShotFailure]:
+    """The flywheel range (eq. 13-15 against the shooter's limits): a failure when ``ticks`` (a finite
+    speed) is above the usable maximum or below the minimum, none otherwise."""
+    failures = []
     usable = shooter.usable_max_flywheel_ticks_per_s
     if np.isfinite(ticks) and ticks > usable:
         failures.append(

@@ -70,7 +70,7 @@ from ..geometry import rotate_cos_sin, wrap_angle_float
 from ..params import IN_PER_FT, RobotParams, ShooterParams
 from ..robot.ballistics import MAX_LENGTH_FT, MAX_SPEED_FT_S, MIN_DISTANCE_FT, ticks_per_ft_s
 from .arguments import field_or_default, goal_or_default, height_or_default, robot_or_default
-from .feasibility import DEFAULT_MARGIN_FT, ShotFailure
+from .feasibility import DEFAULT_MARGIN_FT, ShotFailure, flywheel_failures
 
 SCAN_POINTS = 512
 """Samples of the scalar flight-time equation scanned for sign changes before each root is refined."""
@@ -470,23 +470,7 @@ def _launch_failures(margin: float, margin_req: float, ticks: float, shooter: Sh
                 f"the moving-frame margin tan(theta) |D| - y = {margin:.4f} ft is below {margin_req:g} ft",
             )
         )
-    usable, low = shooter.usable_max_flywheel_ticks_per_s, shooter.min_flywheel_ticks_per_s
-    if ticks > usable:
-        failures.append(
-            ShotFailure(
-                "flywheel_above_max",
-                ticks - usable,
-                "ticks/s",
-                f"needs {ticks:.1f} ticks/s, above the usable maximum {usable:.1f}",
-            )
-        )
-    if ticks < low:
-        failures.append(
-            ShotFailure(
-                "flywheel_below_min", low - ticks, "ticks/s", f"needs {ticks:.1f} ticks/s, below {low:.1f}"
-            )
-        )
-    return failures
+    return failures + flywheel_failures(ticks, shooter)
 
 
 def _no_solution(amount: float, reason: str) -> MovingShotSolution:
