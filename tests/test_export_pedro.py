@@ -60,24 +60,51 @@ def _path_segments(trajectory: Trajectory) -> list[PathSegment]:
     return [s for s in trajectory.segments if isinstance(s, PathSegment)]
 
 
+def _runs(trajectory: Trajectory) -> list[list[PathSegment]]:
+    """The path segments grouped as the robot drives them without stopping: a segment joins the group
+    before when the segment before it is a path that ends moving (the plan runs on at speed)."""
+    runs, previous = [], None
+    for segment in trajectory.segments:
+        if isinstance(segment, PathSegment):
+            moving = (
+                isinstance(previous, PathSegment)
+                and np.hypot(*previous.sample_field(np.array([previous.duration]))[1][0, :2]) > 1e-6
+            )
+            if moving:
+                runs[-1].append(segment)
+            else:
+                runs.append([segment])
+        previous = segment
+    return runs
+
+
 def _assert_legs_reproduce(source: str, trajectory: Trajectory) -> None:
     legs = _legs(source)
-    segments = _path_segments(trajectory)
-    assert len(legs) == len(segments)
+    runs = _runs(trajectory)
+    assert len(legs) == len(runs)
     u = np.linspace(0.0, 1.0, 41)
-    for curves, segment in zip(legs, segments, strict=True):
-        s_start, s_end = float(segment.s_grid_in[0]), float(segment.s_grid_in[-1])
-        if curves[0][0] == "BezierLine":
-            edges = [s_start, *(k for k in segment.path.knots_s if s_start < k < s_end), s_end]
-        else:
-            pieces = bezier_pieces(segment.path, s_start, s_end)
-            edges = [*pieces.s_lo_in, pieces.s_hi_in[-1]]
-        assert len(curves) == len(edges) - 1
-        for (kind, points_pedro), lo, hi in zip(curves, edges[:-1], edges[1:], strict=True):
+    for curves, run in zip(legs, runs, strict=True):
+        spans = []  # (segment, lo, hi) per curve, in order
+        for segment in run:
+            s_start, s_end = float(segment.s_grid_in[0]), float(segment.s_grid_in[-1])
+            points = bezier_pieces(segment.path, s_start, s_end)
+            straight = len(curves) > len(spans) and curves[len(spans)][0] == "BezierLine"
+            if straight:
+                edges = [
+                    s_start,
+                    *(k for k in segment.path.knots_s if s_start + 1e-9 < k < s_end - 1e-9),
+                    s_end,
+                ]
+            else:
+                edges = [*points.s_lo_in, points.s_hi_in[-1]]
+            spans += [(segment, lo, hi) for lo, hi in zip(edges[:-1], edges[1:], strict=True)]
+        assert len(curves) == len(spans)
+        for (kind, points_pedro), (segment, lo, hi) in zip(curves, spans, strict=True):
             assert points_pedro.shape == ((2, 2) if kind == "BezierLine" else (6, 2))
             got = _de_casteljau(pedro_to_field(points_pedro), u)
             want = segment.path.eval(lo + u * (hi - lo))[:, :2]
-            np.testing.assert_allclose(got, want, atol=1e-6, rtol=0)
+            # a line is the plan's path within STRAIGHT_TOL_IN (a row's pass in a joined path), a curve exact
+            np.testing.assert_allclose(got, want, atol=1e-3 if kind == "BezierLine" else 1e-6, rtol=0)
 
 
 def test_frame_by_hand():
@@ -109,12 +136,16 @@ def test_power_to_bezier_matches_formula():
         np.testing.assert_allclose(got, path.eval(lo + u * (hi - lo))[:, :2], atol=1e-9, rtol=0)
 
 
-def test_routine_plan_exports_one_leg_per_driving_part(routine_plan):
+def test_routine_plan_exports_one_leg_per_drive_from_rest_to_rest(routine_plan):
     source = export_pedro(routine_plan)
     javalang.parse.parse(source)
     driving = [p for e in routine_plan.timeline for p in e.parts if p.what in ("drive", "intake")]
-    assert len(_legs(source)) == len(driving) == len(_path_segments(routine_plan.trajectory))
-    assert f"LEG_COUNT = {len(driving)};" in source
+    assert len(driving) == len(_path_segments(routine_plan.trajectory))
+    # the parts the plan runs through at speed (into and out of each row) share one PathChain
+    runs = _runs(routine_plan.trajectory)
+    assert len(_legs(source)) == len(runs) < len(driving)
+    assert f"LEG_COUNT = {len(runs)};" in source
+    assert source.count("(no stop: the same PathChain)") == len(driving) - len(runs)
     _assert_legs_reproduce(source, routine_plan.trajectory)
     shot = routine_plan.shots[0]
     assert f"feed {shot.balls} artifact(s) at {shot.ticks_per_s:.0f} ticks/s" in source

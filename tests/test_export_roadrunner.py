@@ -126,7 +126,8 @@ def _sampled_data(source: str) -> np.ndarray:
 def test_routine_builder_parses_and_round_trips(routine_plan):
     source = export_roadrunner(routine_plan)
     names = _assert_builder_round_trips(source, routine_plan.trajectory)
-    assert set(names) == {"strafeToLinearHeading"}
+    # straight legs strafe; the legs that run into and out of a spike row at speed are splines
+    assert set(names) == {"strafeToLinearHeading", "splineToSplineHeading"}
     assert "RoadRunner re-times this path with its" in source and "timing will differ" in source
     assert "public static Action build(MecanumDrive drive)" in source
     for shot in routine_plan.shots:
@@ -141,6 +142,10 @@ def test_intake_legs_carry_a_velocity_constraint(routine_plan):
     assert intakes
     assert source.count(f"new TranslationalVelConstraint({intakes[0].speed_in_per_s!r})") == len(intakes)
     assert source.count("TODO: start your intake") == len(intakes)
+    # the plan runs into each row at speed: a marker starts the intake, no stopAndAdd stops the robot
+    assert source.count(".afterDisp(0.0, new InstantAction(() -> { /* TODO: start your intake */ }))") == len(
+        intakes
+    )
     tree = javalang.parse.parse(source)
     capped = [
         node

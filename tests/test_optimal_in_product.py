@@ -87,5 +87,10 @@ def test_every_leg_of_the_default_shoot_intake_shoot_routine_is_never_slower():
         for n in e.notes
         for a, b in re.findall(r"free path ([\d.]+) s instead of toppra's ([\d.]+) s", n)
     ]
-    assert len(pairs) >= 3 and all(a <= b for a, b in pairs)
-    assert optimized.total_time_s <= plain.total_time_s - 0.1  # the legs with turns save time
+    assert pairs and all(a <= b for a, b in pairs)
+    # Every other moving leg says why it is toppra's: the free path was not faster, or it runs on at speed.
+    timed = [n for e in optimized.timeline for n in e.notes if "toppra" in n]
+    assert len(timed) >= 4
+    # Free paths start and end at rest; where toppra's legs join at speed they win, and the planner keeps
+    # them (issue 18: the optimizer takes no boundary velocity yet), so the optimized plan is never slower.
+    assert optimized.total_time_s <= plain.total_time_s + 1e-6

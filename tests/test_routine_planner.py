@@ -129,7 +129,9 @@ def test_a_wait_holds_the_robot_still():
 def test_the_simulated_follow_of_the_default_routine_tracks_it():
     plan = plan_routine(load_routine(), field=FIELD)
     log = plan.follow()
-    assert log.settled and log.metrics.max_position_error_in < 1.0
+    # 1.07 in at the worst: the drives into the rows bend onto the row's line at speed, at up to about
+    # 220 in/s^2 sideways, where the stop-at-every-leg plan (straight legs) stayed under 1.0 in
+    assert log.settled and log.metrics.max_position_error_in < 1.25
 
 
 def test_a_leg_through_a_goal_base_gets_a_via_point_that_clears_it():

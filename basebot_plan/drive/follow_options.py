@@ -36,7 +36,8 @@ updates."""
 DEFAULT_MAX_TRACKING_ERROR_IN = 24.0
 """ASSUMPTION: :func:`~basebot_plan.drive.follower.follow`'s default bound on |target - estimated|
 position (in): two robot lengths, fifty times the settle tolerance and far beyond any run that still
-follows its path (the tuned robot tracks within 0.5 in, within 2 in with 10 % model mismatch)."""
+follows its path (the tuned robot tracks the default routine within about 1 in, its legs joined at
+speed, and within 4.1 in with 10 % model mismatch: ``simulate --runs 200``)."""
 
 DEFAULT_MAX_TRACKING_ERROR_RAD = math.radians(90.0)
 """ASSUMPTION: :func:`~basebot_plan.drive.follower.follow`'s default bound on |target - estimated|

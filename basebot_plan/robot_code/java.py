@@ -16,8 +16,14 @@ from ..errors import ParameterError
 from ..motion.trajectory import Trajectory
 from ..routines.records import RoutinePlan
 
-STRAIGHT_TOL_IN = 1e-7
-"""A leg is straight when every point of it is within this of its chord (in)."""
+STRAIGHT_TOL_IN = 1e-3
+"""A leg is straight when every point of it is within this of its chord (in): 25 micrometres, far below
+what a robot drives to, and above the 3e-4 in by which a spike row's pass strays from its line where it
+is part of a joined path (one quintic refitted through the whole chain, routines/chain.py)."""
+
+MOVING_TOL_IN_PER_S = 1e-6
+"""A segment ends (or starts) moving when its translational speed there is above this (in/s): the plan
+runs on into the next segment at speed (docs/design.md §10)."""
 
 STILL_TOL = 1e-9
 """A segment stands still (a hold or a turn in place) when its position moves less than this (in);
@@ -118,6 +124,21 @@ def parts_of_segments(plan: RoutinePlan | None) -> dict[int, PlanPart]:
 def note(where: PlanPart | None) -> str:
     """:meth:`PlanPart.note`, or ``""`` without a plan."""
     return "" if where is None else where.note()
+
+
+def end_speeds(segment) -> tuple[float, float]:
+    """A segment's translational speed (in/s) at its start and at its end."""
+    vel = segment.sample_field(np.array([0.0, float(segment.duration)]))[1]
+    return float(np.hypot(*vel[0, :2])), float(np.hypot(*vel[1, :2]))
+
+
+def runs_on(previous, segment) -> bool:
+    """True when ``previous`` ends moving and ``segment`` starts at that speed: the plan does not stop
+    between them (a join at speed, docs/design.md §10)."""
+    if previous is None:
+        return False
+    speed = end_speeds(previous)[1]
+    return speed > MOVING_TOL_IN_PER_S and abs(end_speeds(segment)[0] - speed) <= 1e-6 * max(1.0, speed)
 
 
 def within_chord(points_xy: np.ndarray, start_xy: np.ndarray, end_xy: np.ndarray) -> bool:

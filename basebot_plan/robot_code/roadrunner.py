@@ -13,11 +13,16 @@ Two forms (``form=``):
   ``splineToConstantHeading``, ``splineTo`` for tangent heading); a turn in place -> ``turnTo``; a wait
   -> ``waitSeconds``; a shot's feed -> ``stopAndAdd(new SleepAction(t))``, a placeholder for the
   shooter action (its comment names the flywheel ticks/s and the artifacts); an intake leg starts with
-  an ``stopAndAdd(new InstantAction(...))`` placeholder for the intake and is capped by
+  a placeholder for the intake, ``afterDisp(0.0, new InstantAction(...))`` (a marker: the trajectory
+  goes on) where the plan runs into the row at speed, ``stopAndAdd(...)`` where it starts from rest,
+  and is capped by
   ``new MinVelConstraint(drive.defaultVelConstraint, new TranslationalVelConstraint(v))`` (the min keeps
   the wheel and angular limits that a bare ``TranslationalVelConstraint`` would drop). Speed caps are
   known only from a :class:`~basebot_plan.routines.records.RoutinePlan` (intake legs, ``DriveTo`` with
-  ``speed_in_per_s``); a bare trajectory carries none. RoadRunner re-times the path with its own
+  ``speed_in_per_s``); a bare trajectory carries none. Where the plan runs on at speed from one leg to
+  the next (docs/design.md §10) the calls say so, and both use one direction of travel at the joint, so
+  that RoadRunner keeps one path there (it starts a new one, stopping, where the tangent jumps; a
+  comment says where it still does). RoadRunner re-times the path with its own
   profile (and its splines between the waypoints are its own quintic Hermite curves), so timing, and
   on curves the shape between waypoints, differ from the plan's.
 - ``"sampled"``: the plan's own timing. The class holds :func:`~basebot_plan.outputs.table.sample_table`'s
@@ -54,12 +59,14 @@ from .java import (
     STILL_TOL,
     PlanPart,
     class_name_for_file,
+    end_speeds,
     free_path_knots,
     java_class_name,
     java_comment,
     note,
     parts_of_segments,
     plan_and_trajectory,
+    runs_on,
     segment_still,
     segment_straight,
     within_chord,
@@ -157,7 +164,8 @@ def _builder_java(trajectory: Trajectory, plan: RoutinePlan | None, class_name: 
     used: set[str] = {"Action", "Pose2d"}
     shots = {shot.index: shot for shot in plan.shots} if plan is not None else {}
     parts = parts_of_segments(plan)
-    for segment in trajectory.segments:
+    joints = _joint_tangents(trajectory.segments)
+    for i, segment in enumerate(trajectory.segments):
         where = parts.get(id(segment))
         pose0, pose1 = (segment.sample_field(np.array([t]))[0][0] for t in (0.0, segment.duration))
         cap = None if where is None else where.speed_cap_in_per_s
@@ -169,16 +177,14 @@ def _builder_java(trajectory: Trajectory, plan: RoutinePlan | None, class_name: 
             )
             used |= {"MinVelConstraint", "TranslationalVelConstraint", "java.util.Arrays"}
         if where is not None and where.part == "intake":
-            calls.append(
-                f"// action {where.index}, {java_comment(where.label)}: start the intake, drive through the "
-                f"row at {cap if cap is not None else 'full'} in/s"
-            )
-            calls.append(".stopAndAdd(new InstantAction(() -> { /* TODO: start your intake */ }))")
-            used.add("InstantAction")
+            calls += _intake_calls(where, cap, i in joints, used)
+        if i in joints:
+            speed = end_speeds(segment)[0]
+            calls.append(f"// runs on at {speed:.1f} in/s from the call before: the plan does not stop here")
         if isinstance(segment, PathSegment):
             calls.append(f"// leg{note(where)}: {segment.duration:.3f} s in the plan")
             s0, s1 = float(segment.s_grid_in[0]), float(segment.s_grid_in[-1])
-            calls += _path_calls(segment.path, s0, s1, constraint, used)
+            calls += _path_calls(segment.path, s0, s1, constraint, used, joints.get(i), joints.get(i + 1))
         elif isinstance(segment, OptimalSegment):
             calls.append(f"// free path (optimize_path){note(where)}: {segment.duration:.3f} s in the plan")
             calls += _free_path_calls(segment, constraint, used)
@@ -222,6 +228,40 @@ def _builder_java(trajectory: Trajectory, plan: RoutinePlan | None, class_name: 
     return "\n".join(out)
 
 
+def _intake_calls(where: PlanPart, cap: float | None, joined: bool, used: set[str]) -> list[str]:
+    """The intake's placeholder before its pass: ``afterDisp(0, ...)`` where the plan runs into the row
+    at speed (a marker: the trajectory goes on), ``stopAndAdd`` where it starts the pass from rest."""
+    used.add("InstantAction")
+    action = "new InstantAction(() -> { /* TODO: start your intake */ })"
+    return [
+        f"// action {where.index}, {java_comment(where.label)}: start the intake, drive through the "
+        f"row at {cap if cap is not None else 'full'} in/s",
+        f".afterDisp(0.0, {action})" if joined else f".stopAndAdd({action})",
+    ]
+
+
+def _joint_tangents(segments) -> dict[int, float]:
+    """``{i: tangent}`` for every path segment i the plan runs on into from path segment i - 1: the one
+    direction of travel (rad) both builder calls use there, so that RoadRunner's path is tangent-continuous
+    (it starts a new path, and stops, where the tangent jumps by more than 1e-6 rad). A straight side's
+    chord fixes it (a strafe's direction is its chord); else the path's own tangent at the joint."""
+    out = {}
+    for i in range(1, len(segments)):
+        a, b = segments[i - 1], segments[i]
+        if not (isinstance(a, PathSegment) and isinstance(b, PathSegment) and runs_on(a, b)):
+            continue
+        for seg in (b, a):
+            s0, s1 = float(seg.s_grid_in[0]), float(seg.s_grid_in[-1])
+            ends = seg.path.eval(np.array([s0, s1]))
+            if _path_straight(seg.path, s0, s1, ends):
+                out[i] = math.atan2(ends[1, 1] - ends[0, 1], ends[1, 0] - ends[0, 0])
+                break
+        else:
+            s = float(b.s_grid_in[0])
+            out[i] = math.atan2(*b.path.deriv(np.array([s]), 1)[0, 1::-1])
+    return out
+
+
 def _hold_call(
     duration_s: float,
     pose0: np.ndarray,
@@ -254,16 +294,35 @@ def _strafe_call(pose: np.ndarray, mode: object, constraint: str, used: set[str]
     return f".{kind}(new Vector2d({_num(pose[0])}, {_num(pose[1])}), {_angle(pose[2])}{constraint})"
 
 
-def _path_calls(path: GeometricPath, s0: float, s1: float, constraint: str, used: set[str]) -> list[str]:
+def _path_calls(
+    path: GeometricPath,
+    s0: float,
+    s1: float,
+    constraint: str,
+    used: set[str],
+    start_tangent: float | None = None,
+    end_tangent: float | None = None,
+) -> list[str]:
     """Builder calls for the path on [s0, s1]: one strafe per waypoint segment when straight, else a
-    ``setTangent`` and one ``splineTo*`` per waypoint segment, ending at its waypoint's pose."""
+    ``setTangent`` and one ``splineTo*`` per waypoint segment, ending at its waypoint's pose.
+    ``start_tangent``, ``end_tangent``: the direction of travel to use at a joint the plan runs through at
+    speed (:func:`_joint_tangents`), in place of the path's own there."""
     cuts = path.knots_s[(path.knots_s > s0 + 1e-9) & (path.knots_s < s1 - 1e-9)]
     edges = np.concatenate([[s0], cuts, [s1]])
     poses = path.eval(edges)
     tangents = np.arctan2(*path.deriv(edges, 1)[:, 1::-1].T)
+    if start_tangent is not None:
+        tangents[0] = start_tangent
+    if end_tangent is not None:
+        tangents[-1] = end_tangent
     modes = [path.modes[int(i)] for i in path.segment_index(0.5 * (edges[:-1] + edges[1:]))]
     if _path_straight(path, s0, s1, poses):
         calls = [_strafe_call(p, m, constraint, used) for p, m in zip(poses[1:], modes, strict=True)]
+        chord = math.atan2(poses[-1, 1] - poses[0, 1], poses[-1, 0] - poses[0, 0])
+        if end_tangent is not None and abs(wrap_angle_float(end_tangent - chord)) > 1e-6:
+            calls.append(
+                "// RoadRunner stops here: the next call leaves in another direction (the plan does not)"
+            )
     else:
         used.add("Vector2d")
         calls = [f".setTangent({_angle(tangents[0])})"]

@@ -1,7 +1,7 @@
 """Plan a whole autonomous routine on the field: shots, legs, timeline and checks (docs/design.md §10).
 
 :func:`plan_routine` folds the routine's actions left to right from the start pose, carrying the robot's
-state (pose, flywheel speed, clock) and the game's (:class:`~basebot_plan.routines.game.GameState`: what the
+state (pose, flywheel speed) and the game's (:class:`~basebot_plan.routines.game.GameState`: what the
 robot holds, the rows taken, the ramp). Each action adds a typed :class:`~.records.Leg`: its trajectory
 parts, its speed caps, what it picked up or scored. What the game forbids (a second intake of a row, a gate
 opened on an empty ramp, more artifacts than the robot can hold or holds) raises
@@ -9,20 +9,34 @@ opened on an empty ramp, more artifacts than the robot can hold or holds) raises
 a failing check, so a routine that does not work is an answer:
 
 - ``Shoot``: the shot pose from the casadi planner (from where the robot is, in the field's launch
-  zones, built once per call) or the given pose; a leg there (heading turned linearly on the way, or a
-  turn in place); the flywheel spins up during the leg (ruckig profile), so the robot waits only for
-  the rest; then ``feed_time_per_artifact_s`` per artifact. A fixed pose that fails ``shot_feasibility``
-  still takes all that time, and the routine fails with the reason.
-- ``Intake``: a leg to the spike row's entry, on the field-centre side, facing the wall (ASSUMPTION: the
-  intake is at the robot's front); then through the row at the speed cap until the front has passed the
-  last artifact; the robot then holds the row's artifacts.
+  zones, built once per call) or the given pose; a leg there (heading turned on the way, or a turn in
+  place); the flywheel spins up during the leg (ruckig profile), so the robot waits only for the rest;
+  then ``feed_time_per_artifact_s`` per artifact. A fixed pose that fails ``shot_feasibility`` still
+  takes all that time, and the routine fails with the reason.
+- ``Intake``: a leg to the spike row's entry, on the field-centre side, arriving along the row and facing
+  the wall (ASSUMPTION: the intake is at the robot's front); then through the row at the speed cap and
+  a constant heading until the front has passed the last artifact; the robot then holds the row's
+  artifacts.
 - ``GateVisit``: a leg to the gate's push pose (slow over its last inches), the lever push, then the
   collecting pass to the collect pose at its cap and the wait there (the field file's gate).
 - ``DriveTo``, ``Turn``, ``Wait`` as named; ``Park``: ``"leave"`` drives to the nearest pose (3 in grid,
   same heading) whose footprint, grown by the leave margin, is off every launch zone and clear of the
   walls and keep-outs, ``"base"`` to the alliance's base, a zone name to the nearest pose inside it.
 
-Every leg is checked with :func:`~basebot_plan.motion.validation.validate` (the drive limits) and
+**Legs join at speed** (issue 18). Consecutive moving parts form a *chain*: one path through all their
+waypoints (:func:`~basebot_plan.motion.paths.make_path`, a heading mode per segment, the row's
+direction of travel fixed at its entry and exit), timed by toppra at once from rest to rest with each
+part's cap over its own stretch of s, then cut at the parts' ends into one piece per part, so the
+velocity is continuous at every join (the two pieces share the path and its profile there). Only shots,
+turns in place, waits, the gate's lever push and free paths (which start and end at rest) end a chain.
+Each part is added greedily: run on from the moving chain when that is quicker than stopping at the joint
+and the joined chain keeps the drive limits and clears the field, else stop there (the leg's notes say
+which). Where the chain arrives along a fixed direction (a row's exit) and the next target lies behind,
+the candidates include a *turn-out point* 4 or 6 in on, turned 0.6 or 0.75 of the way toward the target,
+with the direction of travel there aimed at it; a linear heading that runs on becomes a spline (which
+takes the heading rate at the joint, where a linear one would jump and stop the robot).
+
+Every part is checked with :func:`~basebot_plan.motion.validation.validate` (the drive limits) and
 :func:`~basebot_plan.motion.field_check.field_collisions` (walls and keep-outs); the whole routine against
 its time limit. The score is the game's (:meth:`~basebot_plan.routines.game.GameState.score`): CLASSIFIED and
 OVERFLOW by the ramp, PATTERN against the routine's motif, LEAVE by the footprint at the time limit.
@@ -41,19 +55,19 @@ from ..errors import BasebotError, GameRuleError, InfeasibleShotError
 from ..field import Field, load_field
 from ..footprint import footprint_depths_in, over_zone
 from ..geometry import heading_deg, wrap_angle_float
-from ..motion.constraints import SpeedCap
+from ..motion.constraints import default_constraints
 from ..motion.field_check import field_collisions
 from ..motion.moves import turn
 from ..motion.optimal import optimize_path
 from ..motion.paths import Constant, HeadingMode, Linear, Spline
 from ..motion.spinup import flywheel_spinup
-from ..motion.timing import plan_path
 from ..motion.trajectory import Trajectory
 from ..motion.validation import validate
 from ..params import IN_PER_FT, RobotParams
 from ..shots.feasibility import shot_feasibility
 from ..shots.planner import ShotPlanner
-from .game import GameState
+from .chain import Chain, Part, Stretch, chain_pieces, time_chain, turn_outs
+from .game import GameState, Volley
 from .records import Leg, LegKind, LegPart, RoutineCheck, RoutinePlan, ShotRecord
 from .routine import DriveTo, GateVisit, Intake, Park, Routine, Shoot, Turn, Wait
 
@@ -63,10 +77,12 @@ ARTIFACT_RADIUS_IN = 2.5
 INTAKE_CLEARANCE_IN = 1.0
 """ASSUMPTION: how far before the first artifact the intake pass starts, and past the last it ends (in)."""
 
+JOIN_GAIN_S = 1e-3
+"""Running on must save more than this over stopping at the joint (s)."""
+
 _SAME_POSITION_IN = 0.25
 _SAME_HEADING_RAD = 1e-3
 _PARK_GRID_IN = 3.0
-_WHOLE_PATH_IN = 1e4  # a speed cap's end beyond any path on the field: the cap covers the whole leg
 
 
 _KINDS = {
@@ -85,7 +101,19 @@ class _State:
     pose: np.ndarray
     game: GameState
     flywheel_ticks_per_s: float = 0.0
-    time_s: float = 0.0
+
+
+@dataclass
+class _LegDraft:
+    """A :class:`~.records.Leg` before the clock (its parts' pieces are known when their chains end)."""
+
+    index: int
+    kind: LegKind
+    label: str
+    parts: list[Part]
+    picked_up: str
+    volley: Volley | None
+    notes: list[str]  # the action's own list: a free path's note may change when a later leg runs on
 
 
 class _Planner:
@@ -94,8 +122,8 @@ class _Planner:
     def __init__(self, routine: Routine, field: Field, robot: RobotParams):
         self.routine, self.field, self.robot = routine, field, robot
         self.alliance = routine.alliance
-        self.pieces: list[Trajectory] = []
-        self.timeline: list[Leg] = []
+        self.constraints = default_constraints(robot)
+        self.chain: Chain | None = None  # the moving chain: its parts' pieces are cut when it ends
         self.shots: list[ShotRecord] = []
         self.checks: list[RoutineCheck] = []
         self.passed: list[RoutineCheck] = []
@@ -115,59 +143,154 @@ class _Planner:
         what: str,
         optimize: bool | None = None,
         slow_end: tuple[float, float] | None = None,
-    ) -> list[LegPart]:
-        """Drive (or turn in place) from ``state.pose`` to ``target``; check it; advance the state.
-        ``speed``: a cap over the whole leg; ``slow_end``: ``(length_in, speed_in_per_s)``, a cap over
-        its last inches only; ``optimize``: plan it as a free path (``None``: as the routine says)."""
+        *,
+        tangent: float | None = None,
+        start_tangent: float | None = None,
+        turn_out: bool = False,
+        stop: bool = False,
+    ) -> list[Part]:
+        """Drive (or turn in place) from ``state.pose`` to ``target``, running on from the moving chain
+        where that is quicker (:meth:`run_on`); advance the state. ``speed``: a cap over the whole leg;
+        ``slow_end``: ``(length_in, speed_in_per_s)``, a cap over its last inches only; ``optimize``: plan
+        it as a free path (``None``: as the routine says); ``tangent``, ``start_tangent``: the direction
+        of travel at its end and start (``None``: the spline's); ``turn_out``: it may run on through a
+        turn-out point; ``stop``: the robot stops at ``target`` (the chain ends there)."""
         start = state.pose
-        length = float(np.hypot(*(target[:2] - start[:2])))
-        if length < _SAME_POSITION_IN:
+        if float(np.hypot(*(target[:2] - start[:2]))) < _SAME_POSITION_IN:
+            if stop or abs(wrap_angle_float(target[2] - start[2])) >= _SAME_HEADING_RAD:
+                self.close()
             if abs(wrap_angle_float(target[2] - start[2])) < _SAME_HEADING_RAD:
                 return []
-            traj, what = turn(start, float(target[2]), robot=self.robot), "turn"
-        else:
-            waypoints = np.array([start, target])
-            caps = [SpeedCap(0.0, _WHOLE_PATH_IN, speed)] if speed is not None else []
-            if slow_end is not None:
-                caps.append(SpeedCap(max(0.0, length - slow_end[0]), _WHOLE_PATH_IN, slow_end[1]))
-            traj = (None if caps else self.optimized(waypoints, heading, optimize)) or plan_path(
-                waypoints, heading=heading, robot=self.robot, speed_caps=caps
+            return [self.closed(index, turn(start, float(target[2]), robot=self.robot), "turn", state)]
+        part = Part(index, what, speed)
+        target = np.asarray(target, dtype=float)
+        self.run_on(
+            Stretch(part, (target,), (heading,), (tangent,), start_tangent, slow_end),
+            state,
+            optimize,
+            turn_out,
+        )
+        if stop:
+            self.close()
+        return [part]
+
+    def run_on(self, stretch: Stretch, state: _State, optimize: bool | None, turn_out: bool = False) -> None:
+        """Add ``stretch`` to the moving chain, joined at speed, where that is quicker than stopping at the
+        joint and the joined chain keeps the limits and clears the field; else end the chain there and
+        start the next one, from rest, with ``stretch`` (:meth:`alone`). A free path runs into nothing, so
+        after one the join is tried on toppra's timing of its leg instead (which then replaces it)."""
+        alone, alone_notes = self.alone(stretch, state.pose, optimize)
+        chain = self.chain
+        base = chain.fallback if chain is not None and chain.free else chain
+        if base is not None and not base.free:
+            joined = self.best_join(base, stretch, turn_out)
+            stopped = chain.trajectory.duration + alone.trajectory.duration
+            if joined is not None and joined.trajectory.duration < stopped - JOIN_GAIN_S:
+                speed = joined.speed_at(joined.bounds_s[-2])
+                saved = stopped - joined.trajectory.duration
+                if chain.free_note is not None:  # the free path gives way to toppra's, which runs on
+                    notes, note = chain.free_note
+                    notes[notes.index(note)] = "timed by toppra, not as a free path, to run on at speed"
+                self.notes.append(
+                    f"{stretch.part.what} runs on from the {base.stretches[-1].part.what} before at "
+                    f"{speed:.1f} in/s ({saved:.2f} s quicker than stopping there)"
+                )
+                self.chain = joined
+                state.pose = joined.trajectory.end_pose_field
+                return
+            why = (
+                "no joined path keeps the limits and clears the field"
+                if joined is None
+                else (
+                    f"running on is not quicker ({joined.trajectory.duration:.2f} s against "
+                    f"{stopped:.2f} s to here)"
+                )
             )
-            if field_collisions(traj, self.field, self.robot):
-                traj = self.via(start, target, heading, caps) or traj
-        return [self.add(index, state, traj, what, speed)]
+            self.notes.append(f"stops before the {stretch.part.what}: {why}")
+            self.close()
+        self.notes += alone_notes
+        if alone.free and alone_notes:
+            alone.free_note = (self.notes, alone_notes[0])
+        self.chain = alone
+        state.pose = alone.trajectory.end_pose_field
+
+    def best_join(self, chain: Chain, stretch: Stretch, turn_out: bool) -> Chain | None:
+        """The quickest chain with ``stretch`` run on at its end, plainly or (``turn_out``, where the
+        chain arrives in a fixed direction) through a turn-out point, that keeps the drive limits and
+        clears the field; None if none does."""
+        stretch = stretch.running_on()
+        candidates = [stretch]
+        tangent = chain.end_tangent
+        if turn_out and tangent is not None and len(stretch.targets) == 1:
+            candidates += turn_outs(chain.trajectory.end_pose_field, tangent, stretch)
+        best = None
+        for candidate in candidates:
+            try:
+                joined = time_chain(chain.start, [*chain.stretches, candidate], self.constraints, self.robot)
+            except BasebotError:
+                continue
+            if best is not None and joined.trajectory.duration >= best.trajectory.duration:
+                continue
+            if validate(joined.trajectory).ok() and not field_collisions(
+                joined.trajectory, self.field, self.robot
+            ):
+                best = joined
+        return best
+
+    def alone(self, stretch: Stretch, start: np.ndarray, optimize: bool | None) -> tuple[Chain, list[str]]:
+        """``stretch`` from rest at ``start`` to rest, and its notes: the free path where the leg is to
+        be optimized and that is quicker and clear (toppra's kept as its fallback), else toppra's
+        (straight where its fixed directions of travel make no path), through a via point where a
+        one-target leg hits the field."""
+        try:
+            chain = time_chain(start, [stretch], self.constraints, self.robot)
+        except BasebotError:
+            if stretch.start_tangent is None and all(t is None for t in stretch.tangents):
+                raise
+            chain = time_chain(start, [stretch.straight()], self.constraints, self.robot)
+        notes = []
+        if len(stretch.targets) == 1 and field_collisions(chain.trajectory, self.field, self.robot):
+            via = self.via(start, chain.stretches[0])
+            if via is not None:
+                chain, note = via
+                notes.append(note)
+        if stretch.part.cap is None and stretch.slow_end is None:
+            modes = stretch.modes[0] if len(set(stretch.modes)) == 1 else list(stretch.modes)
+            free, free_notes = self.optimized(np.array([start, *stretch.targets]), modes, optimize)
+            if free is not None and not field_collisions(free, self.field, self.robot):
+                return Chain(
+                    np.asarray(start, dtype=float), [stretch], free, free=True, fallback=chain
+                ), free_notes
+            notes = free_notes + notes
+        return chain, notes
 
     def optimized(
-        self, waypoints: np.ndarray, heading: HeadingMode, optimize: bool | None
-    ) -> Trajectory | None:
+        self, waypoints: np.ndarray, heading: object, optimize: bool | None
+    ) -> tuple[Trajectory | None, list[str]]:
         """The free path through ``waypoints`` (:func:`~.optimal.optimize_path`, with the field's walls and
-        keep-outs) when the leg is to be optimized, with a note of both durations (where the optimum is
-        not faster, the optimizer's answer is toppra's own, and the note says so); ``None`` (time it
-        with toppra) otherwise, or when the optimizer failed. Legs with a speed cap are never asked."""
+        keep-outs) when the leg is to be optimized and the optimum is faster than toppra's, with a note of
+        both durations; ``None`` (time it with toppra) otherwise, or when the optimizer failed. Legs with
+        a speed cap are never asked."""
         if not (self.routine.optimize if optimize is None else optimize):
-            return None
+            return None, []
         try:
             result = optimize_path(waypoints, heading=heading, robot=self.robot, field=self.field)
         except BasebotError as exc:
-            self.notes.append(f"no free path ({exc}); timed by toppra")
-            return None
+            return None, [f"no free path ({exc}); timed by toppra"]
         if not result.optimized:
-            self.notes.append(
+            return None, [
                 f"free path not faster than toppra's {result.guess_duration_s:.3f} s; kept toppra's"
-            )
-            return result.trajectory
-        self.notes.append(
+            ]
+        return result.trajectory, [
             f"free path {result.duration_s:.3f} s instead of toppra's {result.guess_duration_s:.3f} s "
             f"({result.saved_s:.3f} s saved)"
-        )
-        return result.trajectory
+        ]
 
-    def via(
-        self, start: np.ndarray, target: np.ndarray, heading: HeadingMode, caps: list
-    ) -> Trajectory | None:
-        """The quickest leg through one via point that clears the field, or None (the leg then fails
-        its check, naming the obstacle). Candidates: points beside the straight line's midpoint, on
-        either side, 6 to 36 in off it."""
+    def via(self, start: np.ndarray, stretch: Stretch) -> tuple[Chain, str] | None:
+        """The quickest leg through one via point that clears the field and keeps the limits, and its
+        note, or None (the leg then fails its check, naming the obstacle). Candidates: points beside the
+        straight line's midpoint, on either side, 6 to 36 in off it."""
+        target = stretch.targets[0]
         mid, along = (start[:2] + target[:2]) / 2.0, target[:2] - start[:2]
         normal = np.array([-along[1], along[0]]) / np.hypot(*along)
         best = None
@@ -179,25 +302,30 @@ class _Planner:
                     continue
                 via = np.array([point[0], point[1], (start[2] + target[2]) / 2.0])
                 try:
-                    traj = plan_path(
-                        np.array([start, via, target]), heading=heading, robot=self.robot, speed_caps=caps
-                    )
+                    chain = time_chain(start, [stretch.through(via, None)], self.constraints, self.robot)
                 except BasebotError:
                     continue
+                traj = chain.trajectory
                 if not field_collisions(traj, self.field, self.robot) and validate(traj).ok():
-                    if best is None or traj.duration < best[0].duration:
-                        best = (traj, point)
+                    if best is None or traj.duration < best[0].trajectory.duration:
+                        best = (chain, point)
             if best is not None:
                 break
         if best is None:
             return None
-        self.notes.append(f"added a via point ({best[1][0]:.1f}, {best[1][1]:.1f}) in to clear the field")
-        return best[0]
+        return best[0], f"added a via point ({best[1][0]:.1f}, {best[1][1]:.1f}) in to clear the field"
 
-    def add(
-        self, index: int, state: _State, traj: Trajectory, what: str, speed_cap: float | None = None
-    ) -> LegPart:
-        """Check ``traj`` (drive limits, field), append it, advance the state; the part it makes."""
+    def close(self) -> None:
+        """End the moving chain at rest: cut it into its parts' pieces, and check each."""
+        chain, self.chain = self.chain, None
+        if chain is None:
+            return
+        for stretch, piece in zip(chain.stretches, chain_pieces(chain), strict=True):
+            stretch.part.trajectory = piece
+            self.check(stretch.part.index, piece)
+
+    def check(self, index: int, traj: Trajectory) -> None:
+        """Check a part's piece against the drive limits and the field (failures name action ``index``)."""
         report = validate(traj)
         if not report.ok():
             self.fail(index, "drive_limits", f"a leg breaks the drive limits: {report.violations}")
@@ -206,16 +334,19 @@ class _Planner:
                 self.worst_limit = (check.worst_ratio, check.name)
         for hit in field_collisions(traj, self.field, self.robot):
             self.fail(index, "field_collision", str(hit))
-        self.pieces.append(traj)
-        part = LegPart(what, state.time_s, traj.duration, traj, speed_cap)
-        state.pose = traj.end_pose_field
-        state.time_s += traj.duration
-        return part
 
-    def hold(self, index: int, state: _State, duration_s: float, what: str) -> list[LegPart]:
+    def closed(self, index: int, traj: Trajectory, what: str, state: _State) -> Part:
+        """A part from rest to rest (a turn in place, a hold), checked; the state moved to its end."""
+        self.check(index, traj)
+        state.pose = traj.end_pose_field
+        return Part(index, what, None, traj)
+
+    def hold(self, index: int, state: _State, duration_s: float, what: str) -> list[Part]:
+        """Stand still for ``duration_s`` (the moving chain ends first)."""
         if duration_s <= 0.0:
             return []
-        return [self.add(index, state, Trajectory.hold(state.pose, duration_s, self.robot), what)]
+        self.close()
+        return [self.closed(index, Trajectory.hold(state.pose, duration_s, self.robot), what, state)]
 
     def fail(self, index: int, reason: str, message: str) -> None:
         self.checks.append(RoutineCheck(index, reason, message))
@@ -225,7 +356,7 @@ class _Planner:
 
     # --- actions ------------------------------------------------------------------------------------
 
-    def shoot(self, index: int, action: Shoot, state: _State) -> list[LegPart]:
+    def shoot(self, index: int, action: Shoot, state: _State) -> list[Part]:
         goal, zone_rule = self.field.goal(self.alliance), self.field.rules.zone_rule
         label = _label(action)
         if action.pose_field is None:
@@ -237,13 +368,14 @@ class _Planner:
                 self.fail(index, exc.reason, f"no shot pose from {_xy(state.pose)}: {exc}")
                 self.notes.append("not planned: no shot pose, so this shot's time is not counted")
                 state.game = state.game.launch(action.balls, self.field.rules.ramp_capacity, index, label)
+                self.close()
                 return []
             pose = plan.pose_field
         else:
             pose = np.array(action.pose_field)
         check = shot_feasibility(pose, goal=goal, field=self.field, robot=self.robot, zone_rule=zone_rule)
-        parts = self.leg(index, state, pose, Linear(), None, "drive")
-        driving = sum(p.duration_s for p in parts)
+        parts = self.leg(index, state, pose, Linear(), None, "drive", turn_out=True, stop=True)
+        driving = sum(p.trajectory.duration for p in parts)
         ticks = check.ticks_per_s if np.isfinite(check.ticks_per_s) else state.flywheel_ticks_per_s
         ticks = min(ticks, self.robot.shooter.max_flywheel_ticks_per_s)
         spin = flywheel_spinup(state.flywheel_ticks_per_s, ticks, shooter=self.robot.shooter).duration_s
@@ -269,12 +401,12 @@ class _Planner:
         )
         return parts
 
-    def intake(self, index: int, action: Intake, state: _State) -> list[LegPart]:
+    def intake(self, index: int, action: Intake, state: _State) -> list[Part]:
         row = self.field.spike_row(action.row, self.alliance)
         state.game = state.game.intake_row(row, self.robot.intake.capacity, index, _label(action))
         balls = np.asarray(row.ball_positions_in)
         toward_wall = 1.0 if balls[:, 1].mean() > 0.0 else -1.0
-        heading = math.pi / 2 * toward_wall
+        heading = math.pi / 2 * toward_wall  # facing the wall, and the direction of travel through the row
         half_length = self.robot.footprint.length_in / 2.0
         near = balls[:, 1].min() if toward_wall > 0 else balls[:, 1].max()  # the artifact nearest the centre
         far = balls[:, 1].max() if toward_wall > 0 else balls[:, 1].min()
@@ -283,14 +415,24 @@ class _Planner:
         exit_ = np.array(
             [row.x_in, far - toward_wall * (half_length - ARTIFACT_RADIUS_IN - INTAKE_CLEARANCE_IN), heading]
         )
-        parts = self.leg(index, state, entry, Linear(), None, "drive")
-        parts += self.leg(index, state, exit_, Constant(), action.speed_in_per_s, "intake")
+        parts = self.leg(index, state, entry, Spline(), None, "drive", tangent=heading, turn_out=True)
+        parts += self.leg(
+            index,
+            state,
+            exit_,
+            Constant(),
+            action.speed_in_per_s,
+            "intake",
+            tangent=heading,
+            start_tangent=heading,
+        )
         return parts
 
-    def gate(self, index: int, action: GateVisit, state: _State) -> list[LegPart]:
+    def gate(self, index: int, action: GateVisit, state: _State) -> list[Part]:
         gate = self.field.gate(self.alliance)
         slow = (gate.approach_slow_in, gate.approach_speed_in_per_s)
-        parts = self.leg(index, state, np.array(gate.push_pose_field), Linear(), None, "drive", slow_end=slow)
+        push = np.array(gate.push_pose_field)
+        parts = self.leg(index, state, push, Linear(), None, "drive", slow_end=slow, turn_out=True, stop=True)
         parts += self.hold(index, state, gate.push_time_s, "push")
         state.game = state.game.open_gate(self.robot.intake.capacity, index, _label(action))
         cap = action.speed_in_per_s or gate.collect_speed_in_per_s
@@ -298,23 +440,21 @@ class _Planner:
         parts += self.hold(index, state, gate.collect_wait_s, "collect")
         return parts
 
-    def drive(self, index: int, action: DriveTo, state: _State) -> list[LegPart]:
+    def drive(self, index: int, action: DriveTo, state: _State) -> list[Part]:
         heading = action.heading or Spline()
         if action.to is not None:
             targets = [self.field.start_pose(action.to, self.alliance)]
         else:
-            targets = [np.array(w) for w in action.waypoints_field]
+            targets = [np.array(w, dtype=float) for w in action.waypoints_field]
         speed = action.speed_in_per_s
         if len(targets) == 1:
             return self.leg(index, state, targets[0], heading, speed, "drive", action.optimize)
-        caps = [SpeedCap(0.0, _WHOLE_PATH_IN, speed)] if speed is not None else []
-        waypoints = np.array([state.pose, *targets])
-        traj = None if caps else self.optimized(waypoints, heading, action.optimize)
-        if traj is None:
-            traj = plan_path(waypoints, heading=heading, robot=self.robot, speed_caps=caps)
-        return [self.add(index, state, traj, "drive", speed)]
+        part = Part(index, "drive", speed)
+        n = len(targets)
+        self.run_on(Stretch(part, tuple(targets), (heading,) * n, (None,) * n), state, action.optimize)
+        return [part]
 
-    def park(self, index: int, action: Park, state: _State) -> list[LegPart]:
+    def park(self, index: int, action: Park, state: _State) -> list[Part]:
         if action.where == "base":
             centre = self.field.base(self.alliance).centroid_in
             target = np.array([centre[0], centre[1], state.pose[2]])
@@ -323,7 +463,7 @@ class _Planner:
             target = self.park_pose(index, action.where, state, margin if action.where == "leave" else 0.0)
             if target is None:
                 return []
-        return self.leg(index, state, target, Constant(), None, "drive")
+        return self.leg(index, state, target, Constant(), None, "drive", turn_out=True)
 
     def park_pose(self, index: int, where: str, state: _State, margin_in: float) -> np.ndarray | None:
         """The nearest grid pose (current heading) for ``where``: its footprint grown by ``margin_in`` off
@@ -355,22 +495,27 @@ class _Planner:
     # --- the fold -----------------------------------------------------------------------------------
 
     def run(self) -> RoutinePlan:
-        """Fold every action from the start state, then check the whole routine; the plan."""
+        """Fold every action from the start state, end the last chain, put the parts on the clock, then
+        check the whole routine; the plan."""
         state = self.start_state()
+        drafts = []
         for index, action in enumerate(self.routine.actions):
-            self.timeline.append(self.action_leg(index, action, state))
-            self.notes.clear()
-        if not self.pieces:
-            self.pieces.append(Trajectory.hold(state.pose, 0.0, self.robot))
-        trajectory = self.pieces[0].then(*self.pieces[1:])
-        total = state.time_s
+            drafts.append(self.action_leg(index, action, state))
+            self.notes = []
+        self.close()
+        timeline = _timeline(drafts)
+        pieces = [p.trajectory for leg in timeline for p in leg.parts]
+        if not pieces:
+            pieces.append(Trajectory.hold(state.pose, 0.0, self.robot))
+        trajectory = pieces[0].then(*pieces[1:])
+        total = timeline[-1].end_s if timeline else 0.0
         slack = self.routine.time_limit_s - total
         self.routine_checks(total, slack)
         end = trajectory.sample(np.array([min(self.routine.time_limit_s, trajectory.duration)])).pose_field[0]
         leaves = self.leave_check(end)
         return RoutinePlan(
             self.routine,
-            tuple(self.timeline),
+            timeline,
             trajectory,
             tuple(self.shots),
             tuple(self.checks),
@@ -400,14 +545,16 @@ class _Planner:
             )
         return _State(np.asarray(start, dtype=float), GameState(held=routine.preload_colours))
 
-    def action_leg(self, index: int, action: object, state: _State) -> Leg:
-        """Plan action ``index`` from ``state`` (advancing it); its :class:`~.records.Leg`, with what it
-        picked up or scored and the planner's notes."""
-        began, before = state.time_s, state.game
+    def action_leg(self, index: int, action: object, state: _State) -> _LegDraft:
+        """Plan action ``index`` from ``state`` (advancing it); its leg before the clock, with what it
+        picked up or scored and the planner's notes. A turn in place and a wait stop the robot."""
+        before = state.game
         if isinstance(action, Turn):
+            self.close()
             target = np.array([state.pose[0], state.pose[1], action.heading_rad])
             parts = self.leg(index, state, target, Constant(), None, "turn")
         elif isinstance(action, Wait):
+            self.close()
             parts = self.hold(index, state, action.duration_s, "wait")
         else:
             steps = {
@@ -420,17 +567,7 @@ class _Planner:
             parts = steps[type(action)](index, action, state)
         volley = state.game.volleys[-1] if len(state.game.volleys) > len(before.volleys) else None
         picked = "" if volley is not None else state.game.held[len(before.held) :]
-        return Leg(
-            index,
-            _KINDS[type(action)],
-            _label(action),
-            began,
-            state.time_s,
-            tuple(parts),
-            picked,
-            volley,
-            tuple(self.notes),
-        )
+        return _LegDraft(index, _KINDS[type(action)], _label(action), parts, picked, volley, self.notes)
 
     def routine_checks(self, total_s: float, slack_s: float) -> None:
         """The whole routine's checks: its time limit, and (where no leg failed them) the drive limits and
@@ -468,6 +605,30 @@ class _Planner:
                 f"LEAVE: at {self.routine.time_limit_s:g} s no part of the robot is over a launch zone",
             )
         return not over
+
+
+def _timeline(drafts: list[_LegDraft]) -> tuple[Leg, ...]:
+    """The legs on the routine's clock: each part starts where the one before ends."""
+    legs, clock = [], 0.0
+    for draft in drafts:
+        began, parts = clock, []
+        for part in draft.parts:
+            parts.append(LegPart(part.what, clock, part.trajectory.duration, part.trajectory, part.cap))
+            clock += part.trajectory.duration
+        legs.append(
+            Leg(
+                draft.index,
+                draft.kind,
+                draft.label,
+                began,
+                clock,
+                tuple(parts),
+                draft.picked_up,
+                draft.volley,
+                tuple(draft.notes),
+            )
+        )
+    return tuple(legs)
 
 
 def _xy(pose: np.ndarray) -> str:

@@ -20,6 +20,8 @@ from ..motion.trajectory import Trajectory
 from .game import GameState, ScoreParts, Volley
 from .routine import Routine
 
+_MOVING_IN_PER_S = 1e-6  # a part's end at a speed above this runs on (in/s)
+
 
 class LegKind(enum.Enum):
     """What kind of action a :class:`Leg` plans."""
@@ -42,7 +44,9 @@ class LegPart:
             (a gate's released artifacts), ``"flywheel"`` (waiting for it to reach speed), ``"feed"`` or
             ``"wait"``.
         start_s: on the routine's clock (s); duration_s: how long (s).
-        trajectory: the piece of the routine's trajectory it covers (a hold while standing).
+        trajectory: the piece of the routine's trajectory it covers (a hold while standing). A moving
+            part may start and end at speed where the plan runs on from the part before or into the one
+            after (docs/design.md §10): the pieces meet at one velocity.
         speed_cap_in_per_s: the speed cap over it, or ``None``; a gate approach caps its last inches only.
     """
 
@@ -55,6 +59,20 @@ class LegPart:
     @property
     def end_s(self) -> float:
         return self.start_s + self.duration_s
+
+    @property
+    def start_speed_in_per_s(self) -> float:
+        """Its translational speed at its start (in/s): 0 from rest, above 0 where it runs on."""
+        return self._speeds()[0]
+
+    @property
+    def end_speed_in_per_s(self) -> float:
+        """Its translational speed at its end (in/s): 0 where the robot stops, above 0 where it runs on."""
+        return self._speeds()[1]
+
+    def _speeds(self) -> tuple[float, float]:
+        vel = self.trajectory.sample(np.array([0.0, self.trajectory.duration])).vel_field
+        return float(np.hypot(*vel[0, :2])), float(np.hypot(*vel[1, :2]))
 
 
 @dataclass(frozen=True)
@@ -186,15 +204,7 @@ class RoutinePlan:
                     "action": e.label,
                     "start_s": e.start_s,
                     "end_s": e.end_s,
-                    "parts": [
-                        {"what": p.what, "start_s": p.start_s, "duration_s": p.duration_s}
-                        | (
-                            {}
-                            if p.speed_cap_in_per_s is None
-                            else {"speed_cap_in_per_s": p.speed_cap_in_per_s}
-                        )
-                        for p in e.parts
-                    ],
+                    "parts": [_part_dict(p) for p in e.parts],
                     "picked_up": e.picked_up,
                     "notes": list(e.notes),
                 }
@@ -219,6 +229,20 @@ class RoutinePlan:
             "start_pose": pose(self.trajectory.start_pose_field),
             "end_pose": pose(self.trajectory.end_pose_field),
         }
+
+
+def _part_dict(part: LegPart) -> dict:
+    """A part as JSON-able data: its cap where it has one, its end speeds where it runs on at speed."""
+    out = {"what": part.what, "start_s": part.start_s, "duration_s": part.duration_s}
+    if part.speed_cap_in_per_s is not None:
+        out["speed_cap_in_per_s"] = part.speed_cap_in_per_s
+    for key, speed in (
+        ("start_speed_in_per_s", part.start_speed_in_per_s),
+        ("end_speed_in_per_s", part.end_speed_in_per_s),
+    ):
+        if speed > _MOVING_IN_PER_S:
+            out[key] = speed
+    return out
 
 
 def _volley_dict(volley: Volley) -> dict:
