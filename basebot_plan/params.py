@@ -126,6 +126,9 @@ class ShooterParams(_Params):
             frame from the robot's centre (+x forward, +y left; 0, 0: at the centre, as the stationary
             shot planner and ``simulate`` take it). A shot on the move adds the velocity of this point,
             v + omega x R(heading) r, to the artifact's (:mod:`basebot_plan.shots.moving`).
+        moving_shot_speed_in_per_s: ASSUMPTION: the speed cap while a volley is fired on the move
+            (24 in/s, a little above the intake pass's 20 in/s; docs/design.md §5): slow enough that the
+            follower tracks the pass closely, fast enough that the volley costs little time.
 
     Plausible ranges: a launch angle of 5-85 deg (flatter or steeper reaches no goal); a target within
     12 ft above or below the launcher (a field is 12 ft across; also the hard range, so a 10 ft shot
@@ -135,7 +138,7 @@ class ShooterParams(_Params):
     1e6 ticks/s (6000 rpm at 8192 counts is 8.2e5), reached in at least 0.1 s; a headroom of at most
     half; a feed time of 0.01 to 10 s; a launcher within 18 in of the centre along each axis (an 18 in
     robot's launcher is within 9 in; twice that for one that reaches out), at most 72 in (half the
-    field) as the hard range.
+    field) as the hard range; a moving-shot speed of 1 to 120 in/s (a fast FTC drive's top speed).
     """
 
     launch_angle_deg: float = _num(48.0, gt=0.0, lt=90.0, plausible=(5.0, 85.0), unit="deg")
@@ -154,6 +157,7 @@ class ShooterParams(_Params):
     feed_time_per_artifact_s: float = _num(0.4, gt=0.0, le=10.0, plausible=(0.01, 10.0), unit="s")
     launcher_x_in: float = _num(0.0, ge=-72.0, le=72.0, plausible=(-18.0, 18.0), unit="in")
     launcher_y_in: float = _num(0.0, ge=-72.0, le=72.0, plausible=(-18.0, 18.0), unit="in")
+    moving_shot_speed_in_per_s: float = _num(24.0, gt=0.0, le=1000.0, plausible=(1.0, 120.0), unit="in/s")
 
     def __post_init__(self) -> None:
         super().__post_init__()

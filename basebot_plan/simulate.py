@@ -20,27 +20,29 @@ depend on ``seed`` and ``runs`` only, not on ``workers``):
 ``noise=False`` turns off the sensor noise, the battery sag and the flywheel speed error (the kV/kA,
 battery-voltage and start draws stay, set by ``mismatch``, ``battery_volts_range`` and the start errors).
 
-**Release.** A shot's timeline entry holds a ``"feed"`` part of ``feed_time_per_artifact_s`` per artifact;
-artifact k (k = 0 .. balls-1) is released at the middle of its slice, ``t = start + before + (k + 1/2)
-t_feed`` on the plan's clock (= the follow log's clock). The true pose there is interpolated linearly in
-the :class:`~basebot_plan.drive.follower.FollowLog` (heading unwrapped); the true field velocity is the
-finite-difference derivative of the logged true pose, interpolated the same way.
+**Release.** Each artifact leaves at the plan's release time (``ShotRecord.release_s``): for a stopped
+volley the middle of its slice of the ``"feed"`` part, ``t = start + before + (k + 1/2) t_feed``; on the
+move the release planner's time on the pass (docs/design.md §5). The true pose there is interpolated
+linearly in the :class:`~basebot_plan.drive.follower.FollowLog` (heading unwrapped); the true field
+velocity (vx, vy, omega) is the finite-difference derivative of the logged true pose, interpolated the
+same way: the release state is drawn from the tracking error of that run.
 
 **Flywheel.** The timeline waits for the spin-up (``flywheel_spinup`` overlaps the leg, a ``"flywheel"``
 part holds for the rest), so the wheel is at its set point at release, up to a speed error: the release
-speed is ``ticks = ticks_planned (1 + f e)``, e ~ N(0, 1) per artifact, f = the 2 % default of
-``flywheel_speed_error_fraction`` (the shot planner's relative speed error, docs/design.md §5).
-ASSUMPTION: no speed droop from the previous artifact, no spin or drag.
+speed is ``ticks = ticks_planned (1 + f e)``, e ~ N(0, 1) per artifact, with each artifact's planned
+speed (``ShotRecord.release_ticks_per_s``), f = the 2 % default of ``flywheel_speed_error_fraction``
+(the shot planner's relative speed error, docs/design.md §5). ASSUMPTION: no speed droop from the
+previous artifact, no spin or drag.
 
-**Flight** (:func:`ball_pass`, reference §1, eq. 1-5, plus the robot's velocity). The launcher is at the
-robot's centre and fires along its +x axis (the shot planner's ASSUMPTION, shots/feasibility.py) at the launch
-angle theta with v0 = ticks / K (K = :func:`~basebot_plan.robot.ballistics.ticks_per_ft_s`). The ball's
-horizontal velocity is ``u = v0 cos(theta) (cos h, sin h) + v_robot_field``, its vertical speed
-``w = v0 sin(theta)``; with s = |u|, e = u / s and r the aim point relative to the launcher (ft), the ball
-reaches the aim point's distance along its flight D = r . e after t = D / s at height
-``z = w t - g t^2 / 2`` and passes it ``L = e x r`` to the side. At rest this is eq. 5,
-``z = D tan(theta) - g D^2 / (2 v0^2 cos^2(theta))``. The rotation of the robot adds nothing (launcher at
-its centre).
+**Flight** (:func:`ball_pass`, reference §1, eq. 1-5, plus the launcher's velocity). The launcher fires
+along the robot's +x axis (the shot planner's ASSUMPTION, shots/feasibility.py) at the launch angle theta
+with v0 = ticks / K (K = :func:`~basebot_plan.robot.ballistics.ticks_per_ft_s`), from the launcher point
+and with its velocity, robot rotation included (:func:`~basebot_plan.shots.moving.release_state`, the
+one home of that model; at the robot's centre by default). The ball's horizontal velocity is
+``u = v0 cos(theta) (cos h, sin h) + u_L``, its vertical speed ``w = v0 sin(theta)``; with s = |u|,
+e = u / s and r the aim point relative to the launcher (ft), the ball reaches the aim point's distance
+along its flight D = r . e after t = D / s at height ``z = w t - g t^2 / 2`` and passes it ``L = e x r``
+to the side. At rest this is eq. 5, ``z = D tan(theta) - g D^2 / (2 v0^2 cos^2(theta))``.
 
 **Scored** when D > 0, ``|z - y| <= goal.opening_height_tolerance_in`` (the band of
 :func:`~basebot_plan.shots.scoring.scoring_window`, y = ``robot.shooter.target_height_ft``, the height the
@@ -87,9 +89,10 @@ from .footprint import over_zone
 from .geometry import wrap_angle_float
 from .motion.trajectory import Trajectory
 from .params import IN_PER_FT, RobotParams, ShooterParams
-from .robot.ballistics import checked_shooter, ticks_per_ft_s
+from .robot.ballistics import checked_shooter
 from .routines.game import GameState
 from .routines.records import Leg, LegKind, RoutinePlan
+from .shots.moving import release_state_unchecked
 
 ENCODER_NOISE_TICKS = 1.0
 """ASSUMPTION: std of the dead-wheel reading noise (ticks, and ticks/s on the velocity readings)."""
@@ -262,7 +265,7 @@ class _Setup:
     field: Field
     goal: Goal
     release_s: tuple[tuple[float, ...], ...]
-    planned_ticks_per_s: tuple[float, ...]
+    planned_ticks_per_s: tuple[tuple[float, ...], ...]
     mismatch: float
     noise: bool
     battery_volts_range: tuple[float, float]
@@ -274,22 +277,9 @@ class _Setup:
 
 
 def release_times_s(plan: RoutinePlan) -> tuple[tuple[float, ...], ...]:
-    """Per shot of ``plan``, each artifact's release time on the plan's clock (s): the middle of its slice
-    of the shot's ``"feed"`` part (module doc)."""
-    entries = {e.index: e for e in plan.timeline}
-    feed_s = plan.trajectory.robot.shooter.feed_time_per_artifact_s
-    times = []
-    for shot in plan.shots:
-        entry = entries[shot.index]
-        before = entry.start_s
-        for part in entry.parts:
-            if part.what == "feed":
-                break
-            before += part.duration_s
-        else:
-            raise ParameterError(f"the plan's shot at action {shot.index} has no 'feed' part on its timeline")
-        times.append(tuple(before + (k + 0.5) * feed_s for k in range(shot.balls)))
-    return tuple(times)
+    """Per shot of ``plan``, each artifact's release time on the plan's clock (s): the planner's
+    (:attr:`~basebot_plan.routines.records.ShotRecord.release_s`; module doc)."""
+    return tuple(shot.release_s for shot in plan.shots)
 
 
 def _true_robot(robot: RobotParams, kv_scale: float, ka_scale: float) -> RobotParams:
@@ -336,23 +326,22 @@ def _run(setup: _Setup, seed_seq: np.random.SeedSequence, keep_log: bool = False
     t = log.time_s
     pose = log.true_pose_field.copy()
     pose[:, 2] = np.unwrap(pose[:, 2])
-    vel = np.gradient(pose[:, :2], t, axis=0)
+    vel = np.gradient(pose, t, axis=0)
     shooter = robot.shooter
-    k = ticks_per_ft_s(shooter)
     aim_ft = np.asarray(setup.goal.aim_xy_in) / IN_PER_FT
     scored_shots = []
     for times, ticks in zip(setup.release_s, setup.planned_ticks_per_s, strict=True):
         rt = np.asarray(times)
-        xy = np.stack([np.interp(rt, t, pose[:, i]) for i in (0, 1)], axis=-1)
-        heading = np.interp(rt, t, pose[:, 2])
-        v = np.stack([np.interp(rt, t, vel[:, i]) for i in (0, 1)], axis=-1)
+        at = np.stack([np.interp(rt, t, pose[:, i]) for i in range(3)], axis=-1)
+        v = np.stack([np.interp(rt, t, vel[:, i]) for i in range(3)], axis=-1)
         error = rng.standard_normal(len(rt)) * (setup.flywheel_speed_error_fraction if setup.noise else 0.0)
+        released = release_state_unchecked(at, v, np.asarray(ticks) * (1.0 + error), shooter)
         passed = ball_pass(
-            xy / IN_PER_FT,
-            heading,
-            ticks * (1.0 + error) / k,
+            released.launcher_xy_ft,
+            at[:, 2],
+            np.asarray(released.speed_ft_s),
             aim_ft,
-            vel_field_ft_s=v / IN_PER_FT,
+            vel_field_ft_s=released.launcher_vel_in_per_s / IN_PER_FT,
             shooter=shooter,
         )
         scored_shots.append(tuple(bool(s) for s in np.atleast_1d(scored(passed, setup.goal, shooter))))
@@ -465,7 +454,7 @@ def simulate(
         plan.field,
         plan.field.goal(plan.routine.alliance),
         release_times_s(plan),
-        tuple(float(s.ticks_per_s) for s in plan.shots),
+        tuple(s.release_ticks_per_s for s in plan.shots),
         mismatch,
         noise,
         (lo, hi),

@@ -223,8 +223,11 @@ def test_no_shipped_routine_has_a_shot_of_no_time(path):
     plan = plan_routine(load_routine(path, field=FIELD), field=FIELD)
     for leg in plan.timeline:
         if leg.kind is LegKind.SHOOT:
-            feed = sum(p.duration_s for p in leg.parts if p.what == "feed")
-            assert feed == pytest.approx(leg.volley.classified * 0.4 + leg.volley.overflow * 0.4)
+            feed = 0.4 * (leg.volley.classified + leg.volley.overflow)  # the robot file's feed time
+            if any(p.what == "shoot" for p in leg.parts):  # on the move: the feed slots lie in the pass
+                assert sum(p.duration_s for p in leg.parts if p.what == "shoot") >= feed > 0.0
+            else:
+                assert sum(p.duration_s for p in leg.parts if p.what == "feed") == pytest.approx(feed)
             assert leg.end_s - leg.start_s >= feed > 0.0
 
 

@@ -122,7 +122,9 @@ def test_the_pass_faces_the_row_at_constant_heading_and_keeps_its_cap(three_rows
         assert np.abs(state.vel_field[:, 2]).max() < 1e-6  # no turning in the row
         speed = np.hypot(*state.vel_field[:, :2].T)
         assert speed.max() <= intake.speed_cap_in_per_s * 1.005
-        assert speed[0] == pytest.approx(20.0, abs=0.05)  # in at the pass's cap, from the drive before
+        # in at speed from the drive before: at the pass's cap, or (after a volley fired on the move a
+        # short turn away) as fast as that turn allows
+        assert speed[0] >= 0.75 * intake.speed_cap_in_per_s
         # the pass starts before the nearest artifact and ends with the front past the farthest
         y0, y1 = state.pose_field[[0, -1], 1] * toward_wall
         assert y0 + HALF_LENGTH_IN < np.abs(balls_y).min() - 2.5
@@ -199,8 +201,13 @@ def test_the_default_and_three_row_routines_are_quicker_than_stopping_at_every_l
     assert default.feasible and rows.feasible
     assert default.total_time_s < 15.67 - 1.0
     assert rows.total_time_s < 23.25 - 1.5
+    # with its volleys fired on the move, every one of its 15 motions runs on into the next but the
+    # park, where running on is not quicker: 13 joints at speed
+    parts = [p for leg in rows.timeline for p in leg.parts]
+    assert len(parts) == 15
     notes = [n for leg in rows.timeline for n in leg.notes]
-    assert sum("runs on from the" in n for n in notes) == 6
+    assert sum("runs on from the" in n for n in notes) == 13
+    assert sum("stops before the drive" in n for n in notes) == 1
 
 
 def test_every_shipped_routine_that_was_feasible_still_checks(capsys):

@@ -146,12 +146,21 @@ def test_the_annotated_example_uses_every_action_key_and_heading_mode():
     path = ROUTINES / "example_annotated.toml"
     text = path.read_text(encoding="utf-8")
     data = tomllib.loads(text)
-    assert set(data) == {"name", "alliance", "start", "time_limit_s", "preloaded", "optimize", "actions"}
+    assert set(data) == {
+        "name",
+        "alliance",
+        "start",
+        "time_limit_s",
+        "preloaded",
+        "optimize",
+        "on_the_move",
+        "actions",
+    }
     used: dict[str, set[str]] = {}
     for action in data["actions"]:
         used.setdefault(action["type"], set()).update(action)
     assert used == {
-        "shoot": {"type", "balls", "pose"},
+        "shoot": {"type", "balls", "pose", "on_the_move", "speed_in_per_s"},
         "intake": {"type", "row", "speed_in_per_s"},
         "drive": {"type", "waypoints", "to", "heading", "speed_in_per_s", "optimize"},
         "turn": {"type", "heading_deg"},
@@ -426,8 +435,8 @@ ERRORS = [
         'name = "Test routine"\nauthor = "me"',
         "author",
         2,
-        "unknown key; a routine's top level takes ['actions', 'alliance', 'motif', 'name', 'optimize', "
-        "'preload_colours', 'preloaded', 'start', 'time_limit_s']",
+        "unknown key; a routine's top level takes ['actions', 'alliance', 'motif', 'name', 'on_the_move', "
+        "'optimize', 'preload_colours', 'preloaded', 'start', 'time_limit_s']",
     ),
     ('start = "goal_side"', 'start = "middle"', "start", 3, "unknown start pose 'middle'"),
     ('start = "goal_side"', "start = [1.0, 2.0]", "start", 3, "must be a pose [x_in, y_in, heading_deg]"),

@@ -52,16 +52,27 @@ def test_the_timeline_adds_up(planned):
 
 
 def test_the_flywheel_spins_up_during_the_leg_and_the_robot_waits_only_for_the_rest(planned):
-    ticks = 0.0
+    ticks, after_moving = 0.0, False
     for shot in planned.shots:
         entry = planned.timeline[shot.index]
-        moving = sum(p.duration_s for p in entry.parts if p.what in ("drive", "turn"))
-        waiting = sum(p.duration_s for p in entry.parts if p.what == "flywheel")
         spin = flywheel_spinup(ticks, shot.ticks_per_s).duration_s
-        assert waiting == pytest.approx(max(0.0, spin - moving), abs=1e-9)
-        feeding = sum(p.duration_s for p in entry.parts if p.what == "feed")
-        assert feeding == pytest.approx(0.4 * shot.balls)  # the robot file's feed_time_per_artifact_s
-        ticks = shot.ticks_per_s
+        if shot.on_the_move:
+            # no wait: the first artifact leaves once the spin-up that began with the action is done,
+            # and the others one feed time (the robot file's 0.4 s) apart, inside the pass
+            assert [p.what for p in entry.parts] == ["drive", "shoot"]
+            assert shot.release_s[0] - entry.start_s >= spin - 1e-9
+            assert np.diff(shot.release_s) == pytest.approx([0.4] * (shot.balls - 1), abs=1e-6)
+            assert entry.parts[1].start_s <= shot.release_s[0] and shot.release_s[-1] <= entry.end_s
+        else:
+            moving = sum(p.duration_s for p in entry.parts if p.what in ("drive", "turn"))
+            waiting = sum(p.duration_s for p in entry.parts if p.what == "flywheel")
+            # after a volley on the move the wait was planned from that pass's provisional release
+            # speeds, which its re-timing in the joined chain moves by a few ticks/s (about 1 ms here)
+            assert waiting == pytest.approx(max(0.0, spin - moving), abs=5e-3 if after_moving else 1e-9)
+            feeding = sum(p.duration_s for p in entry.parts if p.what == "feed")
+            assert feeding == pytest.approx(0.4 * shot.balls)  # the robot file's feed_time_per_artifact_s
+        ticks = shot.release_ticks_per_s[-1] if shot.on_the_move else shot.ticks_per_s  # where it was left
+        after_moving = shot.on_the_move
 
 
 def test_the_default_routine_scores_and_ends_off_the_launch_line():

@@ -53,7 +53,7 @@ import numpy as np
 from .._checks import instance_of, optional_instance
 from ..errors import BasebotError, GameRuleError, InfeasibleShotError
 from ..field import Field, load_field
-from ..footprint import footprint_depths_in, over_zone
+from ..footprint import over_zone
 from ..geometry import heading_deg, wrap_angle_float
 from ..motion.constraints import default_constraints
 from ..motion.field_check import field_collisions
@@ -64,25 +64,21 @@ from ..motion.spinup import flywheel_spinup
 from ..motion.trajectory import Trajectory
 from ..motion.validation import validate
 from ..params import IN_PER_FT, RobotParams
-from ..shots.feasibility import shot_feasibility
+from ..shots.feasibility import ShotFeasibility, shot_feasibility
 from ..shots.planner import ShotPlanner
 from .chain import Chain, Part, Stretch, chain_pieces, time_chain, turn_outs
-from .game import GameState, Volley
-from .records import Leg, LegKind, LegPart, RoutineCheck, RoutinePlan, ShotRecord
+from .game import GameState
+from .places import action_label, first_point, park_margin_in, park_pose, row_pass
+from .records import LegKind, RoutineCheck, RoutinePlan, ShotRecord
 from .routine import DriveTo, GateVisit, Intake, Park, Routine, Shoot, Turn, Wait
-
-ARTIFACT_RADIUS_IN = 2.5
-"""Half the 5 in artifact (decode-field facts, corroborated)."""
-
-INTAKE_CLEARANCE_IN = 1.0
-"""ASSUMPTION: how far before the first artifact the intake pass starts, and past the last it ends (in)."""
+from .timeline import LegDraft, MovingShot, PlannedShot, put_on_clock, timed_record
+from .volley import PassContext, fit_pass, pass_starts, plan_pass_releases
 
 JOIN_GAIN_S = 1e-3
 """Running on must save more than this over stopping at the joint (s)."""
 
 _SAME_POSITION_IN = 0.25
 _SAME_HEADING_RAD = 1e-3
-_PARK_GRID_IN = 3.0
 
 
 _KINDS = {
@@ -103,19 +99,6 @@ class _State:
     flywheel_ticks_per_s: float = 0.0
 
 
-@dataclass
-class _LegDraft:
-    """A :class:`~.records.Leg` before the clock (its parts' pieces are known when their chains end)."""
-
-    index: int
-    kind: LegKind
-    label: str
-    parts: list[Part]
-    picked_up: str
-    volley: Volley | None
-    notes: list[str]  # the action's own list: a free path's note may change when a later leg runs on
-
-
 class _Planner:
     """The fold over one routine's actions (module docstring)."""
 
@@ -124,12 +107,13 @@ class _Planner:
         self.alliance = routine.alliance
         self.constraints = default_constraints(robot)
         self.chain: Chain | None = None  # the moving chain: its parts' pieces are cut when it ends
-        self.shots: list[ShotRecord] = []
+        self.shots: list[PlannedShot] = []
         self.checks: list[RoutineCheck] = []
         self.passed: list[RoutineCheck] = []
         self.notes: list[str] = []
         self.worst_limit = (0.0, "")  # the worst ratio to a drive limit over every leg, and its name
         self._shot_planner: ShotPlanner | None = None
+        self.context = PassContext(field, robot, routine.alliance, self.constraints)
 
     # --- legs ---------------------------------------------------------------------------------------
 
@@ -323,6 +307,27 @@ class _Planner:
         for stretch, piece in zip(chain.stretches, chain_pieces(chain), strict=True):
             stretch.part.trajectory = piece
             self.check(stretch.part.index, piece)
+        parts = {id(stretch.part) for stretch in chain.stretches}
+        for shot in self.shots:
+            if shot.moving is not None and id(shot.part) in parts:
+                self.replan_releases(shot)
+
+    def replan_releases(self, shot: PlannedShot) -> None:
+        """A volley on the move planned again on its pass as the chain finally times it (the pass may now
+        run on into the next leg); where that fails, the routine fails with the reason and the releases
+        stay where the plan from rest put them."""
+        moving, index = shot.moving, shot.record.index
+        before_s = sum(p.trajectory.duration for p in moving.drive_parts)
+        try:
+            moving.plan = plan_pass_releases(
+                shot.part.trajectory,
+                before_s,
+                shot.record.balls,
+                (moving.from_ticks_per_s, moving.shot_ticks_per_s),
+                self.context,
+            )
+        except InfeasibleShotError as exc:
+            self.fail(index, exc.reason, f"the volley on the move: {exc}")
 
     def check(self, index: int, traj: Trajectory) -> None:
         """Check a part's piece against the drive limits and the field (failures name action ``index``)."""
@@ -358,7 +363,7 @@ class _Planner:
 
     def shoot(self, index: int, action: Shoot, state: _State) -> list[Part]:
         goal, zone_rule = self.field.goal(self.alliance), self.field.rules.zone_rule
-        label = _label(action)
+        label = action_label(action)
         if action.pose_field is None:
             if self._shot_planner is None:
                 self._shot_planner = ShotPlanner(self.field, self.robot, goal, zone_rule=zone_rule)
@@ -374,15 +379,6 @@ class _Planner:
         else:
             pose = np.array(action.pose_field)
         check = shot_feasibility(pose, goal=goal, field=self.field, robot=self.robot, zone_rule=zone_rule)
-        parts = self.leg(index, state, pose, Linear(), None, "drive", turn_out=True, stop=True)
-        driving = sum(p.trajectory.duration for p in parts)
-        ticks = check.ticks_per_s if np.isfinite(check.ticks_per_s) else state.flywheel_ticks_per_s
-        ticks = min(ticks, self.robot.shooter.max_flywheel_ticks_per_s)
-        spin = flywheel_spinup(state.flywheel_ticks_per_s, ticks, shooter=self.robot.shooter).duration_s
-        parts += self.hold(index, state, max(0.0, spin - driving), "flywheel")
-        state.flywheel_ticks_per_s = ticks
-        state.game = state.game.launch(action.balls, self.field.rules.ramp_capacity, index, label)
-        parts += self.hold(index, state, action.balls * self.robot.shooter.feed_time_per_artifact_s, "feed")
         where = f"the shot from {_pose_deg(pose)}"
         if check.feasible:
             self.ok(
@@ -393,28 +389,81 @@ class _Planner:
             )
         for failure in check.failures:
             self.fail(index, failure.reason, f"{where}: {failure.message}")
-        usable = self.robot.shooter.usable_max_flywheel_ticks_per_s
-        distance_ft = float(np.hypot(*(goal.aim_xy_in - pose[:2]))) / IN_PER_FT
-        volley = state.game.volleys[-1]
-        self.shots.append(
-            ShotRecord(index, pose, distance_ft, ticks, check.margin_ft, usable - ticks, action.balls, volley)
-        )
+        moving = self.routine.on_the_move if action.on_the_move is None else action.on_the_move
+        parts = self.shoot_moving(index, action, state, pose, check) if moving and check.feasible else None
+        if parts is None:
+            parts = self.leg(index, state, pose, Linear(), None, "drive", turn_out=True, stop=True)
+            driving = sum(p.trajectory.duration for p in parts)
+            ticks = check.ticks_per_s if np.isfinite(check.ticks_per_s) else state.flywheel_ticks_per_s
+            ticks = min(ticks, self.robot.shooter.max_flywheel_ticks_per_s)
+            spin = flywheel_spinup(state.flywheel_ticks_per_s, ticks, shooter=self.robot.shooter).duration_s
+            parts += self.hold(index, state, max(0.0, spin - driving), "flywheel")
+            state.flywheel_ticks_per_s = ticks
+            parts += self.hold(
+                index, state, action.balls * self.robot.shooter.feed_time_per_artifact_s, "feed"
+            )
+            self.shots.append(
+                PlannedShot(self.shot_record(index, pose, ticks, check, action.balls), parts[-1])
+            )
+        state.game = state.game.launch(action.balls, self.field.rules.ramp_capacity, index, label)
+        self.shots[-1].record = dataclasses.replace(self.shots[-1].record, volley=state.game.volleys[-1])
         return parts
+
+    def shot_record(self, index: int, pose: np.ndarray, ticks: float, check: ShotFeasibility, balls: int):
+        """The shot's record before the clock (its volley and release times are filled in later)."""
+        usable = self.robot.shooter.usable_max_flywheel_ticks_per_s
+        distance_ft = float(np.hypot(*(self.field.goal(self.alliance).aim_xy_in - pose[:2]))) / IN_PER_FT
+        return ShotRecord(index, pose, distance_ft, ticks, check.margin_ft, usable - ticks, balls, None)
+
+    def shoot_moving(
+        self, index: int, action: Shoot, state: _State, pose: np.ndarray, check: ShotFeasibility
+    ) -> list[Part] | None:
+        """Fire the volley on the move (:mod:`~.volley`): a pass at the pass's cap on the way to the next
+        action (or from ``pose`` toward it), facing the lead point; its parts, or ``None`` (with a note
+        why) where every pass planned from here at rest fails, so the volley is fired stopped."""
+        actions = self.routine.actions
+        toward = None
+        if index + 1 < len(actions):
+            toward = first_point(actions[index + 1], pose, self.field, self.robot, self.alliance)
+        if toward is None:
+            self.notes.append("fired stopped: no drive follows the volley to fire it on")
+            return None
+        robot, why = self.robot, "no pass fits before the next point"
+        speed = action.speed_in_per_s or robot.shooter.moving_shot_speed_in_per_s
+        for start_xy, direction, v in pass_starts(state.pose, pose, toward, action.balls, speed, robot):
+            try:
+                found, plan, at_mid = fit_pass(
+                    state.pose,
+                    state.flywheel_ticks_per_s,
+                    (start_xy, direction, v),
+                    action.balls,
+                    self.context,
+                )
+            except BasebotError as exc:
+                why = str(exc)
+                continue
+            parts = self.leg(
+                index, state, found.start_field, Spline(), None, "drive", tangent=direction, turn_out=True
+            )
+            shoot = Part(index, "shoot", found.speed_in_per_s)
+            fire = (found.end_field,), (found.heading,), (found.direction_rad,), found.direction_rad
+            self.run_on(Stretch(shoot, *fire), state, None)
+            record = self.shot_record(
+                index, found.start_field, float(plan.ticks_per_s[0]), check, action.balls
+            )
+            moving = MovingShot(parts, state.flywheel_ticks_per_s, at_mid.ticks_per_s, plan)
+            self.shots.append(PlannedShot(dataclasses.replace(record, on_the_move=True), shoot, moving))
+            state.flywheel_ticks_per_s = float(plan.ticks_per_s[-1])
+            self.notes.append(f"fired on the move at up to {v:.1f} in/s from {_xy(found.start_field)}")
+            return [*parts, shoot]
+        self.notes.append(f"fired stopped: on the move {why}")
+        return None
 
     def intake(self, index: int, action: Intake, state: _State) -> list[Part]:
         row = self.field.spike_row(action.row, self.alliance)
-        state.game = state.game.intake_row(row, self.robot.intake.capacity, index, _label(action))
-        balls = np.asarray(row.ball_positions_in)
-        toward_wall = 1.0 if balls[:, 1].mean() > 0.0 else -1.0
-        heading = math.pi / 2 * toward_wall  # facing the wall, and the direction of travel through the row
-        half_length = self.robot.footprint.length_in / 2.0
-        near = balls[:, 1].min() if toward_wall > 0 else balls[:, 1].max()  # the artifact nearest the centre
-        far = balls[:, 1].max() if toward_wall > 0 else balls[:, 1].min()
-        gap = half_length + ARTIFACT_RADIUS_IN + INTAKE_CLEARANCE_IN
-        entry = np.array([row.x_in, near - toward_wall * gap, heading])
-        exit_ = np.array(
-            [row.x_in, far - toward_wall * (half_length - ARTIFACT_RADIUS_IN - INTAKE_CLEARANCE_IN), heading]
-        )
+        state.game = state.game.intake_row(row, self.robot.intake.capacity, index, action_label(action))
+        entry, exit_ = row_pass(row, self.robot)
+        heading = float(entry[2])
         parts = self.leg(index, state, entry, Spline(), None, "drive", tangent=heading, turn_out=True)
         parts += self.leg(
             index,
@@ -434,7 +483,7 @@ class _Planner:
         push = np.array(gate.push_pose_field)
         parts = self.leg(index, state, push, Linear(), None, "drive", slow_end=slow, turn_out=True, stop=True)
         parts += self.hold(index, state, gate.push_time_s, "push")
-        state.game = state.game.open_gate(self.robot.intake.capacity, index, _label(action))
+        state.game = state.game.open_gate(self.robot.intake.capacity, index, action_label(action))
         cap = action.speed_in_per_s or gate.collect_speed_in_per_s
         parts += self.leg(index, state, np.array(gate.collect_pose_field), Linear(), cap, "collect")
         parts += self.hold(index, state, gate.collect_wait_s, "collect")
@@ -459,38 +508,18 @@ class _Planner:
             centre = self.field.base(self.alliance).centroid_in
             target = np.array([centre[0], centre[1], state.pose[2]])
         else:
-            margin = self.field.rules.leave_margin_in if action.margin_in is None else action.margin_in
-            target = self.park_pose(index, action.where, state, margin if action.where == "leave" else 0.0)
+            target = park_pose(
+                self.field, self.robot, action.where, state.pose, park_margin_in(action, self.field)
+            )
             if target is None:
+                heading = math.degrees(float(state.pose[2]))
+                self.fail(
+                    index,
+                    "no_park_pose",
+                    f"no pose parks the robot at {action.where!r} at heading {heading:.0f} deg",
+                )
                 return []
         return self.leg(index, state, target, Constant(), None, "drive", turn_out=True)
-
-    def park_pose(self, index: int, where: str, state: _State, margin_in: float) -> np.ndarray | None:
-        """The nearest grid pose (current heading) for ``where``: its footprint grown by ``margin_in`` off
-        every launch zone ("leave"), or its centre in the named zone; the footprint inside the walls and
-        clear of keep-outs."""
-        f, heading = self.field, float(state.pose[2])
-        xs = np.arange(f.x_min_in, f.x_max_in + 1e-9, _PARK_GRID_IN)
-        ys = np.arange(f.y_min_in, f.y_max_in + 1e-9, _PARK_GRID_IN)
-        grid = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
-        poses = np.column_stack([grid, np.full(len(grid), heading)])
-        if where == "leave":
-            ok = np.ones(len(grid), dtype=bool)
-            for zone in f.launch_zones:
-                ok &= ~over_zone(poses, zone.polygon, self.robot, "footprint", grow_in=margin_in)
-        else:
-            ok = over_zone(poses, f.zone(where).polygon, self.robot, "center")
-        ok &= footprint_depths_in(poses, f, self.robot).clear
-        if not ok.any():
-            self.fail(
-                index,
-                "no_park_pose",
-                f"no pose parks the robot at {where!r} at heading {math.degrees(heading):.0f} deg",
-            )
-            return None
-        candidates = grid[ok]
-        best = candidates[np.argmin(np.hypot(*(candidates - state.pose[:2]).T))]
-        return np.array([best[0], best[1], heading])
 
     # --- the fold -----------------------------------------------------------------------------------
 
@@ -503,7 +532,8 @@ class _Planner:
             drafts.append(self.action_leg(index, action, state))
             self.notes = []
         self.close()
-        timeline = _timeline(drafts)
+        timeline = put_on_clock(drafts)
+        shots = tuple(timed_record(shot, drafts, timeline, self.robot.shooter) for shot in self.shots)
         pieces = [p.trajectory for leg in timeline for p in leg.parts]
         if not pieces:
             pieces.append(Trajectory.hold(state.pose, 0.0, self.robot))
@@ -517,7 +547,7 @@ class _Planner:
             self.routine,
             timeline,
             trajectory,
-            tuple(self.shots),
+            shots,
             tuple(self.checks),
             tuple(self.passed),
             total,
@@ -545,7 +575,7 @@ class _Planner:
             )
         return _State(np.asarray(start, dtype=float), GameState(held=routine.preload_colours))
 
-    def action_leg(self, index: int, action: object, state: _State) -> _LegDraft:
+    def action_leg(self, index: int, action: object, state: _State) -> LegDraft:
         """Plan action ``index`` from ``state`` (advancing it); its leg before the clock, with what it
         picked up or scored and the planner's notes. A turn in place and a wait stop the robot."""
         before = state.game
@@ -567,7 +597,7 @@ class _Planner:
             parts = steps[type(action)](index, action, state)
         volley = state.game.volleys[-1] if len(state.game.volleys) > len(before.volleys) else None
         picked = "" if volley is not None else state.game.held[len(before.held) :]
-        return _LegDraft(index, _KINDS[type(action)], _label(action), parts, picked, volley, self.notes)
+        return LegDraft(index, _KINDS[type(action)], action_label(action), parts, picked, volley, self.notes)
 
     def routine_checks(self, total_s: float, slack_s: float) -> None:
         """The whole routine's checks: its time limit, and (where no leg failed them) the drive limits and
@@ -607,30 +637,6 @@ class _Planner:
         return not over
 
 
-def _timeline(drafts: list[_LegDraft]) -> tuple[Leg, ...]:
-    """The legs on the routine's clock: each part starts where the one before ends."""
-    legs, clock = [], 0.0
-    for draft in drafts:
-        began, parts = clock, []
-        for part in draft.parts:
-            parts.append(LegPart(part.what, clock, part.trajectory.duration, part.trajectory, part.cap))
-            clock += part.trajectory.duration
-        legs.append(
-            Leg(
-                draft.index,
-                draft.kind,
-                draft.label,
-                began,
-                clock,
-                tuple(parts),
-                draft.picked_up,
-                draft.volley,
-                tuple(draft.notes),
-            )
-        )
-    return tuple(legs)
-
-
 def _xy(pose: np.ndarray) -> str:
     return f"({pose[0]:.1f}, {pose[1]:.1f}) in"
 
@@ -638,22 +644,6 @@ def _xy(pose: np.ndarray) -> str:
 def _pose_deg(pose: np.ndarray) -> str:
     heading = heading_deg(float(pose[2]))
     return f"({pose[0]:.1f}, {pose[1]:.1f}) in at {heading:.1f} deg"
-
-
-def _label(action: object) -> str:
-    if isinstance(action, Shoot):
-        return f"shoot {action.balls}" + ("" if action.pose_field is None else " (fixed pose)")
-    if isinstance(action, Intake):
-        return f"intake {action.row}"
-    if isinstance(action, GateVisit):
-        return "gate"
-    if isinstance(action, DriveTo):
-        return f"drive to {action.to}" if action.to else f"drive ({len(action.waypoints_field)} waypoints)"
-    if isinstance(action, Turn):
-        return f"turn to {math.degrees(action.heading_rad):.0f} deg"
-    if isinstance(action, Wait):
-        return f"wait {action.duration_s:g} s"
-    return f"park {action.where}"
 
 
 def plan_routine(

@@ -41,8 +41,8 @@ class LegPart:
 
     Attributes:
         what: ``"drive"``, ``"turn"``, ``"intake"``, ``"push"`` (against the gate's lever), ``"collect"``
-            (a gate's released artifacts), ``"flywheel"`` (waiting for it to reach speed), ``"feed"`` or
-            ``"wait"``.
+            (a gate's released artifacts), ``"flywheel"`` (waiting for it to reach speed), ``"feed"``,
+            ``"shoot"`` (a volley fired while driving on) or ``"wait"``.
         start_s: on the routine's clock (s); duration_s: how long (s).
         trajectory: the piece of the routine's trajectory it covers (a hold while standing). A moving
             part may start and end at speed where the plan runs on from the part before or into the one
@@ -104,7 +104,16 @@ class Leg:
 class ShotRecord:
     """A planned shot: the action it belongs to, the pose, its distance, flywheel speed and margins, and
     what it scored (:class:`~basebot_plan.routines.game.Volley`: colours, classified, overflow, ramp
-    after)."""
+    after).
+
+    Attributes:
+        pose_field: where the volley is fired from (stopped), or where its pass starts (on the move).
+        ticks_per_s, margin_ft, distance_ft: the stopped shot's from ``pose_field``.
+        release_s: each artifact's release time on the routine's clock (s): the middle of its feed slot
+            when stopped, the release planner's time on the move (docs/design.md §5).
+        release_ticks_per_s: the flywheel speed each artifact leaves at (ticks/s).
+        on_the_move: fired while driving.
+    """
 
     index: int
     pose_field: np.ndarray
@@ -114,6 +123,9 @@ class ShotRecord:
     flywheel_headroom_ticks_per_s: float
     balls: int
     volley: Volley
+    release_s: tuple[float, ...] = ()
+    release_ticks_per_s: tuple[float, ...] = ()
+    on_the_move: bool = False
 
 
 @dataclass(frozen=True)

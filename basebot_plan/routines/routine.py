@@ -27,7 +27,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .._checks import finite_array, in_range, instance_of, items, positive_scalar
+from .._checks import finite_array, in_range, instance_of, items, optional_instance, positive_scalar
 from ..errors import ParameterError
 from ..field import ALLIANCES, colour_string
 from ..motion.paths import Constant, Face, HeadingMode, Linear, Spline, Tangent
@@ -83,13 +83,21 @@ class Shoot:
         balls: how many to launch (the robot must hold them).
         pose_field: ``None`` ("auto"): the shot planner chooses the pose from where the robot is, in the
             field's launch zones; or a given ``(x_in, y_in, heading_rad)``.
+        on_the_move: fire the volley while driving on through the shot pose toward the next action
+            (docs/design.md §5), ``False`` to stop there, ``None``: as the routine says.
+        speed_in_per_s: the speed cap while firing on the move (in/s); ``None``: the shooter's
+            ``moving_shot_speed_in_per_s``.
     """
 
     balls: int = 3
     pose_field: tuple[float, float, float] | None = None
+    on_the_move: bool | None = None
+    speed_in_per_s: float | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "balls", _count(self.balls, "Shoot.balls", 1, MAX_ARTIFACTS))
+        optional_instance(self.on_the_move, bool, "Shoot.on_the_move")
+        object.__setattr__(self, "speed_in_per_s", _speed(self.speed_in_per_s, "Shoot.speed_in_per_s"))
         if self.pose_field is not None:
             object.__setattr__(self, "pose_field", _pose(self.pose_field, "Shoot.pose_field"))
 
@@ -263,6 +271,8 @@ class Routine:
         optimize: plan every leg without a speed cap as a free path
             (:func:`~basebot_plan.motion.optimal.optimize_path`) rather than by toppra on a fixed spline;
             a :class:`DriveTo` may say otherwise for itself.
+        on_the_move: fire every volley on the move where it can (a :class:`Shoot` may say otherwise for
+            itself); off by default.
     """
 
     name: str
@@ -275,6 +285,7 @@ class Routine:
     optimize: bool = False
     preload_colours: str | None = None
     motif: str | None = None
+    on_the_move: bool = False
 
     def __post_init__(self) -> None:
         instance_of(self.name, str, "Routine.name")
@@ -295,6 +306,7 @@ class Routine:
         in_range(self.time_limit_s, "Routine.time_limit_s", 1.0, MAX_TIME_LIMIT_S, "s")
         object.__setattr__(self, "preloaded", _count(self.preloaded, "Routine.preloaded", 0, MAX_ARTIFACTS))
         instance_of(self.optimize, bool, "Routine.optimize")
+        instance_of(self.on_the_move, bool, "Routine.on_the_move")
         colours = self.preload_colours
         if colours is None:
             colours = DEFAULT_PRELOAD_COLOURS[: self.preloaded].ljust(self.preloaded, "P")

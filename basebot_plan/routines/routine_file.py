@@ -11,11 +11,14 @@ routine's header at the top level and one ``[[actions]]`` table per action, in o
     preload_colours = "GPP"     # optional ("GPP" cut to preloaded): their colours, in launch order
     motif = "GPP"               # optional (none): the obelisk's motif PATTERN is scored against
     optimize = false            # optional (false): plan every leg as a free path (optimize_path)
+    on_the_move = false         # optional (false): fire every volley on the move where it can
 
     [[actions]]
     type = "shoot"
     balls = 3                   # optional (3)
     pose = "auto"               # optional ("auto": the shot planner's pose), or [x_in, y_in, heading_deg]
+    on_the_move = true          # optional (the routine's): fire while driving on through the pose
+    speed_in_per_s = 20.0       # optional (the robot file's moving_shot_speed_in_per_s): cap while firing
 
     [[actions]]
     type = "intake"
@@ -102,9 +105,10 @@ _TOP_KEYS = {
     "preload_colours": None,
     "motif": None,
     "optimize": None,
+    "on_the_move": None,
 }
 _ACTION_KEYS: dict[str, set[str]] = {
-    "shoot": {"balls", "pose"},
+    "shoot": {"balls", "pose", "on_the_move", "speed_in_per_s"},
     "intake": {"row", "speed_in_per_s"},
     "gate": {"speed_in_per_s"},
     "drive": {"waypoints", "to", "heading", "speed_in_per_s", "optimize"},
@@ -299,8 +303,9 @@ class _Reader:
             options["time_limit_s"] = self.number(data["time_limit_s"], "time_limit_s")
         if "preloaded" in data:
             options["preloaded"] = self.integer(data["preloaded"], "preloaded")
-        if "optimize" in data:
-            options["optimize"] = self.boolean(data["optimize"], "optimize")
+        for flag in ("optimize", "on_the_move"):
+            if flag in data:
+                options[flag] = self.boolean(data[flag], flag)
         if "preload_colours" in data:
             options["preload_colours"] = self.string(
                 data["preload_colours"], "preload_colours", 'a string of colours G and P, e.g. "GPP"'
@@ -314,7 +319,16 @@ class _Reader:
         actions = self.actions(data.get("actions"))
         model_keys = {
             k: k
-            for k in ("start", "actions", "time_limit_s", "preloaded", "optimize", "preload_colours", "motif")
+            for k in (
+                "start",
+                "actions",
+                "time_limit_s",
+                "preloaded",
+                "optimize",
+                "on_the_move",
+                "preload_colours",
+                "motif",
+            )
         }
         return self.build(
             lambda: Routine(name, alliance, start, actions, source=self.source, **options), "", model_keys
@@ -367,8 +381,18 @@ class _Reader:
             pose_field = None
         else:
             pose_field = self.pose(pose, _join(key_path, "pose"))
+        options = self.speed(table, key_path)
+        if "on_the_move" in table:
+            options["on_the_move"] = self.boolean(table["on_the_move"], _join(key_path, "on_the_move"))
         return self.build(
-            lambda: Shoot(pose_field=pose_field, **balls), key_path, {"balls": "balls", "pose_field": "pose"}
+            lambda: Shoot(pose_field=pose_field, **balls, **options),
+            key_path,
+            {
+                "balls": "balls",
+                "pose_field": "pose",
+                "on_the_move": "on_the_move",
+                "speed_in_per_s": "speed_in_per_s",
+            },
         )
 
     def intake(self, table: dict[str, Any], key_path: str) -> Intake:
