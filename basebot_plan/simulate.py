@@ -20,12 +20,12 @@ depend on ``seed`` and ``runs`` only, not on ``workers``):
 ``noise=False`` turns off the sensor noise, the battery sag and the flywheel speed error (the kV/kA,
 battery-voltage and start draws stay, set by ``mismatch``, ``battery_volts_range`` and the start errors).
 
-**Release.** Each artifact leaves at the plan's release time (``ShotRecord.release_s``): for a stopped
-volley the middle of its slice of the ``"feed"`` part, ``t = start + before + (k + 1/2) t_feed``; on the
-move the release planner's time on the pass (docs/design.md §5). The true pose there is interpolated
-linearly in the :class:`~basebot_plan.drive.follower.FollowLog` (heading unwrapped); the true field
-velocity (vx, vy, omega) is the finite-difference derivative of the logged true pose, interpolated the
-same way: the release state is drawn from the tracking error of that run.
+**Release.** The follower fires each artifact at the plan's release time (``ShotRecord.release_s``:
+for a stopped volley the middle of its slice of the ``"feed"`` part, ``t = start + before + (k + 1/2)
+t_feed``; on the move the release planner's time on the pass, docs/design.md §5), in the control loop
+nearest it (:class:`~basebot_plan.drive.follower.Release`, at most half a loop period off), and the
+artifact leaves from the simulated robot's true pose and true field velocity (vx, vy, omega) at that
+moment: the release state is drawn from the tracking error of that run, and from the loop's timing.
 
 **Flywheel.** The timeline waits for the spin-up (``flywheel_spinup`` overlaps the leg, a ``"flywheel"``
 part holds for the rest), so the wheel is at its set point at release, up to a speed error: the release
@@ -276,12 +276,6 @@ class _Setup:
     motif: str | None
 
 
-def release_times_s(plan: RoutinePlan) -> tuple[tuple[float, ...], ...]:
-    """Per shot of ``plan``, each artifact's release time on the plan's clock (s): the planner's
-    (:attr:`~basebot_plan.routines.records.ShotRecord.release_s`; module doc)."""
-    return tuple(shot.release_s for shot in plan.shots)
-
-
 def _true_robot(robot: RobotParams, kv_scale: float, ka_scale: float) -> RobotParams:
     ff = robot.feedforward
     return replace(
@@ -321,20 +315,21 @@ def _run(setup: _Setup, seed_seq: np.random.SeedSequence, keep_log: bool = False
         imu_noise_rad=IMU_NOISE_RAD if setup.noise else 0.0,
         seed=sim_seed,
     )
-    log = follow(traj, drive, initial_pose_field=planned_start)
+    releases_s = [t for times in setup.release_s for t in times]
+    log = follow(traj, drive, initial_pose_field=planned_start, releases_s=releases_s)
 
     t = log.time_s
-    pose = log.true_pose_field.copy()
-    pose[:, 2] = np.unwrap(pose[:, 2])
-    vel = np.gradient(pose, t, axis=0)
+    pose = log.true_pose_field
     shooter = robot.shooter
     aim_ft = np.asarray(setup.goal.aim_xy_in) / IN_PER_FT
+    fired = iter(log.releases)
     scored_shots = []
     for times, ticks in zip(setup.release_s, setup.planned_ticks_per_s, strict=True):
-        rt = np.asarray(times)
-        at = np.stack([np.interp(rt, t, pose[:, i]) for i in range(3)], axis=-1)
-        v = np.stack([np.interp(rt, t, vel[:, i]) for i in range(3)], axis=-1)
-        error = rng.standard_normal(len(rt)) * (setup.flywheel_speed_error_fraction if setup.noise else 0.0)
+        volley = [next(fired) for _ in times]
+        at = np.array([r.true_pose_field for r in volley]).reshape(-1, 3)
+        v = np.array([r.true_vel_field for r in volley]).reshape(-1, 3)
+        spread = setup.flywheel_speed_error_fraction if setup.noise else 0.0
+        error = rng.standard_normal(len(times)) * spread
         released = release_state_unchecked(at, v, np.asarray(ticks) * (1.0 + error), shooter)
         passed = ball_pass(
             released.launcher_xy_ft,
@@ -453,8 +448,8 @@ def simulate(
         plan.trajectory,
         plan.field,
         plan.field.goal(plan.routine.alliance),
-        release_times_s(plan),
-        tuple(s.release_ticks_per_s for s in plan.shots),
+        tuple(shot.release_s for shot in plan.shots),
+        tuple(shot.release_ticks_per_s for shot in plan.shots),
         mismatch,
         noise,
         (lo, hi),

@@ -409,3 +409,65 @@ def test_place_is_only_for_an_unplaced_simulator_before_it_moves():
     moved.wait_until(0.1)
     with pytest.raises(ParameterError, match="place"):
         moved.place([0.0, 0.0, 0.0])
+
+
+# --- the feeder: each artifact fired at its planned time, and logged --------------------------------
+
+
+class ClockedFeeder:
+    """A feeder that notes the drive's clock and true state at each feed()."""
+
+    def __init__(self, drive, fail_at=None):
+        self.drive, self.fail_at, self.fed = drive, fail_at, []
+
+    def feed(self):
+        if len(self.fed) == self.fail_at:
+            raise RuntimeError("feeder servo jammed")
+        self.fed.append((self.drive.read().time_s, self.drive.true_pose_field.copy()))
+
+
+def test_the_feeder_fires_at_each_planned_time_within_half_a_loop_and_each_release_is_logged(line_48):
+    planned = (0.31, 0.3149, 1.0, line_48.duration)  # two due in one 20 ms loop, one at the very end
+    drive = SimDrive(initial_pose_field=line_48.start_pose_field)
+    feeder = ClockedFeeder(drive)
+    log = follow(line_48, drive, releases_s=planned, feeder=feeder)
+    assert len(feeder.fed) == len(log.releases) == len(planned)
+    t0 = log.time_s[0]
+    for release, want, (clock_s, true_pose) in zip(log.releases, planned, feeder.fed, strict=True):
+        assert release.planned_s == want
+        assert abs(release.time_s - want) <= 0.5 / 50.0 + 1e-12  # the nearest 50 Hz loop
+        assert clock_s - t0 == pytest.approx(release.time_s, abs=1e-9)  # fired in that loop
+        assert np.allclose(release.true_pose_field, true_pose)
+        assert np.allclose(release.true_pose_field, log.true_pose_field[release.loop])
+        assert np.allclose(release.estimated_pose_field, log.estimated_pose_field[release.loop])
+    # the logged velocity is the drive's own: the true pose's rate of change about the release
+    k = log.releases[2].loop
+    rate = (log.true_pose_field[k + 1] - log.true_pose_field[k - 1]) / (log.time_s[k + 1] - log.time_s[k - 1])
+    assert np.allclose(log.releases[2].true_vel_field, rate, atol=0.3)
+    assert log.releases[2].true_vel_field[0] > 10.0  # mid-line, moving in +x
+
+
+def test_a_feeder_that_raises_leaves_the_drive_at_zero_power(line_48):
+    drive = RecordingSim(initial_pose_field=line_48.start_pose_field)
+    with pytest.raises(DriveCallError, match="feed"):
+        follow(line_48, drive, releases_s=(0.2, 0.6), feeder=ClockedFeeder(drive, fail_at=1))
+    assert np.any(np.abs(drive.writes[-2]) > 0.05) and np.all(drive.writes[-1] == 0.0)
+    assert np.all(drive.powers == 0.0)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"releases_s": (0.5, 0.2)}, "releases_s must be non-decreasing"),
+        ({"releases_s": (-0.1,)}, "releases_s must be non-decreasing times within"),
+        ({"releases_s": (1e3,)}, "releases_s must be non-decreasing times within"),
+        ({"releases_s": (float("nan"),)}, "releases_s must be finite"),
+        ({"releases_s": "0.5"}, "releases_s must be an iterable"),
+        ({"feeder": object()}, "feeder must have a feed"),
+    ],
+)
+def test_bad_releases_or_feeder_are_refused_before_the_drive_is_touched(line_48, kwargs, match):
+    drive = RecordingSim()
+    with pytest.raises(ParameterError, match=match):
+        follow(line_48, drive, **kwargs)
+    assert drive.writes == [] and drive.reads == 0

@@ -174,6 +174,20 @@ def test_the_followed_three_row_routine_stops_only_where_the_plan_says(three_row
     # every volley on the move and every row: the robot is moving at each release and each row's ends
     for shot in plan.shots:
         assert (np.interp(shot.release_s, t, speed) > 3.0).all()
+    # the follower fired every artifact in the loop nearest its planned time, the robot moving then
+    assert [r.planned_s for r in log.releases] == list(plan.release_times_s)
+    assert len(log.releases) == sum(shot.balls for shot in plan.shots) == 12
+    for release in log.releases:
+        assert abs(release.time_s - release.planned_s) <= 0.5 / 50.0 + 1e-12
+        assert np.hypot(*release.true_vel_field[:2]) > 3.0
+    # speed continuous across every joint, planned and followed: no jump from one part to the next
+    joints = np.array([p.end_s for leg in plan.timeline for p in leg.parts][:-1])
+    for dt in (1e-6, 0.02):
+        before = np.hypot(*plan.trajectory.sample(joints - dt).vel_field[:, :2].T)
+        after = np.hypot(*plan.trajectory.sample(joints + dt).vel_field[:, :2].T)
+        assert np.abs(after - before).max() < 2.0 * dt * 50.0 * 1.01 + 1e-3  # 50 in/s^2 at most
+    followed_jump = np.abs(np.interp(joints + 0.02, t, speed) - np.interp(joints - 0.02, t, speed))
+    assert followed_jump.max() < 4.0  # 40 ms at up to 100 in/s^2
 
 
 def test_simulate_scores_the_moving_volleys_at_the_planned_times():

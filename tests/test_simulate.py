@@ -11,7 +11,7 @@ from basebot_plan.params import IN_PER_FT, ShooterParams
 from basebot_plan.robot.ballistics import launch_speed_ft_s, ticks_per_ft_s
 from basebot_plan.routines.planner import plan_routine
 from basebot_plan.routines.routine_file import load_routine
-from basebot_plan.simulate import ball_pass, release_times_s, scored, simulate
+from basebot_plan.simulate import ball_pass, scored, simulate
 
 RUNS = 4
 
@@ -73,7 +73,8 @@ def test_release_times_are_inside_each_shots_feed_part():
     plan = default_plan()
     feed = plan.trajectory.robot.shooter.feed_time_per_artifact_s
     entries = {e.index: e for e in plan.timeline}
-    for shot, times in zip(plan.shots, release_times_s(plan), strict=True):
+    for shot in plan.shots:
+        times = shot.release_s
         entry = entries[shot.index]
         assert len(times) == shot.balls
         assert times[-1] == pytest.approx(entry.end_s - feed / 2.0)  # feed is the entry's last part

@@ -10,9 +10,9 @@ from .._lazy import lazy_exports
 __getattr__, __dir__, __all__ = lazy_exports(
     __name__,
     {
-        **dict.fromkeys(["FollowLog", "FollowMetrics", "follow"], ".follower"),
+        **dict.fromkeys(["FollowLog", "FollowMetrics", "Release", "follow"], ".follower"),
         "AimAssist": ".follow_options",
-        **dict.fromkeys(["Drive", "DriveReading"], ".interface"),
+        **dict.fromkeys(["Drive", "DriveReading", "Feeder"], ".interface"),
         "ReadingMonitor": ".monitor",
         **dict.fromkeys(["LimelightReading", "SimDrive", "SimLimelight"], ".sim"),
         **dict.fromkeys(["FlightRecorderLog", "read_flight_recorder_log"], ".flight_recorder"),

@@ -138,6 +138,11 @@ class FollowOptions:
             defaults (:data:`DEFAULT_MAX_TRACKING_ERROR_IN`, :data:`DEFAULT_MAX_TRACKING_ERROR_RAD`)
             are far beyond any run that still follows its path; a drive that cannot keep up with its
             trajectory passes them too (pass ``None`` to log such a run to its timeout).
+        releases_s: the planned release times on the trajectory's clock (s), non-decreasing, within
+            [0, duration]: at each the follower calls ``feeder.feed()`` (in the first loop at most half
+            a loop period before it) and logs the release (:class:`~.follower.Release`). Empty: none.
+        feeder: a :class:`~basebot_plan.drive.interface.Feeder` (``feed()``), or ``None`` (the releases
+            are logged only, as in simulation).
     """
 
     robot: RobotParams
@@ -153,6 +158,8 @@ class FollowOptions:
     delay_loops: int
     max_tracking_error_in: float | None
     max_tracking_error_rad: float | None
+    releases_s: tuple[float, ...] = ()
+    feeder: object | None = None
 
     @property
     def loop_period_s(self) -> float:
@@ -177,6 +184,8 @@ def follow_options(
     delay_loops,
     max_tracking_error_in,
     max_tracking_error_rad,
+    releases_s=(),
+    feeder=None,
 ) -> FollowOptions:
     """:func:`~basebot_plan.drive.follower.follow`'s arguments checked, in this order (a ParameterError
     naming the first bad one, before the drive is read or written), as :class:`FollowOptions`; a
@@ -198,6 +207,11 @@ def follow_options(
     if max_tracking_error_rad is not None:
         max_tracking_error_rad = _heading_bound(max_tracking_error_rad, "max_tracking_error_rad")
     localizer = _localizer(localizer, trajectory, drive, robot, initial_pose_field)
+    releases_s = _releases(releases_s, trajectory.duration)
+    if feeder is not None and not callable(getattr(feeder, "feed", None)):
+        raise ParameterError(
+            f"feeder must have a feed() method (a Feeder) or be None, got {type(feeder).__name__}"
+        )
     return FollowOptions(
         robot=robot,
         loop_hz=loop_hz,
@@ -212,7 +226,24 @@ def follow_options(
         delay_loops=delay_loops,
         max_tracking_error_in=max_tracking_error_in,
         max_tracking_error_rad=max_tracking_error_rad,
+        releases_s=releases_s,
+        feeder=feeder,
     )
+
+
+def _releases(releases_s: object, duration_s: float) -> tuple[float, ...]:
+    """``releases_s`` as a tuple of floats, non-decreasing, within [0, ``duration_s``]."""
+    if isinstance(releases_s, str) or not isinstance(releases_s, Iterable):
+        raise ParameterError(f"releases_s must be an iterable of times (s), got {releases_s!r}")
+    times = finite_array(list(releases_s), "releases_s")
+    if times.ndim != 1:
+        raise ParameterError(f"releases_s must be a flat sequence of times (s), got shape {times.shape}")
+    if times.size and (times.min() < 0.0 or times.max() > duration_s + 1e-9 or (np.diff(times) < 0).any()):
+        raise ParameterError(
+            f"releases_s must be non-decreasing times within the trajectory's [0, {duration_s:.3f}] s, "
+            f"got {times.tolist()}"
+        )
+    return tuple(float(t) for t in times)
 
 
 def _check_trajectory_and_drive(trajectory: object, drive: object) -> None:

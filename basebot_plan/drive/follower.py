@@ -24,6 +24,12 @@ further from the target than ``max_tracking_error_in`` / ``max_tracking_error_ra
 with the log so far). Its arguments, gains beyond the sampled loop's stability limit among them, are
 refused before it starts (:mod:`~basebot_plan.drive.follow_options`).
 
+Releases (docs/design.md §5): given a routine's planned release times (``releases_s``), the follower
+fires the feeder (:class:`~basebot_plan.drive.interface.Feeder`) once per artifact, in the first loop at
+most half a loop period before its planned time (so at most half a period off it), after that loop's
+powers are written, and logs each release (:class:`Release`: the loop, the times, the estimated pose and,
+on a simulator, the true pose and velocity). The routine's ``follow`` passes its shots' release times.
+
 Aim assist (reference §2.2): while shooting (the :class:`AimAssist` windows), the Limelight's rotation
 modifier r_mod = t_x / t_x,max * k_steer (eq. 16) becomes a heading-rate command
 omega_aim = -r_mod * omega_max (t_x is positive to the right, so the robot turns clockwise toward it;
@@ -45,7 +51,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import DriveFaultError, TrackingDivergedError
-from ..geometry import wrap_angle, wrap_angle_float
+from ..geometry import rotate_float, wrap_angle, wrap_angle_float
 from ..motion.trajectory import Trajectory
 from ..params import RobotParams
 from ..robot.feedforward import MotorFeedforward
@@ -92,6 +98,27 @@ class FollowMetrics:
 
 
 @dataclass(frozen=True)
+class Release:
+    """One artifact fired by the follower (module doc).
+
+    Attributes:
+        planned_s: its planned release time on the trajectory's clock (s).
+        time_s: the loop time it was fired at (s), within half a loop period of ``planned_s``.
+        loop: the loop it was fired in.
+        estimated_pose_field: (3,) the localizer's pose then.
+        true_pose_field: (3,) the drive's true pose then, or ``None`` (not a simulator).
+        true_vel_field: (3,) the drive's true field velocity then (in/s, in/s, rad/s), or ``None``.
+    """
+
+    planned_s: float
+    time_s: float
+    loop: int
+    estimated_pose_field: np.ndarray
+    true_pose_field: np.ndarray | None
+    true_vel_field: np.ndarray | None
+
+
+@dataclass(frozen=True)
 class FollowLog:
     """One run of :func:`follow`, one row per control loop (K loops).
 
@@ -112,6 +139,8 @@ class FollowLog:
         end_pose_field: (3,) the trajectory's final pose.
         settled: whether the run ended by settling (False = timeout).
         metrics: :class:`FollowMetrics`.
+        releases: the artifacts fired (:class:`Release`), in order; fewer than planned only when the
+            run stopped early.
     """
 
     time_s: np.ndarray
@@ -128,6 +157,7 @@ class FollowLog:
     end_pose_field: np.ndarray
     settled: bool
     metrics: FollowMetrics = field(repr=False)
+    releases: tuple[Release, ...] = ()
 
 
 def follow(
@@ -147,6 +177,8 @@ def follow(
     delay_loops: int = 1,
     max_tracking_error_in: float | None = DEFAULT_MAX_TRACKING_ERROR_IN,
     max_tracking_error_rad: float | None = DEFAULT_MAX_TRACKING_ERROR_RAD,
+    releases_s=(),
+    feeder=None,
 ) -> FollowLog:
     """Follow ``trajectory`` on ``drive`` with the reference's control loop (module doc) and log it.
 
@@ -155,8 +187,9 @@ def follow(
         drive: any :class:`~basebot_plan.drive.interface.Drive`.
         robot, loop_hz, timeout_after_end_s, position_tol_in, heading_tol_rad, speed_tol_in_per_s, aim,
             localizer, controller, initial_pose_field, delay_loops, max_tracking_error_in,
-            max_tracking_error_rad: the options, as :class:`~basebot_plan.drive.follow_options.FollowOptions`
-            describes them (``initial_pose_field`` with ``localizer``).
+            max_tracking_error_rad, releases_s, feeder: the options, as
+            :class:`~basebot_plan.drive.follow_options.FollowOptions` describes them
+            (``initial_pose_field`` with ``localizer``).
 
     Returns:
         A :class:`FollowLog` with its :class:`FollowMetrics`.
@@ -167,8 +200,8 @@ def follow(
             outside ``robot.safety``'s range, a clock that ran backwards or jumped more than a few loop
             periods, an encoder or heading jump faster than the robot moves in a loop period:
             :class:`~basebot_plan.drive.monitor.ReadingMonitor`), or powers that came out non-finite.
-        DriveCallError: the drive's ``read``, ``write`` or ``wait_until`` raised (chained ``from`` it; a
-            DriveFaultError too).
+        DriveCallError: the drive's ``read``, ``write`` or ``wait_until``, or the feeder's ``feed``,
+            raised (chained ``from`` it; a DriveFaultError too).
         TrackingDivergedError: the tracking bound was passed (with the partial log).
 
     Every way out (the end, a fault, an exception from the drive or the localizer, KeyboardInterrupt,
@@ -190,6 +223,8 @@ def follow(
         delay_loops=delay_loops,
         max_tracking_error_in=max_tracking_error_in,
         max_tracking_error_rad=max_tracking_error_rad,
+        releases_s=releases_s,
+        feeder=feeder,
     )
     run = _FollowRun(trajectory, drive, options)
     monitor, times = run.monitor, run.times
@@ -237,6 +272,8 @@ class _FollowRun:
         self.monitor = ReadingMonitor(robot, loop_period_s=options.loop_period_s)
         self.settle_time: float | None = None
         self.diverged: tuple[float, float] | None = None
+        self.due = deque(options.releases_s)
+        self.releases: list[Release] = []
 
     def period(self, k: int, reading: DriveReading) -> bool:
         """Loop ``k`` on its checked reading (module doc, steps 2-5): the pose, the tracking bound, the
@@ -286,10 +323,25 @@ class _FollowRun:
         written = self.written
         written[k] = self.pending.popleft()
         drive_call(self.drive, "write", k, written[k].copy())
+        self.fire_due(k, pose)
         if self.times[k] >= self.duration - 1e-9 and _settled(pose, vel, self.end_pose, self.options):
             self.settle_time = float(self.times[k])
             return False
         return True
+
+    def fire_due(self, k: int, pose: np.ndarray) -> None:
+        """Fire the feeder for every release due by loop ``k`` (at most half a period ahead), and log it."""
+        t_k, half = float(self.times[k]), 0.5 * self.options.loop_period_s
+        while self.due and self.due[0] <= t_k + half:
+            planned = self.due.popleft()
+            if self.options.feeder is not None:
+                drive_call(self.options.feeder, "feed", k)
+            truth = None if self.truth is None else self.truth[k].copy()
+            vel = None
+            if truth is not None and hasattr(self.drive, "true_vel_robot"):
+                vx, vy, omega = (float(v) for v in self.drive.true_vel_robot)
+                vel = np.array([*rotate_float(vx, vy, float(truth[2])), omega])
+            self.releases.append(Release(planned, t_k, k, np.array(pose, dtype=float), truth, vel))
 
     def log(self, n: int) -> FollowLog:
         """The log of loops 0 to ``n`` - 1, with its metrics."""
@@ -311,6 +363,7 @@ class _FollowRun:
             end_pose_field=self.end_pose,
             settled=self.settle_time is not None,
             metrics=_metrics(target_pose, est, truth, self.end_pose, self.settle_time, clipped),
+            releases=tuple(self.releases),
         )
 
 

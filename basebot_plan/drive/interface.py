@@ -1,10 +1,12 @@
 """The Drive protocol: what the follower needs from a drive, and nothing else (docs/design.md §6).
 
 A drive is read (time, the two dead wheels, the IMU, the battery) and written (four motor powers,
-FL, BL, BR, FR, each in [-1, 1]). Its clock is its own: :meth:`Drive.wait_until` lets time pass until
-the next control loop, which on a robot is a sleep, on :class:`~basebot_plan.drive.sim.SimDrive` is
-physics integration, and on :class:`~basebot_plan.drive.replay.ReplayDrive` is moving to the next logged
-sample. A hardware port implements these three methods.
+FL, BL, BR, FR, each in [-1, 1]). A :class:`Feeder` pushes one artifact into the flywheel; the follower
+calls it at a routine's planned release times. A drive's clock is its own: :meth:`Drive.wait_until`
+lets time pass until the next control loop, which on a robot is a sleep, on
+:class:`~basebot_plan.drive.sim.SimDrive` is physics integration, and on
+:class:`~basebot_plan.drive.replay.ReplayDrive` is moving to the next logged sample. A hardware
+port implements these three methods (and a Feeder).
 
 What the follower expects of them (:mod:`~basebot_plan.drive.monitor`): each ``wait_until`` lets about
 one loop period pass, so consecutive readings' ``time_s`` never go back and advance by at most a few
@@ -59,4 +61,13 @@ class Drive(Protocol):
 
     def wait_until(self, time_s: float) -> None:
         """Let the drive's clock run to ``time_s`` (s) with the powers last written."""
+        ...
+
+
+@runtime_checkable
+class Feeder(Protocol):
+    """The launcher's feeder as the follower sees it: one call, one artifact into the flywheel."""
+
+    def feed(self) -> None:
+        """Push the next artifact into the flywheel now."""
         ...

@@ -184,13 +184,21 @@ class RoutinePlan:
 
     def follow(self, drive=None, **kwargs):
         """The reference's control loop over the whole routine on ``drive`` (a SimDrive at the routine's
-        start by default); keyword arguments go to :func:`~basebot_plan.drive.follower.follow`."""
+        start by default), firing ``feeder`` (a keyword argument, e.g. the robot's feeder servo) at
+        every artifact's planned release time (:attr:`release_times_s`, unless ``releases_s`` is given);
+        keyword arguments go to :func:`~basebot_plan.drive.follower.follow`."""
         from ..drive.follower import follow
         from ..drive.sim import SimDrive
 
         if drive is None:
             drive = SimDrive(self.trajectory.robot, initial_pose_field=self.trajectory.start_pose_field)
+        kwargs.setdefault("releases_s", self.release_times_s)
         return follow(self.trajectory, drive, **kwargs)
+
+    @property
+    def release_times_s(self) -> tuple[float, ...]:
+        """Every artifact's planned release time on the routine's clock (s), in order, volley by volley."""
+        return tuple(t for shot in self.shots for t in shot.release_s)
 
     def to_dict(self) -> dict:
         """The plan as JSON-able data (headings in degrees wrapped to (-180, 180], as the CLI prints them)."""
