@@ -1,9 +1,10 @@
 """Minimum-time free paths (basebot_plan.motion.optimal).
 
-Oracles: ``plan_path`` (toppra) on the same waypoints, which the optimum may never be slower than; the
-closed-form time of a straight rest-to-rest line; the independent ``validate`` (with the field) on every
-answer; a dense point sampling of the footprint against circle obstacles; ``shot_feasibility`` at a
-region pass-through; finite differences of the sampled segment.
+Oracles: ``plan_path`` (toppra) on the same waypoints, which the optimum may never be slower than (the
+bench's routes and the seed: tests/test_optimal_seed.py); the closed-form time of a straight
+rest-to-rest line; the independent ``validate`` (with the field) on every answer; a dense point sampling
+of the footprint against circle obstacles; ``shot_feasibility`` at a region pass-through; finite
+differences of the sampled segment.
 """
 
 import math
@@ -20,6 +21,7 @@ from basebot_plan.motion.optimal_nlp import _robot_twist_sx
 from basebot_plan.motion.optimal_segment import OptimalSegment
 from basebot_plan.motion.passes import PassPoint, PassPose, PassRegion
 from basebot_plan.motion.paths import Constant
+from basebot_plan.motion.standard_paths import STANDARD_PATHS
 from basebot_plan.motion.timing import plan_path
 from basebot_plan.motion.trajectory import robot_twist
 from basebot_plan.motion.validation import validate
@@ -32,54 +34,7 @@ FIELD = load_field()
 ROBOT = RobotParams()
 HALF_PI = 0.5 * math.pi
 
-# The standard routes with a heading change (docs/design.md §4's table): waypoints, plan_path options,
-# and the field the footprint is checked against (the bench path starts at heading 1.5708 against the
-# wall at y = -72: 3e-5 in past it, within the field check's CONTACT_TOL_IN).
-ROUTES = {
-    "48 in while turning 90 deg": (np.array([[0.0, 0.0, 0.0], [48.0, 0.0, HALF_PI]]), {}, FIELD),
-    "quarter-turn curve, radius 36": (
-        np.array([[0.0, -36.0, 0.0], [36.0, 0.0, HALF_PI]]),
-        {"start_tangent_rad": 0.0, "end_tangent_rad": HALF_PI},
-        FIELD,
-    ),
-    "wall to shooting spot": (
-        np.array([[-12.0, -63.0, HALF_PI], [-12.0, 12.0, 0.75 * math.pi]]),
-        {},
-        FIELD,
-    ),
-    "5 waypoints (the bench path)": (
-        np.array(
-            [
-                [-12.0, -63.0, 1.5708],
-                [-36.0, -30.0, 2.0],
-                [-10.0, -5.0, 2.6],
-                [20.0, 10.0, 2.2],
-                [-12.0, 12.0, 2.3562],
-            ]
-        ),
-        {},
-        FIELD,
-    ),
-}
-
-
-@pytest.mark.parametrize("name", list(ROUTES))
-def test_standard_routes_are_faster_than_plan_path_and_pass_validate(name):
-    waypoints, options, field = ROUTES[name]
-    result = optimize_path(waypoints, field=field, **options)
-    toppra = plan_path(waypoints, **options)
-    assert result.optimized, result.refinements
-    assert result.guess_duration_s == pytest.approx(toppra.duration, rel=1e-12)
-    assert result.duration_s <= 0.97 * toppra.duration  # every route saves at least 3 %
-    report = validate(result.trajectory, field=field)  # the limits, voltage and traction, the walls
-    assert report.ok(), str(report)
-    end = result.trajectory.sample(result.duration_s)
-    assert np.allclose(end.pose_field[:2], waypoints[-1, :2], atol=1e-5)
-    assert abs(math.remainder(end.pose_field[2] - waypoints[-1, 2], 2 * math.pi)) < 1e-5
-    assert np.allclose(end.vel_field, 0.0, atol=1e-5)
-    for i, w in enumerate(waypoints[1:-1]):  # default pass-through: position exact, heading free
-        at = result.trajectory.sample(result.waypoint_times_s[i + 1])
-        assert np.allclose(at.pose_field[:2], w[:2], atol=1e-5)
+ROUTES = {path.name: np.array(path.waypoints) for path in STANDARD_PATHS}  # the bench's routes
 
 
 def test_a_straight_line_takes_its_closed_form_time():
@@ -100,7 +55,7 @@ def test_a_straight_line_takes_its_closed_form_time():
     # ... and slower than toppra's exact answer, so the result falls back to it and says so
     assert not between.optimized and between.status == "fallback"
     assert between.duration_s == pytest.approx(plan_path(line, heading=Constant()).duration, rel=1e-12)
-    assert "slower than plan_path" in between.refinements[-1]
+    assert "slower than the seed's" in between.reason and between.trajectory is between.seed
 
 
 def _circle_clear(trajectory, centre, radius, dt_s=2e-3):
@@ -189,10 +144,9 @@ def test_few_knots_slip_between_them_and_are_tightened_until_valid():
 
 def test_infeasible_boundary_conditions_name_the_limit():
     line = np.array([[0.0, 0.0, 0.0], [48.0, 0.0, 0.0]])
-    with pytest.raises(InfeasiblePathError, match="wheel_speed") as info:
+    with pytest.raises(ParameterError, match="start_vel .* breaks the wheel_speed limit"):
         optimize_path(line, start_vel=[60.0, 0.0, 0.0])
-    assert info.value.return_code == "wheel_speed"
-    with pytest.raises(InfeasiblePathError, match="angular_speed"):
+    with pytest.raises(ParameterError, match="end_vel .* breaks the angular_speed limit"):
         optimize_path(line, end_vel=[0.0, 0.0, 4.0])
     with pytest.raises(InfeasiblePathError, match="red_goal"):
         optimize_path(np.array([[-40.0, 40.0, 0.0], [-62.0, 62.0, 0.0]]), field=FIELD)
@@ -227,7 +181,7 @@ def test_bad_arguments_are_parameter_errors():
 
 
 def test_a_warm_start_reuses_the_problem_and_converges_in_fewer_iterations():
-    waypoints = ROUTES["wall to shooting spot"][0]
+    waypoints = ROUTES["wall to shooting spot"]
     first = optimize_path(waypoints, field=FIELD)
     moved = waypoints + [[2.0, 0.0, 0.0], [0.0, -1.0, 0.1]]  # re-plan from where the robot is now
     warm = optimize_path(moved, field=FIELD, warm_start=first)
@@ -268,7 +222,7 @@ def test_the_segment_samples_its_scheme_exactly():
 
 
 def test_the_optimal_segment_sampled_through_a_trajectory_matches_its_knots():
-    result = optimize_path(ROUTES["48 in while turning 90 deg"][0])
+    result = optimize_path(ROUTES["48 in turning 90 deg"])
     x, _, _ = result.planner.unpack(result.solution[0])
     (segment,) = result.trajectory.segments
     sample = result.trajectory.sample(segment.t_knots_s)
@@ -327,7 +281,7 @@ def test_circle_depths_by_hand():
 def test_the_casadi_corners_equal_the_field_check_s():
     import casadi as ca
 
-    result = optimize_path(ROUTES["48 in while turning 90 deg"][0], knots=8)
+    result = optimize_path(ROUTES["48 in turning 90 deg"], knots=8)
     corners = result.planner._corner_function()
     rng = np.random.default_rng(5)
     poses = np.column_stack([rng.uniform(-60.0, 60.0, size=(20, 2)), rng.uniform(-7.0, 7.0, size=20)])

@@ -91,6 +91,6 @@ def test_every_leg_of_the_default_shoot_intake_shoot_routine_is_never_slower():
     # Every other moving leg says why it is toppra's: the free path was not faster, or it runs on at speed.
     timed = [n for e in optimized.timeline for n in e.notes if "toppra" in n]
     assert len(timed) >= 4
-    # Free paths start and end at rest; where toppra's legs join at speed they win, and the planner keeps
-    # them (issue 18: the optimizer takes no boundary velocity yet), so the optimized plan is never slower.
+    # The planner asks for free paths from rest to rest; where toppra's legs join at speed they win, and
+    # the planner keeps them, so the optimized plan is never slower.
     assert optimized.total_time_s <= plain.total_time_s + 1e-6

@@ -1,11 +1,12 @@
-"""The free-path optimizer's initial guess (docs/design.md §12), and how many knots each leg gets.
+"""The free-path optimizer's seed and initial guess (docs/design.md §12), and how many knots each leg gets.
 
-The guess is ``plan_path`` on the same waypoints (``heading`` is its heading mode), in pieces stopped at
-every pass-through that asks for a stop, with each leg's time the time plan_path takes between the
-waypoints. Where plan_path cannot plan the waypoints at all (a start velocity its spline cannot
-follow), straight rest-to-rest legs stand in. The legs share ``knots`` by their guess times (at least
-``MIN_KNOTS_PER_LEG`` each; a warm start keeps its own), and the guess's states at those knots start
-the solve.
+The seed is a timed fixed path through the same waypoints: by default ``plan_path``'s (``heading`` is
+its heading mode), in pieces stopped at every pass-through that asks for a stop; or a trajectory the
+caller gives (a routine's toppra leg). Each leg's time is the time the seed takes between the
+waypoints, and the seed's poses (headings included) and velocities at the knots start the solve. Where
+plan_path cannot plan the waypoints at all (a start velocity its spline cannot follow), straight
+rest-to-rest legs stand in. The legs share ``knots`` by their seed times (at least
+``MIN_KNOTS_PER_LEG`` each; a warm start keeps its own).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InfeasiblePathError
+from ..geometry import turn_offset
 from ..params import RobotParams
 from .optimal_segment import OptimalSegment
 from .passes import pass_met
@@ -30,10 +32,21 @@ MIN_KNOTS_PER_LEG = 4
 """Fewest intervals on one leg."""
 
 
+def seed_trajectory(waypoints, heading, robot, start_vel, end_vel, specs, tangents) -> tuple[Trajectory, str]:
+    """The default seed: plan_path's trajectory on the waypoints (see
+    :func:`~basebot_plan.motion.optimal.optimize_path`), and ``""``; where plan_path cannot plan them,
+    straight rest-to-rest legs and why plan_path failed."""
+    try:
+        return _guess_trajectory(waypoints, heading, robot, start_vel, end_vel, specs, tangents), ""
+    except InfeasiblePathError as exc:  # e.g. a start velocity the spline cannot follow
+        return _straight_guess(waypoints, robot), str(exc)
+
+
 @dataclass(frozen=True)
 class Guess:
-    """plan_path's answer (or, where plan_path fails, ``failure`` says why and a straight rest-to-rest
-    guess stands in), whether it meets the pass-throughs, and its states at the knots of its legs."""
+    """The seed (plan_path's answer, a given trajectory, or, where plan_path fails, a straight
+    rest-to-rest guess with ``failure`` saying why), whether it meets the pass-throughs, and its states
+    at the knots of its legs."""
 
     trajectory: Trajectory
     failure: str
@@ -43,15 +56,10 @@ class Guess:
     states: np.ndarray
 
     @classmethod
-    def plan(cls, waypoints, heading, robot, start_vel, end_vel, specs, tangents, total, warm_start) -> Guess:
-        """Plan the guess and cut it at the waypoints into legs of ``total`` knots in all (see
+    def cut(cls, traj: Trajectory, failure: str, waypoints, specs, total, warm_start) -> Guess:
+        """Cut the seed ``traj`` at the waypoints into legs of ``total`` knots in all (see
         :func:`~basebot_plan.motion.optimal.optimize_path`; a warm start's knots per leg when it has as
-        many legs)."""
-        try:
-            traj = _guess_trajectory(waypoints, heading, robot, start_vel, end_vel, specs, tangents)
-            failure = ""
-        except InfeasiblePathError as exc:  # e.g. a start velocity the spline cannot follow
-            traj, failure = _straight_guess(waypoints, robot), str(exc)
+        many legs), each leg's time the seed's time between its waypoints."""
         pass_t = _pass_times(traj, waypoints)
         at = traj.sample(pass_t[1:-1])
         meets = not failure and all(
@@ -69,11 +77,12 @@ class Guess:
         )
         sample = traj.sample(t_knots)
         states = np.hstack([sample.pose_field, sample.vel_field])
+        states[:, 2] += turn_offset(states[0, 2], waypoints[0, 2])  # on the start heading's branch
         return cls(traj, failure, meets, leg_t, leg_knots, states)
 
     @property
     def duration_s(self) -> float:
-        """plan_path's duration (s); NaN when plan_path could not plan the waypoints."""
+        """The seed's duration (s); NaN when plan_path could not plan the waypoints."""
         return math.nan if self.failure else self.trajectory.duration
 
 

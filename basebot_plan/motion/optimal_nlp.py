@@ -9,8 +9,10 @@ on interval k is the field acceleration ``U_k = (ax, ay, alpha)``, constant on t
 
     q(t_k + tau) = q_k + v_k tau + U_k tau^2 / 2,     v(t_k + tau) = v_k + U_k tau,    0 <= tau <= dt_l
 
-and the knots are joined by that formula (the shooting constraints). :class:`OptimalSegment` samples
-the solution with the same formula, so what is checked is what was optimised. The objective is
+and the knots are joined by that formula (the shooting constraints). The start state is fixed; the end
+pose is, and so is the end velocity unless it is free (``free_end``: then only the limits bound it).
+:class:`OptimalSegment` samples the solution with the same formula, so what is checked is what was
+optimised. The objective is
 ``sum_l T_l`` plus a small penalty on control changes (``SMOOTHING_WEIGHT``, ASSUMPTION) that makes
 singular arcs (cruising, where many controls are optimal) unique.
 
@@ -34,6 +36,8 @@ the field-to-robot rotation and M the 4 x 3 matrix of eq. 38 (w and the lateral 
   deceleration alone would ask for P - kS (574 in/s^2 for the tuned robot, beyond what traction allows). Wheel
   speeds ``v = M B v_field`` and accelerations ``a = M (B U + omega (v_y, -v_x, 0))``
   (docs/design.md §6), at each interval's start, midpoint and end with that interval's control;
+- the total time ``sum_l T_l`` at most a bound given with the other bounds (:meth:`OptimalPlanner.bounds`:
+  the seed's duration, so the answer cannot be slower than the seed, or none);
 - the footprint (the robot file's rectangle, rotated with the heading) inside the walls at every knot
   but pinned ones, and outside every keep-out of the field (the goal bases) and every circle obstacle
   (other robots, :class:`~basebot_plan.footprint.KeepOutCircle`): per obstacle and interval, a separating
@@ -170,6 +174,8 @@ class OptimalPlanner:
         circles: the circle obstacles (their number shapes the problem; centres and radii are parameters).
         polygons: ``(name, ConvexPolygon)`` keep-outs of the field to stay out of.
         walls_in: ``(x_min, x_max, y_min, y_max)`` the footprint stays within (wall clearance included).
+        free_end: the end velocity is free (a decision variable within the limits: the wheel speeds,
+            the angular speed and the wheel voltages at the last knot) rather than the end state's.
 
     Attributes:
         key: the structure (a planner is reused by a warm start only for the same key).
@@ -187,13 +193,15 @@ class OptimalPlanner:
         circles: tuple[KeepOutCircle, ...],
         polygons: tuple[tuple[str, ConvexPolygon], ...],
         walls_in: tuple[float, float, float, float],
+        free_end: bool = False,
     ):
         self.robot = robot
         self.leg_knots = leg_knots
         self.n_circles = len(circles)
         self.polygons = polygons
         self.walls_in = walls_in
-        self.key = self.structure_key(robot, leg_knots, passes, circles, polygons, walls_in)
+        self.free_end = free_end
+        self.key = self.structure_key(robot, leg_knots, passes, circles, polygons, walls_in, free_end)
         self.n_legs = len(leg_knots)
         self.n_knots = sum(leg_knots) + 1
         lim = robot.limits
@@ -213,9 +221,11 @@ class OptimalPlanner:
         circles: tuple[KeepOutCircle, ...],
         polygons: tuple[tuple[str, ConvexPolygon], ...],
         walls_in: tuple[float, float, float, float],
+        free_end: bool = False,
     ) -> tuple:
         """The :attr:`key` of the planner these arguments would build (its arguments' order)."""
-        return (robot, leg_knots, tuple(_pass_key(p) for p in passes), len(circles), polygons, walls_in)
+        passes_key = tuple(_pass_key(p) for p in passes)
+        return (robot, leg_knots, passes_key, len(circles), polygons, walls_in, free_end)
 
     # layout of the decision vector
     def _slices(self) -> dict[str, slice]:
@@ -247,7 +257,8 @@ class OptimalPlanner:
         self._fixed[[0, -1]] = True
         rows = _Rows()
         rows.add(X[:, 0] - p[0:_STATE], 0.0, 0.0, "the start state", "start")
-        rows.add(X[:, -1] - p[_STATE : 2 * _STATE], 0.0, 0.0, "the end state", "end")
+        end = slice(0, 3) if self.free_end else slice(0, _STATE)  # a free end: its pose only
+        rows.add(X[end, -1] - p[_STATE : 2 * _STATE][end], 0.0, 0.0, "the end state", "end")
 
         per_leg = np.zeros((self.n_legs, n_int))
         per_leg[self._leg_of, np.arange(n_int)] = 1.0 / np.asarray(self.leg_knots)[self._leg_of]
@@ -256,6 +267,7 @@ class OptimalPlanner:
         rows.add_mapped(interval.map(n_int)(X[:, :-1], X[:, 1:], U, dt), blocks)
         speed_end = ca.mtimes(self._matrix, _robot_twist_sx(X[2, -1], X[3:6, -1], U[:, -1])[0])
         rows.add(speed_end / lim.max_wheel_speed_in_per_s, -1.0, 1.0, "wheel_speed at the end", "wheel_speed")
+        rows.add(ca.sum1(T), 0.0, ca.inf, "the total time", "total_time")
 
         corners = self._corner_function().map(k_total)(X)  # (8, K): x0, y0, ..., x3, y3 per knot
         self._add_obstacles(rows, z[sl["poly"]], z[sl["circ"]], corners, p[2 * _STATE + 5 * len(passes) :])
@@ -417,9 +429,13 @@ class OptimalPlanner:
             return [*spec.point_in, spec.radius_in, h + float(turn_offset(h, guess_heading_rad)), 0.0]
         return [0.0] * 5
 
-    def bounds(self, scales: dict[str, float], margins: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
-        """lbg, ubg with the limits of each kind scaled (refinement) and the obstacle margin grown."""
+    def bounds(
+        self, scales: dict[str, float], margins: dict[str, float], time_cap_s: float
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """lbg, ubg with the limits of each kind scaled (refinement), the obstacle margin grown and the
+        total time at most ``time_cap_s`` (s; ``math.inf``: unbounded)."""
         lbg, ubg = self.lbg.copy(), self.ubg.copy()
+        ubg[self._kinds == "total_time"] = time_cap_s
         for kind, scale in scales.items():
             sel = self._kinds == kind
             lbg[sel] *= scale
