@@ -3,6 +3,7 @@
 
 import json
 import tomllib
+from pathlib import Path
 
 import pytest
 
@@ -94,3 +95,17 @@ def test_every_leg_of_the_default_shoot_intake_shoot_routine_is_never_slower():
     # The planner asks for free paths from rest to rest; where toppra's legs join at speed they win, and
     # the planner keeps them, so the optimized plan is never slower.
     assert optimized.total_time_s <= plain.total_time_s + 1e-6
+
+
+ROUTINES = sorted((Path(__file__).parents[1] / "problems" / "routines").rglob("*.toml"))
+
+
+@pytest.mark.parametrize("path", ROUTINES, ids=lambda p: p.name)
+def test_optimizing_a_shipped_routine_never_makes_it_slower(path):
+    # each free path is never slower than toppra's leg (its seed), and stopping for one is weighed
+    # against toppra's timing of it, so no join is lost: the whole routine is no slower either
+    routine = bp.load_routine(path)
+    timed = bp.plan_routine(routine, optimize=False)
+    optimized = bp.plan_routine(routine, optimize=True)
+    assert optimized.total_time_s <= timed.total_time_s + 1e-9
+    assert optimized.feasible or not timed.feasible

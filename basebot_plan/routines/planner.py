@@ -162,13 +162,17 @@ class _Planner:
         """Add ``stretch`` to the moving chain, joined at speed, where that is quicker than stopping at the
         joint and the joined chain keeps the limits and clears the field; else end the chain there and
         start the next one, from rest, with ``stretch`` (:meth:`alone`). A free path runs into nothing, so
-        after one the join is tried on toppra's timing of its leg instead (which then replaces it)."""
+        after one the join is tried on toppra's timing of its leg instead (which then replaces it), and
+        stopping for one is weighed with toppra's timing of it: ``--optimize`` never loses a join."""
         alone, alone_notes = self.alone(stretch, state.pose, optimize)
         chain = self.chain
         base = chain.fallback if chain is not None and chain.free else chain
         if base is not None and not base.free:
             joined = self.best_join(base, stretch, turn_out)
-            stopped = chain.trajectory.duration + alone.trajectory.duration
+            # against stopping with toppra's timing of the leg: a free path runs on into nothing, so
+            # taking one where running on is quicker could only cost the joins after it
+            toppra_alone = alone.fallback if alone.free else alone
+            stopped = chain.trajectory.duration + toppra_alone.trajectory.duration
             if joined is not None and joined.trajectory.duration < stopped - JOIN_GAIN_S:
                 speed = joined.speed_at(joined.bounds_s[-2])
                 saved = stopped - joined.trajectory.duration
@@ -232,15 +236,17 @@ class _Planner:
             if stretch.start_tangent is None and all(t is None for t in stretch.tangents):
                 raise
             chain = time_chain(start, [stretch.straight()], self.constraints, self.robot)
-        notes = []
+        notes, seed = [], chain.trajectory  # toppra's leg through the same waypoints: the free path's seed
         if len(stretch.targets) == 1 and field_collisions(chain.trajectory, self.field, self.robot):
             via = self.via(start, chain.stretches[0])
             if via is not None:
                 chain, note = via
                 notes.append(note)
+            seed = None
         if stretch.part.cap is None and stretch.slow_end is None:
             modes = stretch.modes[0] if len(set(stretch.modes)) == 1 else list(stretch.modes)
-            free, free_notes = self.optimized(np.array([start, *stretch.targets]), modes, optimize)
+            waypoints = np.array([start, *stretch.targets])
+            free, free_notes = self.optimized(waypoints, modes, optimize, seed)
             if free is not None and not field_collisions(free, self.field, self.robot):
                 return Chain(
                     np.asarray(start, dtype=float), [stretch], free, free=True, fallback=chain
@@ -249,21 +255,23 @@ class _Planner:
         return chain, notes
 
     def optimized(
-        self, waypoints: np.ndarray, heading: object, optimize: bool | None
+        self, waypoints: np.ndarray, heading: object, optimize: bool | None, seed: Trajectory | None
     ) -> tuple[Trajectory | None, list[str]]:
         """The free path through ``waypoints`` (:func:`~.optimal.optimize_path`, with the field's walls and
-        keep-outs) when the leg is to be optimized and the optimum is faster than toppra's, with a note of
-        both durations; ``None`` (time it with toppra) otherwise, or when the optimizer failed. Legs with
-        a speed cap are never asked."""
+        keep-outs, seeded with toppra's leg ``seed`` where there is one, so that it is never slower) when
+        the leg is to be optimized and the optimum is faster than toppra's, with a note of both
+        durations; ``None`` (time it with toppra) otherwise, or when the optimizer failed. Legs with a
+        speed cap are never asked."""
         if not (self.routine.optimize if optimize is None else optimize):
             return None, []
         try:
-            result = optimize_path(waypoints, heading=heading, robot=self.robot, field=self.field)
+            result = optimize_path(waypoints, heading=heading, robot=self.robot, field=self.field, seed=seed)
         except BasebotError as exc:
             return None, [f"no free path ({exc}); timed by toppra"]
         if not result.optimized:
             return None, [
-                f"free path not faster than toppra's {result.guess_duration_s:.3f} s; kept toppra's"
+                f"free path not faster than toppra's {result.guess_duration_s:.3f} s ({result.reason}); "
+                "kept toppra's"
             ]
         return result.trajectory, [
             f"free path {result.duration_s:.3f} s instead of toppra's {result.guess_duration_s:.3f} s "
