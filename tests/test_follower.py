@@ -2,6 +2,8 @@
 
 import dataclasses
 import math
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -471,3 +473,18 @@ def test_bad_releases_or_feeder_are_refused_before_the_drive_is_touched(line_48,
     with pytest.raises(ParameterError, match=match):
         follow(line_48, drive, **kwargs)
     assert drive.writes == [] and drive.reads == 0
+
+
+def test_following_imports_no_solver():
+    # the follower's loop runs on a robot's 50 Hz budget: planning may need casadi, following must not
+    code = (
+        "import sys, numpy as np\n"
+        "from basebot_plan.motion.timing import plan_path\n"
+        "from basebot_plan.drive.follower import follow\n"
+        "from basebot_plan.drive.sim import SimDrive\n"
+        "t = plan_path(np.array([[0.0, 0.0, 0.0], [48.0, 0.0, 0.0]]))\n"
+        "follow(t, SimDrive(initial_pose_field=t.start_pose_field))\n"
+        "print('casadi' in sys.modules)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"

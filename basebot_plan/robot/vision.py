@@ -28,7 +28,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import casadi as ca
 import numpy as np
 
 from .._checks import finite_array, finite_scalar, params_or_default, scalar_or_array
@@ -231,6 +230,8 @@ def fit_empirical_curve(ta_percent: np.ndarray, speed: np.ndarray) -> CurveFit:
         raise ParameterError(f"ta_percent must not be constant, got every sample = {t0}")
     t = ta - t0
     a0, b0, c0 = _initial_guess(t, v, span)
+
+    import casadi as ca  # here, not at the top: the follower's steering assist needs no solver
 
     opti = ca.Opti()
     a_shift, b, c = opti.variable(), opti.variable(), opti.variable()
