@@ -74,6 +74,7 @@ __getattr__, __dir__, __all__ = lazy_exports(
         "robot_code",
         "outputs",
         "simulate",
+        "compose",
         "tune",
     ),
 )

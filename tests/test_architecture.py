@@ -25,6 +25,7 @@ LAYERS = (
     ("outputs",),
     ("robot_code",),
     ("simulate",),
+    ("compose",),
     ("tune",),
     ("bench",),
     ("cli", "__main__", ""),

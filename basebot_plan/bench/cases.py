@@ -180,6 +180,14 @@ def _monte_carlo_100() -> tuple[Callable[[], object], None]:
     return (lambda: simulate(plan, runs=100, seed=0, workers=2)), None
 
 
+def _compose_goal_side() -> tuple[Callable[[], object], None]:
+    from ..compose import compose
+    from ..field import load_field
+
+    field = load_field()
+    return (lambda: compose(field, None, "red", "goal_side", motif="GPP", workers=2)), None
+
+
 def _feasibility_map_200() -> tuple[Callable[[], object], None]:
     from ..field import load_field
     from ..shots.feasibility import feasibility_map
@@ -485,6 +493,14 @@ CASES: list[BenchCase] = [
         _monte_carlo_100,
         target_s=10.0,
         target_from="issue 9",
+        max_repeats=1,
+        warm_up=False,
+    ),
+    BenchCase(
+        "compose the best routine from red goal_side, every source, 2 workers (compose + its check)",
+        _compose_goal_side,
+        target_s=60.0,
+        target_from="issue 19",
         max_repeats=1,
         warm_up=False,
     ),

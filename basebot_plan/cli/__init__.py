@@ -15,8 +15,8 @@ replaced only with ``--force``, and the outputs are written only when the whole 
 each atomically.
 
 This module holds the parser and :func:`main`; each group of commands is a module of its own
-(:mod:`.routine`, :mod:`.exports`, :mod:`.simulate`, :mod:`.shots`, :mod:`.motion`, :mod:`.tune`,
-:mod:`.bench`), and what they share is in :mod:`.options` and :mod:`.output_rule`.
+(:mod:`.routine`, :mod:`.exports`, :mod:`.simulate`, :mod:`.compose`, :mod:`.shots`, :mod:`.motion`,
+:mod:`.tune`, :mod:`.bench`), and what they share is in :mod:`.options` and :mod:`.output_rule`.
 """
 
 from __future__ import annotations
@@ -30,6 +30,7 @@ from collections.abc import Callable, Sequence
 from .._version import __version__
 from ..errors import BasebotError
 from .bench import add_bench
+from .compose import add_compose
 from .exports import add_export, add_plot, add_view
 from .motion import add_path, add_turn
 from .options import Handler, error
@@ -44,6 +45,7 @@ _SUBCOMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [
     add_plan,
     add_view,
     add_simulate,
+    add_compose,
     add_export,
     add_check,
     add_plot,
