@@ -14,7 +14,6 @@ from basebot_plan import load_field, load_routine, plan_routine
 from basebot_plan.cli import main
 from basebot_plan.compose import (
     ExpectedScore,
-    ShotModel,
     compose,
     expected_points,
     expected_score,
@@ -27,6 +26,7 @@ from basebot_plan.motion.timing import plan_path
 from basebot_plan.outputs.table import export_table
 from basebot_plan.params import RobotParams, load_robot
 from basebot_plan.routines import GameState, GateVisit, Intake, Park, Routine, Shoot
+from basebot_plan.shots.spread import ShotModel
 from basebot_plan.simulate import simulate
 
 ROUTINES = Path(__file__).resolve().parents[1] / "problems" / "routines"

@@ -28,7 +28,7 @@ from basebot_plan.shots import (
     plan_moving_release,
     release_state,
 )
-from basebot_plan.simulate import ball_pass, scored
+from basebot_plan.shots.flight import ball_pass, scored
 
 FIELD = load_field()
 RED = FIELD.goal("red")

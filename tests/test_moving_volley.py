@@ -7,6 +7,7 @@ release planner's records), with the launcher's offset and rotation written out 
 file's launch zones; the simulator's true poses.
 """
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -25,6 +26,7 @@ from basebot_plan.routines.planner import plan_routine
 from basebot_plan.routines.routine import Intake, Park, Routine, Shoot, Turn
 from basebot_plan.routines.routine_file import load_routine
 from basebot_plan.routines.volley import PassContext, plan_pass_releases
+from basebot_plan.shots.spread import ShotModel
 from basebot_plan.simulate import simulate
 
 FIELD = load_field()
@@ -266,3 +268,43 @@ def test_the_routine_file_takes_on_the_move_and_names_a_bad_value(tmp_path):
     with pytest.raises(ProblemFileError) as info:
         load_routine(bad, FIELD)
     assert info.value.key_path == "actions[0].on_the_move" and "true or false" in str(info.value)
+
+
+# --- a moving volley only where it scores about as often as a stopped one ----------------------------
+
+
+def test_a_volley_is_fired_on_the_move_only_within_the_routine_s_loss_of_the_stopped_odds(three_rows):
+    # the shot model gives, per volley, its odds on the move and stopped (the planner's notes); with no
+    # loss allowed, every pass that scores less often than the stopped volley is refused
+    goal, shooter = FIELD.goal("red"), three_rows.trajectory.robot.shooter
+    start = three_rows.trajectory.start_pose_field
+    model = ShotModel()
+    strict = plan_routine(dataclasses.replace(three_rows.routine, on_the_move_max_loss=0.0), field=FIELD)
+    assert strict.feasible
+    for shot in strict.shots:
+        notes = strict.timeline[shot.index].notes
+        if shot.on_the_move:  # the odds of the releases as planned, from the model itself
+            state = strict.trajectory.sample(np.asarray(shot.release_s))
+            odds = [
+                model.probability(p, t, start, goal, shooter, v)
+                for p, t, v in zip(state.pose_field, shot.release_ticks_per_s, state.vel_field, strict=True)
+            ]
+            stopped = float(next(n for n in notes if "fired on the move" in n).split(", ")[-1].split()[0])
+            assert np.mean(odds) >= stopped - 0.02  # re-timed in its chain: within the model's noise
+        else:
+            assert any("fired stopped: on the move scores" in n for n in notes)
+    refused = [s for s in strict.shots if not s.on_the_move]
+    assert refused  # volleys 1 and 3 score 0.98 and 0.96 on the move against 1.00 stopped (default: taken)
+    assert all(s.on_the_move for s in three_rows.shots)
+    assert strict.total_time_s > three_rows.total_time_s
+
+
+def test_the_routine_file_takes_the_loss_and_names_a_bad_one(tmp_path):
+    text = (ROUTINES / "red_goal_two_rows.toml").read_text(encoding="utf-8")
+    good = tmp_path / "loss.toml"
+    good.write_text(text.replace('start = "goal_side"', 'start = "goal_side"\non_the_move_max_loss = 0.1', 1))
+    assert load_routine(good, FIELD).on_the_move_max_loss == 0.1
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text.replace('start = "goal_side"', 'start = "goal_side"\non_the_move_max_loss = 1.5', 1))
+    with pytest.raises(ProblemFileError, match="on_the_move_max_loss"):
+        load_routine(bad, FIELD)

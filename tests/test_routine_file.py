@@ -154,6 +154,7 @@ def test_the_annotated_example_uses_every_action_key_and_heading_mode():
         "preloaded",
         "optimize",
         "on_the_move",
+        "on_the_move_max_loss",
         "actions",
     }
     used: dict[str, set[str]] = {}
@@ -436,7 +437,7 @@ ERRORS = [
         "author",
         2,
         "unknown key; a routine's top level takes ['actions', 'alliance', 'motif', 'name', 'on_the_move', "
-        "'optimize', 'preload_colours', 'preloaded', 'start', 'time_limit_s']",
+        "'on_the_move_max_loss', 'optimize', 'preload_colours', 'preloaded', 'start', 'time_limit_s']",
     ),
     ('start = "goal_side"', 'start = "middle"', "start", 3, "unknown start pose 'middle'"),
     ('start = "goal_side"', "start = [1.0, 2.0]", "start", 3, "must be a pose [x_in, y_in, heading_deg]"),

@@ -11,7 +11,8 @@ from basebot_plan.params import IN_PER_FT, ShooterParams
 from basebot_plan.robot.ballistics import launch_speed_ft_s, ticks_per_ft_s
 from basebot_plan.routines.planner import plan_routine
 from basebot_plan.routines.routine_file import load_routine
-from basebot_plan.simulate import ball_pass, scored, simulate
+from basebot_plan.shots.flight import ball_pass, scored
+from basebot_plan.simulate import simulate
 
 RUNS = 4
 

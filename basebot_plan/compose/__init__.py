@@ -17,7 +17,7 @@ __getattr__, __dir__, __all__ = lazy_exports(
         **dict.fromkeys(["DEFAULT_CHECK_RUNS", "DEFAULT_SLACK_S"], ".defaults"),
         "compose": ".composer",
         **dict.fromkeys(["ComposeStats", "ComposedCandidate", "ComposedRoutine"], ".results"),
-        **dict.fromkeys(["ExpectedScore", "ShotModel", "expected_points", "expected_score"], ".expected"),
+        **dict.fromkeys(["ExpectedScore", "expected_points", "expected_score"], ".expected"),
         **dict.fromkeys(["max_translation_speed_in_per_s", "min_time_s"], ".bounds"),
     },
 )

@@ -28,9 +28,10 @@ from ..routines.routine import DEFAULT_PRELOAD_COLOURS, MAX_TIME_LIMIT_S
 from ..routines.routine_file import routine_from_mapping
 from ..shots.feasibility import shot_feasibility
 from ..shots.planner import ShotPlanner
+from ..shots.spread import ShotModel
 from ..simulate import MAX_RUNS, MAX_WORKERS, simulate
 from .defaults import DEFAULT_CHECK_RUNS, DEFAULT_SLACK_S
-from .expected import ShotModel, expected_score
+from .expected import expected_score
 from .results import ComposedCandidate, ComposedRoutine, ComposeStats
 from .routine_text import routine_text, summary
 from .search import Candidate, Search, Space
@@ -75,7 +76,7 @@ def compose(
         rows: the spike rows it may pick up (the alliance's, all by default).
         max_gate_visits: the most gate cycles, in [0, 20] (``None``: as many as fit).
         toward_next: a volley may also be shot from the shot planner's pose toward the next source.
-        shot_model: the spread of a shot (:class:`~.expected.ShotModel`'s defaults).
+        shot_model: the spread of a shot (:class:`~basebot_plan.shots.spread.ShotModel`'s defaults).
         keep: how many of the best routines found are planned again and listed, in [1, 50].
         check_runs: the winner's :func:`~basebot_plan.simulate.simulate` runs (0: no check),
             :data:`DEFAULT_CHECK_RUNS`.

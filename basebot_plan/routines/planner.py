@@ -72,7 +72,7 @@ from .places import action_label, first_point, park_margin_in, park_pose, row_pa
 from .records import LegKind, RoutineCheck, RoutinePlan, ShotRecord
 from .routine import DriveTo, GateVisit, Intake, Park, Routine, Shoot, Turn, Wait
 from .timeline import LegDraft, MovingShot, PlannedShot, put_on_clock, timed_record
-from .volley import PassContext, fit_pass, pass_starts, plan_pass_releases
+from .volley import PassContext, fit_pass, pass_starts, plan_pass_releases, volley_odds
 
 JOIN_GAIN_S = 1e-3
 """Running on must save more than this over stopping at the joint (s)."""
@@ -114,6 +114,7 @@ class _Planner:
         self.worst_limit = (0.0, "")  # the worst ratio to a drive limit over every leg, and its name
         self._shot_planner: ShotPlanner | None = None
         self.context = PassContext(field, robot, routine.alliance, self.constraints)
+        self.start_pose = np.zeros(3)  # where the robot starts (run() sets it)
 
     # --- legs ---------------------------------------------------------------------------------------
 
@@ -450,6 +451,10 @@ class _Planner:
             except BasebotError as exc:
                 why = str(exc)
                 continue
+            odds = volley_odds(plan, pose, check.ticks_per_s, self.start_pose, self.context)
+            if odds[0] < odds[1] - self.routine.on_the_move_max_loss:
+                why = f"scores {odds[0]:.2f} of the time against {odds[1]:.2f} stopped"
+                continue
             parts = self.leg(
                 index, state, found.start_field, Spline(), None, "drive", tangent=direction, turn_out=True
             )
@@ -462,7 +467,10 @@ class _Planner:
             moving = MovingShot(parts, state.flywheel_ticks_per_s, at_mid.ticks_per_s, plan)
             self.shots.append(PlannedShot(dataclasses.replace(record, on_the_move=True), shoot, moving))
             state.flywheel_ticks_per_s = float(plan.ticks_per_s[-1])
-            self.notes.append(f"fired on the move at up to {v:.1f} in/s from {_xy(found.start_field)}")
+            self.notes.append(
+                f"fired on the move at up to {v:.1f} in/s from {_xy(found.start_field)} (scores "
+                f"{odds[0]:.2f} of the time, {odds[1]:.2f} stopped)"
+            )
             return [*parts, shoot]
         self.notes.append(f"fired stopped: on the move {why}")
         return None
@@ -535,6 +543,7 @@ class _Planner:
         """Fold every action from the start state, end the last chain, put the parts on the clock, then
         check the whole routine; the plan."""
         state = self.start_state()
+        self.start_pose = state.pose.copy()
         drafts = []
         for index, action in enumerate(self.routine.actions):
             drafts.append(self.action_leg(index, action, state))

@@ -273,6 +273,9 @@ class Routine:
             a :class:`DriveTo` may say otherwise for itself.
         on_the_move: fire every volley on the move where it can (a :class:`Shoot` may say otherwise for
             itself); off by default.
+        on_the_move_max_loss: a volley is fired on the move only where its scoring probability is at
+            most this much below the stopped volley's (:class:`~basebot_plan.shots.spread.ShotModel`),
+            in [0, 1]; 0.05 by default (issue 18), 1 to take any pass that plans.
     """
 
     name: str
@@ -286,6 +289,7 @@ class Routine:
     preload_colours: str | None = None
     motif: str | None = None
     on_the_move: bool = False
+    on_the_move_max_loss: float = 0.05
 
     def __post_init__(self) -> None:
         instance_of(self.name, str, "Routine.name")
@@ -307,6 +311,8 @@ class Routine:
         object.__setattr__(self, "preloaded", _count(self.preloaded, "Routine.preloaded", 0, MAX_ARTIFACTS))
         instance_of(self.optimize, bool, "Routine.optimize")
         instance_of(self.on_the_move, bool, "Routine.on_the_move")
+        loss = in_range(self.on_the_move_max_loss, "Routine.on_the_move_max_loss", 0.0, 1.0)
+        object.__setattr__(self, "on_the_move_max_loss", loss)
         colours = self.preload_colours
         if colours is None:
             colours = DEFAULT_PRELOAD_COLOURS[: self.preloaded].ljust(self.preloaded, "P")

@@ -12,6 +12,7 @@ routine's header at the top level and one ``[[actions]]`` table per action, in o
     motif = "GPP"               # optional (none): the obelisk's motif PATTERN is scored against
     optimize = false            # optional (false): plan every leg as a free path (optimize_path)
     on_the_move = false         # optional (false): fire every volley on the move where it can
+    on_the_move_max_loss = 0.05 # optional (0.05): ... only where it scores at most this much less often
 
     [[actions]]
     type = "shoot"
@@ -106,6 +107,7 @@ _TOP_KEYS = {
     "motif": None,
     "optimize": None,
     "on_the_move": None,
+    "on_the_move_max_loss": None,
 }
 _ACTION_KEYS: dict[str, set[str]] = {
     "shoot": {"balls", "pose", "on_the_move", "speed_in_per_s"},
@@ -306,6 +308,9 @@ class _Reader:
         for flag in ("optimize", "on_the_move"):
             if flag in data:
                 options[flag] = self.boolean(data[flag], flag)
+        if "on_the_move_max_loss" in data:
+            loss = "on_the_move_max_loss"
+            options[loss] = self.number(data[loss], loss)
         if "preload_colours" in data:
             options["preload_colours"] = self.string(
                 data["preload_colours"], "preload_colours", 'a string of colours G and P, e.g. "GPP"'
@@ -326,6 +331,7 @@ class _Reader:
                 "preloaded",
                 "optimize",
                 "on_the_move",
+                "on_the_move_max_loss",
                 "preload_colours",
                 "motif",
             )

@@ -47,6 +47,7 @@ from ..motion.trajectory import Trajectory
 from ..params import RobotParams
 from ..shots.feasibility import ShotFeasibility, shot_feasibility
 from ..shots.moving_plan import MovingReleasePlan, plan_moving_release
+from ..shots.spread import ShotModel
 from .chain import Part, Stretch, chain_pieces, time_chain
 
 PASS_EXTRA_S = 0.1
@@ -158,12 +159,29 @@ def _facing(xy: np.ndarray, point: np.ndarray) -> float:
 @dataclass(frozen=True)
 class PassContext:
     """What planning a pass needs of the routine: the field, the robot, the alliance (whose goal is
-    aimed at) and the drive's path constraints."""
+    aimed at), the drive's path constraints and the spread a volley's odds are weighed with."""
 
     field: Field
     robot: RobotParams
     alliance: str
     constraints: tuple
+    shot_model: ShotModel = ShotModel()
+
+
+def volley_odds(
+    plan: MovingReleasePlan, pose: np.ndarray, ticks_per_s: float, start: np.ndarray, ctx: PassContext
+) -> tuple[float, float]:
+    """The volley's mean scoring probability fired on the move as ``plan`` releases it, and stopped at
+    ``pose`` (3,) with the flywheel at ``ticks_per_s``, on a robot that started at ``start`` (3,)
+    (:class:`~basebot_plan.shots.spread.ShotModel`, on the same draws)."""
+    goal, shooter, model = ctx.field.goal(ctx.alliance), ctx.robot.shooter, ctx.shot_model
+    moving = np.mean(
+        [
+            model.probability(r.pose_field, ticks, start, goal, shooter, r.vel_field)
+            for r, ticks in zip(plan.releases, plan.ticks_per_s, strict=True)
+        ]
+    )
+    return float(moving), model.probability(pose, ticks_per_s, start, goal, shooter)
 
 
 def fit_pass(

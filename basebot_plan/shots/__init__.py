@@ -1,5 +1,5 @@
-"""Shots: launch feasibility, scoring windows and maps, and the shot planner (casadi), and
-the region a free path may shoot from.
+"""Shots: launch feasibility, scoring windows and maps, and the shot planner (casadi), the region a free
+path may shoot from, the artifact's flight and a shot's scoring probability (ShotModel).
 
 ::
 
@@ -36,5 +36,7 @@ __getattr__, __dir__, __all__ = lazy_exports(
             ["MovingRelease", "MovingReleasePlan", "ReleaseWeights", "plan_moving_release"], ".moving_plan"
         ),
         "shot_region": ".regions",
+        **dict.fromkeys(["BallPass", "ball_pass", "scored"], ".flight"),
+        "ShotModel": ".spread",
     },
 )

@@ -31,6 +31,7 @@ from ..robot.ballistics import (
     validity_margin_expr,
 )
 from .arguments import robot_or_default
+from .flight import FLYWHEEL_SPEED_ERROR_FRACTION
 
 MAX_WEIGHT = 1e6
 """Largest value of each :class:`ShotWeights` field."""
@@ -86,7 +87,7 @@ class ShotWeights:
     miss_per_in2: float = 0.05
     spin_up_per_s: float = 0.5
     range_error_in: float = 2.0
-    speed_error_fraction: float = 0.02
+    speed_error_fraction: float = FLYWHEEL_SPEED_ERROR_FRACTION
 
     def __post_init__(self) -> None:
         for name in (
