@@ -8,6 +8,7 @@ import argparse
 from pathlib import Path
 
 from ..errors import ParameterError
+from ..robot_code.java_names import DEFAULT_PACKAGE
 from .options import add_force_option, add_routine_options, routine_plan
 from .output_rule import check_output
 
@@ -58,32 +59,47 @@ def _export_format(args: argparse.Namespace) -> str:
     return _SUFFIX_FORMATS[suffix]
 
 
+def _java_options(args: argparse.Namespace) -> dict:
+    """The Java exports' keyword arguments from ``-o`` (the class is named after the file) and
+    ``--package``, each checked with the option's name in the message."""
+    from ..robot_code.java_names import class_name_for_file, java_package
+
+    try:
+        class_name = class_name_for_file(args.output)
+    except ParameterError as exc:
+        raise ParameterError(f"-o/--output {exc}") from None
+    try:
+        package = java_package(args.package)
+    except ParameterError as exc:
+        raise ParameterError(f"--{exc}") from None
+    return {"class_name": class_name, "package": package, "allow_infeasible": args.force}
+
+
 def _cmd_export(args: argparse.Namespace) -> int:
     from ..outputs.table import export_table
-    from ..robot_code.java import class_name_for_file
+    from ..robot_code.java import check_exportable
     from ..robot_code.pedro import export_pedro
     from ..robot_code.roadrunner import export_roadrunner
 
     fmt = _export_format(args)
-    if fmt in _JAVA_FORMATS:
-        try:
-            class_name = class_name_for_file(args.output)
-        except ParameterError as exc:
-            raise ParameterError(f"-o/--output {exc}") from None
+    java = _java_options(args) if fmt in _JAVA_FORMATS else {}
     target = args.outputs.stage(args.output, "-o/--output")
     plan = routine_plan(args, args.routine)
+    if java:
+        check_exportable(plan, args.force, how_to_force="pass --force")
     if fmt == "pedro":
-        export_pedro(plan, target, class_name=class_name)
+        export_pedro(plan, target, **java)
     elif fmt == "wpilog":
         from ..outputs.wpilog import export_wpilog
 
         export_wpilog(plan, target, period_s=args.period_s, follow_log=plan.follow() if args.follow else None)
     elif fmt in ("roadrunner", "roadrunner-sampled"):
         form = "sampled" if fmt == "roadrunner-sampled" else "builder"
-        export_roadrunner(plan, target, form=form, class_name=class_name, period_s=args.period_s)
+        export_roadrunner(plan, target, form=form, period_s=args.period_s, **java)
     else:
         export_table(plan, target, format=fmt, period_s=args.period_s)
-    print(f"{plan.routine.name}: {fmt} written to {args.output}")
+    infeasible = " (NOT FEASIBLE: exported with --force)" if java and not plan.feasible else ""
+    print(f"{plan.routine.name}: {fmt} written to {args.output}{infeasible}")
     return 0
 
 
@@ -95,9 +111,10 @@ def add_export(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--format",
         choices=["csv", "json", "pedro", "roadrunner", "roadrunner-sampled", "wpilog"],
-        help="csv / json: the sampled table; pedro: a Pedro Pathing class; roadrunner: a RoadRunner 1.0 "
-        "actionBuilder (RoadRunner re-times it); roadrunner-sampled: a class that replays the planned "
-        "timing; wpilog: for AdvantageScope (default: from the -o suffix, .csv, .json or .wpilog)",
+        help="csv / json: the sampled table; pedro: a Pedro Pathing 2.1 OpMode; roadrunner: a RoadRunner 1.0 "
+        "OpMode with an actionBuilder (RoadRunner re-times it); roadrunner-sampled: an OpMode that replays "
+        "the planned timing and logs each loop; wpilog: for AdvantageScope (default: from the -o suffix, "
+        ".csv, .json or .wpilog)",
     )
     p.add_argument(
         "-o",
@@ -107,6 +124,12 @@ def add_export(sub: argparse._SubParsersAction) -> None:
         help="file to write; a Java class is named after its file (MyAuto.java holds class MyAuto)",
     )
     add_force_option(p)
+    p.add_argument(
+        "--package",
+        default=DEFAULT_PACKAGE,
+        help=f"the Java package the file declares (default {DEFAULT_PACKAGE}); an infeasible routine's "
+        "Java is written only with --force, and its top then says so",
+    )
     p.add_argument("--period-s", type=float, default=0.01, help="sampling period (s, default 0.01)")
     p.add_argument("--follow", action="store_true", help="wpilog: add the simulated follow's poses")
     add_routine_options(p)

@@ -1,0 +1,29 @@
+// Signature stub (declarations only, trivial bodies) written for basebot-plan's compile test from the
+// public API of RoadRunner 1.0.1 (com.acmerobotics.roadrunner:core and :actions 1.0.1; acmerobotics/
+// road-runner tag v1.0.1, road-runner/core/src/main/kotlin/com/acmerobotics/roadrunner/ and
+// road-runner/actions/src/main/kotlin/com/acmerobotics/roadrunner/), as Java sees the Kotlin
+// (@JvmField fields, @JvmOverloads overloads). Not the library: only what the exports call.
+// DualNum.kt: class DualNum<Param>(values: DoubleArray), constructor(values: List<Double>).
+package com.acmerobotics.roadrunner;
+
+import java.util.List;
+
+public final class DualNum<Param> {
+    public DualNum(double[] values) {
+    }
+
+    public DualNum(List<Double> values) {
+    }
+
+    public int size() {
+        return 0;
+    }
+
+    public double value() {
+        return 0.0;
+    }
+
+    public double get(int i) {
+        return 0.0;
+    }
+}

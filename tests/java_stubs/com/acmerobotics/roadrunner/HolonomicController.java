@@ -1,0 +1,22 @@
+// Signature stub (declarations only, trivial bodies) written for basebot-plan's compile test from the
+// public API of RoadRunner 1.0.1 (com.acmerobotics.roadrunner:core and :actions 1.0.1; acmerobotics/
+// road-runner tag v1.0.1, road-runner/core/src/main/kotlin/com/acmerobotics/roadrunner/ and
+// road-runner/actions/src/main/kotlin/com/acmerobotics/roadrunner/), as Java sees the Kotlin
+// (@JvmField fields, @JvmOverloads overloads). Not the library: only what the exports call.
+// Control.kt: class HolonomicController(axialPosGain, lateralPosGain, headingGain, axialVelGain,
+// lateralVelGain, headingVelGain); fun compute(targetPose, actualPose, actualVelActual).
+package com.acmerobotics.roadrunner;
+
+public final class HolonomicController {
+    public HolonomicController(double axialPosGain, double lateralPosGain, double headingGain,
+            double axialVelGain, double lateralVelGain, double headingVelGain) {
+    }
+
+    public HolonomicController(double axialPosGain, double lateralPosGain, double headingGain) {
+    }
+
+    public PoseVelocity2dDual<Time> compute(Pose2dDual<Time> targetPose, Pose2d actualPose,
+            PoseVelocity2d actualVelActual) {
+        return null;
+    }
+}

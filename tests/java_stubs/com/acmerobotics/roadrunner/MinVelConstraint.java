@@ -1,0 +1,22 @@
+// Signature stub (declarations only, trivial bodies) written for basebot-plan's compile test from the
+// public API of RoadRunner 1.0.1 (com.acmerobotics.roadrunner:core and :actions 1.0.1; acmerobotics/
+// road-runner tag v1.0.1, road-runner/core/src/main/kotlin/com/acmerobotics/roadrunner/ and
+// road-runner/actions/src/main/kotlin/com/acmerobotics/roadrunner/), as Java sees the Kotlin
+// (@JvmField fields, @JvmOverloads overloads). Not the library: only what the exports call.
+// Profiles.kt: class MinVelConstraint(@JvmField val constraints: List<VelConstraint>) : VelConstraint.
+package com.acmerobotics.roadrunner;
+
+import java.util.List;
+
+public final class MinVelConstraint implements VelConstraint {
+    public final List<VelConstraint> constraints;
+
+    public MinVelConstraint(List<VelConstraint> constraints) {
+        this.constraints = constraints;
+    }
+
+    @Override
+    public double maxRobotVel(Object robotPose, Object path, double s) {
+        return 0.0;
+    }
+}

@@ -1,0 +1,27 @@
+// Signature stub (declarations only, trivial bodies) written for basebot-plan's compile test from the
+// public API of Pedro Pathing 2.1.1 (com.pedropathing:core and :ftc 2.1.1; Pedro-Pathing/PedroPathing tag
+// v2.1.1, core/src/main/java/com/pedropathing/). Not the library: only what the exports call.
+package com.pedropathing.geometry;
+
+import java.util.List;
+
+public class BezierCurve implements Curve {
+    public BezierCurve() {
+    }
+
+    public BezierCurve(List<Pose> controlPoints) {
+    }
+
+    public BezierCurve(FuturePose... controlPoints) {
+    }
+
+    @Override
+    public Pose getPose(double t) {
+        return new Pose();
+    }
+
+    @Override
+    public double length() {
+        return 0.0;
+    }
+}

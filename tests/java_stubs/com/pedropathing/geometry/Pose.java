@@ -1,0 +1,37 @@
+// Signature stub (declarations only, trivial bodies) written for basebot-plan's compile test from the
+// public API of Pedro Pathing 2.1.1 (com.pedropathing:core and :ftc 2.1.1; Pedro-Pathing/PedroPathing tag
+// v2.1.1, core/src/main/java/com/pedropathing/). Not the library: only what the exports call.
+package com.pedropathing.geometry;
+
+public final class Pose implements FuturePose {
+    public Pose(double x, double y, double heading) {
+    }
+
+    public Pose(double x, double y) {
+    }
+
+    public Pose() {
+    }
+
+    public double getX() {
+        return 0.0;
+    }
+
+    public double getY() {
+        return 0.0;
+    }
+
+    public double getHeading() {
+        return 0.0;
+    }
+
+    @Override
+    public Pose getPose() {
+        return this;
+    }
+
+    @Override
+    public boolean initialized() {
+        return true;
+    }
+}

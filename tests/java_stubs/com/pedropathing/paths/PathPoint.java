@@ -1,0 +1,19 @@
+// Signature stub (declarations only, trivial bodies) written for basebot-plan's compile test from the
+// public API of Pedro Pathing 2.1.1 (com.pedropathing:core and :ftc 2.1.1; Pedro-Pathing/PedroPathing tag
+// v2.1.1, core/src/main/java/com/pedropathing/). Not the library: only what the exports call.
+package com.pedropathing.paths;
+
+import com.pedropathing.geometry.Pose;
+
+public class PathPoint {
+    public final double tValue = 0.0;
+    public final Pose pose = new Pose();
+
+    public double getTValue() {
+        return tValue;
+    }
+
+    public Pose getPose() {
+        return pose;
+    }
+}

@@ -1,0 +1,21 @@
+// Signature stub (declarations only, trivial bodies) written for basebot-plan's compile test from the
+// public API of the FTC SDK 11.0 (org.firstinspires.ftc:RobotCore 11.0.0; javadoc at
+// javadoc.io/doc/org.firstinspires.ftc/RobotCore). Not the SDK: only what the exports call.
+package com.qualcomm.robotcore.eventloop.opmode;
+
+import java.lang.annotation.Documented;
+import java.lang.annotation.ElementType;
+import java.lang.annotation.Retention;
+import java.lang.annotation.RetentionPolicy;
+import java.lang.annotation.Target;
+
+@Documented
+@Target(ElementType.TYPE)
+@Retention(RetentionPolicy.RUNTIME)
+public @interface Autonomous {
+    String name() default "";
+
+    String group() default "";
+
+    String preselectTeleOp() default "";
+}

@@ -1,0 +1,20 @@
+// Signature stub (declarations only, trivial bodies) written for basebot-plan's compile test from the
+// public API of the FTC SDK 11.0 (org.firstinspires.ftc:RobotCore 11.0.0; javadoc at
+// javadoc.io/doc/org.firstinspires.ftc/RobotCore). Not the SDK: only what the exports call.
+package org.firstinspires.ftc.robotcore.external;
+
+public interface Telemetry {
+    Item addData(String caption, Object value);
+
+    Item addData(String caption, String format, Object... args);
+
+    Line addLine(String lineCaption);
+
+    boolean update();
+
+    interface Item {
+    }
+
+    interface Line {
+    }
+}
