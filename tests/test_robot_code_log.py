@@ -4,6 +4,8 @@ in its order, plus what the quickstart's MecanumDrive writes around them), is re
 (``ReplayDrive.from_file``, ``replay_localization``) and by ``basebot-plan tune kA``'s reader, and gives
 the simulator's own tracking error."""
 
+import json
+
 import javalang
 import numpy as np
 import pytest
@@ -158,3 +160,20 @@ def test_basebot_plan_tune_reads_the_same_log(tmp_path, plan, capsys):
     robot = RobotParams().feedforward
     assert fit.three_term.ks_volts == pytest.approx(robot.ks_volts, rel=0.05)
     assert fit.three_term.kv_volts_per_tick_per_s == pytest.approx(robot.kv_volts_per_tick_per_s, rel=0.05)
+
+
+def test_basebot_plan_replay_prints_the_simulators_tracking_error(tmp_path, plan, capsys):
+    raw, followed = simulated_run_log(plan, 1)
+    path = tmp_path / "run.log"
+    path.write_bytes(raw)
+    assert main(["replay", str(path), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["samples"] == len(followed.time_s)
+    assert report["max_position_error_to_target_in"] == pytest.approx(
+        followed.metrics.max_position_error_in, abs=0.01
+    )
+    assert report["max_position_difference_in"] < 1e-9
+    assert main(["replay", str(path)]) == 0
+    assert "tracking error to the logged target: max" in capsys.readouterr().out
+    assert main(["replay", str(tmp_path / "missing.log")]) == 1
+    assert "missing.log" in capsys.readouterr().err

@@ -16,7 +16,8 @@ each atomically.
 
 This module holds the parser and :func:`main`; each group of commands is a module of its own
 (:mod:`.routine`, :mod:`.exports`, :mod:`.simulate`, :mod:`.compose`, :mod:`.shots`, :mod:`.motion`,
-:mod:`.tune`, :mod:`.bench`), and what they share is in :mod:`.options` and :mod:`.output_rule`.
+:mod:`.replay`, :mod:`.tune`, :mod:`.bench`), and what they share is in :mod:`.options` and
+:mod:`.output_rule`.
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ from .exports import add_export, add_plot, add_view
 from .motion import add_path, add_turn
 from .options import Handler, error
 from .output_rule import Outputs
+from .replay import add_replay
 from .routine import add_check, add_plan
 from .shots import add_feasibility, add_shoot, add_shot
 from .simulate import add_simulate
@@ -54,6 +56,7 @@ _SUBCOMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [
     add_shot,
     add_feasibility,
     add_path,
+    add_replay,
     add_tune,
     add_bench,
 ]
