@@ -6,6 +6,7 @@ import hashlib
 import json
 import math
 import os
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -114,8 +115,16 @@ def test_flywheel_and_activity_follow_the_timeline(routine_plan):
                 assert feeding.any()
                 assert np.all(fly[feeding] == shot.ticks_per_s)
                 assert np.all(activity[feeding] == 1)
-                assert et.TableEvent(offset, "shoot_start", shot.index) in table.events
+                starts = [
+                    e.t_s for e in table.events if e.kind == "shoot_start" and e.action_index == shot.index
+                ]
+                assert starts == [pytest.approx(offset, abs=1e-9)]
             offset += part.duration_s
+        # each artifact's release is an event, inside its feed slot (the robot feeds there, stopped or not)
+        releases = [e.t_s for e in table.events if e.kind == "release" and e.action_index == shot.index]
+        assert releases == list(shot.release_s) and len(releases) == shot.balls
+        at = np.searchsorted(t, releases)
+        assert np.all(activity[np.clip(at, 0, t.size - 1)] == 1)
     intakes = [e for e in table.events if e.kind.startswith("intake")]
     assert len(intakes) == 2 * sum(p.what == "intake" for e in routine_plan.timeline for p in e.parts) > 0
     for start, end in zip(intakes[::2], intakes[1::2], strict=True):
@@ -288,3 +297,25 @@ def test_robot_argument_sets_wheels_and_header(spin):
     assert table.header["robot"]["feedforward"]["ks_volts"] == 0.5
     assert table.header["robot_sha256"] != et.sample_table(spin).header["robot_sha256"]
     assert not np.allclose(table["fl_power"], et.sample_table(spin)["fl_power"])
+
+
+def test_a_volley_fired_on_the_move_feeds_inside_its_pass():
+    plan = plan_routine(load_routine(Path(__file__).parents[1] / "problems/routines/example_annotated.toml"))
+    moving = [shot for shot in plan.shots if shot.on_the_move]
+    assert moving  # its first volley is fired on the move
+    table = et.sample_table(plan)
+    t, activity = table["t_s"], table["activity"]
+    for shot in moving:
+        entry = plan.timeline[shot.index]
+        pass_start = entry.start_s + sum(p.duration_s for p in entry.parts[:-1])
+        assert entry.parts[-1].what == "shoot"
+        mine = [
+            e for e in table.events if e.action_index == shot.index and e.kind in ("shoot_start", "shoot_end")
+        ]
+        start, end = (e.t_s for e in mine)
+        assert pass_start <= start < end <= entry.end_s + 1e-9  # the feed slots, inside the pass
+        feeding = (t >= start) & (t < end)
+        assert feeding.any() and np.all(activity[feeding] == 1)
+        assert [e.t_s for e in table.events if e.kind == "release" and e.action_index == shot.index] == list(
+            shot.release_s
+        )

@@ -118,7 +118,13 @@ def test_plan_values_equal_the_table(routine_plan, plan_file):
     assert records["/Plan/Activity"] == list(zip(t_us, table["activity"].tolist(), strict=True))
     events = [(max(int(round(e.t_s * 1e6)), 1), e.kind) for e in table.events]
     assert records["/Plan/Event"] == events
-    assert {kind for _, kind in events} == {"shoot_start", "shoot_end", "intake_start", "intake_end"}
+    assert {kind for _, kind in events} == {
+        "shoot_start",
+        "release",
+        "shoot_end",
+        "intake_start",
+        "intake_end",
+    }
     assert table["flywheel_ticks_per_s"].max() > 0
     assert json.loads(header)["routine"] == routine_plan.routine.name
 

@@ -16,9 +16,12 @@ reference eq. 28-30, unclipped); the flywheel target; and an ``activity`` code.
   leads to the shot until the next shot's action begins (kept after the last shot), 0 before the first
   shot's action; for a bare trajectory, 0 throughout.
 - ``activity`` (an integer column in both formats): ``ACTIVITY_CODES``, 1 while a shot feeds artifacts
-  (its ``"feed"`` timeline part), 2 while intaking (the ``"intake"`` part), 0 otherwise; each interval
-  is ``[start, end)``. The exact times are the events (:class:`TableEvent`): ``shoot_start``,
-  ``shoot_end``, ``intake_start``, ``intake_end``, each with its action's index (none for a trajectory).
+  (its feed slots, one feed time around each artifact's release: the ``"feed"`` part of a volley fired
+  stopped, a stretch of the ``"shoot"`` pass of one fired on the move), 2 while intaking (the
+  ``"intake"`` part), 0 otherwise; each interval is ``[start, end)``. The exact times are the events
+  (:class:`TableEvent`): ``shoot_start``, ``shoot_end``, ``intake_start``, ``intake_end``, and a
+  ``release`` at each artifact's planned release (``ShotRecord.release_s``), each with its action's
+  index (none for a trajectory).
 
 File formats:
 
@@ -92,8 +95,7 @@ COLUMNS = tuple(_UNITS)
 """Every column, in file order."""
 ACTIVITY_CODES = {0: "none", 1: "shoot", 2: "intake"}
 """The ``activity`` column's codes: what the robot is doing (``"shoot"`` = feeding artifacts)."""
-_ACTIVITY_OF_PART = {"feed": (1, "shoot"), "intake": (2, "intake")}
-EVENT_KINDS = ("shoot_start", "shoot_end", "intake_start", "intake_end")
+EVENT_KINDS = ("shoot_start", "shoot_end", "intake_start", "intake_end", "release")
 
 
 @dataclass(frozen=True)
@@ -201,20 +203,31 @@ def sample_table(
 
 
 def _events(plan: RoutinePlan | None) -> tuple[tuple[TableEvent, ...], list[tuple[float, float, int]]]:
-    """The feed and intake parts of the plan's timeline: their events and (start, end, code) intervals."""
+    """The plan's volleys (their feed slots and releases) and intake parts: their events, in time order,
+    and (start, end, code) intervals."""
     events, intervals = [], []
-    for entry in plan.timeline if plan is not None else ():
+    if plan is None:
+        return (), intervals
+    half_slot_s = plan.trajectory.robot.shooter.feed_time_per_artifact_s / 2.0
+    for shot in plan.shots:
+        if not shot.release_s:
+            continue
+        start, end = shot.release_s[0] - half_slot_s, shot.release_s[-1] + half_slot_s
+        events += [TableEvent(float(start), "shoot_start", shot.index)]
+        events += [TableEvent(float(t), "release", shot.index) for t in shot.release_s]
+        events += [TableEvent(float(end), "shoot_end", shot.index)]
+        intervals.append((start, end, 1))
+    for entry in plan.timeline:
         t_s = entry.start_s
         for part in entry.parts:
-            if part.what in _ACTIVITY_OF_PART:
-                code, kind = _ACTIVITY_OF_PART[part.what]
+            if part.what == "intake":
                 events += [
-                    TableEvent(float(t_s), f"{kind}_start", entry.index),
-                    TableEvent(float(t_s + part.duration_s), f"{kind}_end", entry.index),
+                    TableEvent(float(t_s), "intake_start", entry.index),
+                    TableEvent(float(t_s + part.duration_s), "intake_end", entry.index),
                 ]
-                intervals.append((t_s, t_s + part.duration_s, code))
+                intervals.append((t_s, t_s + part.duration_s, 2))
             t_s += part.duration_s
-    return tuple(events), intervals
+    return tuple(sorted(events, key=lambda e: e.t_s)), intervals
 
 
 def _flywheel(plan: RoutinePlan | None, t: np.ndarray) -> np.ndarray:

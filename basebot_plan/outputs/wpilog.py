@@ -15,8 +15,8 @@ Entries (``ENTRIES``: name -> WPILOG type string), one record per sample unless 
 - ``/Plan/FlywheelTicksPerS`` (``double``): the flywheel target (ticks/s).
 - ``/Plan/Activity`` (``int64``): the table's activity code (``ACTIVITY_CODES``: 0 none, 1 shoot,
   2 intake).
-- ``/Plan/Event`` (``string``): one record per event, ``"shoot_start"``, ``"shoot_end"``,
-  ``"intake_start"``, ``"intake_end"``, at the event's time.
+- ``/Plan/Event`` (``string``): one record per event, ``"shoot_start"``, ``"release"`` (one per
+  artifact), ``"shoot_end"``, ``"intake_start"``, ``"intake_end"``, at the event's time.
 - with ``follow_log``: ``/Sim/EstimatedPose`` and ``/Sim/TruePose`` (``struct:Pose2d``, metres,
   radians), one record per control loop; ``/Sim/TruePose`` only when the log has true poses (a simulator).
 
