@@ -41,6 +41,7 @@ DATA = SCRATCH
 UNCHECKED = {"HolonomicController.step", "MotorFeedforward.step", "MecanumKinematics.inverse_float"}
 NOT_CALLABLE = {
     "Drive",
+    "Feeder",  # a Protocol, like Drive
     "PathConstraint",
     "HeadingMode",
     "Action",

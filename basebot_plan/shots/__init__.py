@@ -1,5 +1,5 @@
 """Shots: launch feasibility, scoring windows and maps, and the shot planner (casadi), the region a free
-path may shoot from, the artifact's flight and a shot's scoring probability (ShotModel).
+path may shoot from, and a shot's scoring probability (ShotModel; its flight is shots.flight's).
 
 ::
 
@@ -36,7 +36,6 @@ __getattr__, __dir__, __all__ = lazy_exports(
             ["MovingRelease", "MovingReleasePlan", "ReleaseWeights", "plan_moving_release"], ".moving_plan"
         ),
         "shot_region": ".regions",
-        **dict.fromkeys(["BallPass", "ball_pass", "scored"], ".flight"),
         "ShotModel": ".spread",
     },
 )
