@@ -147,8 +147,7 @@ def _print_path(args: argparse.Namespace, toppra_s: float, optimal, report) -> N
             f"{optimal.duration_s:.3f} s, {optimal.saved_s:.3f} s saved ({optimal.iterations} IPOPT "
             f"iterations, {1000 * optimal.solve_time_s:.0f} ms)"
             if optimal.optimized
-            else f"not faster ({optimal.reason}); "
-            "toppra's path kept"
+            else f"not faster ({optimal.reason}); toppra's path kept"
         )
         print(f"free path (casadi): {verdict}")
     print(report)
