@@ -33,6 +33,7 @@ from ..errors import BasebotError
 from .bench import add_bench
 from .compose import add_compose
 from .exports import add_export, add_plot, add_view
+from .import_code import add_import
 from .motion import add_path, add_turn
 from .options import Handler, error
 from .output_rule import Outputs
@@ -49,6 +50,7 @@ _SUBCOMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [
     add_simulate,
     add_compose,
     add_export,
+    add_import,
     add_check,
     add_plot,
     add_shoot,
