@@ -232,7 +232,16 @@ def test_curved_legs_end_at_the_waypoints(heading, call):
     waypoints = np.array([[-40.0, -20.0, 0.0], [0.0, 10.0, 0.8], [30.0, -10.0, 0.3]])
     trajectory = plan_path(waypoints, heading=heading)
     source = export_roadrunner(trajectory, class_name="Curve")
-    assert sum(run_builder(source, trajectory).values()) == 2  # one call per waypoint
+    # a call at each waypoint, and between them where RoadRunner's spline would leave the plan's path
+    # (tests/test_import_roadrunner.py reads the curve back): each call ends on the plan's path
+    assert sum(run_builder(source, trajectory).values()) >= 2
+    ends = [c for c in re.findall(r"new (?:Pose2d|Vector2d)\((-?[0-9.e-]+), (-?[0-9.e-]+)", source)]
+    path = trajectory.segments[0].path
+    on_path = path.eval(np.linspace(0.0, path.length_in, 20001))[:, :2]
+    for x, y in ends[1:]:
+        assert np.min(np.hypot(*(on_path - [float(x), float(y)]).T)) < 0.01
+    for waypoint in waypoints[1:]:
+        assert any(np.allclose([float(x), float(y)], waypoint[:2], atol=1e-9) for x, y in ends)
     _, calls = read_builder(source)
     assert {c[1] for c in calls if c[0] == "move"} == {call}
     assert ".setTangent(" in source

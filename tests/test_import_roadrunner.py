@@ -18,6 +18,7 @@ from basebot_plan.routines.planner import plan_routine
 from basebot_plan.routines.routine_file import load_routine
 
 DATA = Path(__file__).parent / "data" / "team_autos"
+ROUTINES = Path(__file__).parents[1] / "problems" / "routines"
 R = math.radians
 
 
@@ -219,10 +220,14 @@ def test_round_trip_from_export_roadrunner(tmp_path):
     auto = read_team_code(java)
     assert np.array_equal(auto.start_pose, plan.trajectory.start_pose_field)
     moving = [s for s in plan.trajectory.segments if hasattr(s, "path")]
-    waypoints = np.concatenate([s.path.waypoints[:, :2] for s in moving])
+    on_path = np.concatenate(
+        [s.path.eval(np.linspace(s.s_grid_in[0], s.s_grid_in[-1], 20001)) for s in moving]
+    )
     for drive in auto.drives:
         for end in _ends(drive):
-            assert np.min(np.hypot(*(waypoints - end[:2]).T)) < 1e-9  # every call ends on a plan waypoint
+            assert (
+                np.min(np.hypot(*(on_path[:, :2] - end[:2]).T)) < 0.01
+            )  # every call ends on the plan's path
     assert np.allclose(_ends(auto.drives[-1])[-1][:2], plan.trajectory.end_pose_field[:2], atol=1e-9)
     waits = [s.duration_s for s in auto.steps if isinstance(s, WaitStill)]
     holds = [
@@ -326,3 +331,24 @@ def test_arithmetic_as_java_computes_it(tmp_path):
     auto = read_team_code(path)
     assert np.array_equal(auto.start_pose, [1.0, -3.0, math.radians(45)])
     assert np.allclose(auto.drives[0].end_pose[:2], [11.5, 6.0], atol=1e-12)
+
+
+@pytest.mark.parametrize("name", ["red_goal_two_rows", "example_annotated"])
+def test_roadrunner_drives_the_plans_shape_between_the_exported_calls(tmp_path, name):
+    # RoadRunner's own splines between far waypoints took a shorter curve than the plan (4.75 in off it
+    # after a row's exit on the default routine): the builder adds calls until its splines follow the plan
+    from basebot_plan.robot_code.roadrunner import SPLINE_FIT_TOL_IN, export_roadrunner
+
+    plan = plan_routine(load_routine(ROUTINES / f"{name}.toml"))
+    java = tmp_path / "Shape.java"
+    export_roadrunner(plan, java)
+    auto = read_team_code(java)
+    theirs = np.concatenate(
+        [
+            d.path.eval(np.linspace(0.0, d.path.length_in, int(20 * d.path.length_in) + 2))[:, :2]
+            for d in auto.drives
+        ]
+    )
+    ours = plan.trajectory.sample(np.linspace(0.0, plan.total_time_s, 3000)).pose_field[:, :2]
+    gaps = np.array([np.min(np.hypot(*(theirs - p).T)) for p in ours])
+    assert gaps.max() <= SPLINE_FIT_TOL_IN + 0.05

@@ -26,8 +26,11 @@ with ``Actions.runBlocking``:
   Where the plan runs on at speed from one leg to the next (docs/design.md §10) the calls say so, and
   both use one direction of travel at the joint, so that RoadRunner keeps one path there (it starts a
   new one, stopping, where the tangent jumps; a comment says where it still does). RoadRunner re-times
-  the path with its own profile (and its splines between the waypoints are its own quintic Hermite
-  curves), so timing, and on curves the shape between waypoints, differ from the plan's.
+  the path with its own profile, so its timing differs from the plan's; its splines between calls are
+  its own quintic Hermite curves, so a curved leg gets a call half way wherever RoadRunner's spline
+  would pass more than 0.25 in from the plan's path (:func:`_following_edges`): read back by
+  ``basebot-plan import``, the default routine's builder export stays within 0.16 in of the plan (4.75 in
+  before, after a row's exit).
 - ``"sampled"``: the plan's own timing (:mod:`.roadrunner_sampled`).
 """
 
@@ -50,6 +53,7 @@ from ..motion.timing import PathSegment
 from ..motion.trajectory import Trajectory
 from ..outputs.table import PERIOD_RANGE_S
 from ..routines.records import RoutinePlan
+from .bezier_fit import bernstein
 from .events import RobotEvent, robot_events
 from .java import (
     SHORT_WAY_LIMIT_RAD,
@@ -76,10 +80,16 @@ from .java import (
 )
 from .java_names import DEFAULT_PACKAGE, declared_class_name, java_package
 from .roadrunner_sampled import SAMPLED_COLUMNS, sampled_java
+from .team_code.curves import hermite_quintic_points
 
 __all__ = ["FORMS", "SAMPLED_COLUMNS", "export_roadrunner"]
 
 FORMS = ("builder", "sampled")
+SPLINE_FIT_TOL_IN = 0.25
+"""How far RoadRunner's spline between two calls may pass from the plan's path (in) before the builder
+form adds a call half way (:func:`_following_edges`)."""
+MAX_SPLINE_SPLITS = 6
+"""The most times a piece of a curved leg is halved for RoadRunner's spline to follow it."""
 
 _num = java_double
 _angle = java_angle
@@ -306,14 +316,13 @@ def _path_calls(
     speed (:func:`_joint_tangents`), in place of the path's own there."""
     cuts = path.knots_s[(path.knots_s > s0 + 1e-9) & (path.knots_s < s1 - 1e-9)]
     edges = halved_where_turning(np.concatenate([[s0], cuts, [s1]]), lambda s: path.eval(s)[:, 2])
+    straight = _path_straight(path, s0, s1, path.eval(edges))
+    if not straight:
+        edges = _following_edges(path, edges, start_tangent, end_tangent)
     poses = path.eval(edges)
-    tangents = np.arctan2(*path.deriv(edges, 1)[:, 1::-1].T)
-    if start_tangent is not None:
-        tangents[0] = start_tangent
-    if end_tangent is not None:
-        tangents[-1] = end_tangent
+    tangents = _tangents(path, edges, start_tangent, end_tangent)
     modes = [path.modes[int(i)] for i in path.segment_index(0.5 * (edges[:-1] + edges[1:]))]
-    if _path_straight(path, s0, s1, poses):
+    if straight:
         calls = [_strafe_call(p, m, constraint, used) for p, m in zip(poses[1:], modes, strict=True)]
         chord = math.atan2(poses[-1, 1] - poses[0, 1], poses[-1, 0] - poses[0, 0])
         if end_tangent is not None and abs(wrap_angle_float(end_tangent - chord)) > 1e-6:
@@ -338,6 +347,54 @@ def _path_calls(
                     calls.append(f"// the plan's {type(mode).__name__} heading, as a spline through its ends")
             calls.append(call)
     return calls
+
+
+def _tangents(path: GeometricPath, edges: np.ndarray, start: float | None, end: float | None) -> np.ndarray:
+    """The direction of travel (rad) at each of ``edges``: the path's, or ``start``/``end`` at its ends."""
+    tangents = np.arctan2(*path.deriv(edges, 1)[:, 1::-1].T)
+    if start is not None:
+        tangents[0] = start
+    if end is not None:
+        tangents[-1] = end
+    return tangents
+
+
+def _following_edges(
+    path: GeometricPath, edges: np.ndarray, start: float | None, end: float | None
+) -> np.ndarray:
+    """``edges`` with a point added half way along each piece where RoadRunner's spline through its ends
+    (its quintic Hermite with chord-length tangents, :func:`~.team_code.curves.hermite_quintic_points`)
+    strays more than :data:`SPLINE_FIT_TOL_IN` from the plan's path, until none does (at most
+    :data:`MAX_SPLINE_SPLITS` halvings of a piece): RoadRunner then drives the plan's shape, not a
+    shorter curve of its own between far waypoints."""
+    out = [float(edges[0])]
+    for a, b in zip(edges[:-1], edges[1:], strict=True):
+        pending = [(float(a), float(b), 0)]
+        while pending:
+            lo, hi, depth = pending.pop()
+            if depth < MAX_SPLINE_SPLITS and _spline_strays(path, lo, hi, edges, start, end):
+                mid = 0.5 * (lo + hi)
+                pending += [(mid, hi, depth + 1), (lo, mid, depth + 1)]
+            else:
+                out.append(hi)
+    return np.array(out)
+
+
+def _spline_strays(
+    path: GeometricPath, lo: float, hi: float, edges: np.ndarray, start: float | None, end: float | None
+) -> bool:
+    """Whether RoadRunner's spline from the plan's pose at ``lo`` to that at ``hi`` (with the directions
+    of travel the calls give there) passes further than :data:`SPLINE_FIT_TOL_IN` from the plan's path."""
+    ends = np.array([lo, hi])
+    xy = path.eval(ends)[:, :2]
+    tangents = _tangents(path, ends, start if lo == edges[0] else None, end if hi == edges[-1] else None)
+    chord = float(np.hypot(*(xy[1] - xy[0])))
+    directions = chord * np.column_stack([np.cos(tangents), np.sin(tangents)])
+    points = hermite_quintic_points(xy[0], directions[0], xy[1], directions[1])
+    theirs = bernstein(5, np.linspace(0.0, 1.0, 41)) @ points
+    ours = path.eval(np.linspace(lo, hi, 161))[:, :2]
+    gaps = np.hypot(*(theirs[:, None, :] - ours[None, :, :]).transpose(2, 0, 1)).min(axis=1)
+    return bool(gaps.max() > SPLINE_FIT_TOL_IN)
 
 
 def _free_path_calls(segment: OptimalSegment, constraint: str, used: set[str]) -> list[str]:
