@@ -145,8 +145,10 @@ def test_the_library_names_the_class_after_the_file_too(tmp_path):
     from basebot_plan.robot_code.roadrunner import export_roadrunner
 
     traj = turn([0.0, 0.0, 0.0], 1.0)
-    assert "public class RedAutoPedro {" in export_pedro(traj, tmp_path / "RedAutoPedro.java")
-    assert "public class RedAutoRR {" in export_roadrunner(traj, tmp_path / "RedAutoRR.java")
+    assert "public class RedAutoPedro extends OpMode {" in export_pedro(traj, tmp_path / "RedAutoPedro.java")
+    assert "public class RedAutoRR extends LinearOpMode {" in export_roadrunner(
+        traj, tmp_path / "RedAutoRR.java"
+    )
     with pytest.raises(ParameterError, match="name the file e.g. Auto3d.java"):
         export_pedro(traj, tmp_path / "3d.java")
 
