@@ -293,3 +293,50 @@ def test_canonical_rows_keep_only_finite_bounds_and_carry_the_constant_term():
     np.testing.assert_allclose(g[:8], np.concatenate([rows.hi[:4], -rows.lo[4:]]))
     *_, f_t, g_t, _, _ = to_toppra(TractionAccel(270.0), jet).compute_constraint_params(None, grid)
     assert f_t.shape == (16, 16) and np.allclose(g_t, 270.0 * math.cos(math.pi / 16))
+
+
+def test_row_ratios_are_value_over_the_bound_on_its_side():
+    # the definition written out element by element: value / hi where value >= 0, value / lo below,
+    # 0 for an infinite or zero bound and for NaN; the square root for speed rows
+    from basebot_plan.motion.constraints import LinearRows
+
+    rng = np.random.default_rng(7)
+    m = 50
+    a, b, c = rng.normal(size=(m, 4)), rng.normal(size=(m, 4)), rng.normal(size=(m, 4))
+    a[3, 1] = np.nan
+    lo, hi = np.array([-2.0, -np.inf, 0.0, -1.0]), np.array([3.0, 1.5, np.inf, 0.0])
+    u, x = rng.normal(size=m), rng.uniform(0.0, 2.0, m)
+    for squared in (False, True):
+        rows = LinearRows(a, b, lo, hi, False, squared, c=c)
+        expected = np.zeros(m)
+        for i in range(m):
+            for j in range(4):
+                value = a[i, j] * u[i] + b[i, j] * x[i] + c[i, j]
+                bound = hi[j] if value >= 0.0 else lo[j]
+                ratio = value / bound if np.isfinite(bound) and bound != 0.0 and np.isfinite(value) else 0.0
+                expected[i] = max(expected[i], math.sqrt(max(ratio, 0.0)) if squared else ratio)
+        np.testing.assert_allclose(rows.ratios(u, x), expected, rtol=1e-12, atol=0.0)
+
+
+def test_merged_toppra_rows_are_the_rows_of_each_constraint():
+    from basebot_plan.motion.constraints import to_toppra_merged
+
+    grid = np.linspace(0.0, PATH.length_in, 11)
+    jet = PATH.jet(grid)
+    constraints = default_constraints()
+    rows = [c.rows(jet) for c in constraints]
+    merged = to_toppra_merged(constraints, jet, rows)
+    assert len(merged) == 3  # the x-bounds, the collocated tangential row, the interpolated rest
+    x_bound = merged[0].compute_constraint_params(None, grid)[-1]
+    expected = np.min([r.x_upper_bound() for r in rows if r.x_only], axis=0)
+    np.testing.assert_array_equal(x_bound[:, 1], expected)
+    a, _, _, f, g, _, _ = merged[2].compute_constraint_params(None, grid)
+    singles = [
+        to_toppra(c, jet).compute_constraint_params(None, grid)
+        for c, r in zip(constraints, rows, strict=True)
+        if r.interpolate and not r.x_only
+    ]
+    assert a.shape[1] == sum(s[0].shape[1] for s in singles) and f.shape[0] == sum(
+        s[3].shape[0] for s in singles
+    )
+    assert sorted(g.tolist()) == sorted(np.concatenate([s[4] for s in singles]).tolist())

@@ -499,3 +499,32 @@ def test_new_types_reject_bad_arguments_naming_them(call, name):
     with pytest.raises(ParameterError) as info:
         call()
     assert str(info.value).startswith(f"{name} ")
+
+
+def test_a_polygon_computes_its_geometry_once_read_only_and_outside_eq_and_hash():
+    square = ConvexPolygon(((0.0, 0.0), (4.0, 0.0), (4.0, 3.0), (0.0, 3.0)))
+    normals, offsets = square.halfplanes
+    assert square.halfplanes[0] is normals and square.vertices is square.vertices  # not recomputed
+    np.testing.assert_allclose(normals, [[0.0, -1.0], [1.0, 0.0], [0.0, 1.0], [-1.0, 0.0]], atol=1e-15)
+    np.testing.assert_allclose(offsets, [0.0, 4.0, 3.0, 0.0], atol=1e-15)
+    np.testing.assert_allclose(square.centroid_in, [2.0, 1.5])
+    for array in (normals, offsets, square.vertices, square.centroid_in):
+        with pytest.raises(ValueError):
+            array[0] = 1.0
+    same = ConvexPolygon(square.vertices_in)
+    assert same == square and hash(same) == hash(square)
+    assert [f.name for f in dataclasses.fields(square)] == ["vertices_in"]
+
+
+def test_closest_boundary_points_match_a_dense_walk_along_the_edges():
+    polygon = load_field().goal("red").footprint
+    v = polygon.vertices
+    t = np.linspace(0.0, 1.0, 20001)[:, None, None]
+    boundary = (v + t * (np.roll(v, -1, axis=0) - v)).reshape(-1, 2)  # every edge, finely
+    rng = np.random.default_rng(5)
+    points = rng.uniform(-80.0, 0.0, (40, 2))
+    nearest = polygon.closest_boundary_point_in(points)
+    for p, q in zip(points, nearest, strict=True):
+        assert np.hypot(*(p - q)) == pytest.approx(np.min(np.hypot(*(boundary - p).T)), abs=2e-3)
+    assert polygon.closest_boundary_point_in(points.reshape(4, 10, 2)).shape == (4, 10, 2)
+    np.testing.assert_array_equal(polygon.closest_boundary_point_in(points[0]), nearest[0])

@@ -272,3 +272,49 @@ def test_waypoints_that_are_not_numbers_are_a_parameter_error():
     for junk in (b"", "abc", (row for row in WAYPOINTS), [[0.0, 0.0, 0.0], [1.0, 2.0]], None):
         with pytest.raises(ParameterError, match="waypoints"):
             make_path(junk)
+
+
+@pytest.mark.parametrize("start_given", [False, True])
+@pytest.mark.parametrize("end_given", [False, True])
+def test_a_two_point_piece_is_the_quintic_make_interp_spline_gives(start_given, end_given):
+    # oracle: the closed-form piece between two anchors against scipy's interpolation with the same ends
+    from scipy.interpolate import make_interp_spline
+
+    from basebot_plan.motion.path_spline import _shape
+
+    rng = np.random.default_rng(int(start_given) * 2 + int(end_given))
+    for _ in range(5):
+        xy = rng.uniform(-60.0, 60.0, (2, 2))
+        knots = np.array([3.0, 3.0 + rng.uniform(5.0, 120.0)])
+        angles = rng.uniform(-math.pi, math.pi, 2)
+        dirs = [
+            np.array([math.cos(a), math.sin(a)]) if given else None
+            for a, given in zip(angles, (start_given, end_given), strict=True)
+        ]
+        zero = np.zeros(2)
+        bc = [[(1, d), (2, zero)] if d is not None else [(2, zero), (3, zero)] for d in dirs]
+        oracle = make_interp_spline(knots, xy, k=5, bc_type=(bc[0], bc[1]))
+        shape = _shape(knots, xy, dirs)
+        s = np.linspace(knots[0], knots[1], 50)
+        for nu in range(4):
+            np.testing.assert_allclose(shape(s, nu), oracle(s, nu), rtol=1e-9, atol=1e-9 * 10.0**-nu)
+
+
+def test_the_heading_spline_ends_are_what_scipy_evaluates():
+    from scipy.interpolate import PPoly
+
+    from basebot_plan.motion.paths import _segment_end_values
+
+    rng = np.random.default_rng(1)
+    coeffs, knots = rng.normal(size=(4, 30)), np.cumsum(rng.uniform(0.1, 30.0, 31))
+    expected = [PPoly(coeffs[:, k : k + 1], knots[k : k + 2])(knots[k + 1]) for k in range(30)]
+    np.testing.assert_array_equal(_segment_end_values(coeffs, np.diff(knots)), expected)
+
+
+def test_the_translation_is_one_piecewise_polynomial_with_unit_speed():
+    for tangents in (None, [None, 0.3, None, 2.0]):
+        path = make_path(WAYPOINTS, tangents_rad=tangents)
+        s = np.linspace(0.0, path.length_in, 2001)
+        speed = np.hypot(*path.translation(s, 1).T)
+        np.testing.assert_allclose(speed, 1.0, atol=2e-3)
+        np.testing.assert_allclose(path.translation(path.knots_s), WAYPOINTS[:, :2], atol=1e-9)

@@ -326,3 +326,30 @@ def test_plan_shot_with_default_arguments_reuses_one_built_planner():
     # and gives what a freshly built planner gives
     fresh = ShotPlanner().plan(np.array([10.0, -30.0, 1.0]))
     np.testing.assert_allclose(plan_shot([10.0, -30.0, 1.0]).pose_field, fresh.pose_field, atol=1e-9)
+
+
+# Shot poses before issue 24's speed-ups (commit 9b36daa), default planner: the seeds' decision vectors are
+# now built once with the problem and the field's geometry once per polygon, the same numbers.
+POSES_BEFORE = {
+    (-40.0, -40.0, 0.0): ((-40.00230387977396, -39.98960738949127, 1.788952715050987), 0.7213947383660566),
+    (0.0, 0.0, 1.0): ((-0.00532468, 0.00535854, 2.35302493), 0.523442152996712),
+    (30.0, -50.0, 2.0): ((-1.59061607, -14.31853813, 2.23933642), 2.7223950285474636),
+    (-60.0, 60.0, 0.0): ((-29.54097473, 25.33972982, 2.29176765), 2.5678747660457777),
+    (50.0, 50.0, -1.0): ((60.76175334, 25.4896754, 2.84486352), 2.6328685363025492),
+}
+
+
+def test_the_planner_keeps_its_poses():
+    planner = ShotPlanner()
+    for start, (pose, objective) in POSES_BEFORE.items():
+        plan = planner.plan(np.array(start))
+        np.testing.assert_allclose(plan.pose_field, pose, atol=1e-6)
+        assert plan.objective == pytest.approx(objective, rel=1e-9)
+
+
+def test_the_seed_decision_vectors_built_once_are_those_of_the_seeds():
+    from basebot_plan.shots.shot_nlp import full_guess
+
+    for prob in ShotPlanner()._problems:
+        np.testing.assert_array_equal(prob["seed_guesses"], full_guess(prob, prob["seeds"][:-1]))
+        np.testing.assert_array_equal(np.asarray(prob["seed_columns"]), prob["seed_guesses"].T)

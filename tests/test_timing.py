@@ -14,7 +14,7 @@ from basebot_plan.field import load_field
 from basebot_plan.motion.constraints import LateralAccel, SpeedCap, WheelAccel, default_constraints
 from basebot_plan.motion.moves import turn
 from basebot_plan.motion.paths import Constant, Face, Linear, Spline, Tangent, make_path
-from basebot_plan.motion.timing import GridOptions, PathSegment, plan_path, time_path, time_piece
+from basebot_plan.motion.timing import GridOptions, PathSegment, make_grid, plan_path, time_path, time_piece
 from basebot_plan.motion.trajectory import Trajectory
 from basebot_plan.motion.validation import validate
 from basebot_plan.params import DriveModel, MotionLimits, RobotParams
@@ -441,3 +441,32 @@ def test_plan_path_and_time_path_check_their_arguments():
         time_path(make_path(waypoints), [None])
     with pytest.raises(ParameterError, match="options"):
         time_path(make_path(waypoints), options={"min_points": 3})
+
+
+# Durations of the standard paths before issue 24's speed-ups (commit 9b36daa). The wall-to-shooting-spot
+# line is 75 in long, exactly 50 grid intervals of 1.5 in: its grid count used to round up on the last bit
+# of the length (51 intervals) and no longer does (`_COUNT_ROUNDING`), which makes it 5.5e-5 faster.
+DURATIONS_BEFORE_S = {
+    "straight 48 in": (2.262741699857075, 1e-9),
+    "48 in turning 90 deg": (2.51096267514606, 1e-9),
+    "wall to shooting spot": (3.125534408559692, 1e-4),
+    "quarter turn, radius 36 in": (2.582376580255824, 1e-9),
+    "5 waypoints (the bench path)": (5.841100560710581, 1e-9),
+}
+
+
+@pytest.mark.parametrize("name", sorted(DURATIONS_BEFORE_S))
+def test_the_standard_paths_keep_their_durations_and_pass_validate(name):
+    from basebot_plan.motion.standard_paths import STANDARD_PATHS
+
+    (standard,) = [p for p in STANDARD_PATHS if p.name == name]
+    trajectory = standard.plan()
+    before, rel = DURATIONS_BEFORE_S[name]
+    assert trajectory.duration == pytest.approx(before, rel=rel)
+    assert validate(trajectory).ok()
+
+
+def test_a_whole_number_of_grid_intervals_is_not_rounded_up():
+    path = make_path(np.array([[-12.0, -63.0, 0.0], [-12.0, 12.0, 0.0]]), heading=Constant())  # 75 in
+    grid = make_grid(path, 0.0, path.length_in, GridOptions())
+    assert grid.size == 51 and np.allclose(np.diff(grid), 1.5)

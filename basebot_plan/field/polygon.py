@@ -30,9 +30,12 @@ class ConvexPolygon:
     vertices_in: tuple[tuple[float, float], ...]
 
     def __post_init__(self) -> None:
-        problem = convexity_problem(finite_array(self.vertices_in, "ConvexPolygon.vertices_in"))
+        v = finite_array(self.vertices_in, "ConvexPolygon.vertices_in")
+        problem = convexity_problem(v)
         if problem:
             raise ParameterError(f"ConvexPolygon.vertices_in {self.vertices_in!r}: {problem}")
+        # Not a field: the outline's derived geometry, computed once (outside eq, hash, repr and asdict).
+        object.__setattr__(self, "_geometry", _Geometry.of(v))
 
     @classmethod
     def from_points(cls, points: object, name: str = "points") -> ConvexPolygon:
@@ -46,17 +49,14 @@ class ConvexPolygon:
 
     @property
     def vertices(self) -> np.ndarray:
-        """Vertices (N, 2), in."""
-        return np.asarray(self.vertices_in, dtype=float)
+        """Vertices (N, 2), in (read-only)."""
+        return self._geometry.vertices
 
     @property
     def halfplanes(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(normals (N, 2), offsets (N,))``: inside iff ``normals @ p <= offsets`` (unit outward)."""
-        v = self.vertices
-        edge = np.roll(v, -1, axis=0) - v
-        normals = np.stack([edge[:, 1], -edge[:, 0]], axis=1)
-        normals /= np.linalg.norm(normals, axis=1, keepdims=True)
-        return normals, np.einsum("ij,ij->i", normals, v)
+        """``(normals (N, 2), offsets (N,))``: inside iff ``normals @ p <= offsets`` (unit outward;
+        read-only arrays, computed once with the polygon)."""
+        return self._geometry.normals, self._geometry.offsets
 
     @property
     def area_in2(self) -> float:
@@ -64,11 +64,8 @@ class ConvexPolygon:
 
     @property
     def centroid_in(self) -> np.ndarray:
-        """Area centroid (2,), in."""
-        v = self.vertices
-        w = np.roll(v, -1, axis=0)
-        cross = v[:, 0] * w[:, 1] - w[:, 0] * v[:, 1]
-        return ((v + w) * cross[:, None]).sum(axis=0) / (3.0 * cross.sum())
+        """Area centroid (2,), in (read-only)."""
+        return self._geometry.centroid
 
     def contains(self, points_in: np.ndarray, tol_in: float = 0.0) -> np.ndarray:
         """True where a point (..., 2) is inside or within ``tol_in`` of the boundary; shape (...)."""
@@ -80,13 +77,13 @@ class ConvexPolygon:
     def closest_boundary_point_in(self, points_in: np.ndarray) -> np.ndarray:
         """The nearest point on the boundary (..., 2) to each point (..., 2), by projection on each edge."""
         p = finite_array(points_in, "points_in", last_dim=2, max_abs=MAX_POSITION_IN)
-        a = self.vertices
-        ab = np.roll(a, -1, axis=0) - a
-        ap = p[..., None, :] - a
-        t = np.clip(np.einsum("...ij,ij->...i", ap, ab) / np.einsum("ij,ij->i", ab, ab), 0.0, 1.0)
-        candidates = a + t[..., None] * ab
-        k = np.argmin(np.linalg.norm(p[..., None, :] - candidates, axis=-1), axis=-1)
-        return np.take_along_axis(candidates, k[..., None, None], axis=-2)[..., 0, :]
+        a, ab = self.vertices, self._geometry.edges
+        px, py = p[..., 0, None], p[..., 1, None]  # (..., 1): against every edge at once
+        t = (px - a[:, 0]) * ab[:, 0] + (py - a[:, 1]) * ab[:, 1]
+        t = np.clip(t / self._geometry.edge_lengths_sq, 0.0, 1.0)
+        cx, cy = a[:, 0] + t * ab[:, 0], a[:, 1] + t * ab[:, 1]  # (..., N) the nearest point of each edge
+        k = np.argmin((cx - px) ** 2 + (cy - py) ** 2, axis=-1)[..., None]
+        return np.stack([np.take_along_axis(cx, k, -1)[..., 0], np.take_along_axis(cy, k, -1)[..., 0]], -1)
 
     def signed_distance_in(self, points_in: np.ndarray) -> np.ndarray | float:
         """Signed Euclidean distance (in) to the boundary, negative inside; shape (...).
@@ -100,6 +97,46 @@ class ConvexPolygon:
         outside = np.linalg.norm(p - self.closest_boundary_point_in(p), axis=-1)
         sd = np.where(inside_depth <= 0.0, inside_depth, outside)
         return float(sd) if np.ndim(sd) == 0 else sd
+
+
+@dataclass(frozen=True)
+class _Geometry:
+    """What a :class:`ConvexPolygon`'s methods ask of its outline, computed once (read-only arrays).
+
+    Attributes:
+        vertices: (N, 2) in; edges: (N, 2) from each vertex to the next; edge_lengths_sq: (N,) in^2.
+        normals: (N, 2) unit outward edge normals; offsets: (N,) ``normals . vertex``.
+        centroid: (2,) the area centroid.
+    """
+
+    vertices: np.ndarray
+    edges: np.ndarray
+    edge_lengths_sq: np.ndarray
+    normals: np.ndarray
+    offsets: np.ndarray
+    centroid: np.ndarray
+
+    @classmethod
+    def of(cls, v: np.ndarray) -> _Geometry:
+        """The geometry of the CCW convex outline ``v`` (N, 2)."""
+        v = np.array(v, dtype=float)
+        edge = np.roll(v, -1, axis=0) - v
+        normals = np.stack([edge[:, 1], -edge[:, 0]], axis=1)
+        normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+        w = np.roll(v, -1, axis=0)
+        cross = v[:, 0] * w[:, 1] - w[:, 0] * v[:, 1]
+        centroid = ((v + w) * cross[:, None]).sum(axis=0) / (3.0 * cross.sum())
+        arrays = (
+            v,
+            edge,
+            np.einsum("ij,ij->i", edge, edge),
+            normals,
+            np.einsum("ij,ij->i", normals, v),
+            centroid,
+        )
+        for array in arrays:
+            array.flags.writeable = False
+        return cls(*arrays)
 
 
 def _signed_area(v: np.ndarray) -> float:

@@ -41,6 +41,7 @@ solution (:func:`~basebot_plan.motion.timing.time_piece`).
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
@@ -52,7 +53,7 @@ from toppra.constraint.linear_constraint import canlinear_colloc_to_interpolate
 
 from .._checks import finite_array, finite_scalar, nonnegative_scalar, params_or_default, positive_scalar
 from ..errors import ParameterError
-from ..geometry import rotate
+from ..geometry import rotate, rotate_cos_sin
 from ..params import RobotParams, check_drivable
 from ..robot.feedforward import MotorFeedforward
 from ..robot.kinematics import MecanumKinematics
@@ -93,8 +94,18 @@ class LinearRows:
 
     def values(self, u: np.ndarray, x: np.ndarray) -> np.ndarray:
         """``a u + b x + c`` (M, k) at states u, x (M,)."""
-        value = self.a * u[:, None] + self.b * x[:, None]
+        value = self.b * x[:, None] if self.x_only else self.a * u[:, None] + self.b * x[:, None]
         return value if self.c is None else value + self.c
+
+    def ratios(self, u: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """(M,) the worst ratio of the rows to their bounds at states u, x (M,) (:func:`worst_ratio`):
+        per row the larger of value / hi and value / lo, which for lo <= 0 <= hi is value / hi where the
+        value is >= 0 and value / lo where it is negative; 0 for an infinite or zero bound or a NaN value."""
+        value = np.ascontiguousarray(self.values(u, x).T)  # (k, M): numpy reduces over a long last axis fast
+        with np.errstate(invalid="ignore"):
+            ratio = np.fmax(value * _inverse(self.hi), value * _inverse(self.lo))
+        ratio = np.fmax.reduce(ratio, axis=0)
+        return np.sqrt(np.fmax(ratio, 0.0)) if self.squared else ratio
 
     def x_upper_bound(self) -> np.ndarray:
         """(M,) the largest x the rows allow at u = 0, at most 1e8 (for ``x_only`` rows: at any u).
@@ -103,9 +114,10 @@ class LinearRows:
         """
         c = 0.0 if self.c is None else self.c
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            upper = np.where(self.b > 0.0, (self.hi - c) / self.b, np.inf)
-            lower = np.where(self.b < 0.0, (self.lo - c) / self.b, np.inf)
-        return np.clip(np.minimum(upper, lower).min(axis=1), 0.0, X_UNBOUNDED)
+            bound = np.where(self.b > 0.0, (self.hi - c) / self.b, np.inf)
+            if not self.x_only:  # x_only rows have b >= 0: no lower side
+                bound = np.minimum(bound, np.where(self.b < 0.0, (self.lo - c) / self.b, np.inf))
+        return np.clip(_by_row(np.minimum, bound), 0.0, X_UNBOUNDED)
 
 
 class PathConstraint(Protocol):
@@ -163,7 +175,8 @@ def _robot_frame(q: np.ndarray, dq: np.ndarray) -> np.ndarray:
 def _x_rows(b: np.ndarray, bound: float, squared: bool) -> LinearRows:
     b = b.reshape(b.shape[0], -1)
     k = b.shape[1]
-    return LinearRows(np.zeros_like(b), b, np.full(k, -np.inf), np.full(k, bound), True, squared)
+    zero = np.broadcast_to(0.0, b.shape)  # a is zero: a read-only view, not an array to fill
+    return LinearRows(zero, b, np.full(k, -np.inf), np.full(k, bound), True, squared)
 
 
 @dataclass(frozen=True)
@@ -248,11 +261,25 @@ def wheel_rates(jet: PathJet, kinematics: MecanumKinematics) -> tuple[np.ndarray
     c = M B q', d = M (B q'' + heading' (B q')_perp) (module docstring).
     """
     q, dq, ddq = jet.q, jet.dq, jet.ddq
-    v = _robot_frame(q, dq)
-    perp = np.column_stack([v[:, 1], -v[:, 0], np.zeros(len(v))])
-    b = _robot_frame(q, ddq) + dq[:, 2:] * perp
+    cos, sin = np.cos(q[:, 2]), np.sin(q[:, 2])
+    vx, vy = rotate_cos_sin(dq[:, 0], dq[:, 1], cos, -sin)
+    ax, ay = rotate_cos_sin(ddq[:, 0], ddq[:, 1], cos, -sin)
+    w = dq[:, 2]
     m = kinematics.matrix.T
+    v = np.column_stack([vx, vy, w])
+    b = np.column_stack([ax + w * vy, ay - w * vx, ddq[:, 2]])  # B q'' + heading' (B q')_perp
     return v @ m, b @ m
+
+
+def _inverse(bounds: np.ndarray) -> np.ndarray:
+    """(k, 1) 1 / each bound (k,), 0 for an infinite or zero bound."""
+    return np.array([[1.0 / b if math.isfinite(b) and b != 0.0 else 0.0] for b in bounds.tolist()])
+
+
+def _by_row(ufunc: np.ufunc, values: np.ndarray) -> np.ndarray:
+    """(M,) ``ufunc`` (np.maximum, np.minimum) over each row of ``values`` (M, k), column by column:
+    numpy reduces a short last axis about ten times slower."""
+    return functools.reduce(ufunc, values.T)
 
 
 @dataclass(frozen=True)
@@ -360,32 +387,31 @@ class WheelVoltage:
         """v_ref (M, 4): each wheel's speed on the reference profile, at least 0.5 in/s."""
         v_max = self.max_wheel_speed_in_per_s
         if self.reference_x is None:
-            v_ref = v_max * np.abs(c) / np.max(np.abs(c), axis=1, keepdims=True)
+            v_ref = v_max * np.abs(c) / _by_row(np.maximum, np.abs(c))[:, None]
         else:
             x_ref = np.interp(jet.s, self.reference_s_in, self.reference_x)
             v_ref = np.abs(c) * np.sqrt(x_ref)[:, None]
         return np.clip(v_ref, _MIN_REFERENCE_SPEED_IN_PER_S, v_max)
 
     def rows(self, jet: PathJet) -> LinearRows:
-        ff, p_max, v_max = self.feedforward, self.max_volts, self.max_wheel_speed_in_per_s
         c, d = wheel_rates(jet, self.kinematics)
-        sigma = np.sign(c)
-        side = np.where(sigma == 0.0, 1.0, sigma)
-        v_ref = self._reference_speeds(jet, c)
-        a = side * ff.ka_volts_per_in_per_s2 * c
-        b = side * ff.ka_volts_per_in_per_s2 * d
-        kv_c2 = ff.kv_volts_per_in_per_s * c**2
-        motoring_c = np.abs(sigma) * (ff.ks_volts + 0.5 * ff.kv_volts_per_in_per_s * v_ref)
-        inf = np.full(4, np.inf)
-        bound = np.full(4, p_max)
+        return self._rows(c, d, self._reference_speeds(jet, c))
+
+    def _rows(self, c: np.ndarray, d: np.ndarray, v_ref: np.ndarray) -> LinearRows:
+        """The rows from :func:`wheel_rates`' c, d and the reference speeds v_ref, each (M, 4)."""
+        ff, p_max, v_max = self.feedforward, self.max_volts, self.max_wheel_speed_in_per_s
+        ka, kv = ff.ka_volts_per_in_per_s2, ff.kv_volts_per_in_per_s
+        side_ka = np.where(c < 0.0, -ka, ka)  # sign(c) kA', +kA' where the wheel stands still
+        kv_c2 = kv * c**2
+        b_side = side_ka * d
+        a, b, const = np.empty((len(c), 8)), np.empty((len(c), 8)), np.zeros((len(c), 8))
+        a[:, :4] = a[:, 4:] = side_ka * c
+        b[:, :4] = b_side + kv_c2 / (2.0 * v_ref)
+        b[:, 4:] = b_side + kv_c2 / v_max
+        const[:, :4] = np.where(c != 0.0, ff.ks_volts + 0.5 * kv * v_ref, 0.0)
+        inf, bound = np.full(4, np.inf), np.full(4, p_max)
         return LinearRows(
-            np.concatenate([a, a], axis=1),
-            np.concatenate([b + kv_c2 / (2.0 * v_ref), b + kv_c2 / v_max], axis=1),
-            np.concatenate([-inf, -bound]),
-            np.concatenate([bound, inf]),
-            False,
-            False,
-            c=np.concatenate([motoring_c, np.zeros_like(c)], axis=1),
+            a, b, np.concatenate([-inf, -bound]), np.concatenate([bound, inf]), False, False, c=const
         )
 
     def linearised_at(self, s_in: np.ndarray, x: np.ndarray) -> WheelVoltage:
@@ -397,13 +423,13 @@ class WheelVoltage:
     def linearisation_error(self, jet: PathJet, u: np.ndarray, x: np.ndarray) -> np.ndarray:
         """The tangent's overstatement kV' (v_ref - g)^2 / (2 v_ref) over P, at motoring rows within 2 %
         of the limit; (M,)."""
-        c, _ = wheel_rates(jet, self.kinematics)
+        c, d = wheel_rates(jet, self.kinematics)
         v_ref = self._reference_speeds(jet, c)
         g = np.abs(c) * np.sqrt(np.maximum(x, 0.0))[:, None]
         error = self.feedforward.kv_volts_per_in_per_s * (v_ref - g) ** 2 / (2.0 * v_ref) / self.max_volts
-        motoring = self.rows(jet).values(u, x)[:, :4]
+        motoring = self._rows(c, d, v_ref).values(u, x)[:, :4]
         active = (motoring >= _ACTIVE_FRACTION * self.max_volts) & (c != 0.0)
-        return np.max(np.where(active, error, 0.0), axis=1)
+        return _by_row(np.maximum, np.where(active, error, 0.0))
 
 
 @dataclass(frozen=True)
@@ -516,15 +542,19 @@ def default_constraints(robot: RobotParams | None = None) -> tuple[PathConstrain
 
 
 class _ToppraRows(LinearConstraint):
-    """A :class:`PathConstraint` evaluated on our own path at toppra's grid points."""
+    """:class:`PathConstraint` s evaluated on our own path at toppra's grid points, as one toppra
+    constraint: their x-bounds (the smallest, when every row bounds x alone) or their canonical rows side
+    by side (all interpolated or all collocated, as the first one's rows say)."""
 
-    def __init__(self, constraint: PathConstraint, jet: PathJet, rows: LinearRows | None):
+    def __init__(
+        self, constraints: Sequence[PathConstraint], jet: PathJet, rows: Sequence[LinearRows | None]
+    ):
         super().__init__()
-        self._constraint = constraint
+        self._constraints = tuple(constraints)
         self._jet = jet
-        self._rows = rows
+        self._rows = tuple(rows)
         self.dof = 3
-        self._format_string = f"    {constraint.name}\n"
+        self._format_string = "".join(f"    {c.name}\n" for c in self._constraints)
         self.set_discretization_type(DiscretizationType.Interpolation)
         self.identical = True
 
@@ -533,34 +563,46 @@ class _ToppraRows(LinearConstraint):
     ):
         if not np.array_equal(np.asarray(gridpoints, dtype=float), self._jet.s):
             raise ParameterError("toppra's grid differs from the grid the constraint was evaluated on")
-        rows = self._constraint.rows(self._jet) if self._rows is None else self._rows
-        if rows.x_only:
-            x_max = rows.x_upper_bound()
+        rows = [
+            c.rows(self._jet) if r is None else r for c, r in zip(self._constraints, self._rows, strict=True)
+        ]
+        if all(r.x_only for r in rows):
+            x_max = np.min([r.x_upper_bound() for r in rows], axis=0)
             return None, None, None, None, None, None, np.column_stack([np.zeros(len(x_max)), x_max])
-        eye = np.eye(rows.a.shape[1])
-        upper, lower = np.isfinite(rows.hi), np.isfinite(rows.lo)
+        a = np.hstack([r.a for r in rows])
+        hi, lo = np.concatenate([r.hi for r in rows]), np.concatenate([r.lo for r in rows])
+        eye = np.eye(a.shape[1])
+        upper, lower = np.isfinite(hi), np.isfinite(lo)
         f = np.vstack([eye[upper], -eye[lower]])
-        g = np.concatenate([rows.hi[upper], -rows.lo[lower]])
-        c = np.zeros_like(rows.a) if rows.c is None else rows.c
-        if not rows.interpolate:
-            return rows.a, rows.b, c, f, g, None, None
+        g = np.concatenate([hi[upper], -lo[lower]])
+        b = np.hstack([r.b for r in rows])
+        c = np.hstack([np.zeros_like(r.a) if r.c is None else r.c for r in rows])
+        if not rows[0].interpolate:
+            return a, b, c, f, g, None, None
         return canlinear_colloc_to_interpolate(
-            rows.a,
-            rows.b,
-            c,
-            f,
-            g,
-            None,
-            None,
-            np.asarray(gridpoints, dtype=float),
-            identical=True,
+            a, b, c, f, g, None, None, np.asarray(gridpoints, dtype=float), identical=True
         )
 
 
 def to_toppra(constraint: PathConstraint, jet: PathJet, rows: LinearRows | None = None) -> LinearConstraint:
     """``constraint`` at the grid ``jet.s`` as a toppra ``LinearConstraint`` (xbound or canonical rows);
     ``rows``: its rows on that grid if already computed."""
-    return _ToppraRows(constraint, jet, rows)
+    return _ToppraRows((constraint,), jet, (rows,))
+
+
+def to_toppra_merged(
+    constraints: Sequence[PathConstraint], jet: PathJet, rows: Sequence[LinearRows]
+) -> list[LinearConstraint]:
+    """``constraints`` with their ``rows`` on the grid ``jet.s`` as at most three toppra constraints: every
+    x-bound in one (their minimum), the collocated rows in one and the interpolated rows in one. The same
+    rows as :func:`to_toppra` of each, so the same solution; toppra's set-up costs per constraint."""
+    groups: dict[tuple[bool, bool], list[int]] = {}
+    for i, r in enumerate(rows):
+        groups.setdefault((r.x_only, r.x_only or r.interpolate), []).append(i)
+    return [
+        _ToppraRows([constraints[i] for i in group], jet, [rows[i] for i in group])
+        for group in groups.values()
+    ]
 
 
 def worst_ratio(
@@ -569,17 +611,11 @@ def worst_ratio(
     """Worst ratio to the limit over ``constraints`` at states (jet.s, u, x), each (M,) -> (M,).
 
     A row's ratio is ``(a u + b x + c) / hi`` when that is >= 0 and ``(a u + b x + c) / lo`` otherwise
-    (0 on a side without a bound);
-    speed rows (``squared``) report the square root, so 1.0 means exactly at the limit either way.
+    (for lo <= 0 <= hi; 0 on a side without a bound, or with a zero bound, and where the row is NaN;
+    :meth:`LinearRows.ratios`); speed rows (``squared``) report the square root, so 1.0 means exactly at
+    the limit either way.
     """
     worst = np.zeros(len(jet.s))
     for constraint in constraints:
-        rows = constraint.rows(jet)
-        value = rows.values(u, x)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            ratio = np.where(value >= 0.0, value / rows.hi, value / rows.lo)
-        ratio = np.nan_to_num(ratio, nan=0.0, posinf=0.0)
-        if rows.squared:
-            ratio = np.sqrt(np.maximum(ratio, 0.0))
-        worst = np.maximum(worst, np.max(ratio, axis=1))
+        worst = np.fmax(worst, constraint.rows(jet).ratios(u, x))
     return worst

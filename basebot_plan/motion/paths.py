@@ -56,26 +56,19 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import BSpline, CubicSpline, PPoly, make_interp_spline
+from scipy.interpolate import CubicSpline, PPoly
 
 from .._checks import MAX_HEADING_RAD, MAX_POSITION_IN, finite_array, finite_scalar, numeric_array
 from ..errors import InfeasiblePathError, ParameterError
 from ..geometry import turn_offset, wrap_angle_float
+from .path_spline import fit_translation
 
 FIELD_HALF_SIZE_IN = 72.0
 """The field's walls are at x, y = +-72 in (docs/design.md §1)."""
+_ON_THE_WALL_IN = 1e-9
+"""A waypoint on a wall stays on it: the spline's rounding there is not leaving the field."""
 
-_CUSP_ADVICE = "move or add waypoints (for a hairpin, stop there: plan two paths and join them with .then())"
-_GAUSS_NODES, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(16)
-_ARC_LENGTH_ITERATIONS = 12
-_ARC_LENGTH_RTOL = 1e-4
-_MAX_LENGTH_OVER_CHORD = 10.0
-_CUSP_SPEED_RATIO = 0.1
 _SAMPLES_PER_SEGMENT = 64
-_REFIT_MIN_POINTS = 8
-_REFIT_SPACING_IN = 0.5
-_REFIT_TURN_RAD = 0.02
-_REFIT_MAX_POINTS = 20_000
 _MIN_FACE_DISTANCE_IN = 1.0
 _BREAK_TOL_RAD_PER_IN = 1e-7
 _BLEND_MIN_IN = 12.0
@@ -182,141 +175,6 @@ def _check_waypoints(waypoints: object) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class _Pieces:
-    """Quintic splines laid end to end, called like one: ``curve(s, nu)`` (any shape of s) -> (..., 2).
-
-    The pieces meet at waypoints with a given tangent, where each has p' = that direction and p'' = 0,
-    so the whole is C2 (RoadRunner's spline convention at a given tangent).
-    """
-
-    breaks: np.ndarray
-    pieces: tuple[BSpline, ...]
-
-    def __call__(self, s: np.ndarray, nu: int = 0) -> np.ndarray:
-        s = np.asarray(s, dtype=float)
-        which = np.clip(np.searchsorted(self.breaks, s, side="right") - 1, 0, len(self.pieces) - 1)
-        out = np.empty((*s.shape, 2))
-        for i, piece in enumerate(self.pieces):
-            mask = which == i
-            out[mask] = piece(s[mask], nu)
-        return out
-
-
-def _shape(knots: np.ndarray, xy: np.ndarray, dirs: list[np.ndarray | None]) -> BSpline | _Pieces:
-    """The quintic spline through ``xy`` (N, 2) at ``knots`` (N,) with the unit tangents ``dirs`` (N,
-    ``None`` = automatic); an end whose tangent is automatic is natural (zero 2nd and 3rd derivative)."""
-    zero = np.zeros(2)
-
-    def bc(direction: np.ndarray | None) -> list[tuple[int, np.ndarray]]:
-        return [(1, direction), (2, zero)] if direction is not None else [(2, zero), (3, zero)]
-
-    anchors = [0, *(i for i in range(1, len(dirs) - 1) if dirs[i] is not None), len(dirs) - 1]
-    pieces = tuple(
-        make_interp_spline(knots[a : b + 1], xy[a : b + 1], k=5, bc_type=(bc(dirs[a]), bc(dirs[b])))
-        for a, b in zip(anchors[:-1], anchors[1:], strict=True)
-    )
-    return pieces[0] if len(pieces) == 1 else _Pieces(knots[anchors[:-1]], pieces)
-
-
-def _fit_translation(xy: np.ndarray, dirs: list[np.ndarray | None]) -> tuple[BSpline, np.ndarray]:
-    """Quintic interpolating spline through xy (N, 2), re-parameterised by arc length.
-
-    ``dirs`` (N,) are the given unit tangents (``None`` = automatic). First the knots are refitted until
-    each segment's knot interval equals its arc length; then the curve is sampled at
-    :func:`_refit_points` and interpolated again with those arc lengths as its parameter (one C4
-    quintic), so |p'(s)| = 1 to interpolation accuracy everywhere. Returns the spline and s (N,) at the
-    waypoints.
-    """
-    chords = np.hypot(*np.diff(xy, axis=0).T)
-    knots = np.concatenate([[0.0], np.cumsum(chords)])
-    for _ in range(_ARC_LENGTH_ITERATIONS):
-        shape = _shape(knots, xy, dirs)
-        lengths = _arc_lengths(shape, knots)
-        sane = np.isfinite(lengths) & (lengths > 1e-6) & (lengths < _MAX_LENGTH_OVER_CHORD * chords)
-        if not np.all(sane):
-            i = int(np.flatnonzero(~sane)[0])
-            raise InfeasiblePathError(
-                f"cusp between waypoints[{i}] and waypoints[{i + 1}]: no smooth spline "
-                f"through the waypoints there; {_CUSP_ADVICE}"
-            )
-        new_knots = np.concatenate([[0.0], np.cumsum(lengths)])
-        converged = np.max(np.abs(new_knots - knots)) <= _ARC_LENGTH_RTOL * new_knots[-1]
-        if converged:
-            break
-        if _ == _ARC_LENGTH_ITERATIONS - 1:
-            i = int(np.argmax(np.abs(np.diff(new_knots) - np.diff(knots))))
-            raise InfeasiblePathError(
-                f"the spline between waypoints[{i}] and waypoints[{i + 1}] does not "
-                f"settle (it loops or cusps); {_CUSP_ADVICE}"
-            )
-        knots = new_knots
-    knots = new_knots
-    shape = _shape(knots, xy, dirs)
-    _check_cusps(shape, knots)
-    fine_u = _refit_points(shape, knots)
-    fine_s = np.concatenate([[0.0], np.cumsum(_arc_lengths(shape, fine_u))])
-    flat = np.flatnonzero(np.diff(fine_s) <= 1e-9 * fine_s[-1])
-    if flat.size:
-        i = int(np.searchsorted(knots, fine_u[flat[0]], side="right") - 1)
-        raise InfeasiblePathError(
-            f"cusp between waypoints[{i}] and waypoints[{i + 1}]: the spline turns "
-            f"back on itself there; {_CUSP_ADVICE}",
-            s=float(fine_s[flat[0]]),
-        )
-    ends = []
-    for u in (knots[0], knots[-1]):
-        d1, d2 = shape(u, 1), shape(u, 2)
-        speed = np.linalg.norm(d1)
-        tangent = d1 / speed
-        ends.append([(1, tangent), (2, (d2 - tangent * (tangent @ d2)) / speed**2)])
-    path = make_interp_spline(fine_s, shape(fine_u), k=5, bc_type=(ends[0], ends[1]))
-    return path, fine_s[np.searchsorted(fine_u, knots)]
-
-
-def _refit_points(shape: BSpline, knots: np.ndarray) -> np.ndarray:
-    """Parameters (K,) to refit at: every ``_REFIT_SPACING_IN`` and every ``_REFIT_TURN_RAD`` of turning.
-
-    Dense where the curve turns fast (a hairpin's tip), so that |p'| stays 1 there too; the waypoints'
-    knots are among them.
-    """
-    u = np.linspace(0.0, 1.0, 4 * _SAMPLES_PER_SEGMENT)
-    points = []
-    for a, b in zip(knots[:-1], knots[1:], strict=True):
-        s = a + u * (b - a)
-        d1, d2 = shape(s, 1), shape(s, 2)
-        speed = np.linalg.norm(d1, axis=-1)
-        turn_rate = np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / speed**2
-        density = speed / _REFIT_SPACING_IN + turn_rate / _REFIT_TURN_RAD
-        count = np.concatenate([[0.0], np.cumsum(0.5 * (density[1:] + density[:-1]) * np.diff(s))])
-        n = int(np.clip(math.ceil(count[-1]), _REFIT_MIN_POINTS, _REFIT_MAX_POINTS))
-        points.append(np.interp(np.linspace(0.0, count[-1], n, endpoint=False), count, s))
-    return np.concatenate([*points, knots[-1:]])
-
-
-def _check_cusps(shape: BSpline, knots: np.ndarray) -> None:
-    """|dp/du| must stay well above 0 (it averages 1 on every segment): else the direction reverses."""
-    u = np.linspace(0.0, 1.0, 16 * _SAMPLES_PER_SEGMENT)
-    for i in range(len(knots) - 1):
-        s = knots[i] + u * (knots[i + 1] - knots[i])
-        speed = np.linalg.norm(shape(s, 1), axis=-1)
-        if np.min(speed) < _CUSP_SPEED_RATIO:
-            raise InfeasiblePathError(
-                f"cusp between waypoints[{i}] and waypoints[{i + 1}]: the spline's direction reverses "
-                f"(|dp/ds| = {np.min(speed):.3g}, expected about 1); {_CUSP_ADVICE}, or change the tangents",
-                s=float(s[np.argmin(speed)]),
-            )
-
-
-def _arc_lengths(spline: BSpline, knots: np.ndarray) -> np.ndarray:
-    """Arc length of ``spline`` between consecutive ``knots`` (M,) -> (M - 1,), 16-point Gauss-Legendre."""
-    half = 0.5 * np.diff(knots)
-    mid = 0.5 * (knots[1:] + knots[:-1])
-    s = mid[:, None] + half[:, None] * _GAUSS_NODES[None, :]
-    speed = np.linalg.norm(spline(s, 1), axis=-1)
-    return half * (speed @ _GAUSS_WEIGHTS)
-
-
-@dataclass(frozen=True)
 class PathJet:
     """A path and its s-derivatives at M path positions.
 
@@ -341,7 +199,8 @@ class GeometricPath:
         waypoints: (N, 3) the waypoints, headings unwrapped.
         knots_s: (N,) s at each waypoint (in, about the arc length from the start).
         modes: (N - 1,) the heading mode of each segment.
-        translation: the quintic spline p(s) (2 outputs), C4, |p'| = 1 to interpolation accuracy.
+        translation: the quintic spline p(s) (2 outputs), C4, |p'| = 1 to interpolation accuracy, as a
+            PPoly (one polynomial per interval between refit points).
         heading_poly: piecewise cubic heading on the constant, linear and spline segments (zero elsewhere).
         unwrap_s, unwrap_heading: (K,) a dense table of the continuous heading, used to pick the turn
             of atan2 at any s (the table is exact at its points and off by far less than pi between).
@@ -354,7 +213,7 @@ class GeometricPath:
     waypoints: np.ndarray
     knots_s: np.ndarray
     modes: tuple[HeadingMode, ...]
-    translation: BSpline
+    translation: PPoly
     heading_poly: PPoly
     unwrap_s: np.ndarray
     unwrap_heading: np.ndarray
@@ -387,12 +246,12 @@ class GeometricPath:
     def derivatives(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """q, q', q'' at s (M,), each (M, 3): the translation spline and the heading modes."""
         s = np.clip(np.asarray(s, dtype=float).reshape(-1), 0.0, self.length_in)
-        p = [self.translation(s, k) for k in range(4)]
+        derived = [isinstance(m, (Tangent, Face)) for m in self.modes]
+        p = [self.translation(s, k) for k in range(4 if any(derived) else 3)]  # the 3rd: derived heading''
         heading = [self.heading_poly(s, k) for k in range(3)]
-        seg = self.segment_index(s)
-        derived = np.array([isinstance(m, (Tangent, Face)) for m in self.modes])[seg]
-        if np.any(derived):
-            idx = np.flatnonzero(derived)
+        if any(derived):
+            seg = self.segment_index(s)
+            idx = np.flatnonzero(np.array(derived)[seg])
             values = self._derived_heading(s[idx], seg[idx], [pk[idx] for pk in p])
             for k in range(3):
                 heading[k][idx] = values[k]
@@ -478,7 +337,7 @@ def make_path(
     wp = _check_waypoints(waypoints).copy()
     modes = _modes(heading, wp.shape[0] - 1)
     dirs = _tangent_dirs(wp.shape[0], start_tangent_rad, end_tangent_rad, tangents_rad)
-    translation, knots = _fit_translation(wp[:, :2], dirs)
+    translation, knots = fit_translation(wp[:, :2], dirs)
     _check_geometry(translation, knots, modes)
     wp[:, 2] = np.unwrap(wp[:, 2])
     return _HeadingFit(wp, knots, modes, translation).path()
@@ -520,12 +379,14 @@ def _tangent_dirs(
     return [None if a is None else np.array([math.cos(a), math.sin(a)]) for a in angles]
 
 
-def _check_geometry(translation: BSpline, knots: np.ndarray, modes: tuple[HeadingMode, ...]) -> None:
+def _check_geometry(translation: PPoly, knots: np.ndarray, modes: tuple[HeadingMode, ...]) -> None:
     u = np.linspace(0.0, 1.0, _SAMPLES_PER_SEGMENT)
+    s_all = knots[:-1, None] + u[None, :] * np.diff(knots)[:, None]  # (segments, samples)
+    xy_all = translation(s_all)
+    outside = np.any(np.abs(xy_all) > FIELD_HALF_SIZE_IN + _ON_THE_WALL_IN, axis=(1, 2))
     for i, mode in enumerate(modes):
-        s = knots[i] + u * (knots[i + 1] - knots[i])
-        xy = translation(s)
-        if np.any(np.abs(xy) > FIELD_HALF_SIZE_IN):
+        s, xy = s_all[i], xy_all[i]
+        if outside[i]:
             k = int(np.argmax(np.max(np.abs(xy), axis=1)))
             raise InfeasiblePathError(
                 f"the path between waypoints[{i}] and waypoints[{i + 1}] leaves the field at "
@@ -547,9 +408,7 @@ class _HeadingFit:
     each step fills its segments' heading polynomial (``coeffs``) or unwrap table (``tables``) and their
     end headings and rates, and returns the index of the next segment."""
 
-    def __init__(
-        self, wp: np.ndarray, knots: np.ndarray, modes: tuple[HeadingMode, ...], translation: BSpline
-    ):
+    def __init__(self, wp: np.ndarray, knots: np.ndarray, modes: tuple[HeadingMode, ...], translation: PPoly):
         self.wp, self.knots, self.modes, self.translation = wp, knots, modes, translation
         self.derived = [isinstance(m, (Tangent, Face)) for m in modes]
         self.coeffs = np.zeros((4, len(modes)))
@@ -616,9 +475,8 @@ class _HeadingFit:
         for k in range(1, values.size):
             values[k] = values[k - 1] + wrap_angle_float(values[k] - values[k - 1])
         self.coeffs[:, i:j] = CubicSpline(self.knots[i : j + 1], values, bc_type=(start_bc, end_bc)).c
-        for k in range(i, j):
-            self.start_h[k] = self.coeffs[3, k]
-            self.end_h[k] = PPoly(self.coeffs[:, k : k + 1], self.knots[k : k + 2])(self.knots[k + 1])
+        self.start_h[i:j] = self.coeffs[3, i:j]
+        self.end_h[i:j] = _segment_end_values(self.coeffs[:, i:j], np.diff(self.knots[i : j + 1]))
         self.previous_end = self.end_h[j - 1]
         return j
 
@@ -686,6 +544,16 @@ class _HeadingFit:
             blend_in,
             blend_rad,
         )
+
+
+def _segment_end_values(coeffs: np.ndarray, widths: np.ndarray) -> np.ndarray:
+    """Each PPoly piece (coeffs (k + 1, M), highest power first) at the right end of its interval
+    (widths (M,)): sum_j c_j w^(k - j), summed from the constant term up as scipy's PPoly does."""
+    value, power = np.zeros(coeffs.shape[1]), np.ones(coeffs.shape[1])
+    for c in coeffs[::-1]:
+        value = value + c * power
+        power = power * widths
+    return value
 
 
 def _start_blend(delta0_rad: float, run_end_in: float) -> tuple[float, float]:

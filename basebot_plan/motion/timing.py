@@ -49,7 +49,7 @@ from .constraints import (
     default_constraints,
     is_linearised,
     is_path_constraint,
-    to_toppra,
+    to_toppra_merged,
     worst_ratio,
 )
 from .field_check import require_clear
@@ -63,6 +63,7 @@ _SLIP_FAIL = 0.004
 _MAX_RELINEARISATIONS = 3
 _LINEARISATION_TOL = 1e-3
 _MAX_GRID_POINTS = 20_000
+_COUNT_ROUNDING = 1e-9  # a whole number of intervals is not rounded up by a rounding error in the count
 _UNCONTROLLABLE = ParameterizationReturnCode.FailUncontrollable
 _FORWARD_FAILED = ParameterizationReturnCode.ErrUnknown
 _SMALL, _TINY, _MAX_FORWARD_TRIES = 1e-5, 1e-8, 10  # toppra.constants SMALL, TINY, MAX_TRIES
@@ -171,7 +172,7 @@ def make_grid(
     turning = curvature + np.abs(dq[:, 2])
     density = np.maximum(1.0 / options.max_spacing_in, turning / options.angle_step_rad)
     count = np.concatenate([[0.0], np.cumsum(0.5 * (density[1:] + density[:-1]) * np.diff(fine))])
-    n = max(options.min_points - 1, int(math.ceil(count[-1])))
+    n = max(options.min_points - 1, int(math.ceil(count[-1] - _COUNT_ROUNDING)))
     if n > _MAX_GRID_POINTS:
         raise InfeasiblePathError(
             f"the path between s = {s_start:.3f} and {s_end:.3f} in turns too much to time: it needs "
@@ -211,21 +212,24 @@ def _solve(
     """
     grid = jet.s
     rows = rows or [None] * len(constraints)
+    rows = [c.rows(jet) if r is None else r for c, r in zip(constraints, rows, strict=True)]
     wrapper = seidelWrapper(
-        [to_toppra(c, jet, r) for c, r in zip(constraints, rows, strict=True)],
+        to_toppra_merged(constraints, jet, rows),
         _ToppraPathInterval(grid[0], grid[-1]),
         grid,
         solve_lp1d=True,
     )
+    solve = wrapper.solve_stagewise_optim
     n = len(grid) - 1
-    controllable = np.zeros((n + 1, 2))
-    controllable[n] = sd_end**2
+    nan = math.nan
+    x_lo, x_hi = [0.0] * (n + 1), [0.0] * (n + 1)
+    x_lo[n] = x_hi[n] = sd_end**2
     up, down = np.array([1e-9, -1.0]), np.array([-1e-9, 1.0])
     for i in range(n - 1, -1, -1):
-        lo, hi = controllable[i + 1]
-        x_hi = wrapper.solve_stagewise_optim(i, None, up, math.nan, math.nan, lo, hi)[1]
-        x_lo = wrapper.solve_stagewise_optim(i, None, down, math.nan, math.nan, lo, hi)[1] if sd_end else 0.0
-        if math.isnan(x_hi) or math.isnan(x_lo):
+        lo, hi = x_lo[i + 1], x_hi[i + 1]
+        top = solve(i, None, up, nan, nan, lo, hi)[1]
+        bottom = solve(i, None, down, nan, nan, lo, hi)[1] if sd_end else 0.0
+        if math.isnan(top) or math.isnan(bottom):
             raise InfeasiblePathError(
                 f"toppra cannot time the path ({_UNCONTROLLABLE}): no controllable speed at s = "
                 f"{grid[i]:.3f} in (pose {jet.q[i].round(3).tolist()}); the end speed may be too high or the "
@@ -233,11 +237,11 @@ def _solve(
                 return_code=_UNCONTROLLABLE,
                 s=float(grid[i]),
             )
-        controllable[i] = max(x_lo, 0.0), x_hi
-    xs = np.empty(n + 1)
+        x_lo[i], x_hi[i] = max(bottom, 0.0), top
+    xs = [0.0] * (n + 1)
     xs[0] = sd_start**2
-    if not controllable[0, 0] - _SMALL <= xs[0] <= controllable[0, 1] + _SMALL:
-        low, high = np.sqrt(np.maximum(controllable[0], 0.0)) * float(np.hypot(*jet.dq[0, :2]))
+    if not x_lo[0] - _SMALL <= xs[0] <= x_hi[0] + _SMALL:
+        low, high = np.sqrt(np.maximum([x_lo[0], x_hi[0]], 0.0)) * float(np.hypot(*jet.dq[0, :2]))
         raise InfeasiblePathError(
             f"toppra cannot time the path ({_UNCONTROLLABLE}): the start speed is not controllable at s = "
             f"{grid[0]:.3f} in (it must lie between about {low:.3f} and {high:.3f} in/s there to reach the "
@@ -245,12 +249,13 @@ def _solve(
             return_code=_UNCONTROLLABLE,
             s=float(grid[0]),
         )
-    two_deltas = 2.0 * np.diff(grid)
-    objectives = np.column_stack([-two_deltas, -np.ones(n)])
+    two_deltas = (2.0 * np.diff(grid)).tolist()
+    objective = np.array([0.0, -1.0])  # the largest x_{i+1} = x_i + 2 delta_i u: minimise -(2 delta_i u + x)
     i, tries = 0, 0
     while i < n:
-        lo, hi = controllable[i + 1]
-        u = wrapper.solve_stagewise_optim(i, None, objectives[i], xs[i], xs[i], lo, hi)[0]
+        lo, hi = x_lo[i + 1], x_hi[i + 1]
+        objective[0] = -two_deltas[i]
+        u = solve(i, None, objective, xs[i], xs[i], lo, hi)[0]
         if math.isnan(u):
             if tries == _MAX_FORWARD_TRIES:
                 raise InfeasiblePathError(
@@ -423,7 +428,7 @@ def time_path(
     v_start = nonnegative_scalar(start_speed_in_per_s, "start_speed_in_per_s")
     v_end = nonnegative_scalar(end_speed_in_per_s, "end_speed_in_per_s")
     ends = [0.0, *path.breaks_s, path.length_in]
-    speeds = np.hypot(*path.deriv(np.array([0.0, path.length_in]), 1)[:, :2].T)
+    speeds = np.hypot(*path.translation(np.array([0.0, path.length_in]), 1).T)
     pieces = []
     for i in range(len(ends) - 1):
         sd_start = v_start / speeds[0] if i == 0 else 0.0

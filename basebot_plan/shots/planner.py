@@ -231,6 +231,7 @@ class ShotPlanner:
                 f"goal and this robot ({type(exc).__name__}: {exc}); check the robot's footprint, "
                 f"limits and shooter values"
             ) from exc
+        self._aim_distances = tuple(self._aim_distances_in(p["zone"]) for p in self._problems)
 
     def _params(
         self,
@@ -275,18 +276,19 @@ class ShotPlanner:
             pose_vector(warm_start.pose_field, "warm_start.pose_field")
         circles = keep_outs(keep_out)
         params = self._params(start[:2], current, weights, margin, circles)
+        p_dm = ca.DM(params)  # converted once for every casadi call of this solve
         interval = feasible_distance_interval(self.height_ft, shooter=self.robot.shooter, margin_ft=margin)
         attempts: list[ZoneAttempt] = []
         best: tuple[float, dict, np.ndarray] | None = None
         failed_status, last = "", None
-        for prob in self._problems:
+        for prob, aim_distances_in in zip(self._problems, self._aim_distances, strict=True):
             name = "anywhere" if prob["zone"] is None else prob["zone"].name
-            if not self._zone_in_reach(prob["zone"], interval):
+            if not self._in_reach(aim_distances_in, interval):
                 attempts.append(ZoneAttempt(name, "out_of_range", math.nan, 0))
                 continue
-            x0, seed_ok = self._initial_guess(prob, params, start[:2], warm_start)
+            x0, seed_ok = self._initial_guess(prob, p_dm, start[:2], warm_start)
             for solver in prob["solvers"]:
-                sol, stats = self._solve(solver, prob, x0, params, name)
+                sol, stats = self._solve(solver, prob, x0, params, p_dm, name)
                 z = np.asarray(sol["x"]).ravel()
                 viol = float(constraint_violation(prob, np.asarray(sol["g"]))[0])
                 solved = stats.success and viol <= FEAS_TOL
@@ -304,13 +306,15 @@ class ShotPlanner:
             raise SolverError(f"shot planner failed in a zone piece ({attempts})", failed_status, last)
         if best is None:
             raise self._infeasible(attempts, interval)
-        return self._result(best, params, start, current, attempts, circles, margin)
+        return self._result(best, p_dm, start, current, attempts, circles, margin)
 
-    def _solve(self, solver: ca.Function, prob: dict, x0: np.ndarray, params: np.ndarray, name: str):
+    def _solve(
+        self, solver: ca.Function, prob: dict, x0: np.ndarray, params: np.ndarray, p_dm: ca.DM, name: str
+    ):
         """One casadi solve and its :class:`~basebot_plan.motion.solver_stats.SolverStats`, its exceptions (a
-        RuntimeError from a failing plugin) as a SolverError."""
+        RuntimeError from a failing plugin) as a SolverError; ``p_dm`` is ``params`` as a casadi DM."""
         try:
-            sol = solver(x0=x0, p=params, lbg=prob["lbg"], ubg=prob["ubg"])
+            sol = solver(x0=x0, p=p_dm, lbg=prob["lbg"], ubg=prob["ubg"])
         except (RuntimeError, ArithmeticError) as exc:
             raise SolverError(
                 f"the shot NLP for zone piece {name!r} raised {type(exc).__name__}: {exc}; solver "
@@ -320,26 +324,33 @@ class ShotPlanner:
             ) from exc
         return sol, solver_stats(solver)
 
-    def _zone_in_reach(self, zone: LaunchZone | None, interval: DistanceInterval) -> bool:
-        """Whether some point of the piece is at a feasible distance from the aim point (a necessary test)."""
+    def _aim_distances_in(self, zone: LaunchZone | None) -> tuple[float, float]:
+        """The nearest and farthest points of the piece from the aim point (in); (0, inf) for no zone."""
         if zone is None:
-            return True
+            return 0.0, math.inf
         near_in = max(float(zone.polygon.signed_distance_in(self.goal.aim)), 0.0)
-        far_in = float(np.max(np.linalg.norm(zone.polygon.vertices - self.goal.aim, axis=1)))
+        return near_in, float(np.max(np.linalg.norm(zone.polygon.vertices - self.goal.aim, axis=1)))
+
+    @staticmethod
+    def _in_reach(aim_distances_in: tuple[float, float], interval: DistanceInterval) -> bool:
+        """Whether some point of a piece whose nearest and farthest points are ``aim_distances_in`` from
+        the aim point is at a feasible distance (a necessary test)."""
+        near_in, far_in = aim_distances_in
         return near_in <= interval.d_hi_ft * IN_PER_FT and far_in >= interval.d_lo_ft * IN_PER_FT
 
     def _initial_guess(
-        self, prob: dict, params: np.ndarray, start_xy: np.ndarray, warm_start: ShotPlan | None
+        self, prob: dict, params: ca.DM, start_xy: np.ndarray, warm_start: ShotPlan | None
     ) -> tuple[np.ndarray, bool]:
-        """The best seed (decision vector) and whether it is feasible."""
-        centres = prob["seeds"].copy()
-        centres[-1] = start_xy if warm_start is None else warm_start.pose_field[:2]
-        guesses = full_guess(prob, centres)
-        f, g = prob["batch"](guesses.T, params)[:2]
+        """The best seed (decision vector) and whether it is feasible: the problem's fixed seeds (their
+        decision vectors built with it) and the start or the warm start in the last one's place."""
+        centre = start_xy if warm_start is None else warm_start.pose_field[:2]
+        last = full_guess(prob, centre[None, :])
+        f, g = prob["batch"](ca.horzcat(prob["seed_columns"], ca.DM(last.T)), params)
         f, viol = np.asarray(f).ravel(), constraint_violation(prob, np.asarray(g))
         ok = viol <= FEAS_TOL
         pick = int(np.argmin(np.where(ok, f, np.inf))) if np.any(ok) else int(np.argmin(viol))
-        return guesses[pick], bool(np.any(ok))
+        guess = last[0] if pick == len(prob["seed_guesses"]) else prob["seed_guesses"][pick]
+        return guess.copy(), bool(np.any(ok))
 
     def _infeasible(self, attempts: list[ZoneAttempt], interval: DistanceInterval) -> InfeasibleShotError:
         if all(a.status == "out_of_range" for a in attempts):
@@ -358,7 +369,7 @@ class ShotPlanner:
     def _result(
         self,
         best: tuple[float, dict, np.ndarray],
-        params: np.ndarray,
+        params: ca.DM,
         start: np.ndarray,
         current: float,
         attempts: list[ZoneAttempt],

@@ -193,8 +193,10 @@ def build_zone_problem(
 
     Returns:
         A dict: ``zone``; ``solvers`` (casadi ``nlpsol`` functions, ``solver`` first, then IPOPT);
-        ``terms`` ``(z, p) -> (f, g, travel, miss, spin, ticks, m)`` and ``batch``, the same mapped over
-        the ``seeds`` (S, 2); ``lbg`` and ``ubg``; ``nz``, the decision vector's size; ``has_q``; and
+        ``terms`` ``(z, p) -> (f, g, travel, miss, spin, ticks, m)`` and ``batch``, ``(f, g)`` mapped over
+        the ``seeds`` (S, 2); ``seed_guesses`` (S - 1, nz), :func:`full_guess` of every seed but the last
+        (the solve puts the start or the warm start in its place), and ``seed_columns``, the same
+        transposed as a casadi DM; ``lbg`` and ``ubg``; ``nz``, the decision vector's size; ``has_q``; and
         ``polygons``.
     """
     shooter = robot.shooter
@@ -228,11 +230,11 @@ def build_zone_problem(
     ]
     terms = ca.Function("terms", [z, p], [f, g_vec, travel, miss, spin, ticks, m])
     seeds = zone_seeds(zone, field, n_seeds)
-    return {
+    prob = {
         "zone": zone,
         "solvers": solvers,
         "terms": terms,
-        "batch": terms.map(len(seeds)),
+        "batch": ca.Function("fg", [z, p], [f, g_vec]).map(len(seeds)),
         "seeds": seeds,
         "lbg": np.zeros(len(rows)),
         "ubg": np.full(len(rows), np.inf),
@@ -240,6 +242,9 @@ def build_zone_problem(
         "has_q": q is not None,
         "polygons": polygons,
     }
+    prob["seed_guesses"] = full_guess(prob, seeds[:-1])
+    prob["seed_columns"] = ca.DM(prob["seed_guesses"].T)
+    return prob
 
 
 def _shot_rows(d, m, margin_req, shooter: ShooterParams) -> list:
