@@ -21,6 +21,7 @@ from basebot_plan.geometry import wrap_angle
 from basebot_plan.motion.timing import plan_path
 from basebot_plan.params import ControllerGains, FeedforwardParams
 from basebot_plan.robot import HolonomicController, MecanumKinematics, MotorFeedforward
+from basebot_plan.robot.odometry import TwoDeadWheelLocalizer
 
 FACE_GOAL = np.array([[-12.0, -63.0, math.pi / 2], [-12.0, 12.0, math.radians(135.0)]])
 LINE_48 = np.array([[0.0, 0.0, 0.0], [48.0, 0.0, 0.0]])
@@ -70,6 +71,26 @@ def test_nominal_tracking_within_half_an_inch(name, request):
     assert m.saturated_fraction == 0.0
     # the true pose ends at the trajectory's end (independent of the metrics code)
     assert np.hypot(*(log.true_pose_field[-1, :2] - trajectory.end_pose_field[:2])) < 0.5
+
+
+def test_the_localizers_float_step_follows_exactly_as_its_checked_update(face_goal):
+    # the follower runs the two-dead-wheel localizer's float step on the checked reading, and any other
+    # localizer (here the same one, subclassed) through update: the two runs are the same to the bit
+    class Checked(TwoDeadWheelLocalizer):
+        pass
+
+    def run(localizer):
+        sim = SimDrive(
+            initial_pose_field=face_goal.start_pose_field, encoder_noise_ticks=2.0, imu_noise_rad=2e-4, seed=3
+        )
+        return follow(face_goal, sim, localizer=localizer)
+
+    fast = run(TwoDeadWheelLocalizer(initial_pose_field=face_goal.start_pose_field))
+    checked = run(Checked(initial_pose_field=face_goal.start_pose_field))
+    np.testing.assert_array_equal(fast.estimated_pose_field, checked.estimated_pose_field)
+    np.testing.assert_array_equal(fast.unclipped_powers, checked.unclipped_powers)
+    np.testing.assert_array_equal(fast.true_pose_field, checked.true_pose_field)
+    assert fast.settled and len(fast.time_s) > 100
 
 
 def test_robust_to_ten_percent_mismatch_noise_and_drift(face_goal):
@@ -264,6 +285,7 @@ FAULTS = [
     ("heading_rad", _replace(heading_rad=math.nan)),
     ("heading_rate_rad_per_s", _replace(heading_rate_rad_per_s=math.nan)),
     ("par_vel_ticks_per_s", _replace(par_vel_ticks_per_s=math.nan)),
+    ("perp_vel_ticks_per_s", _replace(perp_vel_ticks_per_s=None)),  # one dead wheel's velocity alone
     ("time_s", _replace(time_s=math.nan)),
     ("par_ticks", lambda r: dataclasses.replace(r, par_ticks=r.par_ticks + 100_000)),  # 300 in in 20 ms
     ("heading_rad", lambda r: dataclasses.replace(r, heading_rad=wrap_angle(r.heading_rad + 1.0))),

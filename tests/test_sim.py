@@ -4,10 +4,23 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from basebot_plan import ParameterError, RobotParams
-from basebot_plan.drive.sim import SimDrive, SimLimelight, wheel_response
+from basebot_plan.drive.follower import follow
+from basebot_plan.drive.sim import (
+    SimDrive,
+    SimLimelight,
+    wheel_coast_float,
+    wheel_response,
+    wheel_step_float,
+)
+from basebot_plan.geometry import compose_exp_chain, wrap_angle_float
+from basebot_plan.motion.timing import plan_path
+from basebot_plan.motion.trajectory import Trajectory
 from basebot_plan.params import FeedforwardParams
+from basebot_plan.robot import MecanumKinematics
 
 # Reference §4.2.1 and §4.6-4.7 values, worked by hand (eq. 29-30: kV' = kV / inPerTick).
 IN_PER_TICK = 0.002958762251124946
@@ -241,3 +254,141 @@ def test_the_simulated_battery_rests_at_the_robot_files_nominal_voltage():
     assert SimDrive(robot).read().battery_volts == 13.2
     assert SimDrive().read().battery_volts == 12.0  # the default robot file's ASSUMPTION
     assert SimDrive(robot, battery_volts=11.0).read().battery_volts == 11.0
+
+
+@given(
+    st.lists(st.floats(-80.0, 80.0).map(lambda v: 0.0 if abs(v) < 1.0 else v), min_size=4, max_size=4),
+    st.lists(st.floats(-14.0, 14.0), min_size=4, max_size=4),
+)
+def test_the_float_coast_is_wheel_responses_first_branch(v0, volts):
+    # every wheel on v_inf + (v0 - v_inf) e^(-t/tau) until t_stop, where the first that stops is at zero
+    v_inf, t_stop = wheel_coast_float(v0, volts, KS, KV, TAU)
+    t = np.linspace(0.0, min(t_stop, 0.5), 6)
+    for t_k in t[1:]:
+        v_end, _ = wheel_response(np.array(v0), np.array(volts), np.array([0.0, t_k]), KS, KV, TAU)
+        coast = np.array(v_inf) + (np.array(v0) - v_inf) * math.exp(-t_k / TAU)
+        np.testing.assert_allclose(v_end, coast, rtol=1e-9, atol=1e-9)
+    if math.isfinite(t_stop):
+        v_end, _ = wheel_response(np.array(v0), np.array(volts), np.array([0.0, t_stop]), KS, KV, TAU)
+        assert np.min(np.abs(v_end)) < 1e-9  # the first wheel to stop is at rest at t_stop
+
+
+@given(
+    st.floats(-80.0, 80.0).map(lambda v: 0.0 if abs(v) < 1.0 else v),
+    st.floats(-14.0, 14.0),
+    st.floats(1e-4, 0.5),
+)
+def test_the_float_step_is_wheel_response(v0, volts, t_s):
+    # through the instant a wheel reaches zero, and from rest or held there after it
+    v_end, x = wheel_response(np.array([v0]), np.array([volts]), np.array([0.0, t_s]), KS, KV, TAU)
+    assert wheel_step_float(v0, volts, t_s, KS, KV, TAU) == pytest.approx((v_end[0], x[-1, 0]), abs=1e-9)
+
+
+class ArrayPlant:
+    """Oracle: SimDrive's integrator as it was before its float form (issue 24), on numpy arrays: each
+    wheel's exact response at every sub-step's end (``wheel_response``), the robot-frame motion by the
+    forward kinematics, the pose by ``geometry.compose_exp_chain`` over the sub-steps' motions."""
+
+    def __init__(self, robot, pose, sag, physics_dt_s):
+        self.ks, self.kv = robot.feedforward.ks_volts, robot.kv_volts_per_in_per_s
+        self.tau = robot.ka_volts_per_in_per_s2 / self.kv
+        self.model = (self.ks, self.kv, self.tau)
+        self.volts, self.sag, self.dt = robot.feedforward.nominal_battery_volts, sag, physics_dt_s
+        self.twist_from_wheels = MecanumKinematics.from_drive(robot.drive).forward(np.eye(4)).T
+        self.ticks_from_twist = np.array(
+            [
+                [1.0 / robot.drive.in_per_tick, 0.0, robot.odometry.par_y_ticks],
+                [0.0, 1.0 / robot.drive.in_per_tick, robot.odometry.perp_x_ticks],
+            ]
+        )
+        self.pose, self.heading = np.array(pose, dtype=float), float(pose[2])
+        self.wheel_v, self.wheel_x, self.encoders, self.powers = (
+            np.zeros(4),
+            np.zeros(4),
+            np.zeros(2),
+            np.zeros(4),
+        )
+        self.time_s = 0.0
+
+    def write(self, powers):
+        self.powers = np.clip(powers, -1.0, 1.0)
+
+    def wait_until(self, time_s):
+        duration = time_s - self.time_s
+        substeps = max(1, math.ceil(duration / self.dt - 1e-9))
+        t = np.arange(substeps + 1) * (duration / substeps)
+        battery = self.volts - self.sag * np.abs(self.powers).sum()
+        v_end, x = wheel_response(self.wheel_v, battery * self.powers, t, self.ks, self.kv, self.tau)
+        motion = x @ self.twist_from_wheels.T
+        self.pose = compose_exp_chain(self.pose, np.diff(motion, axis=0))
+        self.heading += motion[-1, 2]
+        self.encoders = self.encoders + self.ticks_from_twist @ motion[-1]
+        self.wheel_x, self.wheel_v, self.time_s = self.wheel_x + x[-1], v_end, time_s
+
+
+class RecordingSim(SimDrive):
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.writes = []
+
+    def write(self, powers):
+        super().write(powers)
+        self.writes.append((self.time_s, np.array(powers, dtype=float)))
+
+
+@pytest.mark.parametrize("physics_dt_s", [0.001, 0.003])
+def test_the_float_integrator_equals_the_array_integrator_on_a_long_run(physics_dt_s):
+    # 30 s round a square with the drive 10 % faster and 10 % heavier than tuned, noisy sensors and a
+    # sagging battery: the powers the follower wrote, replayed into the array oracle and a second
+    # SimDrive, give the same plant. Both integrate the same closed-form wheel motion and the same SE(2)
+    # exponentials and differ only in the order of float operations (~1e-16 relative each), so over
+    # the 30,000 sub-steps of poses of ~50 in they may part by ~1e-10 in: 1e-8 in is 3e5 times below a
+    # dead-wheel tick (0.003 in), and the readings (integer ticks) agree exactly.
+    corners = [(0.0, 0.0, 0.0), (48.0, 0.0, math.pi / 2), (48.0, 48.0, math.pi), (0.0, 48.0, -math.pi / 2)]
+    legs = [plan_path(np.array([corners[i], corners[(i + 1) % 4]])) for i in range(4)]
+    pieces = [legs[i % 4] for i in range(5)]
+    route = pieces[0].then(*pieces[1:], Trajectory.hold(corners[1], 30.0 - sum(p.duration for p in pieces)))
+    ff = FeedforwardParams()
+    true_robot = RobotParams(
+        feedforward=FeedforwardParams(
+            ks_volts=ff.ks_volts,
+            kv_volts_per_tick_per_s=0.9 * ff.kv_volts_per_tick_per_s,
+            ka_volts_per_tick_per_s2=1.1 * ff.ka_volts_per_tick_per_s2,
+        )
+    )
+    plant = {"battery_sag_volts_per_power": 0.3, "physics_dt_s": physics_dt_s}
+    noisy = RecordingSim(
+        true_robot,
+        initial_pose_field=route.start_pose_field,
+        encoder_noise_ticks=2.0,
+        imu_noise_rad=2e-4,
+        imu_drift_rad_per_s=2e-3,
+        seed=5,
+        **plant,
+    )
+    follow(route, noisy, timeout_after_end_s=0.0)
+    assert noisy.time_s == pytest.approx(30.0) and len(noisy.writes) > 1500
+    oracle = ArrayPlant(true_robot, route.start_pose_field, 0.3, physics_dt_s)
+    sim = SimDrive(true_robot, initial_pose_field=route.start_pose_field, **plant)
+    stops = 0  # waits in which a wheel reaches zero: SimDrive's branch for them is tested too
+    for time_s, powers in noisy.writes:
+        battery_volts = oracle.volts - oracle.sag * np.abs(oracle.powers).sum()
+        coast = wheel_coast_float(
+            oracle.wheel_v.tolist(), (battery_volts * oracle.powers).tolist(), *oracle.model
+        )
+        stops += coast[1] < time_s - oracle.time_s
+        oracle.wait_until(time_s)
+        sim.wait_until(time_s)
+        pose = sim.true_pose_field
+        np.testing.assert_allclose(pose[:2], oracle.pose[:2], rtol=0.0, atol=1e-8)
+        assert abs(wrap_angle_float(pose[2] - oracle.pose[2])) < 1e-10  # the route turns through +-pi
+        np.testing.assert_allclose(sim.wheel_vel_in_per_s, oracle.wheel_v, rtol=0.0, atol=1e-8)
+        np.testing.assert_allclose(sim.wheel_position_in, oracle.wheel_x, rtol=0.0, atol=1e-8)
+        reading = sim.read()
+        assert (reading.par_ticks, reading.perp_ticks) == tuple(round(e) for e in oracle.encoders)
+        assert reading.heading_rad == pytest.approx(wrap_angle_float(oracle.heading), abs=1e-12)
+        assert reading.battery_volts == pytest.approx(12.0 - 0.3 * np.abs(oracle.powers).sum(), abs=1e-12)
+        oracle.write(powers)
+        sim.write(powers)
+    assert np.abs(oracle.pose[:2] - route.end_pose_field[:2]).max() < 3.0  # it did follow the route
+    assert stops > 20

@@ -450,16 +450,16 @@ CASES: list[BenchCase] = [
     BenchCase(
         "toppra timing of a 5-waypoint path (time_path, adaptive grid + slip check)",
         _toppra_5_waypoints,
-        target_s=0.005,
+        target_s=0.003,
         baseline_name="the same path on a uniform 2001-point grid (the dense reference)",
-        target_from="docs/design.md §8",
+        target_from="issue 24",
     ),
     BenchCase(
         "shot pose solve, both zones, after the build (plan_shot)",
         _shot_solve,
-        target_s=0.005,
+        target_s=0.002,
         baseline_name="the same planner with IPOPT instead of sqpmethod/qrqp",
-        target_from="docs/design.md §8",
+        target_from="issue 24",
     ),
     BenchCase(
         "plan_shot(pose) with default arguments, after the first call (cached planner)",
@@ -562,11 +562,11 @@ CASES: list[BenchCase] = [
         max_repeats=20,
     ),
     BenchCase(
-        "follow a 30 s routine on SimDrive at 50 Hz (>= 100x real time)",
+        "follow a 30 s routine on SimDrive at 50 Hz (>= 300x real time)",
         _follow_30s,
-        target_s=0.300,
+        target_s=0.100,
         baseline_name="SimDrive alone: 1501 steps of wait_until + read + write(zeros)",
-        target_from="docs/design.md §8",
+        target_from="issue 24",
     ),
     *(
         BenchCase(

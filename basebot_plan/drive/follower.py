@@ -37,9 +37,11 @@ ASSUMPTION: r_mod is a fraction of full turn speed, omega_max of reference §4.5
 term of the pose feedback, so the camera, not the odometry's heading, closes the heading loop; it adds to
 the trajectory's heading-rate feedforward.
 
-Steps 3-5 call the float forms of the models every loop (``HolonomicController.step``,
-``MecanumKinematics.inverse_float``, ``MotorFeedforward.step``; each kept equal to its array form by a
-property test), so a 30 s routine at 50 Hz simulates far faster than real time.
+Steps 2-5 call the float forms of the models every loop (``TwoDeadWheelLocalizer.step`` on the checked
+reading, ``HolonomicController.step``, ``MecanumKinematics.inverse_float``, ``MotorFeedforward.step``;
+each kept equal to its array form by a test) and keep the log's rows in lists, so a 30 s routine at
+50 Hz on SimDrive simulates at least 300x faster than real time (docs/design.md §8). Any other localizer
+is called through its ``update``.
 """
 
 from __future__ import annotations
@@ -57,6 +59,7 @@ from ..params import RobotParams
 from ..robot.feedforward import MotorFeedforward
 from ..robot.holonomic import HolonomicController
 from ..robot.kinematics import MecanumKinematics
+from ..robot.odometry import TwoDeadWheelLocalizer
 from ..robot.vision import steering_assist
 from .follow_options import (
     DEFAULT_MAX_TRACKING_ERROR_IN,
@@ -227,7 +230,7 @@ def follow(
         feeder=feeder,
     )
     run = _FollowRun(trajectory, drive, options)
-    monitor, times = run.monitor, run.times
+    monitor, times = run.monitor, run.loop_times
     k = 0
     try:
         t0 = monitor.check(drive_call(drive, "read", 0), 0).time_s
@@ -239,13 +242,21 @@ def follow(
         stop(drive, k)
     log = run.log(k + 1)
     if run.diverged is not None:
-        raise _diverged_error(run.diverged, k, float(times[k]), options, log)
+        raise _diverged_error(run.diverged, k, times[k], options, log)
     return log
+
+
+_NO_COMMAND, _NO_POWERS = (math.nan,) * 3, (math.nan,) * 4
+_ZERO_POWERS = (0.0,) * 4
 
 
 class _FollowRun:
     """One run of :func:`follow`: its set-up (the trajectory sampled at every loop time, the models, the
-    log's arrays, the reading monitor), one control period with its end check, and the log."""
+    reading monitor), one control period with its end check, and the log.
+
+    The loop works on Python floats (the models' float forms) and keeps each loop's row of the log in a
+    list, made into the log's arrays at the end: numpy's per-call cost on 3- and 4-vectors would be most
+    of a loop's time."""
 
     def __init__(self, trajectory: Trajectory, drive: Drive, options: FollowOptions):
         robot, n_max = options.robot, options.n_loops
@@ -253,6 +264,7 @@ class _FollowRun:
         self.aim, self.localizer, self.controller = options.aim, options.localizer, options.controller
         self.duration = trajectory.duration
         self.times = np.arange(n_max) * options.loop_period_s
+        self.loop_times = self.times.tolist()
         sample = trajectory.sample(self.times)
         self.target_pose = sample.pose_field
         self.target_pose_rows, self.target_vel = self.target_pose.tolist(), sample.vel_field.tolist()
@@ -261,12 +273,15 @@ class _FollowRun:
         self.feedforward = MotorFeedforward.from_params(robot)
         self.end_pose = trajectory.end_pose_field
         self.omega_max = robot.limits.max_angular_speed_rad_per_s
-        self.est = np.full((n_max, 3), np.nan)
-        self.truth = np.full((n_max, 3), np.nan) if hasattr(drive, "true_pose_field") else None
-        self.cmd = np.zeros((n_max, 3))
-        self.unclipped = np.zeros((n_max, 4))
-        self.volts = np.zeros(n_max)
-        self.written = np.zeros((n_max, 4))
+        # the reading's localizer step: the two-dead-wheel one's float form on the checked reading, or any
+        # other localizer's update
+        self.locate = self._step if type(self.localizer) is TwoDeadWheelLocalizer else self._update
+        self.est: list[tuple[float, ...]] = []
+        self.truth: list[np.ndarray] | None = [] if hasattr(drive, "true_pose_field") else None
+        self.cmd: list[tuple[float, ...]] = []
+        self.unclipped: list[list[float] | tuple[float, ...]] = []
+        self.volts: list[float] = []
+        self.written: list[list[float] | tuple[float, ...]] = []
         self.tx_log = np.full(n_max, np.nan) if self.aim is not None else None
         self.pending: deque[list[float]] = deque([[0.0] * 4] * options.delay_loops)
         self.monitor = ReadingMonitor(robot, loop_period_s=options.loop_period_s)
@@ -275,12 +290,19 @@ class _FollowRun:
         self.due = deque(options.releases_s)
         self.releases: list[Release] = []
 
-    def period(self, k: int, reading: DriveReading) -> bool:
-        """Loop ``k`` on its checked reading (module doc, steps 2-5): the pose, the tracking bound, the
-        command and its powers, the powers due written, then the end check (settled after the
-        trajectory's end, :func:`_settled`); whether following goes on (False: diverged or settled)."""
-        localizer = self.localizer
-        pose = localizer.update(
+    def _step(self, reading: DriveReading) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        par_vel = reading.par_vel_ticks_per_s
+        rates = (
+            None
+            if par_vel is None
+            else (par_vel, reading.perp_vel_ticks_per_s, reading.heading_rate_rad_per_s)
+        )
+        return self.localizer.step(
+            reading.par_ticks, reading.perp_ticks, reading.heading_rad, rates, reading.time_s
+        )
+
+    def _update(self, reading: DriveReading) -> tuple[list[float], list[float]]:
+        pose = self.localizer.update(
             reading.par_ticks,
             reading.perp_ticks,
             reading.heading_rad,
@@ -291,47 +313,61 @@ class _FollowRun:
             ),
             time_s=reading.time_s,
         )
-        vel = localizer.vel_robot
-        self.est[k], self.volts[k] = pose, reading.battery_volts
+        vel = self.localizer.vel_robot
+        return np.asarray(pose, dtype=float).tolist(), np.asarray(vel, dtype=float).tolist()
+
+    def period(self, k: int, reading: DriveReading) -> bool:
+        """Loop ``k`` on its checked reading (module doc, steps 2-5): the pose, the tracking bound, the
+        command and its powers, the powers due written, then the end check (settled after the
+        trajectory's end, :func:`_settled`); whether following goes on (False: diverged or settled)."""
+        pose, vel = self.locate(reading)
+        battery_volts = reading.battery_volts
+        self.est.append(pose)
+        self.volts.append(battery_volts)
         if self.truth is not None:
-            self.truth[k] = self.drive.true_pose_field
+            self.truth.append(self.drive.true_pose_field)
         target = self.target_pose_rows[k]
         self.diverged = _tracking_error(target, pose, self.options)
-        if self.diverged is not None:
-            self.cmd[k], self.unclipped[k] = math.nan, math.nan  # none computed; the stop writes zero
+        if self.diverged is not None:  # none computed; the stop writes zero
+            self.cmd.append(_NO_COMMAND)
+            self.unclipped.append(_NO_POWERS)
+            self.written.append(_ZERO_POWERS)
             return False
         omega_aim = None
         aim = self.aim
-        if aim is not None and aim.active(self.times[k]):
+        if aim is not None and aim.active(self.loop_times[k]):
             seen = aim.camera.read(self.drive)
             if seen.has_target:
                 self.tx_log[k] = seen.tx_deg
                 omega_aim = -float(steering_assist(seen.tx_deg, mode=aim.mode)) * self.omega_max
-        command = self.controller.step(target, self.target_vel[k], pose.tolist(), vel.tolist(), omega_aim)
+        command = self.controller.step(target, self.target_vel[k], pose, vel, omega_aim)
         wheel_vel = self.kinematics.inverse_float(*command)
-        powers = self.feedforward.step(wheel_vel, self.wheel_acc[k], reading.battery_volts)
-        self.cmd[k], self.unclipped[k] = command, powers
-        if not all(math.isfinite(p) for p in powers):
+        powers = self.feedforward.step(wheel_vel, self.wheel_acc[k], battery_volts)
+        self.cmd.append(command)
+        self.unclipped.append(powers)
+        if not all(map(math.isfinite, powers)):
             raise DriveFaultError(
-                f"loop {k}: the computed powers {powers} are not finite (localizer pose "
-                f"{pose.tolist()}, velocity {vel.tolist()})",
+                f"loop {k}: the computed powers {powers} are not finite (localizer pose {list(pose)}, "
+                f"velocity {list(vel)})",
                 "powers",
                 powers,
                 k,
             )
         self.pending.append([min(1.0, max(-1.0, p)) for p in powers])
-        written = self.written
-        written[k] = self.pending.popleft()
-        drive_call(self.drive, "write", k, written[k].copy())
-        self.fire_due(k, pose)
-        if self.times[k] >= self.duration - 1e-9 and _settled(pose, vel, self.end_pose, self.options):
-            self.settle_time = float(self.times[k])
+        written = self.pending.popleft()
+        self.written.append(written)
+        drive_call(self.drive, "write", k, np.array(written))
+        t_k = self.loop_times[k]
+        if self.due:
+            self.fire_due(k, pose)
+        if t_k >= self.duration - 1e-9 and _settled(pose, vel, self.end_pose, self.options):
+            self.settle_time = t_k
             return False
         return True
 
-    def fire_due(self, k: int, pose: np.ndarray) -> None:
+    def fire_due(self, k: int, pose: tuple[float, ...]) -> None:
         """Fire the feeder for every release due by loop ``k`` (at most half a period ahead), and log it."""
-        t_k, half = float(self.times[k]), 0.5 * self.options.loop_period_s
+        t_k, half = self.loop_times[k], 0.5 * self.options.loop_period_s
         while self.due and self.due[0] <= t_k + half:
             planned = self.due.popleft()
             if self.options.feeder is not None:
@@ -344,20 +380,21 @@ class _FollowRun:
             self.releases.append(Release(planned, t_k, k, np.array(pose, dtype=float), truth, vel))
 
     def log(self, n: int) -> FollowLog:
-        """The log of loops 0 to ``n`` - 1, with its metrics."""
-        target_pose, est, unclipped = self.target_pose[:n], self.est[:n], self.unclipped[:n]
+        """The log of loops 0 to ``n`` - 1 (the rows kept so far), with its metrics."""
+        target_pose, est = self.target_pose[:n], np.array(self.est, dtype=float)
+        unclipped = np.array(self.unclipped, dtype=float)
         clipped = np.abs(unclipped) > 1.0
-        truth = None if self.truth is None else self.truth[:n]
+        truth = None if self.truth is None else np.array(self.truth, dtype=float)
         return FollowLog(
             time_s=self.times[:n],
             target_pose_field=target_pose,
             estimated_pose_field=est,
             true_pose_field=truth,
-            command_vel_robot=self.cmd[:n],
-            powers=self.written[:n],
+            command_vel_robot=np.array(self.cmd, dtype=float),
+            powers=np.array(self.written, dtype=float),
             unclipped_powers=unclipped,
             clipped=clipped,
-            battery_volts=self.volts[:n],
+            battery_volts=np.array(self.volts, dtype=float),
             tx_deg=None if self.tx_log is None else self.tx_log[:n],
             duration_s=self.duration,
             end_pose_field=self.end_pose,

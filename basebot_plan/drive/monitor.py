@@ -2,7 +2,8 @@
 call into the drive. Its arguments, the controller gains against the loop rate among them, are checked
 before it starts (:mod:`~basebot_plan.drive.follow_options`).
 
-**Readings** (:class:`ReadingMonitor`). A reading is a fault when any value is not finite, the battery
+**Readings** (:class:`ReadingMonitor`). A reading is a fault when any value is not finite (or one
+dead-wheel velocity is given without the other, which the localizer cannot use), the battery
 voltage is outside the robot file's plausible range (:class:`~basebot_plan.params.SafetyParams`), or,
 against the previous reading, the clock ran backwards or jumped ahead by more than
 :data:`MAX_CLOCK_GAP_LOOPS` loop periods, or an encoder or the heading moved further than the robot can
@@ -26,6 +27,7 @@ quantisation and sensor noise; both are named constants below. A NaN must never 
 from __future__ import annotations
 
 import math
+from operator import attrgetter
 
 import numpy as np
 
@@ -59,6 +61,8 @@ _FIELDS = (
     "par_vel_ticks_per_s",
     "perp_vel_ticks_per_s",
 )
+_field_values = attrgetter(*_FIELDS)
+_PLAIN_NUMBERS = frozenset((float, int))
 
 
 class ReadingMonitor:
@@ -84,6 +88,11 @@ class ReadingMonitor:
         self._in_per_tick = robot.drive.in_per_tick
         self._period = positive_scalar(loop_period_s, "loop_period_s")
         self._max_gap_loops = in_range(max_clock_gap_loops, "max_clock_gap_loops", 1.0, 1000.0)
+        # the bounds of the module doc, worked out once
+        self._max_ticks_per_s = robot.safety.max_dead_wheel_speed_in_per_s / self._in_per_tick
+        self._max_gap_s = self._max_gap_loops * self._period
+        self._max_count_jump = self._max_ticks_per_s * self._period + COUNT_SLACK_TICKS
+        self._max_turn_rad = robot.safety.max_heading_rate_rad_per_s * self._period + HEADING_SLACK_RAD
         self._last: DriveReading | None = None
 
     def check(self, reading: object, loop: int) -> DriveReading:
@@ -100,12 +109,20 @@ class ReadingMonitor:
                 reading,
                 loop,
             )
-        for name in _FIELDS:
-            value = getattr(reading, name)
-            if value is None and name.endswith("vel_ticks_per_s"):
-                continue
-            if not _finite(value):
-                raise self._fault(loop, name, value, "a finite number")
+        values = _field_values(reading)
+        # the common case, every loop, in one test: Python floats and ints (not bools) whose sum is finite
+        # (a NaN or an infinity makes it NaN or infinite); anything else is looked at field by field
+        if not (_PLAIN_NUMBERS.issuperset(map(type, values)) and math.isfinite(sum(values))):
+            for name, value in zip(_FIELDS, values, strict=True):
+                if value is None and name.endswith("vel_ticks_per_s"):
+                    continue
+                if not _finite(value):
+                    raise self._fault(loop, name, value, "a finite number")
+        if (reading.par_vel_ticks_per_s is None) != (reading.perp_vel_ticks_per_s is None):
+            name = "par_vel_ticks_per_s" if reading.par_vel_ticks_per_s is None else "perp_vel_ticks_per_s"
+            raise self._fault(
+                loop, name, None, "a velocity given with the other dead wheel's (both or neither)"
+            )
         safety = self._safety
         volts = reading.battery_volts
         if not safety.min_battery_volts <= volts <= safety.max_battery_volts:
@@ -116,7 +133,7 @@ class ReadingMonitor:
                 f"a plausible battery voltage in [{safety.min_battery_volts}, {safety.max_battery_volts}] V "
                 "(robot file: safety.min_battery_volts, safety.max_battery_volts)",
             )
-        max_ticks_per_s = safety.max_dead_wheel_speed_in_per_s / self._in_per_tick
+        max_ticks_per_s = self._max_ticks_per_s
         for name in ("par_vel_ticks_per_s", "perp_vel_ticks_per_s"):
             value = getattr(reading, name)
             if value is not None and abs(value) > max_ticks_per_s:
@@ -129,18 +146,18 @@ class ReadingMonitor:
                 f"at most {safety.max_heading_rate_rad_per_s} rad/s in magnitude",
             )
         if self._last is not None:
-            self._check_motion(reading, loop, max_ticks_per_s)
+            self._check_motion(reading, loop)
         self._last = reading
         return reading
 
-    def _check_motion(self, reading: DriveReading, loop: int, max_ticks_per_s: float) -> None:
+    def _check_motion(self, reading: DriveReading, loop: int) -> None:
         last, period = self._last, self._period
         dt = reading.time_s - last.time_s
         if dt < 0.0:
             raise self._fault(
                 loop, "time_s", reading.time_s, f"at least the previous reading's {last.time_s} s"
             )
-        max_gap = self._max_gap_loops * period
+        max_gap = self._max_gap_s
         if dt > max_gap:
             raise self._fault(
                 loop,
@@ -151,7 +168,7 @@ class ReadingMonitor:
             )
         for name in ("par_ticks", "perp_ticks"):
             jump = abs(getattr(reading, name) - getattr(last, name))
-            bound = max_ticks_per_s * period + COUNT_SLACK_TICKS
+            bound = self._max_count_jump
             if jump > bound:
                 raise self._fault(
                     loop,
@@ -161,7 +178,7 @@ class ReadingMonitor:
                     f"{period:.4g} s at most; the drive's clock says {dt:.4g} s)",
                 )
         turned = abs(wrap_angle_float(reading.heading_rad - last.heading_rad))
-        bound = self._safety.max_heading_rate_rad_per_s * period + HEADING_SLACK_RAD
+        bound = self._max_turn_rad
         if turned > bound:
             raise self._fault(
                 loop,

@@ -20,6 +20,11 @@ mean twist of that sub-step. Dead-wheel encoders integrate the robot-frame motio
 d_perp = dy / inPerTick + perpXTicks d_heading),
 exactly, and are read rounded to integer ticks.
 
+The state is Python floats, and a wait is stepped without numpy where it can be (a wait's few dozen
+numbers cost numpy more in calls than in arithmetic): while no wheel reaches zero, each wheel is one
+exponential, so sub-step j's twist is a + b q^j with q = exp(-h / tau) and the wait costs little more
+than its sub-steps' exponentials; the sub-step in which a wheel reaches zero is stepped wheel by wheel.
+
 Randomness (encoder noise, IMU noise) comes from one seeded ``numpy.random.Generator``: the same seed and
 the same writes give the same run.
 """
@@ -42,7 +47,7 @@ from .._checks import (
     single_vector,
 )
 from ..errors import ParameterError
-from ..geometry import compose_exp_chain, wrap_angle, wrap_angle_float
+from ..geometry import compose_exp_float, wrap_angle_float
 from ..params import IN_PER_FT, RobotParams, VisionParams
 from ..robot.kinematics import MecanumKinematics
 from .interface import DriveReading
@@ -126,15 +131,18 @@ class SimDrive:
         self._kv = robot.kv_volts_per_in_per_s
         self._tau = robot.ka_volts_per_in_per_s2 / self._kv
         kinematics = MecanumKinematics.from_drive(robot.drive)
-        self._twist_from_wheels = kinematics.forward(np.eye(4)).T  # (3, 4), linear map
+        twist_from_wheels = kinematics.forward(np.eye(4)).T  # (3, 4), linear map
         in_per_tick = robot.drive.in_per_tick
         # encoder ticks from the robot-frame displacement (dx, dy, dheading): (2, 3)
-        self._ticks_from_twist = np.array(
+        ticks_from_twist = np.array(
             [
                 [1.0 / in_per_tick, 0.0, robot.odometry.par_y_ticks],
                 [0.0, 1.0 / in_per_tick, robot.odometry.perp_x_ticks],
             ]
         )
+        # the two maps as rows of Python floats, for the float state (module doc)
+        self._twist_rows = tuple(tuple(row) for row in twist_from_wheels.tolist())
+        self._ticks_rows = tuple(tuple(row) for row in ticks_from_twist.tolist())
 
         self.needs_placing = initial_pose_field is None
         pose = (
@@ -142,13 +150,12 @@ class SimDrive:
             if initial_pose_field is None
             else _start_pose(initial_pose_field, "initial_pose_field")
         )
-        self._pose = pose.copy()
-        self._pose[2] = wrap_angle(pose[2])
+        self._pose = (float(pose[0]), float(pose[1]), wrap_angle_float(float(pose[2])))
         self._heading_unwrapped = float(pose[2])
-        self._wheel_v = np.zeros(4)
-        self._wheel_x = np.zeros(4)
-        self._encoders = np.zeros(2)
-        self._powers = np.zeros(4)
+        self._wheel_v = (0.0, 0.0, 0.0, 0.0)
+        self._wheel_x = (0.0, 0.0, 0.0, 0.0)
+        self._encoders = (0.0, 0.0)
+        self._powers = (0.0, 0.0, 0.0, 0.0)
         self.time_s = 0.0
 
     def place(self, pose_field) -> None:
@@ -157,7 +164,7 @@ class SimDrive:
         if not self.needs_placing:
             raise ParameterError("place() is for a SimDrive made without initial_pose_field, before it moves")
         pose = _start_pose(pose_field, "pose_field")
-        self._pose = np.array([pose[0], pose[1], wrap_angle_float(float(pose[2]))])
+        self._pose = (float(pose[0]), float(pose[1]), wrap_angle_float(float(pose[2])))
         self._heading_unwrapped = float(pose[2])
         self.needs_placing = False
 
@@ -166,72 +173,80 @@ class SimDrive:
     @property
     def true_pose_field(self) -> np.ndarray:
         """The true pose (3,) [in, in, rad], heading in [-pi, pi)."""
-        return self._pose.copy()
+        return np.array(self._pose)
 
     @property
     def true_vel_robot(self) -> np.ndarray:
         """The true robot-frame twist (3,) [in/s, in/s, rad/s]."""
-        return self._twist_from_wheels @ self._wheel_v
+        return np.array(_of_wheels(self._twist_rows, self._wheel_v))
 
     @property
     def wheel_vel_in_per_s(self) -> np.ndarray:
         """True wheel surface speeds (4,) FL, BL, BR, FR (in/s)."""
-        return self._wheel_v.copy()
+        return np.array(self._wheel_v)
 
     @property
     def wheel_position_in(self) -> np.ndarray:
         """True wheel surface positions (4,) FL, BL, BR, FR (in): the integral of
         :attr:`wheel_vel_in_per_s` since the start (what a drive motor's encoder counts)."""
-        return self._wheel_x.copy()
+        return np.array(self._wheel_x)
 
     @property
     def powers(self) -> np.ndarray:
         """The saturated powers (4,) acting now."""
-        return self._powers.copy()
+        return np.array(self._powers)
 
     @property
     def battery_volts(self) -> float:
         """Battery voltage under the present load (V)."""
-        return self._battery_volts - self._sag * float(np.abs(self._powers).sum())
+        p0, p1, p2, p3 = self._powers
+        return self._battery_volts - self._sag * (abs(p0) + abs(p1) + abs(p2) + abs(p3))
 
     # --- the Drive protocol -----------------------------------------------------------------------
 
     def read(self) -> DriveReading:
         """Sensors now: encoder ticks rounded to integers, IMU heading and rate with noise and drift,
         battery volts."""
-        ticks = self._encoders
-        vel = self._ticks_from_twist @ self.true_vel_robot
-        omega = float(self._twist_from_wheels[2] @ self._wheel_v)
-        drift = self._imu_drift * self.time_s
-        heading = self._heading_unwrapped + drift
-        rate = omega + self._imu_drift
+        par, perp = self._encoders
+        twist = _of_wheels(self._twist_rows, self._wheel_v)
+        par_vel, perp_vel = _of_twist(self._ticks_rows, twist)
+        heading = self._heading_unwrapped + self._imu_drift * self.time_s
+        rate = twist[2] + self._imu_drift
         if self._enc_noise > 0.0:
-            noise = self._rng.normal(0.0, self._enc_noise, 4)
-            ticks = ticks + noise[:2]
-            vel = vel + noise[2:]
+            noise = self._rng.normal(0.0, self._enc_noise, 4).tolist()
+            par, perp = par + noise[0], perp + noise[1]
+            par_vel, perp_vel = par_vel + noise[2], perp_vel + noise[3]
         if self._imu_noise > 0.0:
-            noise = self._rng.normal(0.0, self._imu_noise, 2)
+            noise = self._rng.normal(0.0, self._imu_noise, 2).tolist()
             heading += noise[0]
             rate += noise[1]
-        return DriveReading(
-            time_s=self.time_s,
-            par_ticks=round(float(ticks[0])),
-            perp_ticks=round(float(ticks[1])),
-            heading_rad=wrap_angle_float(heading),
-            heading_rate_rad_per_s=rate,
-            battery_volts=self.battery_volts,
-            par_vel_ticks_per_s=float(round(vel[0])),
-            perp_vel_ticks_per_s=float(round(vel[1])),
+        return DriveReading(  # positional (the fields in order): a loop's reading, once a loop
+            self.time_s,
+            round(par),
+            round(perp),
+            wrap_angle_float(heading),
+            rate,
+            self.battery_volts,
+            float(round(par_vel)),
+            float(round(perp_vel)),
         )
 
     def write(self, powers: np.ndarray) -> None:
         """Set the motor powers (4,) FL, BL, BR, FR; they saturate at +-1 and act until the next write."""
-        self._powers = np.clip(single_vector(powers, "powers", size=4), -1.0, 1.0)
+        # the follower's (4,) float array, once per loop, is checked by one sum (NaN and infinities
+        # propagate through it); anything else, or a sum that is not finite, gets the full check
+        fast = type(powers) is np.ndarray and powers.dtype == np.float64 and powers.shape == (4,)
+        values = powers.tolist() if fast else None
+        if values is None or not math.isfinite(sum(values)):
+            values = single_vector(powers, "powers", size=4).tolist()
+        self._powers = [min(1.0, max(-1.0, p)) for p in values]
 
     def wait_until(self, time_s: float) -> None:
         """Integrate the plant from :attr:`time_s` to ``time_s`` with the powers last written (at most
         :data:`MAX_WAIT_S` ahead per call)."""
-        duration = finite_scalar(time_s, "time_s") - self.time_s
+        # a finite float (x - x is 0 only then), the follower's once a loop, skips the full check
+        finite = type(time_s) is float and time_s - time_s == 0.0
+        duration = (time_s if finite else finite_scalar(time_s, "time_s")) - self.time_s
         if not 0.0 <= duration <= MAX_WAIT_S:
             raise ParameterError(
                 f"time_s must be within [{self.time_s}, {self.time_s + MAX_WAIT_S}] s (the simulation time "
@@ -244,21 +259,83 @@ class SimDrive:
     # --- physics ----------------------------------------------------------------------------------
 
     def _advance(self, duration_s: float) -> None:
+        """Move the plant ``duration_s`` on with the powers constant: the wheels exactly (the closed form
+        of :func:`wheel_response`, in its float forms), the pose along ``substeps`` arcs, each that of its
+        sub-step's mean twist (the SE(2) exponential) from where the one before it ended.
+
+        The sub-steps before a wheel reaches zero are one exponential per wheel (:meth:`_coast`); the
+        sub-step in which one does (about 1 wait in 20 on a routine) is :func:`wheel_step_float`'s, which
+        switches that wheel's branch at its instant; then the wheels coast on from where it ended."""
         substeps = max(1, math.ceil(duration_s / self._physics_dt - 1e-9))
-        t = np.arange(substeps + 1) * (duration_s / substeps)
-        v_end, x = wheel_response(
-            self._wheel_v, self.battery_volts * self._powers, t, self._ks, self._kv, self._tau
-        )
-        # cumulative robot-frame motion (substeps + 1, 3); each sub-step moves along the arc of its
-        # mean twist (the SE(2) exponential), from where the one before it ended
-        motion = x @ self._twist_from_wheels.T
-        total = motion[-1]
-        self._pose = compose_exp_chain(self._pose, np.diff(motion, axis=0))
-        self._heading_unwrapped += float(total[2])
-        self._encoders = self._encoders + self._ticks_from_twist @ total
-        self._wheel_x = self._wheel_x + x[-1]
-        self._wheel_v = v_end
+        step_s = duration_s / substeps
+        battery, ks, kv, tau = self.battery_volts, self._ks, self._kv, self._tau
+        volts = [battery * p for p in self._powers]
+        left = substeps
+        while left:
+            v_inf, t_stop = wheel_coast_float(self._wheel_v, volts, ks, kv, tau)
+            coasting = left if t_stop >= left * step_s else int(t_stop / step_s)
+            if coasting:
+                self._coast(v_inf, coasting, step_s)
+                left -= coasting
+            if left:
+                steps = [
+                    wheel_step_float(v0, u, step_s, ks, kv, tau)
+                    for v0, u in zip(self._wheel_v, volts, strict=True)
+                ]
+                moved = [dx for _, dx in steps]
+                motion = _of_wheels(self._twist_rows, moved)
+                self._pose = compose_exp_float(self._pose, motion)
+                self._wheel_v = [v for v, _ in steps]
+                self._moved([x0 + dx for x0, dx in zip(self._wheel_x, moved, strict=True)], motion)
+                left -= 1
         self.time_s += duration_s
+
+    def _coast(self, v_inf: list[float], substeps: int, step_s: float) -> None:
+        """``substeps`` sub-steps of ``step_s`` with no wheel reaching zero: each on its exponential
+        v_inf + (v0 - v_inf) e^(-t/tau), so sub-step j (from 0) moves it v_inf h + (v0 - v_inf) r_j,
+        r_j = tau (1 - q) q^j, q = e^(-h/tau) (the difference of :func:`wheel_response`'s distances at
+        the sub-step's ends), and the robot by the twist h F v_inf + r_j F (v0 - v_inf), F the wheels'
+        map. Written out wheel by wheel: this runs once a wait, and lists cost more than the sums."""
+        tau, pose = self._tau, self._pose
+        q, decay = math.exp(-step_s / tau), math.exp(-substeps * step_s / tau)
+        v0, v1, v2, v3 = v_inf
+        w0, w1, w2, w3 = self._wheel_v
+        g0, g1, g2, g3 = w0 - v0, w1 - v1, w2 - v2, w3 - v3  # the gaps v0 - v_inf
+        fvx, fvy, fvh = _of_wheels(self._twist_rows, v_inf)
+        fgx, fgy, fgh = _of_wheels(self._twist_rows, (g0, g1, g2, g3))
+        ax, ay, ah = step_s * fvx, step_s * fvy, step_s * fvh
+        r_j = tau * (1.0 - q)
+        for _ in range(substeps):
+            pose = compose_exp_float(pose, (ax + r_j * fgx, ay + r_j * fgy, ah + r_j * fgh))
+            r_j *= q
+        self._pose = pose
+        self._wheel_v = [v0 + g0 * decay, v1 + g1 * decay, v2 + g2 * decay, v3 + g3 * decay]
+        t, lag = substeps * step_s, tau * (1.0 - decay)
+        x0, x1, x2, x3 = self._wheel_x
+        self._moved(
+            [x0 + v0 * t + g0 * lag, x1 + v1 * t + g1 * lag, x2 + v2 * t + g2 * lag, x3 + v3 * t + g3 * lag],
+            (t * fvx + lag * fgx, t * fvy + lag * fgy, t * fvh + lag * fgh),
+        )
+
+    def _moved(self, wheel_x_in: list[float], motion_robot) -> None:
+        """Set the wheel positions (4,) (in) after a move of the robot by ``motion_robot`` (3,) (in, in,
+        rad, robot frame), and count that move on the unwrapped heading and the dead-wheel encoders."""
+        d_par, d_perp = _of_twist(self._ticks_rows, motion_robot)
+        self._encoders = (self._encoders[0] + d_par, self._encoders[1] + d_perp)
+        self._heading_unwrapped += motion_robot[2]
+        self._wheel_x = wheel_x_in
+
+
+def _of_wheels(rows: tuple[tuple[float, ...], ...], wheels) -> list[float]:
+    """The (3, 4) map ``rows`` applied to four wheel values, on Python floats."""
+    w0, w1, w2, w3 = wheels
+    return [r0 * w0 + r1 * w1 + r2 * w2 + r3 * w3 for r0, r1, r2, r3 in rows]
+
+
+def _of_twist(rows: tuple[tuple[float, ...], ...], twist) -> list[float]:
+    """The (2, 3) map ``rows`` applied to a robot-frame motion (x, y, heading), on Python floats."""
+    x, y, heading = twist
+    return [rx * x + ry * y + rh * heading for rx, ry, rh in rows]
 
 
 def _start_pose(value: object, name: str) -> np.ndarray:
@@ -314,6 +391,51 @@ def wheel_response(
     x = x + v_inf2 * (t2 - tau_s * (1.0 - decay2))
     v_end = np.where(t[-1] < t0, v_inf1 + (v0 - v_inf1) * decay1[-1], v_inf2 * (1.0 - decay2[-1]))
     return v_end, x
+
+
+def wheel_coast_float(
+    v0: list[float], volts: list[float], ks_volts: float, kv_volts_per_in_per_s: float, tau_s: float
+) -> tuple[list[float], float]:
+    """:func:`wheel_response`'s first branch for wheels on Python floats: ``(v_inf, t_stop)``.
+
+    Each wheel's speed is v(t) = v_inf + (v0 - v_inf) exp(-t / tau) (in/s, one ``v_inf`` per wheel) until
+    ``t_stop`` (s), the first instant a wheel whose drive cannot hold its direction reaches zero (``inf``
+    if none does; :func:`wheel_step_float` goes past it). Arguments as :func:`wheel_response`'s, as
+    lists; a property test keeps the two equal.
+    """
+    v_inf, t_stop = [], math.inf
+    for v, u in zip(v0, volts, strict=True):
+        if v != 0.0:
+            direction = 1.0 if v > 0.0 else -1.0
+        elif abs(u) > ks_volts:
+            direction = 1.0 if u > 0.0 else -1.0
+        else:
+            v_inf.append(0.0)  # held by static friction
+            continue
+        speed = (u - ks_volts * direction) / kv_volts_per_in_per_s
+        v_inf.append(speed)
+        if v != 0.0 and speed * direction < 0.0:
+            t_stop = min(t_stop, tau_s * math.log((v - speed) / -speed))
+    return v_inf, t_stop
+
+
+def wheel_step_float(
+    v0: float, volts: float, t_s: float, ks_volts: float, kv_volts_per_in_per_s: float, tau_s: float
+) -> tuple[float, float]:
+    """:func:`wheel_response` of one wheel at one time ``t_s`` (s) on Python floats: ``(v_end, x)``, its
+    speed (in/s) and distance (in) then, through the instant it reaches zero if it does. Arguments as
+    :func:`wheel_response`'s; a property test keeps the two equal."""
+    model = (ks_volts, kv_volts_per_in_per_s, tau_s)
+    (v_inf,), t_stop = wheel_coast_float([v0], [volts], *model)
+    if t_s <= t_stop:
+        decay = math.exp(-t_s / tau_s)
+        return v_inf + (v0 - v_inf) * decay, v_inf * t_s + (v0 - v_inf) * tau_s * (1.0 - decay)
+    stopped = v_inf * t_stop + (v0 - v_inf) * tau_s * (1.0 - math.exp(-t_stop / tau_s))
+    # from rest: the other way if the drive breaks static friction, else held
+    (restart,), _ = wheel_coast_float([0.0], [volts], *model)
+    rest = t_s - t_stop
+    decay = math.exp(-rest / tau_s)
+    return restart * (1.0 - decay), stopped + restart * (rest - tau_s * (1.0 - decay))
 
 
 @dataclass(frozen=True)

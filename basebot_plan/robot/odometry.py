@@ -108,8 +108,6 @@ class TwoDeadWheelLocalizer:
             time_s: time of these readings (s), strictly increasing; used for the velocity estimate only
                 when the encoder velocities are not given.
         """
-        # Scalar math on Python floats: this runs once per control loop, where numpy's per-call cost on
-        # 3-vectors would dominate (the follower must run far faster than real time).
         reading = (
             finite_scalar(par_ticks, "par_ticks"),
             finite_scalar(perp_ticks, "perp_ticks"),
@@ -117,27 +115,46 @@ class TwoDeadWheelLocalizer:
         )
         rates = self._rates(par_vel_ticks_per_s, perp_vel_ticks_per_s, heading_rate_rad_per_s)
         now = None if time_s is None else finite_scalar(time_s, "time_s")
-        if now is not None and self._last_time_s is not None and now <= self._last_time_s:
+        return np.array(self.step(*reading, rates, now)[0])
+
+    def step(
+        self,
+        par_ticks: float,
+        perp_ticks: float,
+        heading_rad: float,
+        rates: tuple[float, float, float] | None,
+        time_s: float | None,
+    ) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+        """:meth:`update` for one control loop, on Python floats and unchecked (the caller has checked the
+        reading: the follower's :class:`~basebot_plan.drive.monitor.ReadingMonitor`).
+
+        ``rates`` is ``(par_vel_ticks_per_s, perp_vel_ticks_per_s, heading_rate_rad_per_s)`` or ``None``;
+        the other arguments are :meth:`update`'s. Returns ``(pose_field, vel_robot)``, the new pose and
+        velocity estimate as three floats each (numpy's per-call cost on 3-vectors would dominate a loop
+        that must run far faster than real time). :meth:`update` calls it, so the two are one method.
+        """
+        if time_s is not None and self._last_time_s is not None and time_s <= self._last_time_s:
             raise ParameterError(
-                f"time_s must increase between updates (previous {self._last_time_s}), got {now}"
+                f"time_s must increase between updates (previous {self._last_time_s}), got {time_s}"
             )
+        reading = (par_ticks, perp_ticks, heading_rad)
         if self._last is None:
-            self._last, self._last_time_s = reading, now
+            self._last, self._last_time_s = reading, time_s
             if rates is not None:
                 self._vel = self.twist(*rates)
-            return self.pose_field
-        d_heading = wrap_angle_float(reading[2] - self._last[2])
-        twist = self.twist(reading[0] - self._last[0], reading[1] - self._last[1], d_heading)
+            return self._pose, self._vel
+        d_heading = wrap_angle_float(heading_rad - self._last[2])
+        twist = self.twist(par_ticks - self._last[0], perp_ticks - self._last[1], d_heading)
         self._pose = compose_exp_float(self._pose, twist)
         if rates is not None:
             self._vel = self.twist(*rates)
-        elif now is not None and self._last_time_s is not None:
-            elapsed = now - self._last_time_s
+        elif time_s is not None and self._last_time_s is not None:
+            elapsed = time_s - self._last_time_s
             self._vel = (twist[0] / elapsed, twist[1] / elapsed, twist[2] / elapsed)
         else:
             self._vel = (math.nan, math.nan, math.nan)
-        self._last, self._last_time_s = reading, now
-        return self.pose_field
+        self._last, self._last_time_s = reading, time_s
+        return self._pose, self._vel
 
     @staticmethod
     def _rates(
