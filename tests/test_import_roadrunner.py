@@ -333,15 +333,8 @@ def test_arithmetic_as_java_computes_it(tmp_path):
     assert np.allclose(auto.drives[0].end_pose[:2], [11.5, 6.0], atol=1e-12)
 
 
-@pytest.mark.parametrize("name", ["red_goal_two_rows", "example_annotated"])
-def test_roadrunner_drives_the_plans_shape_between_the_exported_calls(tmp_path, name):
-    # RoadRunner's own splines between far waypoints took a shorter curve than the plan (4.75 in off it
-    # after a row's exit on the default routine): the builder adds calls until its splines follow the plan
-    from basebot_plan.robot_code.roadrunner import SPLINE_FIT_TOL_IN, export_roadrunner
-
-    plan = plan_routine(load_routine(ROUTINES / f"{name}.toml"))
-    java = tmp_path / "Shape.java"
-    export_roadrunner(plan, java)
+def _gap_to(trajectory, java) -> float:
+    """How far RoadRunner's curves (read back from ``java``) pass from the planned path at most (in)."""
     auto = read_team_code(java)
     theirs = np.concatenate(
         [
@@ -349,6 +342,28 @@ def test_roadrunner_drives_the_plans_shape_between_the_exported_calls(tmp_path, 
             for d in auto.drives
         ]
     )
-    ours = plan.trajectory.sample(np.linspace(0.0, plan.total_time_s, 3000)).pose_field[:, :2]
-    gaps = np.array([np.min(np.hypot(*(theirs - p).T)) for p in ours])
-    assert gaps.max() <= SPLINE_FIT_TOL_IN + 0.05
+    ours = trajectory.sample(np.linspace(0.0, trajectory.duration, 2000)).pose_field[:, :2]
+    return float(max(np.min(np.hypot(*(theirs - p).T)) for p in ours))
+
+
+def test_roadrunner_drives_the_plans_shape_on_a_constant_heading_curve(tmp_path, monkeypatch):
+    # RoadRunner's own spline between far waypoints takes a curve of its own: at constant heading the
+    # builder adds calls until its splines follow the plan; at spline heading it adds none (design note
+    # in robot_code/roadrunner.py: RoadRunner's heading rule makes them worse there)
+    from basebot_plan.motion.paths import Constant, Spline
+    from basebot_plan.motion.timing import plan_path
+    from basebot_plan.robot_code import roadrunner
+
+    waypoints = np.array([[-50.0, -30.0, 0.0], [0.0, 30.0, 0.0], [50.0, -30.0, 0.0]])
+    curve = plan_path(waypoints, heading=Constant())
+    java = tmp_path / "Curve.java"
+    roadrunner.export_roadrunner(curve, java)
+    assert _gap_to(curve, java) <= roadrunner.SPLINE_FIT_TOL_IN + 0.05
+    assert java.read_text().count(".splineToConstantHeading(") > 2
+    monkeypatch.setattr(roadrunner, "MAX_SPLINE_SPLITS", 0)
+    roadrunner.export_roadrunner(curve, java)  # one call per waypoint: RoadRunner's own shape
+    assert _gap_to(curve, java) > 2 * roadrunner.SPLINE_FIT_TOL_IN
+    monkeypatch.undo()
+    spline = plan_path(waypoints, heading=Spline())
+    roadrunner.export_roadrunner(spline, java)
+    assert java.read_text().count(".splineToSplineHeading(") == 2

@@ -27,10 +27,12 @@ with ``Actions.runBlocking``:
   both use one direction of travel at the joint, so that RoadRunner keeps one path there (it starts a
   new one, stopping, where the tangent jumps; a comment says where it still does). RoadRunner re-times
   the path with its own profile, so its timing differs from the plan's; its splines between calls are
-  its own quintic Hermite curves, so a curved leg gets a call half way wherever RoadRunner's spline
-  would pass more than 0.25 in from the plan's path (:func:`_following_edges`): read back by
-  ``basebot-plan import``, the default routine's builder export stays within 0.16 in of the plan (4.75 in
-  before, after a row's exit).
+  its own quintic Hermite curves, so a curved leg at constant heading or heading along the path gets a
+  call half way wherever RoadRunner's spline would pass more than 0.25 in from the plan's path
+  (:func:`_following_edges`). On spline- and linear-heading legs RoadRunner's own heading rules make
+  extra calls worse, so there its curve may leave the plan's (4.75 in after a row's exit on the default
+  routine, read back by ``basebot-plan import``, which also shows RoadRunner asking for 37x its angular
+  acceleration there): the sampled form replays the plan exactly.
 - ``"sampled"``: the plan's own timing (:mod:`.roadrunner_sampled`).
 """
 
@@ -339,7 +341,7 @@ def _path_calls(
                 call = f".splineToLinearHeading({full}, {_angle(tangent)}{constraint})"
             elif isinstance(mode, Constant):
                 call = f".splineToConstantHeading({vector}, {_angle(tangent)}{constraint})"
-            elif isinstance(mode, Tangent) and abs(mode.offset_rad) < 1e-12 and path.blend_in == 0.0:
+            elif _along_the_path(mode, path):
                 call = f".splineTo({vector}, {_angle(tangent)}{constraint})"
             else:
                 call = f".splineToSplineHeading({full}, {_angle(tangent)}{constraint})"
@@ -366,9 +368,18 @@ def _following_edges(
     (its quintic Hermite with chord-length tangents, :func:`~.team_code.curves.hermite_quintic_points`)
     strays more than :data:`SPLINE_FIT_TOL_IN` from the plan's path, until none does (at most
     :data:`MAX_SPLINE_SPLITS` halvings of a piece): RoadRunner then drives the plan's shape, not a
-    shorter curve of its own between far waypoints."""
+    shorter curve of its own between far waypoints. Only pieces whose heading a call in the middle leaves
+    as it is (constant, or along the path): between two spline-heading calls RoadRunner makes the heading
+    turn at the path's own rate at the joint, and between two linear-heading calls it stops where the
+    rate jumps, so a call added there does more harm than the shape it saves (read back with
+    ``basebot-plan import``: 37x RoadRunner's angular-acceleration limit on the default routine's turn-outs
+    without one, 72x with them)."""
     out = [float(edges[0])]
     for a, b in zip(edges[:-1], edges[1:], strict=True):
+        mode = path.modes[int(path.segment_index(np.array([0.5 * (a + b)]))[0])]
+        if not (isinstance(mode, Constant) or _along_the_path(mode, path)):
+            out.append(float(b))
+            continue
         pending = [(float(a), float(b), 0)]
         while pending:
             lo, hi, depth = pending.pop()
@@ -378,6 +389,11 @@ def _following_edges(
             else:
                 out.append(hi)
     return np.array(out)
+
+
+def _along_the_path(mode: object, path: GeometricPath) -> bool:
+    """Whether ``mode`` heads along the direction of travel exactly (RoadRunner's ``splineTo``)."""
+    return isinstance(mode, Tangent) and abs(mode.offset_rad) < 1e-12 and path.blend_in == 0.0
 
 
 def _spline_strays(
