@@ -1,5 +1,6 @@
 """Tests of ``basebot-plan shot``: values worked from the reference's numbers, errors, the real command."""
 
+import ast
 import json
 import math
 import subprocess
@@ -399,3 +400,33 @@ def test_view_writes_a_self_contained_html_file(tmp_path, capsys):
     assert main(["view", "-o", str(out)]) == 0
     text = out.read_text()
     assert "<script src" not in text and "basebot-viewer" in text
+
+
+@pytest.mark.parametrize(
+    ("argv", "allowed"),
+    [
+        (["--help"], set()),
+        (["plan", "--help"], set()),
+        (["compose", "--help"], set()),
+        (["import", "--help"], set()),
+        (["shot", "--distance-ft", "10"], set()),
+        (["feasibility", "--json"], set()),
+        (["replay", "--help"], set()),
+    ],
+)
+def test_a_command_imports_only_what_it_needs(argv, allowed):
+    # start-up is most of a quick command's time (issue 24): the solvers, toppra and the plotting load
+    # only where a command uses them
+    code = (
+        "import contextlib, io, sys\n"
+        "from basebot_plan.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    try:\n"
+        f"        main({argv!r})\n"
+        "    except SystemExit:\n"
+        "        pass\n"
+        "heavy = ('toppra', 'casadi', 'matplotlib', 'scipy', 'ruckig', 'tqdm')\n"
+        "print(sorted(m for m in heavy if m in sys.modules))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert set(ast.literal_eval(out.stdout.strip())) <= allowed

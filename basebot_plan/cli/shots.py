@@ -82,7 +82,6 @@ def add_shot(sub: argparse._SubParsersAction) -> None:
 
 def _cmd_feasibility(args: argparse.Namespace) -> int:
     from ..field import load_field
-    from ..outputs.plots import plot_feasibility_map
     from ..params import load_robot
     from ..shots.feasibility import feasibility_map, feasible_distance_interval
 
@@ -101,6 +100,8 @@ def _cmd_feasibility(args: argparse.Namespace) -> int:
         "output": args.output,
     }
     if args.output:
+        from ..outputs.plots import plot_feasibility_map  # matplotlib, only for the image
+
         plot_feasibility_map(fmap, field, image)
     if args.json:
         print(json.dumps(summary, indent=2))
