@@ -186,11 +186,27 @@ def test_a_warm_start_reuses_the_problem_and_converges_in_fewer_iterations():
     moved = waypoints + [[2.0, 0.0, 0.0], [0.0, -1.0, 0.1]]  # re-plan from where the robot is now
     warm = optimize_path(moved, field=FIELD, warm_start=first)
     cold = optimize_path(moved, field=FIELD, knots=first.knots)
-    assert warm.planner is first.planner and cold.planner is not first.planner
+    # one built problem per shape (issue 24): the cold solve of the same shape reuses it too, from the seed
+    assert warm.planner is first.planner and cold.planner is first.planner
     assert warm.optimized and cold.optimized
     assert warm.iterations < cold.iterations
     assert warm.duration_s == pytest.approx(cold.duration_s, rel=1e-5)
     assert validate(warm.trajectory, field=FIELD).ok()
+
+
+def test_a_problem_is_built_once_per_shape_and_the_oldest_dropped(monkeypatch):
+    from basebot_plan.motion import optimal
+
+    monkeypatch.setattr(optimal, "_BUILT", type(optimal._BUILT)())
+    monkeypatch.setattr(optimal, "BUILT_PROBLEMS_KEPT", 1)
+    waypoints = ROUTES["wall to shooting spot"]
+    first = optimize_path(waypoints, field=FIELD)
+    again = optimize_path(waypoints + [[3.0, 2.0, 0.0], [-2.0, 1.0, -0.1]], field=FIELD, knots=first.knots)
+    assert again.planner is first.planner and again.optimized  # the same shape: not built again
+    other = optimize_path(waypoints, knots=first.knots + 4)  # another shape (knots, no field walls)
+    assert other.planner is not first.planner
+    assert list(optimal._BUILT.values()) == [other.planner]  # one kept: the oldest was dropped
+    assert optimize_path(waypoints, field=FIELD, knots=first.knots).planner is not first.planner
 
 
 def test_the_segment_samples_its_scheme_exactly():

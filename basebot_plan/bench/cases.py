@@ -375,26 +375,36 @@ def _tune_feedback() -> tuple[Callable[[], object], None]:
     return (lambda: tune_feedback(paths=())), None
 
 
-def _optimal_leg(warm: bool) -> Callable[[], tuple[Callable[[], object], Callable[[], object]]]:
+def _optimal_leg(mode: str) -> Callable[[], tuple[Callable[[], object], Callable[[], object]]]:
     """The 3.1 s leg from the wall to the shooting spot (-12, -63, 90 deg) -> (-12, 12, 135 deg) with the
-    field, solved by optimize_path cold (the problem built and solved) or warm-started from a solution
-    of the leg 1 in off (a re-plan); the baseline is plan_path on the same leg."""
+    field, solved by optimize_path: ``"cold"`` (the problem built and solved: the cache of built problems
+    emptied first), ``"shape"`` (a second leg of the same shape, 4 in and 0.1 rad off at the end: the
+    built problem reused, solved from its seed) or ``"warm"`` (warm-started from a solution of the leg
+    1 in off: a re-plan); the baseline is plan_path on the same leg."""
 
     def setup() -> tuple[Callable[[], object], Callable[[], object]]:
         import math
 
         from ..field import load_field
-        from ..motion.optimal import optimize_path
+        from ..motion import optimal
         from ..motion.timing import plan_path
 
         field = load_field()
         leg = np.array([[-12.0, -63.0, math.pi / 2], [-12.0, 12.0, 0.75 * math.pi]])
         baseline = lambda: plan_path(leg, field=field)  # noqa: E731
-        if not warm:
-            return (lambda: optimize_path(leg, field=field)), baseline
+        if mode == "cold":
+
+            def cold():
+                optimal._BUILT.clear()
+                return optimal.optimize_path(leg, field=field)
+
+            return cold, baseline
+        first = optimal.optimize_path(leg, field=field)
+        if mode == "shape":
+            other = leg + [[0.0, 0.0, 0.0], [4.0, 0.0, -0.1]]
+            return (lambda: optimal.optimize_path(other, field=field, knots=first.knots)), baseline
         moved = leg + [[1.0, 0.0, 0.0], [0.0, 0.0, 0.0]]
-        first = optimize_path(leg, field=field)
-        return (lambda: optimize_path(moved, field=field, warm_start=first)), baseline
+        return (lambda: optimal.optimize_path(moved, field=field, warm_start=first)), baseline
 
     return setup
 
@@ -549,13 +559,23 @@ CASES: list[BenchCase] = [
     ),
     BenchCase(
         "free path (optimize_path) of a 3.1 s leg with the field, cold: built and solved",
-        _optimal_leg(warm=False),
+        _optimal_leg("cold"),
+        target_s=0.6,
         baseline_name="plan_path on the same leg",
+        target_from="issue 24",
+        max_repeats=10,
+    ),
+    BenchCase(
+        "free path (optimize_path), a second leg of the same shape: the built problem reused",
+        _optimal_leg("shape"),
+        target_s=0.1,
+        baseline_name="plan_path on the same leg",
+        target_from="issue 24",
         max_repeats=10,
     ),
     BenchCase(
         "free path (optimize_path) of a 3.1 s leg, re-planned 1 in off, warm-started",
-        _optimal_leg(warm=True),
+        _optimal_leg("warm"),
         target_s=0.3,
         baseline_name="plan_path on the same leg",
         target_from="issue 13",

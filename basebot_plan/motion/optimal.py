@@ -51,6 +51,7 @@ iterate; other failures :class:`~basebot_plan.errors.SolverError` with IPOPT's s
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, replace
 
@@ -430,7 +431,9 @@ def optimize_path(
         planner = (
             warm_start.planner
             if reuse
-            else OptimalPlanner(robot, guess.leg_knots, specs, circles, near, walls, free_end)
+            else _built(
+                key, lambda: OptimalPlanner(robot, guess.leg_knots, specs, circles, near, walls, free_end)
+            )
         )
         params = planner.parameters(waypoints, start_vel, end_vel, specs, circles, guess.states[:, 2])
         z0 = (planner.initial_guess(guess.states, guess.leg_times_s, circles), None, None)
@@ -446,6 +449,25 @@ def optimize_path(
         notes.append(f"refined from {intervals} to {more} intervals")
         result, _ = attempt(Guess.cut(seed_traj, failure, waypoints, specs, more, None), None, True)
     return result
+
+
+_BUILT: OrderedDict[tuple, OptimalPlanner] = OrderedDict()
+BUILT_PROBLEMS_KEPT = 16
+"""How many built problems (one per structure: robot, knots per leg, pass-through kinds, obstacles,
+walls, free end) :func:`optimize_path` keeps, the least recently used dropped first: a second leg of a
+shape already solved skips the build (casadi's expression graph and IPOPT's set-up)."""
+
+
+def _built(key: tuple, build) -> OptimalPlanner:
+    """The problem built for structure ``key``, from the cache or ``build()`` (then kept)."""
+    planner = _BUILT.get(key)
+    if planner is None:
+        planner = _BUILT[key] = build()
+        while len(_BUILT) > BUILT_PROBLEMS_KEPT:
+            _BUILT.popitem(last=False)
+    else:
+        _BUILT.move_to_end(key)
+    return planner
 
 
 @dataclass
