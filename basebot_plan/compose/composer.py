@@ -91,6 +91,90 @@ def compose(
         ParameterError: a bad argument, naming it, its value and what was expected.
     """
     began = time.perf_counter()
+    request = _request(
+        field, robot, alliance, start, motif, slack_s, time_limit_s, preloaded, rows, max_gate_visits,
+        toward_next, shot_model, keep, check_runs, workers, command,
+    )  # fmt: skip
+    field, setting = request.setting.field, request.setting
+    candidates, space, scoring_s = _search_space(request)
+    poses = tuple(pose for pose, _ in candidates.poses)
+
+    def text(candidate: Candidate, header: list[str]) -> str:
+        return _text(request, candidates, candidate, header)
+
+    bar = tqdm(desc="composing: legs planned", unit="leg", disable=not progress, leave=False)
+    with bar, StagePlanner(setting, poses, request.workers, on_planned=bar.update) as stages:
+        search = Search(space, stages, request.keep)
+        found = search.run()
+        searched_s = time.perf_counter() - began
+        replan_began = time.perf_counter()
+        routines = [
+            routine_from_mapping(tomllib.loads(text(c, [])), "<composed routine>", field) for c in found
+        ]
+        plans = stages.plans(routines)
+    ranked = _ranked(found, routines, plans, request)
+    replanning_s = time.perf_counter() - replan_began
+    listed = _listed(ranked, request.time_limit_s)
+    stats = _stats(len(poses), stages, search, searched_s, scoring_s, replanning_s)
+    base = dict(
+        alliance=alliance,
+        start=start,
+        time_limit_s=request.time_limit_s,
+        slack_s=request.slack_s,
+        motif=request.motif,
+        poses=poses,
+        from_pose=candidates.from_pose,
+    )
+    if not ranked or not ranked[0][4]:
+        reason = _why_nothing_fits(ranked, request.budget, request.time_limit_s, request.slack_s, len(poses))
+        return ComposedRoutine(**base, candidates=listed, stats=stats, reason=reason)
+    winner, routine, plan, expected, _ = ranked[0]
+    check_began = time.perf_counter()
+    check = None
+    if request.check_runs:
+        check = simulate(
+            plan, runs=request.check_runs, seed=check_seed, workers=request.workers, progress=progress
+        )
+    header = _header(
+        request.command, alliance, start, request.time_limit_s, request.slack_s, plan, expected, winner, check
+    )
+    stats = stats.finished(time.perf_counter() - check_began, time.perf_counter() - began)
+    return ComposedRoutine(
+        **base,
+        routine=routine,
+        text=text(winner, header),
+        plan=plan,
+        expected=expected,
+        candidates=listed,
+        check=check,
+        stats=stats,
+    )
+
+
+@dataclass(frozen=True)
+class _Request:
+    """:func:`compose`'s arguments, checked, and what follows from them."""
+
+    setting: Setting
+    motif: str | None
+    time_limit_s: float
+    slack_s: float
+    budget: float
+    rows: tuple[str, ...]
+    max_gate_visits: int | None
+    toward_next: bool
+    model: ShotModel
+    keep: int
+    check_runs: int
+    workers: int
+    command: str
+
+
+def _request(
+    field, robot, alliance, start, motif, slack_s, time_limit_s, preloaded, rows, max_gate_visits,
+    toward_next, shot_model, keep, check_runs, workers, command,
+) -> _Request:  # fmt: skip
+    """:func:`compose`'s arguments checked in order (a ParameterError naming the first bad one)."""
     field = load_field() if field is None else optional_instance(field, Field, "field", "load_field()")
     robot = optional_instance(robot, RobotParams, "robot") or RobotParams()
     if alliance not in ALLIANCES:
@@ -103,13 +187,12 @@ def compose(
     slack_s = in_range(slack_s, "slack_s", 0.0, time_limit_s, "s")
     if slack_s >= time_limit_s:
         raise ParameterError(f"slack_s must be less than time_limit_s ({time_limit_s:g} s), got {slack_s:g}")
-    capacity = robot.intake.capacity
-    preloaded = integer_in(preloaded, "preloaded", 0, capacity)
-    spike_rows = {r.name: r for r in field.spike_rows if r.alliance == alliance}
+    preloaded = integer_in(preloaded, "preloaded", 0, robot.intake.capacity)
+    spike_rows = [r.name for r in field.spike_rows if r.alliance == alliance]
     rows = tuple(spike_rows) if rows is None else tuple(rows)
     for i, row in enumerate(rows):
         if row not in spike_rows:
-            raise ParameterError(f"rows[{i}] must be one of {list(spike_rows)}, got {row!r}")
+            raise ParameterError(f"rows[{i}] must be one of {spike_rows}, got {row!r}")
     if max_gate_visits is not None:
         max_gate_visits = integer_in(max_gate_visits, "max_gate_visits", 0, 20)
     if not isinstance(toward_next, bool):
@@ -119,85 +202,80 @@ def compose(
     check_runs = integer_in(check_runs, "check_runs", 0, MAX_RUNS)
     workers = integer_in(workers, "workers", 1, MAX_WORKERS)
     colours = DEFAULT_PRELOAD_COLOURS[:preloaded].ljust(preloaded, "P")
-    setting = Setting(field, robot, alliance, start, preloaded, colours)
-    budget = time_limit_s - slack_s
     command = command or (
         f"basebot_plan.compose.compose(alliance={alliance!r}, start={start!r}, motif={motif!r}, "
         f"slack_s={slack_s:g})"
     )
-
-    candidates = _candidate_poses(setting, rows, toward_next)
-    poses = tuple(pose for pose, _ in candidates.poses)
-    scoring_began = time.perf_counter()
-    goal, start_pose = field.goal(alliance), field.start_pose(start, alliance)
-    probability = tuple(
-        model.probability(np.array(p), _ticks(setting, p), start_pose, goal, robot.shooter) for p in poses
-    )
-    scoring_s = time.perf_counter() - scoring_began
-    space = Space(
-        budget,
+    return _Request(
+        Setting(field, robot, alliance, start, preloaded, colours),
+        motif,
+        time_limit_s,
+        slack_s,
+        time_limit_s - slack_s,
         rows,
         max_gate_visits,
+        toward_next,
+        model,
+        keep,
+        check_runs,
+        workers,
+        command,
+    )
+
+
+def _search_space(request: _Request) -> tuple:
+    """The candidate shot poses, the search's space (each pose's scoring probability from the shot
+    model) and the time that scoring took (s)."""
+    setting = request.setting
+    field, robot, alliance = setting.field, setting.robot, setting.alliance
+    candidates = _candidate_poses(setting, request.rows, request.toward_next)
+    poses = tuple(pose for pose, _ in candidates.poses)
+    began = time.perf_counter()
+    goal, start_pose = field.goal(alliance), field.start_pose(setting.start, alliance)
+    probability = tuple(
+        request.model.probability(np.array(p), _ticks(setting, p), start_pose, goal, robot.shooter)
+        for p in poses
+    )
+    scoring_s = time.perf_counter() - began
+    space = Space(
+        request.budget,
+        request.rows,
+        request.max_gate_visits,
         candidates.from_pose,
         candidates.toward_pose,
         probability,
         field.points,
-        motif,
-        capacity,
+        request.motif,
+        robot.intake.capacity,
         field.rules.ramp_capacity,
-        colours,
-        spike_rows,
+        setting.preload_colours,
+        {r.name: r for r in field.spike_rows if r.alliance == alliance},
+    )
+    return candidates, space, scoring_s
+
+
+def _text(request: _Request, candidates, candidate: Candidate, header: list[str]) -> str:
+    """``candidate`` as its routine file, with ``header``."""
+    setting = request.setting
+    return routine_text(
+        header=header,
+        alliance=setting.alliance,
+        start=setting.start,
+        time_limit_s=request.time_limit_s,
+        preloaded=setting.preloaded,
+        preload_colours=setting.preload_colours,
+        motif=request.motif,
+        steps=candidate.steps,
+        park=candidate.park,
+        poses=tuple(pose for pose, _ in candidates.poses),
+        pose_labels=[label for _, label in candidates.poses],
     )
 
-    def text(candidate: Candidate, header: list[str]) -> str:
-        return routine_text(
-            header=header,
-            alliance=alliance,
-            start=start,
-            time_limit_s=time_limit_s,
-            preloaded=preloaded,
-            preload_colours=colours,
-            motif=motif,
-            steps=candidate.steps,
-            park=candidate.park,
-            poses=poses,
-            pose_labels=[label for _, label in candidates.poses],
-        )
 
-    bar = tqdm(desc="composing: legs planned", unit="leg", disable=not progress, leave=False)
-    with bar, StagePlanner(setting, poses, workers, on_planned=bar.update) as stages:
-        search = Search(space, stages, keep)
-        found = search.run()
-        searched_s = time.perf_counter() - began
-        replan_began = time.perf_counter()
-        routines = [
-            routine_from_mapping(tomllib.loads(text(c, [])), "<composed routine>", field) for c in found
-        ]
-        plans = stages.plans(routines)
-    ranked = []
-    for candidate, routine, plan in zip(found, routines, plans, strict=True):
-        expected = expected_score(plan, model)
-        fits = plan.feasible and plan.total_time_s <= budget + _FIT_TOL_S
-        ranked.append((candidate, routine, plan, expected, fits))
-    ranked.sort(key=lambda r: (not r[4], -round(r[3].total, 9), round(r[2].total_time_s, 9)))
-    replanning_s = time.perf_counter() - replan_began
-    listed = tuple(
-        ComposedCandidate(
-            summary(c.steps, c.park),
-            c.steps,
-            c.park,
-            plan.total_time_s,
-            c.duration_s,
-            time_limit_s - plan.total_time_s,
-            expected,
-            plan.score_parts,
-            c.artifacts,
-            fits,
-        )
-        for c, _, plan, expected, fits in ranked
-    )
-    stats = ComposeStats(
-        len(poses),
+def _stats(n_poses, stages, search, searched_s, scoring_s, replanning_s) -> ComposeStats:
+    """What the search cost, before the simulate check."""
+    return ComposeStats(
+        n_poses,
         len(stages.times_by_stage),
         stages.reused,
         search.stats.nodes,
@@ -211,34 +289,36 @@ def compose(
         0.0,
         0.0,
     )
-    base = dict(
-        alliance=alliance,
-        start=start,
-        time_limit_s=time_limit_s,
-        slack_s=slack_s,
-        motif=motif,
-        poses=poses,
-        from_pose=candidates.from_pose,
-    )
-    if not ranked or not ranked[0][4]:
-        reason = _why_nothing_fits(ranked, budget, time_limit_s, slack_s, len(poses))
-        return ComposedRoutine(**base, candidates=listed, stats=stats, reason=reason)
-    winner, routine, plan, expected, _ = ranked[0]
-    check_began = time.perf_counter()
-    check = None
-    if check_runs:
-        check = simulate(plan, runs=check_runs, seed=check_seed, workers=workers, progress=progress)
-    header = _header(command, alliance, start, time_limit_s, slack_s, plan, expected, winner, check)
-    stats = stats.finished(time.perf_counter() - check_began, time.perf_counter() - began)
-    return ComposedRoutine(
-        **base,
-        routine=routine,
-        text=text(winner, header),
-        plan=plan,
-        expected=expected,
-        candidates=listed,
-        check=check,
-        stats=stats,
+
+
+def _ranked(found: list[Candidate], routines: list, plans: list, request: _Request) -> list[tuple]:
+    """The candidates re-planned as their routine files, each as (candidate, routine, plan, expected
+    score, fits), best first: those that fit, then by expected score, then by time."""
+    ranked = []
+    for candidate, routine, plan in zip(found, routines, plans, strict=True):
+        expected = expected_score(plan, request.model)
+        fits = plan.feasible and plan.total_time_s <= request.budget + _FIT_TOL_S
+        ranked.append((candidate, routine, plan, expected, fits))
+    ranked.sort(key=lambda r: (not r[4], -round(r[3].total, 9), round(r[2].total_time_s, 9)))
+    return ranked
+
+
+def _listed(ranked: list[tuple], time_limit_s: float) -> tuple[ComposedCandidate, ...]:
+    """The ranked candidates as the result lists them."""
+    return tuple(
+        ComposedCandidate(
+            summary(c.steps, c.park),
+            c.steps,
+            c.park,
+            plan.total_time_s,
+            c.duration_s,
+            time_limit_s - plan.total_time_s,
+            expected,
+            plan.score_parts,
+            c.artifacts,
+            fits,
+        )
+        for c, _, plan, expected, fits in ranked
     )
 
 
