@@ -47,7 +47,7 @@ def _cmd_compose(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(best.to_dict(), indent=2))
     else:
-        _print(best)
+        _print(best, args.output if output is not None else None)
     return 0 if best.feasible else error(f"nothing to compose: {best.reason}")
 
 
@@ -91,7 +91,7 @@ def _command_line(args: argparse.Namespace) -> str:
     return shlex.join(words)
 
 
-def _print(best) -> None:
+def _print(best, written: str | None) -> None:
     s = best.stats
     print(
         f"compose for {best.alliance} from {best.start}: {best.time_limit_s:g} s less {best.slack_s:g} s of "
@@ -123,7 +123,9 @@ def _print(best) -> None:
         f"\n  cost: legs {s.leg_planning_s:.1f} s, scoring {s.scoring_s:.2f} s, search {s.search_s:.2f} s, "
         f"re-planning the best {s.replanning_s:.1f} s, simulate {s.check_s:.1f} s"
     )
-    if best.feasible:
+    if best.feasible and written:
+        print(f"\n  the winner's routine file written to {written} (basebot-plan plan {written})")
+    elif best.feasible:  # no file asked for: the routine file itself, to read or redirect
         print("\n" + best.text, end="")
 
 
