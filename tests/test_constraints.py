@@ -340,21 +340,3 @@ def test_merged_toppra_rows_are_the_rows_of_each_constraint():
         s[3].shape[0] for s in singles
     )
     assert sorted(g.tolist()) == sorted(np.concatenate([s[4] for s in singles]).tolist())
-
-
-def test_the_angular_rows_keep_a_floor_on_the_heading_rate():
-    # heading' = 0 exactly with heading'' > 0 (RoadRunner's spline heading after a stop) left toppra no
-    # controllable speed at s = 0; u's coefficient keeps |heading'| >= the floor, with heading''s sign rule
-    from basebot_plan.motion.constraints import ANGULAR_RATE_FLOOR
-    from basebot_plan.motion.paths import PathJet
-
-    jet = PathJet(
-        s=np.array([0.0, 1.0, 2.0]),
-        q=np.zeros((3, 3)),
-        dq=np.array([[1.0, 0.0, 0.0], [1.0, 0.0, -1e-9], [1.0, 0.0, 0.02]]),
-        ddq=np.array([[0.0, 0.0, 0.3], [0.0, 0.0, 0.3], [0.0, 0.0, 0.3]]),
-    )
-    rows = AngularAccel(math.pi).rows(jet)
-    assert rows.a[:, 0].tolist() == [ANGULAR_RATE_FLOOR, -ANGULAR_RATE_FLOOR, 0.02]
-    assert rows.b[:, 0].tolist() == [0.3, 0.3, 0.3]
-    assert rows.lo.tolist() == [-math.pi] and rows.hi.tolist() == [math.pi]

@@ -238,18 +238,9 @@ class AngularSpeed:
         return _x_rows(jet.dq[:, 2] ** 2, self.max_speed_rad_per_s**2, True)
 
 
-ANGULAR_RATE_FLOOR = 1e-6
-"""The smallest |heading'| (rad/in) :class:`AngularAccel`'s rows hand toppra as u's coefficient. A path
-whose heading starts from rest with heading' = 0 exactly and heading'' > 0 (RoadRunner's spline heading
-after a stop, read by ``basebot-plan import``) leaves toppra's solver no controllable speed at s = 0 on
-fine grids; the floor changes the limited quantity by at most 1e-6 rad/in times |u| (about 1e-4 rad/s^2
-against pi) and bounds u at about 3e6 in/s^2 where the heading is constant, far beyond any other row."""
-
-
 @dataclass(frozen=True)
 class AngularAccel:
-    """abs(heading' u + heading'' x) <= ``max_accel_rad_per_s2`` (|heading'| at least
-    :data:`ANGULAR_RATE_FLOOR` in the rows)."""
+    """abs(heading' u + heading'' x) <= ``max_accel_rad_per_s2``."""
 
     max_accel_rad_per_s2: float
     name: str = "angular_accel"
@@ -258,11 +249,9 @@ class AngularAccel:
         positive_scalar(self.max_accel_rad_per_s2, "max_accel_rad_per_s2")
 
     def rows(self, jet: PathJet) -> LinearRows:
-        rate, ddq = jet.dq[:, 2:], jet.ddq
-        floor = ANGULAR_RATE_FLOOR
-        rate = np.where(np.abs(rate) < floor, np.where(rate < 0.0, -floor, floor), rate)
+        dq, ddq = jet.dq, jet.ddq
         bound = self.max_accel_rad_per_s2
-        return LinearRows(rate, ddq[:, 2:], np.array([-bound]), np.array([bound]), False, False)
+        return LinearRows(dq[:, 2:], ddq[:, 2:], np.array([-bound]), np.array([bound]), False, False)
 
 
 def wheel_rates(jet: PathJet, kinematics: MecanumKinematics) -> tuple[np.ndarray, np.ndarray]:

@@ -20,7 +20,7 @@ import numpy as np
 from ..._checks import instance_of
 from ...errors import BasebotError, InfeasiblePathError, ParameterError
 from ...field import Field, load_field
-from ...motion.constraints import SpeedCap, default_constraints
+from ...motion.constraints import AngularAccel, SpeedCap, default_constraints
 from ...motion.field_check import FieldCollision, field_collisions
 from ...motion.moves import turn
 from ...motion.timing import time_piece
@@ -36,6 +36,23 @@ TIME_LIMIT_S = 30.0
 
 BREAK_RATIO = 1.005
 """A limit counts as broken above this ratio (``validate``'s tolerance)."""
+
+RATE_FLOOR = 1e-6
+"""The smallest |heading'| (rad/in) the angular-acceleration rows hand toppra (:class:`_AngularAccelRows`)."""
+
+
+class _AngularAccelRows(AngularAccel):
+    """:class:`~basebot_plan.motion.constraints.AngularAccel` with |heading'| at least :data:`RATE_FLOOR` in
+    its u coefficient. RoadRunner's spline heading after a stop starts with heading' = 0 exactly and
+    heading'' > 0 (the tangent's rate at a knot, ``splineUntil``), and toppra's Seidel solver then finds
+    no controllable speed at s = 0 (seen on the default routine's export: 40 grid points or more fail, 20
+    pass; a start rate of 1e-3 rad/in passes). The floor changes the limited quantity by at most
+    1e-6 rad/in times |u|, about 1e-4 rad/s^2 against pi."""
+
+    def rows(self, jet):
+        rows = super().rows(jet)
+        a = np.where(np.abs(rows.a) < RATE_FLOOR, np.where(rows.a < 0.0, -RATE_FLOOR, RATE_FLOOR), rows.a)
+        return dataclasses.replace(rows, a=a)
 
 
 @dataclass(frozen=True)
@@ -246,7 +263,10 @@ def check_team_auto(
     instance_of(free_paths, bool, "free_paths")
     robot, sources = team_robot(auto, robot)
     field = load_field() if field is None else instance_of(field, Field, "field", "use load_field()")
-    constraints = default_constraints(robot)
+    constraints = tuple(
+        _AngularAccelRows(c.max_accel_rad_per_s2) if isinstance(c, AngularAccel) else c
+        for c in default_constraints(robot)
+    )
     legs, ours, library = [], [], []
     for index, step in enumerate(auto.steps):
         if isinstance(step, Drive):
