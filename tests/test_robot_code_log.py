@@ -10,7 +10,16 @@ import javalang
 import numpy as np
 import pytest
 from robot_code_plans import ROUTINES, shipped_plan
-from rrlog_writer import MECANUM_COMMAND, POSE, TWO_DEAD_WHEEL_INPUTS, RRLogWriter, downsampled
+from rrlog_writer import (
+    MECANUM_COMMAND,
+    POSE,
+    TWO_DEAD_WHEEL_INPUTS,
+    RRLogWriter,
+    downsampled,
+    mecanum_command_message,
+    pose_message,
+    two_dead_wheel_message,
+)
 
 from basebot_plan.cli import main
 from basebot_plan.drive.follower import follow
@@ -63,10 +72,6 @@ def _logged_channels(source: str) -> list[tuple[str, str]]:
     return [(w.arguments[0].value.strip('"'), w.arguments[1].type.name) for w in writes]
 
 
-def _pose(stamp: int, pose) -> dict:
-    return {"timestamp": stamp, "x": float(pose[0]), "y": float(pose[1]), "heading": float(pose[2])}
-
-
 def simulated_run_log(plan, revision: int) -> tuple[bytes, object]:
     """A SimDrive following ``plan`` at 50 Hz, logged as the sampled form logs each loop: TARGET_POSE,
     then updatePoseEstimate's TWO_DEAD_WHEEL_INPUTS (the localizer's) and its own ESTIMATED_POSE (through
@@ -88,37 +93,20 @@ def simulated_run_log(plan, revision: int) -> tuple[bytes, object]:
     writer.write("MECANUM_PARAMS", MECANUM_PARAMS, dict.fromkeys(MECANUM_PARAMS, 1.0))
     for k, reading in enumerate(readings):
         stamp = stamps[k]
-        writer.write("TARGET_POSE", POSE, _pose(stamp, followed.target_pose_field[k]))
+        writer.write("TARGET_POSE", POSE, pose_message(stamp, followed.target_pose_field[k]))
         writer.write(
             "TWO_DEAD_WHEEL_INPUTS",
             TWO_DEAD_WHEEL_INPUTS,
-            {
-                "timestamp": stamp + 1000,
-                "par": {"position": reading.par_ticks, "velocity": int(reading.par_vel_ticks_per_s)},
-                "perp": {"position": reading.perp_ticks, "velocity": int(reading.perp_vel_ticks_per_s)},
-                "yaw": reading.heading_rad,
-                "pitch": 0.0,
-                "roll": 0.0,
-                "xRotationRate": 0.0,
-                "yRotationRate": 0.0,
-                "zRotationRate": reading.heading_rate_rad_per_s,
-            },
+            two_dead_wheel_message(stamp + 1000, reading),
         )
         if quickstart_estimate[k]:
-            writer.write("ESTIMATED_POSE", POSE, _pose(stamp + 1500, followed.estimated_pose_field[k]))
-        writer.write("ESTIMATED_POSE", POSE, _pose(stamp + 2000, followed.estimated_pose_field[k]))
+            writer.write("ESTIMATED_POSE", POSE, pose_message(stamp + 1500, followed.estimated_pose_field[k]))
+        writer.write("ESTIMATED_POSE", POSE, pose_message(stamp + 2000, followed.estimated_pose_field[k]))
         powers = followed.unclipped_powers[k]
         writer.write(
             "MECANUM_COMMAND",
             MECANUM_COMMAND,
-            {
-                "timestamp": stamp + 3000,
-                "voltage": reading.battery_volts,
-                "leftFrontPower": powers[0],
-                "leftBackPower": powers[1],
-                "rightBackPower": powers[2],
-                "rightFrontPower": powers[3],
-            },
+            mecanum_command_message(stamp + 3000, reading.battery_volts, powers),
         )
     return writer.bytes(), followed
 

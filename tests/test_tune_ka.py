@@ -20,6 +20,7 @@ from rrlog_writer import (
     TWO_DEAD_WHEEL_INPUTS,
     RRLogWriter,
     downsampled,
+    two_dead_wheel_message,
 )
 
 from basebot_plan.drive.flight_recorder import read_flight_recorder_log
@@ -321,17 +322,7 @@ def flight_log(
                 message[wheel] = {"position": int(ticks[k]), "velocity": int(vel[k])}
             w.write(localizer, MECANUM_LOCALIZER_INPUTS, message)
         else:
-            message = {
-                "timestamp": stamp,
-                "par": {"position": reading.par_ticks, "velocity": int(reading.par_vel_ticks_per_s)},
-                "perp": {"position": reading.perp_ticks, "velocity": int(reading.perp_vel_ticks_per_s)},
-                "yaw": reading.heading_rad,
-                "pitch": 0.0,
-                "roll": 0.0,
-                "xRotationRate": 0.0,
-                "yRotationRate": 0.0,
-                "zRotationRate": reading.heading_rate_rad_per_s,
-            }
+            message = two_dead_wheel_message(stamp, reading)
             w.write(localizer, TWO_DEAD_WHEEL_INPUTS, message)
         i = by_time.get(stamp)
         if i is not None and passed[i]:

@@ -24,7 +24,15 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from rrlog_writer import MECANUM_COMMAND, POSE, TWO_DEAD_WHEEL_INPUTS, RRLogWriter  # noqa: E402
+from rrlog_writer import (  # noqa: E402
+    MECANUM_COMMAND,
+    POSE,
+    TWO_DEAD_WHEEL_INPUTS,
+    RRLogWriter,
+    mecanum_command_message,
+    pose_message,
+    two_dead_wheel_message,
+)
 
 from basebot_plan.drive.follower import follow  # noqa: E402
 from basebot_plan.drive.sim import SimDrive  # noqa: E402
@@ -86,36 +94,19 @@ def write_samples(folder: Path) -> None:
         stamp = T0_NS + round(reading.time_s * 1e9)
         target, est, true = log.target_pose_field[k], log.estimated_pose_field[k], truths[k]
         powers = drive.writes[k]
-        writer.write("TARGET_POSE", POSE, _pose(stamp, target))
+        writer.write("TARGET_POSE", POSE, pose_message(stamp, target))
         writer.write(
             "TWO_DEAD_WHEEL_INPUTS",
             TWO_DEAD_WHEEL_INPUTS,
-            {
-                "timestamp": stamp + 1000,
-                "par": {"position": reading.par_ticks, "velocity": int(reading.par_vel_ticks_per_s)},
-                "perp": {"position": reading.perp_ticks, "velocity": int(reading.perp_vel_ticks_per_s)},
-                "yaw": reading.heading_rad,
-                "pitch": 0.0,
-                "roll": 0.0,
-                "xRotationRate": 0.0,
-                "yRotationRate": 0.0,
-                "zRotationRate": reading.heading_rate_rad_per_s,
-            },
+            two_dead_wheel_message(stamp + 1000, reading),
         )
-        writer.write("ESTIMATED_POSE", POSE, _pose(stamp + 2000, est))
+        writer.write("ESTIMATED_POSE", POSE, pose_message(stamp + 2000, est))
         writer.write(
             "MECANUM_COMMAND",
             MECANUM_COMMAND,
-            {
-                "timestamp": stamp + 3000,
-                "voltage": reading.battery_volts,
-                "leftFrontPower": powers[0],
-                "leftBackPower": powers[1],
-                "rightBackPower": powers[2],
-                "rightFrontPower": powers[3],
-            },
+            mecanum_command_message(stamp + 3000, reading.battery_volts, powers),
         )
-        writer.write("SIM_TRUE_POSE", POSE, _pose(stamp + 4000, true))
+        writer.write("SIM_TRUE_POSE", POSE, pose_message(stamp + 4000, true))
         rows.append(
             [
                 reading.time_s,
@@ -135,10 +126,6 @@ def write_samples(folder: Path) -> None:
     lines = [f"# {SOURCE}", "# one row per 50 Hz control loop; powers are those written in that loop", header]
     lines += [",".join(f"{v:.10g}" if isinstance(v, float) else str(v) for v in row) for row in rows]
     (folder / "sim_follow.csv").write_text("\n".join(lines) + "\n", encoding="utf-8")
-
-
-def _pose(stamp: int, pose: np.ndarray) -> dict:
-    return {"timestamp": stamp, "x": float(pose[0]), "y": float(pose[1]), "heading": float(pose[2])}
 
 
 if __name__ == "__main__":
