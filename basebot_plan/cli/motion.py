@@ -8,7 +8,7 @@ import argparse
 import json
 
 from ..errors import ParameterError
-from .options import add_force_option, add_robot_option, pose_deg
+from .options import add_force_option, add_from_pose_option, add_robot_option
 from .output_rule import check_output
 
 
@@ -214,14 +214,7 @@ def _cmd_turn(args: argparse.Namespace) -> int:
 
 def add_turn(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("turn", help="time a turn in place (ruckig) within the angular limits")
-    p.add_argument(
-        "--from",
-        dest="from_pose",
-        type=pose_deg,
-        required=True,
-        metavar="X,Y,HEADING_DEG",
-        help="where the robot turns (write --from=-40,-40,0 when x is negative)",
-    )
+    add_from_pose_option(p, "where the robot turns")
     p.add_argument("--to-deg", type=float, required=True, help="the heading to turn to (deg)")
     add_robot_option(p)
     p.add_argument("--json", action="store_true", help="print JSON instead of text")

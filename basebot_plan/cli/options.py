@@ -18,6 +18,18 @@ def add_force_option(p: argparse.ArgumentParser) -> None:
     p.add_argument("--force", action="store_true", help="replace output files that exist")
 
 
+def add_from_pose_option(p: argparse.ArgumentParser, what: str) -> None:
+    """The required ``--from X,Y,HEADING_DEG`` pose; ``what`` says what it is, e.g. "where the robot is"."""
+    p.add_argument(
+        "--from",
+        dest="from_pose",
+        type=pose_deg,
+        required=True,
+        metavar="X,Y,HEADING_DEG",
+        help=f"{what} (write --from=-40,-40,0 when x is negative)",
+    )
+
+
 def add_robot_option(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--robot",

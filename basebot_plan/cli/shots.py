@@ -8,7 +8,7 @@ import argparse
 import json
 
 from ..errors import ParameterError
-from .options import add_force_option, add_robot_option, pose_deg
+from .options import add_force_option, add_from_pose_option, add_robot_option
 from .output_rule import check_output
 
 
@@ -188,14 +188,7 @@ def _cmd_shoot(args: argparse.Namespace) -> int:
 
 def add_shoot(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("shoot", help="the best shot pose (casadi) from a pose")
-    p.add_argument(
-        "--from",
-        dest="from_pose",
-        type=pose_deg,
-        required=True,
-        metavar="X,Y,HEADING_DEG",
-        help="where the robot is, on the field (write --from=-40,-40,0 when x is negative)",
-    )
+    add_from_pose_option(p, "where the robot is, on the field")
     p.add_argument("--alliance", choices=["red", "blue"], default="red", help="the goal (default red)")
     p.add_argument("--field", metavar="PATH", help="field file (default: the DECODE field)")
     add_robot_option(p)
