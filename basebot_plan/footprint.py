@@ -97,25 +97,26 @@ def overlap_depth(
     headings: np.ndarray,
     half_length_in: float,
     half_width_in: float,
-    vertices: np.ndarray,
-    normals: np.ndarray,
+    polygon: ConvexPolygon,
 ) -> np.ndarray:
     """Separating-axis overlap (N,) of rectangles (centres (N, 2), headings (N,), half sizes along and
-    across the heading) with one convex polygon (its vertices and unit edge normals); <= 0 = apart.
+    across the heading) with one convex polygon; <= 0 = apart.
 
     On each axis (the polygon's normals, the rectangle's two axes) the overlap of the two projections is
     ``min(max_A, max_B) - max(min_A, min_B)``; the rectangle's projection on a unit axis n is its centre's
     +- (hl |u.n| + hw |w.n|) (u, w its axes), so no corners are formed."""
     # Arrays are (axes or vertices, N): every reduction runs over a short first axis, vectorised over N.
     c, s = np.cos(headings), np.sin(headings)
+    normals, _ = polygon.halfplanes
     nx, ny = normals[:, :1], normals[:, 1:]  # (A, 1)
-    # The polygon's normals: its own projection is fixed, the rectangle's is centre +- radius.
+    # The polygon's normals: its own projection is fixed (computed with it), the rectangle's is
+    # centre +- radius.
     centre_n = nx * centres[:, 0] + ny * centres[:, 1]  # (A, N)
     radius = half_length_in * np.abs(nx * c + ny * s) + half_width_in * np.abs(ny * c - nx * s)
-    proj = vertices @ normals.T  # (V, A)
-    lo, hi = proj.min(axis=0)[:, None], proj.max(axis=0)[:, None]
+    lo, hi = polygon.normal_extents
     worst = (np.minimum(centre_n + radius, hi) - np.maximum(centre_n - radius, lo)).min(axis=0)
     # The rectangle's axes u = (c, s), w = (-s, c): the polygon's projection is its vertices'.
+    vertices = polygon.vertices
     vx, vy = vertices[:, :1], vertices[:, 1:]  # (V, 1)
     for ax, ay, half in ((c, s, half_length_in), (-s, c, half_width_in)):
         centre_a = centres[:, 0] * ax + centres[:, 1] * ay  # (N,)
@@ -134,8 +135,7 @@ def polygon_depths_in(
     pose (N,) (in): the separating-axis overlap, > 0 overlapping, 0 touching, < 0 apart."""
     pose = np.asarray(pose_field, dtype=float).reshape(-1, 3)
     hl, hw = 0.5 * robot.footprint.length_in + grow_in, 0.5 * robot.footprint.width_in + grow_in
-    normals, _ = polygon.halfplanes
-    return overlap_depth(pose[:, :2], pose[:, 2], hl, hw, polygon.vertices, normals)
+    return overlap_depth(pose[:, :2], pose[:, 2], hl, hw, polygon)
 
 
 def over_zone(

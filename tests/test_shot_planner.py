@@ -347,9 +347,17 @@ def test_the_planner_keeps_its_poses():
         assert plan.objective == pytest.approx(objective, rel=1e-9)
 
 
-def test_the_seed_decision_vectors_built_once_are_those_of_the_seeds():
+def test_the_seed_decision_vectors_built_once_are_those_of_the_seeds_and_so_are_their_values():
+    import casadi as ca
+
     from basebot_plan.shots.shot_nlp import full_guess
 
     for prob in ShotPlanner()._problems:
         np.testing.assert_array_equal(prob["seed_guesses"], full_guess(prob, prob["seeds"][:-1]))
-        np.testing.assert_array_equal(np.asarray(prob["seed_columns"]), prob["seed_guesses"].T)
+        # the seed function evaluates them in the problem's own terms: objective and worst violation
+        params = ca.DM(ShotPlanner()._params(np.array([-40.0, 10.0]), 300.0, ShotWeights(), 0.25, ()))
+        f, viol = (v.full().ravel() for v in prob["seed_values"](prob["seed_guesses"][0], params))
+        for k, guess in enumerate([*prob["seed_guesses"], prob["seed_guesses"][0]]):
+            out = prob["terms"](guess, params)
+            assert f[k] == pytest.approx(float(out[0]), rel=1e-12)
+            assert viol[k] == pytest.approx(max(0.0, -float(np.min(out[1].full()))), abs=1e-12)

@@ -468,7 +468,7 @@ CASES: list[BenchCase] = [
         "shot pose solve, both zones, after the build (plan_shot)",
         _shot_solve,
         target_s=0.002,
-        baseline_name="the same planner with IPOPT instead of sqpmethod/qrqp",
+        baseline_name="the same planner with IPOPT instead of sqpmethod/DAQP",
         target_from="issue 24",
     ),
     BenchCase(
@@ -594,13 +594,20 @@ CASES: list[BenchCase] = [
             lambda argv=argv: _command(*argv),
             target_s=target_s,
             baseline_name="python -c pass (interpreter start-up)",
-            target_from="issue 10",
+            target_from=issue,
             max_repeats=5,
         )
-        for name, argv, target_s in (
-            ('python -c "import basebot_plan"', ("python", "-c", "import basebot_plan"), 0.25),
-            ("basebot-plan --help", ("basebot-plan", "--help"), 0.4),
-            ("basebot-plan shot --distance-ft 10", ("basebot-plan", "shot", "--distance-ft", "10"), 0.6),
+        for name, argv, target_s, issue in (
+            ('python -c "import basebot_plan"', ("python", "-c", "import basebot_plan"), 0.25, "issue 10"),
+            ("basebot-plan --help", ("basebot-plan", "--help"), 0.15, "issue 24"),
+            (
+                "basebot-plan shot --distance-ft 10",
+                ("basebot-plan", "shot", "--distance-ft", "10"),
+                0.6,
+                "issue 10",
+            ),
+            ("basebot-plan plan (the default routine)", ("basebot-plan", "plan"), 0.6, "issue 24"),
+            ("basebot-plan plan --optimize", ("basebot-plan", "plan", "--optimize"), 1.2, "issue 24"),
         )
     ),
 ]

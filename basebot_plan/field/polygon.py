@@ -59,6 +59,12 @@ class ConvexPolygon:
         return self._geometry.normals, self._geometry.offsets
 
     @property
+    def normal_extents(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(lo (N, 1), hi (N, 1))``: the polygon's own extent along each of its unit edge normals, the
+        least and greatest ``normal . vertex`` (read-only, computed once with the polygon)."""
+        return self._geometry.normal_lo, self._geometry.normal_hi
+
+    @property
     def area_in2(self) -> float:
         return _signed_area(self.vertices)
 
@@ -107,6 +113,7 @@ class _Geometry:
         vertices: (N, 2) in; edges: (N, 2) from each vertex to the next; edge_lengths_sq: (N,) in^2.
         normals: (N, 2) unit outward edge normals; offsets: (N,) ``normals . vertex``.
         centroid: (2,) the area centroid.
+        normal_lo, normal_hi: (N, 1) the least and greatest projection of the vertices on each normal.
     """
 
     vertices: np.ndarray
@@ -115,6 +122,8 @@ class _Geometry:
     normals: np.ndarray
     offsets: np.ndarray
     centroid: np.ndarray
+    normal_lo: np.ndarray
+    normal_hi: np.ndarray
 
     @classmethod
     def of(cls, v: np.ndarray) -> _Geometry:
@@ -126,6 +135,7 @@ class _Geometry:
         w = np.roll(v, -1, axis=0)
         cross = v[:, 0] * w[:, 1] - w[:, 0] * v[:, 1]
         centroid = ((v + w) * cross[:, None]).sum(axis=0) / (3.0 * cross.sum())
+        projections = normals @ v.T  # (N normals, N vertices)
         arrays = (
             v,
             edge,
@@ -133,6 +143,8 @@ class _Geometry:
             normals,
             np.einsum("ij,ij->i", normals, v),
             centroid,
+            projections.min(axis=1, keepdims=True),
+            projections.max(axis=1, keepdims=True),
         )
         for array in arrays:
             array.flags.writeable = False

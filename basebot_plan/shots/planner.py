@@ -50,7 +50,6 @@ from .shot_nlp import (
     SOLVER_OPTIONS,
     ShotWeights,
     build_zone_problem,
-    constraint_violation,
     full_guess,
     planner_robot,
 )
@@ -140,8 +139,8 @@ class ShotPlanner:
               goal bases: a separating direction n, |n| <= 1, with n.(c - v_k) >= R for every vertex
 
     One casadi ``nlpsol`` per zone piece, with the start, flywheel speed, weights, margin and up to
-    ``max_keep_out`` circles as parameters. ``solver="sqpmethod"`` (the default: SQP with casadi's
-    qrqp and a BFGS Hessian, about 3x faster than IPOPT on these tiny problems) falls back to IPOPT
+    ``max_keep_out`` circles as parameters. ``solver="sqpmethod"`` (the default: SQP with the DAQP
+    QP solver and a BFGS Hessian, about 7x faster than IPOPT on these tiny problems) falls back to IPOPT
     when it fails; ``solver="ipopt"`` uses IPOPT alone. Each solve starts from the best of a fixed set of
     seed points inside the piece (objective and constraints evaluated in one mapped casadi call) or the
     ``warm_start`` plan, so the local solver lands in the best basin; the best piece is kept.
@@ -200,6 +199,7 @@ class ShotPlanner:
             else positive_scalar(height_ft, "height_ft", max_abs=MAX_LENGTH_FT)
         )
         self._interval0 = feasible_distance_interval(self.height_ft, shooter=shooter, margin_ft=0.0)
+        self._intervals: dict[float, DistanceInterval] = {0.0: self._interval0}
         reach_in = self._interval0.d_lo_ft * IN_PER_FT
         radius = self.robot.footprint.half_diagonal_in
         self._polygons = tuple(
@@ -277,7 +277,12 @@ class ShotPlanner:
         circles = keep_outs(keep_out)
         params = self._params(start[:2], current, weights, margin, circles)
         p_dm = ca.DM(params)  # converted once for every casadi call of this solve
-        interval = feasible_distance_interval(self.height_ft, shooter=self.robot.shooter, margin_ft=margin)
+        interval = self._intervals.get(margin)
+        if interval is None:  # one per margin asked for: a pure function of the shooter and the margin
+            shooter = self.robot.shooter
+            interval = self._intervals[margin] = feasible_distance_interval(
+                self.height_ft, shooter=shooter, margin_ft=margin
+            )
         attempts: list[ZoneAttempt] = []
         best: tuple[float, dict, np.ndarray] | None = None
         failed_status, last = "", None
@@ -289,9 +294,9 @@ class ShotPlanner:
             x0, seed_ok = self._initial_guess(prob, p_dm, start[:2], warm_start)
             for solver in prob["solvers"]:
                 sol, stats = self._solve(solver, prob, x0, params, p_dm, name)
-                z = np.asarray(sol["x"]).ravel()
-                viol = float(constraint_violation(prob, np.asarray(sol["g"]))[0])
-                solved = stats.success and viol <= FEAS_TOL
+                z = sol["x"].full().ravel()
+                viol = float(prob["violation"](sol["g"]))
+                solved = stats.success and viol <= FEAS_TOL and math.isfinite(float(sol["f"]))
                 if solved:
                     break
             status, obj = stats.status, float(sol["f"])
@@ -345,8 +350,8 @@ class ShotPlanner:
         decision vectors built with it) and the start or the warm start in the last one's place."""
         centre = start_xy if warm_start is None else warm_start.pose_field[:2]
         last = full_guess(prob, centre[None, :])
-        f, g = prob["batch"](ca.horzcat(prob["seed_columns"], ca.DM(last.T)), params)
-        f, viol = np.asarray(f).ravel(), constraint_violation(prob, np.asarray(g))
+        f, viol = (v.full().ravel() for v in prob["seed_values"](last[0], params))
+        viol[~np.isfinite(f)] = np.inf  # NaN rows (the centre on the aim point): never feasible
         ok = viol <= FEAS_TOL
         pick = int(np.argmin(np.where(ok, f, np.inf))) if np.any(ok) else int(np.argmin(viol))
         guess = last[0] if pick == len(prob["seed_guesses"]) else prob["seed_guesses"][pick]

@@ -47,8 +47,8 @@ SOLVER_OPTIONS = {
         "ipopt.max_iter": 200,
     },
     "sqpmethod": {
-        "qpsol": "qrqp",
-        "qpsol_options": {"print_iter": False, "print_header": False, "error_on_fail": False},
+        "qpsol": "daqp",
+        "qpsol_options": {"error_on_fail": False},
         "print_header": False,
         "print_iteration": False,
         "print_time": False,
@@ -193,11 +193,11 @@ def build_zone_problem(
 
     Returns:
         A dict: ``zone``; ``solvers`` (casadi ``nlpsol`` functions, ``solver`` first, then IPOPT);
-        ``terms`` ``(z, p) -> (f, g, travel, miss, spin, ticks, m)`` and ``batch``, ``(f, g)`` mapped over
-        the ``seeds`` (S, 2); ``seed_guesses`` (S - 1, nz), :func:`full_guess` of every seed but the last
-        (the solve puts the start or the warm start in its place), and ``seed_columns``, the same
-        transposed as a casadi DM; ``lbg`` and ``ubg``; ``nz``, the decision vector's size; ``has_q``; and
-        ``polygons``.
+        ``terms`` ``(z, p) -> (f, g, travel, miss, spin, ticks, m)``; ``violation``, ``g ->`` the worst
+        constraint violation; the ``seeds`` (S, 2); ``seed_guesses`` (S - 1, nz), :func:`full_guess` of
+        every seed but the last (the solve puts the start or the warm start in its place), and
+        ``seed_values``, ``(z_last, p) -> (f, violation)`` of them all (:func:`_seed_values`); ``lbg``
+        and ``ubg``; ``nz``, the decision vector's size; ``has_q``; and ``polygons``.
     """
     shooter = robot.shooter
     c = ca.SX.sym("c", 2)
@@ -229,12 +229,14 @@ def build_zone_problem(
         ca.nlpsol("shot", name, nlp, SOLVER_OPTIONS[name]) for name in dict.fromkeys([solver, "ipopt"])
     ]
     terms = ca.Function("terms", [z, p], [f, g_vec, travel, miss, spin, ticks, m])
+    g_sym = ca.SX.sym("g", g_vec.numel())
+    violation = ca.Function("violation", [g_sym], [ca.mmax(ca.fmax(-g_sym, 0.0))])  # lbg = 0, ubg = inf
     seeds = zone_seeds(zone, field, n_seeds)
     prob = {
         "zone": zone,
         "solvers": solvers,
         "terms": terms,
-        "batch": ca.Function("fg", [z, p], [f, g_vec]).map(len(seeds)),
+        "violation": violation,
         "seeds": seeds,
         "lbg": np.zeros(len(rows)),
         "ubg": np.full(len(rows), np.inf),
@@ -243,8 +245,19 @@ def build_zone_problem(
         "polygons": polygons,
     }
     prob["seed_guesses"] = full_guess(prob, seeds[:-1])
-    prob["seed_columns"] = ca.DM(prob["seed_guesses"].T)
+    prob["seed_values"] = _seed_values(ca.Function("fv", [z, p], [f, violation(g_vec)]), prob["seed_guesses"])
     return prob
+
+
+def _seed_values(fv: ca.Function, guesses: np.ndarray) -> ca.Function:
+    """``(z_last (nz,), p) -> (f (1, S), violation (1, S))``: ``fv`` (the objective and the worst
+    constraint violation) of every fixed seed's decision vector ``guesses`` (S - 1, nz), built in as
+    constants, and of ``z_last`` in the last column, in one call."""
+    z_last, p = ca.SX.sym("z_last", fv.size1_in(0)), ca.SX.sym("p", fv.size1_in(1))
+    n = len(guesses) + 1
+    columns = ca.horzcat(ca.DM(guesses.T), z_last)
+    f, violation = fv.map(n)(columns, ca.repmat(p, 1, n))
+    return ca.Function("seed_values", [z_last, p], [f, violation])
 
 
 def _shot_rows(d, m, margin_req, shooter: ShooterParams) -> list:
@@ -331,10 +344,3 @@ def full_guess(prob: dict, centres: np.ndarray) -> np.ndarray:
         away = centres - poly.closest_boundary_point_in(centres)
         parts.append(away / np.maximum(np.linalg.norm(away, axis=1, keepdims=True), 1e-9))
     return np.hstack(parts)
-
-
-def constraint_violation(prob: dict, g: np.ndarray) -> np.ndarray:
-    """Worst constraint violation per column of ``g``; NaN (never feasible) where g has NaN."""
-    lbg, ubg = prob["lbg"][:, None], prob["ubg"][:, None]
-    with np.errstate(invalid="ignore"):
-        return np.max(np.maximum(lbg - g, 0.0) + np.maximum(g - ubg, 0.0), axis=0)
