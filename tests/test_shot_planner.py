@@ -350,14 +350,52 @@ def test_the_planner_keeps_its_poses():
 def test_the_seed_decision_vectors_built_once_are_those_of_the_seeds_and_so_are_their_values():
     import casadi as ca
 
-    from basebot_plan.shots.shot_nlp import full_guess
-
-    for prob in ShotPlanner()._problems:
-        np.testing.assert_array_equal(prob["seed_guesses"], full_guess(prob, prob["seeds"][:-1]))
-        # the seed function evaluates them in the problem's own terms: objective and worst violation
-        params = ca.DM(ShotPlanner()._params(np.array([-40.0, 10.0]), 300.0, ShotWeights(), 0.25, ()))
-        f, viol = (v.full().ravel() for v in prob["seed_values"](prob["seed_guesses"][0], params))
-        for k, guess in enumerate([*prob["seed_guesses"], prob["seed_guesses"][0]]):
+    planner = ShotPlanner()
+    start = np.array([-40.0, 10.0])
+    params = ca.DM(planner._params(start, 300.0, ShotWeights(), 0.25, ()))
+    for prob in planner._problems:
+        seeds, guesses = prob["seeds"], prob["seed_guesses"]
+        assert len(guesses) == len(seeds) - 1
+        polygon = prob["zone"].polygon
+        for centre, z in zip(seeds[:-1], guesses, strict=True):
+            np.testing.assert_array_equal(z[:2], centre)
+            q, normals = z[2:4], z[4:].reshape(-1, 2)  # the footprint rule: q, then one n per goal base
+            # q: inside the zone piece, on the segment from its centroid to the centre
+            assert polygon.contains(q, tol_in=1e-9)
+            d, e = q - polygon.centroid_in, centre - polygon.centroid_in
+            assert abs(d[0] * e[1] - d[1] * e[0]) < 1e-9
+            # n: unit, from the nearest boundary point (the centre's distance back along it lands on the
+            # boundary; the distance from ConvexPolygon itself) and, from outside, the base behind it by
+            # that distance (a separating direction)
+            assert len(normals) == len(planner._polygons)
+            for n, base in zip(normals, planner._polygons, strict=True):
+                assert np.linalg.norm(n) == pytest.approx(1.0, abs=1e-12)
+                gap = float(base.signed_distance_in(centre))
+                assert float(base.signed_distance_in(centre - abs(gap) * n)) == pytest.approx(0.0, abs=1e-9)
+                if gap > 0.0:
+                    assert np.max((base.vertices - centre) @ n) == pytest.approx(-gap, abs=1e-9)
+        # from outside the piece, q is pulled in along the segment to the centroid, onto its edge
+        for centre in ([100.0, 100.0], [-90.0, 40.0], [0.0, -80.0]):
+            q = prob["guess"](centre).full().ravel()[2:4]
+            assert float(polygon.signed_distance_in(q)) == pytest.approx(0.0, abs=1e-9)
+            d, e = q - polygon.centroid_in, np.array(centre) - polygon.centroid_in
+            assert abs(d[0] * e[1] - d[1] * e[0]) < 1e-6 and np.dot(d, e) > 0.0
+        # the seed function evaluates them, and the start's own guess, in the problem's own terms
+        f, viol, last = (v.full().ravel() for v in prob["seed_values"](start, params))
+        np.testing.assert_array_equal(last, prob["guess"](start).full().ravel())
+        for k, guess in enumerate([*guesses, last]):
             out = prob["terms"](guess, params)
             assert f[k] == pytest.approx(float(out[0]), rel=1e-12)
             assert viol[k] == pytest.approx(max(0.0, -float(np.min(out[1].full()))), abs=1e-12)
+
+
+def test_the_turn_time_is_the_turn_in_place_and_a_start_off_the_field_is_refused():
+    from basebot_plan.errors import InfeasiblePathError
+    from basebot_plan.motion.moves import turn
+
+    plan = plan_shot([30.0, -50.0, -2.5])
+    expected = turn(np.array([30.0, -50.0, -2.5]), float(plan.pose_field[2])).duration
+    assert plan.turn_time_s == pytest.approx(expected, rel=1e-12) and expected > 0.5
+    assert plan.time_away_s == max(plan.travel_time_s, expected)
+    with pytest.raises(InfeasiblePathError, match=r"^start_pose_field = \[-200.0, 0.0\] is outside"):
+        plan_shot([-200.0, 0.0, 0.0])

@@ -59,6 +59,16 @@ class ConvexPolygon:
         return self._geometry.normals, self._geometry.offsets
 
     @property
+    def edges(self) -> np.ndarray:
+        """(N, 2) from each vertex to the next (read-only, computed once with the polygon)."""
+        return self._geometry.edges
+
+    @property
+    def edge_lengths_sq(self) -> np.ndarray:
+        """(N,) each edge's squared length, in^2 (read-only)."""
+        return self._geometry.edge_lengths_sq
+
+    @property
     def normal_extents(self) -> tuple[np.ndarray, np.ndarray]:
         """``(lo (N, 1), hi (N, 1))``: the polygon's own extent along each of its unit edge normals, the
         least and greatest ``normal . vertex`` (read-only, computed once with the polygon)."""

@@ -107,7 +107,7 @@ class RuckigSegment:
         return pose, vel, acc
 
 
-def _check_on_field(pose: np.ndarray, name: str) -> None:
+def check_on_field(pose: np.ndarray, name: str) -> None:
     """InfeasiblePathError if a pose (3,) is outside |x|, |y| <= 72 in (the rule of a path's waypoints)."""
     if max(abs(float(pose[0])), abs(float(pose[1]))) > FIELD_HALF_SIZE_IN:
         raise InfeasiblePathError(
@@ -280,7 +280,7 @@ def turn(
     robot = params_or_default(robot, RobotParams, "robot")
     limits = robot.limits
     pose = pose_vector(pose_field, "pose_field")
-    _check_on_field(pose, "pose_field")
+    check_on_field(pose, "pose_field")
     target = finite_scalar(target_heading_rad, "target_heading_rad", max_abs=MAX_HEADING_RAD)
     omega0 = _start_rate(
         current_omega_rad_per_s, "current_omega_rad_per_s", max_turn_rate_rad_per_s(limits, robot)
@@ -512,8 +512,8 @@ def move_to(
     vel0_f = single_vector(current_vel_field, "current_vel_field")
     acc0_f = single_vector(current_acc_field, "current_acc_field")
     velf_f = single_vector(target_vel_field, "target_vel_field")
-    _check_on_field(start, "current_pose_field")
-    _check_on_field(target, "target_pose_field")
+    check_on_field(start, "current_pose_field")
+    check_on_field(target, "target_pose_field")
     inputs = inputs_text(current_vel_field=vel0_f, current_acc_field=acc0_f, target_vel_field=velf_f)
     delta = target[:2] - start[:2]
     distance = float(np.hypot(*delta))

@@ -102,7 +102,8 @@ def pass_starts(
     late, half way and as early as it fits; and from the shot pose ``shot_xy``, toward ``toward`` or
     turned from it by each of :data:`PASS_TURNS_RAD`; each at each of :data:`PASS_SPEED_SHARES` of
     ``speed_in_per_s``, ending :data:`NEXT_CLEARANCE_IN` or more before ``toward``, none slower than
-    :data:`MIN_PASS_SPEED_IN_PER_S`. Sorted by how far each pass ends from ``toward``."""
+    :data:`MIN_PASS_SPEED_IN_PER_S`. Sorted by how far each pass ends from ``toward`` (to 1e-6 in, so
+    that passes as far, such as the two turned either way, keep the order above)."""
     span_s = balls * robot.shooter.feed_time_per_artifact_s + PASS_EXTRA_S
     toward = np.asarray(toward[:2], dtype=float)
     speeds = [speed_in_per_s * k for k in PASS_SPEED_SHARES if speed_in_per_s * k >= MIN_PASS_SPEED_IN_PER_S]
@@ -125,7 +126,7 @@ def pass_starts(
         left = float(np.hypot(*(toward - start - speed * span_s * e)))
         if left >= NEXT_CLEARANCE_IN:
             ranked.append((left, start, math.atan2(e[1], e[0]), speed))
-    ranked.sort(key=lambda c: c[0])
+    ranked.sort(key=lambda c: round(c[0], 6))  # ties (mirrored turns) in the order above, whatever rounding
     return [(start, direction, speed) for _, start, direction, speed in ranked]
 
 

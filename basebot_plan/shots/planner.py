@@ -38,7 +38,7 @@ from .._checks import (
 from ..errors import InfeasibleShotError, ParameterError, SolverError
 from ..field import Field, Goal, LaunchZone
 from ..footprint import KeepOutCircle, keep_outs
-from ..motion.moves import turn
+from ..motion.moves import check_on_field, turn
 from ..motion.solver_stats import solver_stats
 from ..motion.spinup import flywheel_spinup
 from ..params import IN_PER_FT, RobotParams
@@ -50,7 +50,6 @@ from .shot_nlp import (
     SOLVER_OPTIONS,
     ShotWeights,
     build_zone_problem,
-    full_guess,
     planner_robot,
 )
 
@@ -94,8 +93,10 @@ class ShotPlan:
         status: the solver's return status for that zone; iterations: its iteration count.
         attempts: every zone piece tried.
         start_pose_field: (3,) where the robot came from; current_ticks_per_s: the flywheel speed then.
+        robot: the robot it was planned for.
         turn_time_s: the jerk-limited turn in place from the start heading to the shot's, the shortest
-            way round, within the angular limits (:func:`~basebot_plan.motion.moves.turn`'s duration).
+            way round, within the angular limits (:func:`~basebot_plan.motion.moves.turn`'s duration;
+            worked out when first asked for: the routine planner times its own turns).
     """
 
     pose_field: np.ndarray
@@ -113,7 +114,11 @@ class ShotPlan:
     attempts: tuple[ZoneAttempt, ...]
     start_pose_field: np.ndarray
     current_ticks_per_s: float
-    turn_time_s: float = 0.0
+    robot: RobotParams = field(default_factory=RobotParams, repr=False)
+
+    @functools.cached_property
+    def turn_time_s(self) -> float:
+        return turn(self.start_pose_field, float(self.pose_field[2]), robot=self.robot).duration
 
     @property
     def time_away_s(self) -> float:
@@ -265,6 +270,7 @@ class ShotPlanner:
         :func:`plan_shot` (``current_ticks_per_s``: the flywheel's speed now; ``keep_out``: circles
         ``(x_in, y_in, radius_in)`` or :class:`KeepOutCircle`, at most ``max_keep_out``)."""
         start = pose_vector(start_pose_field, "start_pose_field")
+        check_on_field(start, "start_pose_field")
         max_ticks = MAX_TICKS_FACTOR * self.robot.shooter.max_flywheel_ticks_per_s
         current = nonnegative_scalar(current_ticks_per_s, "current_ticks_per_s", max_abs=max_ticks)
         weights = params_or_default(weights, ShotWeights, "weights")
@@ -349,13 +355,12 @@ class ShotPlanner:
         """The best seed (decision vector) and whether it is feasible: the problem's fixed seeds (their
         decision vectors built with it) and the start or the warm start in the last one's place."""
         centre = start_xy if warm_start is None else warm_start.pose_field[:2]
-        last = full_guess(prob, centre[None, :])
-        f, viol = (v.full().ravel() for v in prob["seed_values"](last[0], params))
+        f, viol, last = (v.full().ravel() for v in prob["seed_values"](centre, params))
         viol[~np.isfinite(f)] = np.inf  # NaN rows (the centre on the aim point): never feasible
         ok = viol <= FEAS_TOL
         pick = int(np.argmin(np.where(ok, f, np.inf))) if np.any(ok) else int(np.argmin(viol))
-        guess = last[0] if pick == len(prob["seed_guesses"]) else prob["seed_guesses"][pick]
-        return guess.copy(), bool(np.any(ok))
+        guess = last if pick == len(prob["seed_guesses"]) else prob["seed_guesses"][pick].copy()
+        return guess, bool(np.any(ok))
 
     def _infeasible(self, attempts: list[ZoneAttempt], interval: DistanceInterval) -> InfeasibleShotError:
         if all(a.status == "out_of_range" for a in attempts):
@@ -424,7 +429,7 @@ class ShotPlanner:
             tuple(attempts),
             start.copy(),
             current,
-            turn(start, float(pose[2]), robot=self.robot).duration,
+            self.robot,
         )
 
 

@@ -194,10 +194,10 @@ def build_zone_problem(
     Returns:
         A dict: ``zone``; ``solvers`` (casadi ``nlpsol`` functions, ``solver`` first, then IPOPT);
         ``terms`` ``(z, p) -> (f, g, travel, miss, spin, ticks, m)``; ``violation``, ``g ->`` the worst
-        constraint violation; the ``seeds`` (S, 2); ``seed_guesses`` (S - 1, nz), :func:`full_guess` of
-        every seed but the last (the solve puts the start or the warm start in its place), and
-        ``seed_values``, ``(z_last, p) -> (f, violation)`` of them all (:func:`_seed_values`); ``lbg``
-        and ``ubg``; ``nz``, the decision vector's size; ``has_q``; and ``polygons``.
+        constraint violation; ``guess``, :func:`seed_guess`; the ``seeds`` (S, 2); ``seed_guesses``
+        (S - 1, nz), the guess of every seed but the last (the solve puts the start or the warm start in
+        its place), and ``seed_values``, ``(centre, p) -> (f, violation, z)`` of them all
+        (:func:`_seed_values`); ``lbg`` and ``ubg`` (casadi DMs); and ``nz``, the decision vector's size.
     """
     shooter = robot.shooter
     c = ca.SX.sym("c", 2)
@@ -232,32 +232,64 @@ def build_zone_problem(
     g_sym = ca.SX.sym("g", g_vec.numel())
     violation = ca.Function("violation", [g_sym], [ca.mmax(ca.fmax(-g_sym, 0.0))])  # lbg = 0, ubg = inf
     seeds = zone_seeds(zone, field, n_seeds)
+    guess = seed_guess(zone if q is not None else None, polygons)
+    guesses = np.array(guess.map(len(seeds) - 1)(seeds[:-1].T)).T
     prob = {
         "zone": zone,
         "solvers": solvers,
         "terms": terms,
         "violation": violation,
+        "guess": guess,
         "seeds": seeds,
-        "lbg": np.zeros(len(rows)),
-        "ubg": np.full(len(rows), np.inf),
+        "seed_guesses": guesses,
+        "seed_values": _seed_values(ca.Function("fv", [z, p], [f, violation(g_vec)]), guess, guesses),
+        "lbg": ca.DM.zeros(len(rows)),
+        "ubg": ca.DM.inf(len(rows)),
         "nz": z.numel(),
-        "has_q": q is not None,
-        "polygons": polygons,
     }
-    prob["seed_guesses"] = full_guess(prob, seeds[:-1])
-    prob["seed_values"] = _seed_values(ca.Function("fv", [z, p], [f, violation(g_vec)]), prob["seed_guesses"])
     return prob
 
 
-def _seed_values(fv: ca.Function, guesses: np.ndarray) -> ca.Function:
-    """``(z_last (nz,), p) -> (f (1, S), violation (1, S))``: ``fv`` (the objective and the worst
+def seed_guess(zone: LaunchZone | None, polygons: tuple[ConvexPolygon, ...]) -> ca.Function:
+    """``c (2,) -> z``: the decision vector seeded from a centre c: c itself; with the footprint rule
+    (``zone`` given) q = c pulled toward the zone's centroid until it is inside; and for each goal base the
+    unit vector from its nearest boundary point to c (the best separating direction when c is outside)."""
+    c = ca.SX.sym("c", 2)
+    parts = [c]
+    if zone is not None:
+        poly = zone.polygon
+        cen = poly.centroid_in
+        a_mat, b_vec = poly.halfplanes
+        reach = ca.inf
+        for a_row, room in zip(a_mat, b_vec - a_mat @ cen, strict=True):
+            step = ca.dot(ca.DM(a_row), c - cen)
+            reach = ca.fmin(reach, ca.if_else(step > 0.0, room / step, ca.inf))
+        parts.append(cen + ca.fmax(ca.fmin(reach, 1.0), 0.0) * (c - cen))
+    for poly in polygons:
+        nearest, best = None, None
+        for a, ab, length_sq in zip(poly.vertices, poly.edges, poly.edge_lengths_sq, strict=True):
+            t = ca.fmax(ca.fmin(ca.dot(ca.DM(ab), c - a) / length_sq, 1.0), 0.0)
+            point = a + t * ab
+            d2 = ca.sumsqr(point - c)
+            if nearest is None:
+                nearest, best = point, d2
+            else:  # the first nearest edge on a tie, as argmin
+                nearest, best = ca.if_else(d2 < best, point, nearest), ca.fmin(d2, best)
+        away = c - nearest
+        parts.append(away / ca.fmax(ca.norm_2(away), 1e-9))
+    return ca.Function("seed_guess", [c], [ca.vertcat(*parts)])
+
+
+def _seed_values(fv: ca.Function, guess: ca.Function, guesses: np.ndarray) -> ca.Function:
+    """``(centre (2,), p) -> (f (1, S), violation (1, S), z_last)``: ``fv`` (the objective and the worst
     constraint violation) of every fixed seed's decision vector ``guesses`` (S - 1, nz), built in as
-    constants, and of ``z_last`` in the last column, in one call."""
-    z_last, p = ca.SX.sym("z_last", fv.size1_in(0)), ca.SX.sym("p", fv.size1_in(1))
+    constants, and of ``z_last``, the ``guess`` from ``centre``, in the last column, in one call."""
+    centre, p = ca.SX.sym("centre", 2), ca.SX.sym("p", fv.size1_in(1))
+    z_last = guess(centre)
     n = len(guesses) + 1
     columns = ca.horzcat(ca.DM(guesses.T), z_last)
     f, violation = fv.map(n)(columns, ca.repmat(p, 1, n))
-    return ca.Function("seed_values", [z_last, p], [f, violation])
+    return ca.Function("seed_values", [centre, p], [f, violation, z_last])
 
 
 def _shot_rows(d, m, margin_req, shooter: ShooterParams) -> list:
@@ -325,22 +357,3 @@ def zone_seeds(zone: LaunchZone | None, field: Field, n: int) -> np.ndarray:
     pts = np.stack([gx.ravel(), gy.ravel()], axis=1)
     inside = pts[zone.polygon.contains(pts)]
     return np.vstack([inside, zone.polygon.centroid_in[None, :]])
-
-
-def full_guess(prob: dict, centres: np.ndarray) -> np.ndarray:
-    """Decision vectors (N, nz) for centres (N, 2): q = c pulled into the zone, n = the unit vector from
-    each goal base's nearest point (the best separating direction when c is outside it)."""
-    parts = [centres]
-    if prob["has_q"]:
-        poly = prob["zone"].polygon
-        cen = poly.centroid_in
-        a_mat, b_vec = poly.halfplanes
-        step = (centres - cen) @ a_mat.T
-        with np.errstate(divide="ignore", invalid="ignore"):
-            s = np.where(step > 0.0, (b_vec - cen @ a_mat.T) / step, np.inf)
-        s = np.clip(np.min(s, axis=1), 0.0, 1.0)
-        parts.append(cen + s[:, None] * (centres - cen))
-    for poly in prob["polygons"]:
-        away = centres - poly.closest_boundary_point_in(centres)
-        parts.append(away / np.maximum(np.linalg.norm(away, axis=1, keepdims=True), 1e-9))
-    return np.hstack(parts)
