@@ -53,7 +53,7 @@ from toppra.constraint.linear_constraint import canlinear_colloc_to_interpolate
 
 from .._checks import finite_array, finite_scalar, nonnegative_scalar, params_or_default, positive_scalar
 from ..errors import ParameterError
-from ..geometry import rotate, rotate_cos_sin
+from ..geometry import rotate_cos_sin
 from ..params import RobotParams, check_drivable
 from ..robot.feedforward import MotorFeedforward
 from ..robot.kinematics import MecanumKinematics
@@ -167,11 +167,6 @@ def is_linearised(value: object) -> bool:
     )
 
 
-def _robot_frame(q: np.ndarray, dq: np.ndarray) -> np.ndarray:
-    """B(heading) dq for q, dq (M, 3) -> (M, 3)."""
-    return rotate(dq, -q[:, 2])
-
-
 def _x_rows(b: np.ndarray, bound: float, squared: bool) -> LinearRows:
     b = b.reshape(b.shape[0], -1)
     k = b.shape[1]
@@ -191,8 +186,7 @@ class WheelSpeed:
         positive_scalar(self.max_speed_in_per_s, "max_speed_in_per_s")
 
     def rows(self, jet: PathJet) -> LinearRows:
-        q, dq = jet.q, jet.dq
-        wheel = _robot_frame(q, dq) @ self.kinematics.matrix.T
+        wheel, _ = wheel_rates(jet, self.kinematics)
         return _x_rows(wheel**2, self.max_speed_in_per_s**2, True)
 
 
@@ -258,8 +252,16 @@ def wheel_rates(jet: PathJet, kinematics: MecanumKinematics) -> tuple[np.ndarray
     """Wheel speed and acceleration per unit of path motion, each (M, 4) (FL, BL, BR, FR).
 
     Returns (c, d) with wheel speeds ``c s_dot`` and wheel accelerations ``c u + d x``:
-    c = M B q', d = M (B q'' + heading' (B q')_perp) (module docstring).
+    c = M B q', d = M (B q'' + heading' (B q')_perp) (module docstring). Worked out once per jet and
+    kinematics (kept in ``jet.memo``: the wheel-speed and voltage limits both need them), read-only.
     """
+    key = ("wheel_rates", kinematics)
+    if key not in jet.memo:
+        jet.memo[key] = _wheel_rates(jet, kinematics)
+    return jet.memo[key]
+
+
+def _wheel_rates(jet: PathJet, kinematics: MecanumKinematics) -> tuple[np.ndarray, np.ndarray]:
     q, dq, ddq = jet.q, jet.dq, jet.ddq
     cos, sin = np.cos(q[:, 2]), np.sin(q[:, 2])
     vx, vy = rotate_cos_sin(dq[:, 0], dq[:, 1], cos, -sin)
@@ -268,7 +270,10 @@ def wheel_rates(jet: PathJet, kinematics: MecanumKinematics) -> tuple[np.ndarray
     m = kinematics.matrix.T
     v = np.column_stack([vx, vy, w])
     b = np.column_stack([ax + w * vy, ay - w * vx, ddq[:, 2]])  # B q'' + heading' (B q')_perp
-    return v @ m, b @ m
+    rates = v @ m, b @ m
+    for array in rates:
+        array.flags.writeable = False
+    return rates
 
 
 def _inverse(bounds: np.ndarray) -> np.ndarray:

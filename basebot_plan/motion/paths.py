@@ -53,7 +53,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.interpolate import CubicSpline, PPoly
@@ -183,12 +183,15 @@ class PathJet:
         q: (M, 3) ``[x_in, y_in, heading_rad]``.
         dq: (M, 3) dq/ds.
         ddq: (M, 3) d2q/ds2.
+        memo: what limits derive from the jet and share (the wheel rates of
+            :func:`~basebot_plan.motion.constraints.wheel_rates`), kept with it; not part of its value.
     """
 
     s: np.ndarray
     q: np.ndarray
     dq: np.ndarray
     ddq: np.ndarray
+    memo: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
 
 @dataclass(frozen=True)
