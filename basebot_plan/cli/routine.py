@@ -6,9 +6,12 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
+import time
 
 from ..errors import BasebotError
 from .options import add_routine_options, error, routine_plan
+from .watch import watch
 
 
 def _print_plan(plan, followed=None) -> None:
@@ -68,6 +71,13 @@ def _print_plan(plan, followed=None) -> None:
 
 
 def _cmd_plan(args: argparse.Namespace) -> int:
+    if args.watch:
+        return _watch_plan(args)
+    return _plan_once(args)
+
+
+def _plan_once(args: argparse.Namespace, indent: int | None = 2) -> int:
+    """Plan the routine once and print it (JSON with ``indent`` under ``--json``); the exit status."""
     plan = routine_plan(args, args.routine)
     followed = plan.follow() if args.follow else None
     if args.json:
@@ -78,7 +88,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
                 "final_position_error_in": followed.metrics.final_position_error_in,
                 "settled": followed.settled,
             }
-        print(json.dumps(out, indent=2))
+        print(json.dumps(out, indent=indent))
     else:
         _print_plan(plan, followed)
     if followed is not None and not followed.settled:
@@ -91,11 +101,55 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     return 0 if plan.feasible else 1
 
 
+def _watched_files(args: argparse.Namespace) -> list[str]:
+    """The files a plan reads: the routine, the field and the robot files, by their paths."""
+    from ..field.file import DEFAULT_FIELD_PATH
+    from ..routines.routine_file import DEFAULT_ROUTINE_PATH
+
+    routine = args.routine if args.routine is not None else str(DEFAULT_ROUTINE_PATH)
+    field = args.field if args.field is not None else str(DEFAULT_FIELD_PATH)
+    return [routine, field, *(args.robot or ())]
+
+
+def _watch_plan(args: argparse.Namespace) -> int:
+    """``plan --watch``: plan, then plan again after every change of a file it reads, until Ctrl-C
+    (exit 0); a file that cannot be planned prints its one-line error and the watch goes on. With
+    ``--json`` each plan is one line of JSON."""
+    files = _watched_files(args)
+
+    def run(changed) -> None:
+        if changed and not args.json:
+            print(f"\n== {time.strftime('%H:%M:%S')}: {', '.join(changed)} changed, planning again")
+        start = time.perf_counter()
+        try:
+            _plan_once(args, indent=None)
+        except BasebotError as exc:
+            error(exc)
+        if not args.json:
+            print(
+                f"-- planned in {time.perf_counter() - start:.2f} s; watching {', '.join(files)} "
+                "(Ctrl-C to stop)"
+            )
+        sys.stdout.flush()  # a pipe (an editor's terminal, a test) sees each plan when it is done
+
+    try:
+        watch(files, run)
+    except KeyboardInterrupt:
+        print("stopped watching", file=sys.stderr)
+    return 0
+
+
 def add_plan(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("plan", help="plan a routine: timeline, shots, checks (exit 1 if it is not feasible)")
     p.add_argument("routine", nargs="?", help="routine file (default: the shipped default routine)")
     p.add_argument("--follow", action="store_true", help="also follow it on the simulated drive")
     p.add_argument("--json", action="store_true", help="print JSON instead of tables")
+    p.add_argument(
+        "--watch",
+        action="store_true",
+        help="plan again each time the routine, field or robot file changes, until Ctrl-C (each plan "
+        "after the first takes only the planning time, no start-up)",
+    )
     add_routine_options(p)
     p.set_defaults(handler=_cmd_plan)
 
