@@ -399,3 +399,25 @@ def test_the_turn_time_is_the_turn_in_place_and_a_start_off_the_field_is_refused
     assert plan.time_away_s == max(plan.travel_time_s, expected)
     with pytest.raises(InfeasiblePathError, match=r"^start_pose_field = \[-200.0, 0.0\] is outside"):
         plan_shot([-200.0, 0.0, 0.0])
+
+
+def test_equal_arguments_share_one_built_shot_planner_and_it_plans_as_a_fresh_one():
+    from basebot_plan.shots.planner import SHOT_PLANNERS_KEPT, shot_planner_for
+
+    field, robot = load_field(), RobotParams()
+    first = shot_planner_for(field, robot, field.goal("red"), "footprint")
+    again = load_field()  # the field file read again: equal, not the same object
+    assert (
+        again is not field and shot_planner_for(again, RobotParams(), again.goal("red"), "footprint") is first
+    )
+    assert shot_planner_for(field, robot, field.goal("blue"), "footprint") is not first
+    assert shot_planner_for(field, robot, field.goal("red"), "center") is not first
+    start = np.array([20.0, -30.0, 1.0])
+    for _ in range(2):  # a solve leaves nothing behind that changes the next
+        np.testing.assert_array_equal(
+            first.plan(start).pose_field, ShotPlanner(field, robot, field.goal("red")).plan(start).pose_field
+        )
+    for k in range(SHOT_PLANNERS_KEPT):  # the least recently used goes first
+        limits = dataclasses.replace(robot.limits, max_wheel_speed_in_per_s=40.0 + k)
+        shot_planner_for(field, dataclasses.replace(robot, limits=limits), field.goal("red"), "footprint")
+    assert shot_planner_for(field, robot, field.goal("red"), "footprint") is not first

@@ -27,7 +27,7 @@ from ..params import RobotParams
 from ..routines.routine import DEFAULT_PRELOAD_COLOURS, MAX_TIME_LIMIT_S
 from ..routines.routine_file import routine_from_mapping
 from ..shots.feasibility import shot_feasibility
-from ..shots.planner import ShotPlanner
+from ..shots.planner import shot_planner_for
 from ..shots.spread import ShotModel
 from ..simulate import MAX_RUNS, MAX_WORKERS, simulate
 from .defaults import DEFAULT_CHECK_RUNS, DEFAULT_SLACK_S
@@ -341,7 +341,7 @@ def _candidate_poses(setting: Setting, rows: tuple[str, ...], toward_next: bool)
     :func:`~basebot_plan.shots.feasibility.shot_feasibility`."""
     field, robot, alliance = setting.field, setting.robot, setting.alliance
     goal, zone_rule = field.goal(alliance), field.rules.zone_rule
-    planner = ShotPlanner(field, robot, goal, zone_rule=zone_rule)
+    planner = shot_planner_for(field, robot, goal, zone_rule)
     poses: list[tuple[float, float, float]] = []
     labels: list[list[str]] = []
 

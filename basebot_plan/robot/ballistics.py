@@ -32,6 +32,7 @@ the target, never an answer.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -136,8 +137,13 @@ def checked_shooter(shooter: object) -> ShooterParams:
     """``shooter`` (the tuned one if ``None``), checked to be a ShooterParams whose derived constants
     tan(theta), a (:func:`drop_coefficient_ft_per_s2`), K (:func:`ticks_per_ft_s`), the usable maximum
     ticks/s and a minimum ticks/s other than 0 are within [1e-100, 1e100], so that no formula here
-    overflows or divides by zero."""
-    shooter = params_or_default(shooter, ShooterParams, "shooter")
+    overflows or divides by zero. A shooter that passed is remembered (it is immutable): the formulas
+    here check it on every call."""
+    return _checked_shooter(params_or_default(shooter, ShooterParams, "shooter"))
+
+
+@functools.lru_cache(maxsize=64)
+def _checked_shooter(shooter: ShooterParams) -> ShooterParams:
     lo, hi = _DERIVED_RANGE
     derived = [
         ("tan(theta)", math.tan(shooter.launch_angle_rad), ("launch_angle_deg",)),

@@ -65,7 +65,7 @@ from ..motion.trajectory import Trajectory
 from ..motion.validation import validate
 from ..params import IN_PER_FT, RobotParams
 from ..shots.feasibility import ShotFeasibility, shot_feasibility
-from ..shots.planner import ShotPlanner
+from ..shots.planner import ShotPlanner, shot_planner_for
 from .chain import Chain, Part, Stretch, chain_pieces, time_chain, turn_outs
 from .game import GameState
 from .places import action_label, first_point, park_margin_in, park_pose, row_pass
@@ -375,7 +375,7 @@ class _Planner:
         label = action_label(action)
         if action.pose_field is None:
             if self._shot_planner is None:
-                self._shot_planner = ShotPlanner(self.field, self.robot, goal, zone_rule=zone_rule)
+                self._shot_planner = shot_planner_for(self.field, self.robot, goal, zone_rule)
             try:
                 plan = self._shot_planner.plan(state.pose, current_ticks_per_s=state.flywheel_ticks_per_s)
             except InfeasibleShotError as exc:

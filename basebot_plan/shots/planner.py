@@ -508,6 +508,27 @@ def plan_shot(
 _DEFAULT_MAX_KEEP_OUT = 4
 
 
+SHOT_PLANNERS_KEPT = 8
+"""How many built shot planners :func:`shot_planner_for` keeps (one per field, robot, goal and zone rule),
+the least recently used dropped first."""
+_PLANNERS: list[tuple[tuple, ShotPlanner]] = []
+
+
+def shot_planner_for(field: Field, robot: RobotParams, goal: Goal, zone_rule: str) -> ShotPlanner:
+    """A :class:`ShotPlanner` for ``field``, ``robot``, ``goal`` and ``zone_rule``, built once: equal
+    arguments (a routine planned again, a field file read again) share it, since a build costs 20-40 ms
+    and a solve about 2 ms. Its other arguments are the defaults."""
+    key = (field, robot, goal, zone_rule)
+    for i, (kept, planner) in enumerate(_PLANNERS):
+        if kept == key:
+            _PLANNERS.append(_PLANNERS.pop(i))
+            return planner
+    planner = ShotPlanner(field, robot, goal, zone_rule=zone_rule)
+    _PLANNERS.append((key, planner))
+    del _PLANNERS[:-SHOT_PLANNERS_KEPT]
+    return planner
+
+
 @functools.cache
 def _default_planner() -> ShotPlanner:
     """The planner for the default field, robot and red goal, built once: ``plan_shot(pose)`` with

@@ -288,7 +288,7 @@ def _seed_values(fv: ca.Function, guess: ca.Function, guesses: np.ndarray) -> ca
     z_last = guess(centre)
     n = len(guesses) + 1
     columns = ca.horzcat(ca.DM(guesses.T), z_last)
-    f, violation = fv.map(n)(columns, ca.repmat(p, 1, n))
+    f, violation = fv.map("fv_seeds", "serial", n, [1], [])(columns, p)  # p is every column's
     return ca.Function("seed_values", [centre, p], [f, violation, z_last])
 
 
