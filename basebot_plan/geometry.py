@@ -46,6 +46,15 @@ def _wrapped(angle_rad: np.ndarray) -> np.ndarray:
     return np.asarray(wrap_angle(angle_rad))[..., None]
 
 
+def uniform_disc(rng: np.random.Generator, n: int, radius: float) -> np.ndarray:
+    """``n`` points (n, 2) uniform in a disc of ``radius`` about the origin: radius r sqrt(U), angle
+    uniform in [-pi, pi), drawn in that order (the start and settle errors of the shot model and of the
+    Monte Carlo runs)."""
+    r = radius * np.sqrt(rng.uniform(size=n))
+    angle = rng.uniform(-math.pi, math.pi, n)
+    return np.stack([r * np.cos(angle), r * np.sin(angle)], axis=-1)
+
+
 def rotate_cos_sin(x, y, cos_a, sin_a):
     """(x, y) rotated CCW by the angle whose cosine and sine are given: (c x - s y, s x + c y).
 

@@ -75,7 +75,7 @@ from .drive.sim import SimDrive
 from .errors import ParameterError
 from .field import Field, Goal
 from .footprint import over_zone
-from .geometry import wrap_angle_float
+from .geometry import uniform_disc, wrap_angle_float
 from .motion.trajectory import Trajectory
 from .params import IN_PER_FT, RobotParams
 from .routines.game import GameState
@@ -214,13 +214,8 @@ def _run(setup: _Setup, seed_seq: np.random.SeedSequence, keep_log: bool = False
     m = setup.mismatch
     kv_scale, ka_scale = (float(x) for x in rng.uniform(1.0 - m, 1.0 + m, size=2))
     battery = float(rng.uniform(*setup.battery_volts_range))
-    radius = setup.start_error_in * math.sqrt(rng.uniform())
-    angle = rng.uniform(-math.pi, math.pi)
-    start_error = (
-        radius * math.cos(angle),
-        radius * math.sin(angle),
-        float(rng.uniform(-setup.start_error_rad, setup.start_error_rad)),
-    )
+    start_xy = uniform_disc(rng, 1, setup.start_error_in)[0]
+    start_error = (*start_xy, float(rng.uniform(-setup.start_error_rad, setup.start_error_rad)))
     sim_seed = int(rng.integers(2**63))
     planned_start = traj.start_pose_field
     drive = SimDrive(

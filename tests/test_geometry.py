@@ -226,3 +226,23 @@ def test_compose_exp_chain_equals_composing_one_step_at_a_time(p, twists):
     out = compose_exp_chain(p, twists)
     np.testing.assert_allclose(out[:2], expected[:2], atol=1e-9)
     assert angle_close(out[2], expected[2])
+
+
+def test_uniform_disc_is_uniform_by_area_and_a_single_draw_is_the_scalar_draws():
+    import math
+
+    from basebot_plan.geometry import uniform_disc
+
+    points = uniform_disc(np.random.default_rng(1), 200_000, 2.0)
+    r = np.hypot(points[:, 0], points[:, 1])
+    assert r.max() <= 2.0
+    for inner in (0.5, 1.0, 1.5):  # the share inside a radius is its share of the area
+        assert np.mean(r < inner) == pytest.approx((inner / 2.0) ** 2, abs=0.005)
+    assert abs(np.mean(points[:, 0])) < 0.01 and abs(np.mean(points[:, 1])) < 0.01
+    # one point draws what the Monte Carlo runs drew before it was shared: radius, then angle
+    rng = np.random.default_rng(9)
+    radius, angle = 0.7 * math.sqrt(rng.uniform()), rng.uniform(-math.pi, math.pi)
+    np.testing.assert_array_equal(
+        uniform_disc(np.random.default_rng(9), 1, 0.7)[0],
+        [radius * math.cos(angle), radius * math.sin(angle)],
+    )

@@ -31,6 +31,7 @@ import numpy as np
 
 from .._checks import in_range, integer_in
 from ..field import Goal
+from ..geometry import uniform_disc
 from ..params import IN_PER_FT, ShooterParams
 from .flight import FLYWHEEL_SPEED_ERROR_FRACTION, ball_pass, scored
 from .moving import release_state_unchecked
@@ -87,9 +88,9 @@ class ShotModel:
         rng = np.random.default_rng(self.seed)
         n = self.samples
         speed_error = rng.standard_normal(n) * self.flywheel_speed_error_fraction
-        start_xy = _disc(rng, n, self.start_error_in)
+        start_xy = uniform_disc(rng, n, self.start_error_in)
         dh = rng.uniform(-1.0, 1.0, n) * math.radians(self.start_error_deg)
-        settle_xy = _disc(rng, n, self.settle_error_in)
+        settle_xy = uniform_disc(rng, n, self.settle_error_in)
         pose, start = np.asarray(pose_field, dtype=float), np.asarray(start_pose_field, dtype=float)
         vel = np.zeros(3) if vel_field is None else np.asarray(vel_field, dtype=float)
         cos, sin = np.cos(dh), np.sin(dh)
@@ -110,10 +111,3 @@ class ShotModel:
             shooter=shooter,
         )
         return float(np.mean(scored(passed, goal, shooter)))
-
-
-def _disc(rng: np.random.Generator, n: int, radius: float) -> np.ndarray:
-    """``n`` points uniform in a disc of ``radius`` (n, 2)."""
-    r = radius * np.sqrt(rng.uniform(size=n))
-    angle = rng.uniform(-math.pi, math.pi, n)
-    return np.stack([r * np.cos(angle), r * np.sin(angle)], axis=-1)
