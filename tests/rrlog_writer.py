@@ -137,27 +137,6 @@ def pose_message(stamp_ns: int, pose) -> dict:
     return {"timestamp": stamp_ns, "x": float(pose[0]), "y": float(pose[1]), "heading": float(pose[2])}
 
 
-def two_dead_wheel_message(stamp_ns: int, reading) -> dict:
-    """A TwoDeadWheelInputsMessage of a DriveReading (the quickstart's IMU fields: yaw, z rate)."""
-    return {
-        "timestamp": stamp_ns,
-        "par": {"position": reading.par_ticks, "velocity": int(reading.par_vel_ticks_per_s)},
-        "perp": {"position": reading.perp_ticks, "velocity": int(reading.perp_vel_ticks_per_s)},
-        "yaw": reading.heading_rad,
-        "pitch": 0.0,
-        "roll": 0.0,
-        "xRotationRate": 0.0,
-        "yRotationRate": 0.0,
-        "zRotationRate": reading.heading_rate_rad_per_s,
-    }
-
-
-def mecanum_command_message(stamp_ns: int, volts: float, powers) -> dict:
-    """A MecanumCommandMessage: the battery voltage and the four powers FL, BL, BR, FR."""
-    fields = ("leftFrontPower", "leftBackPower", "rightBackPower", "rightFrontPower")
-    return {"timestamp": stamp_ns, "voltage": volts, **dict(zip(fields, powers, strict=True))}
-
-
 def quickstart_log(revision: int = 1, n: int = 5) -> bytes:
     """A log of ``n`` quickstart loops 20 ms apart, each writing TARGET_POSE (x = k), then
     TWO_DEAD_WHEEL_INPUTS (par = 100 k), ESTIMATED_POSE (x = 0.1 k) and MECANUM_COMMAND (12.5 - 0.1 k V),

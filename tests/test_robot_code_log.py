@@ -16,12 +16,11 @@ from rrlog_writer import (
     TWO_DEAD_WHEEL_INPUTS,
     RRLogWriter,
     downsampled,
-    mecanum_command_message,
     pose_message,
-    two_dead_wheel_message,
 )
 
 from basebot_plan.cli import main
+from basebot_plan.drive.drive_log import mecanum_command_message, two_dead_wheel_message
 from basebot_plan.drive.follower import follow
 from basebot_plan.drive.replay import ReplayDrive, replay_localization
 from basebot_plan.drive.sim import SimDrive

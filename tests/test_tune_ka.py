@@ -20,9 +20,9 @@ from rrlog_writer import (
     TWO_DEAD_WHEEL_INPUTS,
     RRLogWriter,
     downsampled,
-    two_dead_wheel_message,
 )
 
+from basebot_plan.drive.drive_log import two_dead_wheel_message
 from basebot_plan.drive.flight_recorder import read_flight_recorder_log
 from basebot_plan.drive.follower import follow
 from basebot_plan.drive.interface import DriveReading

@@ -316,6 +316,7 @@ def _tune_ramp(kind: str) -> Callable[[], tuple[Callable[[], object], Callable[[
 def _tune_flight_log() -> tuple[Callable[[], object], None]:
     """kS, kV, kA from a decoded FlightRecorder log of 10,000 loops (TWO_DEAD_WHEEL_INPUTS and
     MECANUM_COMMAND every 20 ms) of SimDrive driving back and forth with stepped powers."""
+    from ..drive.drive_log import mecanum_command_message, two_dead_wheel_message
     from ..drive.flight_recorder import FlightRecorderLog
     from ..drive.sim import SimDrive
     from ..tune.ka import fit_feedforward_flight_log
@@ -325,27 +326,9 @@ def _tune_flight_log() -> tuple[Callable[[], object], None]:
     for k in range(TUNE_SAMPLES):
         t_ns = 20_000_000 * k
         reading = sim.read()
-        inputs.append(
-            {
-                "timestamp": t_ns,
-                "par": {"position": reading.par_ticks, "velocity": int(reading.par_vel_ticks_per_s)},
-                "perp": {"position": reading.perp_ticks, "velocity": int(reading.perp_vel_ticks_per_s)},
-                "yaw": reading.heading_rad,
-                "pitch": 0.0,
-                "roll": 0.0,
-                "xRotationRate": 0.0,
-                "yRotationRate": 0.0,
-                "zRotationRate": reading.heading_rate_rad_per_s,
-            }
-        )
+        inputs.append(two_dead_wheel_message(t_ns, reading))
         power = 0.5 * (1 if (k // 40) % 2 == 0 else -1) * (0.6 + 0.4 * ((k // 80) % 2))
-        powers = {
-            "leftFrontPower": power,
-            "leftBackPower": power,
-            "rightBackPower": power,
-            "rightFrontPower": power,
-        }
-        commands.append({"timestamp": t_ns + 1_000_000, "voltage": reading.battery_volts, **powers})
+        commands.append(mecanum_command_message(t_ns + 1_000_000, reading.battery_volts, [power] * 4))
         sim.write(np.full(4, power))
         sim.wait_until(0.02 * (k + 1))
     log = FlightRecorderLog(

@@ -319,6 +319,28 @@ def mecanum_commands(log: FlightRecorderLog, t0_ns: int) -> tuple[np.ndarray, np
 _COMMAND_FIELDS = ("leftFrontPower", "leftBackPower", "rightBackPower", "rightFrontPower")
 
 
+def two_dead_wheel_message(stamp_ns: int, reading) -> dict:
+    """A TWO_DEAD_WHEEL_INPUTS message, decoded (as :class:`FlightRecorderLog` holds it), of a
+    :class:`~basebot_plan.drive.interface.DriveReading`: the encoders' positions and whole-tick
+    velocities, and the quickstart's IMU fields (yaw and its z rate; pitch, roll and the other rates 0)."""
+    return {
+        "timestamp": stamp_ns,
+        "par": {"position": reading.par_ticks, "velocity": int(reading.par_vel_ticks_per_s)},
+        "perp": {"position": reading.perp_ticks, "velocity": int(reading.perp_vel_ticks_per_s)},
+        "yaw": reading.heading_rad,
+        "pitch": 0.0,
+        "roll": 0.0,
+        "xRotationRate": 0.0,
+        "yRotationRate": 0.0,
+        "zRotationRate": reading.heading_rate_rad_per_s,
+    }
+
+
+def mecanum_command_message(stamp_ns: int, volts: float, powers: Sequence[float]) -> dict:
+    """A MECANUM_COMMAND message, decoded: the battery voltage and the four powers FL, BL, BR, FR."""
+    return {"timestamp": stamp_ns, "voltage": volts, **dict(zip(_COMMAND_FIELDS, powers, strict=True))}
+
+
 def _poses(log: FlightRecorderLog, channel: str, t0_ns: int) -> tuple[np.ndarray, np.ndarray]:
     msgs = log.messages.get(channel, [])
     if not msgs:

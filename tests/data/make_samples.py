@@ -29,11 +29,10 @@ from rrlog_writer import (  # noqa: E402
     POSE,
     TWO_DEAD_WHEEL_INPUTS,
     RRLogWriter,
-    mecanum_command_message,
     pose_message,
-    two_dead_wheel_message,
 )
 
+from basebot_plan.drive.drive_log import mecanum_command_message, two_dead_wheel_message  # noqa: E402
 from basebot_plan.drive.follower import follow  # noqa: E402
 from basebot_plan.drive.sim import SimDrive  # noqa: E402
 from basebot_plan.motion.timing import plan_path  # noqa: E402
