@@ -55,7 +55,16 @@ def test_plan_watch_plans_again_after_an_edit_reports_a_bad_one_and_stops_cleanl
     routine.write_text(text, encoding="utf-8")
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     cmd = [sys.executable, "-m", "basebot_plan", "plan", str(routine), "--watch"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    proc = subprocess.Popen(
+        cmd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+        # Ctrl-C's signal as a terminal sends it: a suite run in the background (as CI may) leaves SIGINT
+        # ignored, and a child would inherit that
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     try:
         first = _read_until(proc, "-- planned in")
         assert "Red goal side: preload and two spike rows (red): feasible" in first
