@@ -66,12 +66,39 @@ def numeric_array(value: object, name: str) -> np.ndarray:
         raise ParameterError(f"{name} must be finite, got {_describe(value)}") from exc
 
 
-def _check_max_abs(arr: np.ndarray, name: str, max_abs: float | None, *, signed: bool = True) -> None:
-    """|arr| <= max_abs (``signed=False``: arr <= max_abs, the caller has checked arr > 0); min and max
-    rather than abs, so that a large array is scanned without a temporary."""
-    if max_abs is None or arr.size == 0 or (arr.max() <= max_abs and (not signed or arr.min() >= -max_abs)):
+_SMALL = 16
+"""Arrays of at most this many elements are scanned in Python: for a pose or a twist, numpy's cost per
+call is most of a check's time."""
+
+
+def _values(arr: np.ndarray) -> list[float]:
+    return arr.ravel().tolist()
+
+
+def _all_finite(arr: np.ndarray) -> bool:
+    if arr.size <= _SMALL:
+        return all(map(math.isfinite, _values(arr)))
+    return bool(np.all(np.isfinite(arr)))
+
+
+def _check_max_abs(arr: np.ndarray | float, name: str, max_abs: float | None, *, signed: bool = True) -> None:
+    """|arr| <= max_abs (``signed=False``: arr <= max_abs, the caller has checked arr > 0) for a finite
+    array or float; min and max rather than abs, so that a large array is scanned without a temporary."""
+    if max_abs is None:
         return
-    bad = arr[np.abs(arr) > max_abs].flat[0] if arr.ndim else float(arr)
+    if isinstance(arr, float):
+        low = high = arr
+    elif arr.size == 0:
+        return
+    elif arr.size <= _SMALL:
+        values = _values(arr)
+        low, high = min(values), max(values)
+    else:
+        low, high = arr.min(), arr.max()
+    if high <= max_abs and (not signed or low >= -max_abs):
+        return
+    values = [arr] if isinstance(arr, float) else _values(arr)
+    bad = next(v for v in values if abs(v) > max_abs)
     bound = f"within [-{max_abs:g}, {max_abs:g}]" if signed else f"<= {max_abs:g}"
     raise ParameterError(f"{name} must be {bound}, got {bad:g}")
 
@@ -84,7 +111,7 @@ def finite_array(
     arr = numeric_array(value, name)
     if last_dim is not None and (arr.ndim == 0 or arr.shape[-1] != last_dim):
         raise ParameterError(f"{name} must have shape (..., {last_dim}), got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
+    if not _all_finite(arr):
         bad = np.argwhere(~np.isfinite(arr))[0]
         index = tuple(int(i) for i in bad)
         raise ParameterError(f"{name} must be finite, got {arr[index] if arr.ndim else arr} at index {index}")
@@ -102,7 +129,7 @@ def finite_scalar(value: object, name: str, *, max_abs: float | None = None) -> 
         number = math.inf
     if not math.isfinite(number):
         raise ParameterError(f"{name} must be finite, got {number}")
-    _check_max_abs(np.asarray(number), name, max_abs)
+    _check_max_abs(number, name, max_abs)
     return number
 
 
@@ -111,7 +138,7 @@ def positive_scalar(value: object, name: str, *, max_abs: float | None = None) -
     number = finite_scalar(value, name)
     if number <= 0.0:
         raise ParameterError(f"{name} must be > 0, got {number}")
-    _check_max_abs(np.asarray(number), name, max_abs, signed=False)
+    _check_max_abs(number, name, max_abs, signed=False)
     return number
 
 
@@ -120,7 +147,7 @@ def nonnegative_scalar(value: object, name: str, *, max_abs: float | None = None
     number = finite_scalar(value, name)
     if number < 0.0:
         raise ParameterError(f"{name} must be >= 0, got {number}")
-    _check_max_abs(np.asarray(number), name, max_abs, signed=False)
+    _check_max_abs(number, name, max_abs, signed=False)
     return number
 
 

@@ -55,7 +55,7 @@ from .._checks import (
 )
 from ..errors import InfeasiblePathError, ParameterError
 from ..field import Field
-from ..geometry import rotate_cos_sin, rotate_float, wrap_angle
+from ..geometry import rotate_cos_sin, rotate_float, wrap_angle_float
 from ..params import MotionLimits, RobotParams
 from .field_check import require_clear
 from .paths import FIELD_HALF_SIZE_IN
@@ -295,7 +295,7 @@ def turn(
         inp.current_position = [float(pose[2])]
         inp.current_velocity = [omega0]
         inp.current_acceleration = [alpha0]
-        inp.target_position = [float(pose[2] + wrap_angle(target - pose[2]))]
+        inp.target_position = [float(pose[2] + wrap_angle_float(target - float(pose[2])))]
         inp.max_velocity = [math.sqrt(scale) * max_turn_rate_rad_per_s(limits, robot)]
         inp.max_acceleration = [scale * limits.max_angular_accel_rad_per_s2]
         inp.max_jerk = [limits.max_angular_jerk_rad_per_s3]
@@ -515,11 +515,11 @@ def move_to(
     check_on_field(start, "current_pose_field")
     check_on_field(target, "target_pose_field")
     inputs = inputs_text(current_vel_field=vel0_f, current_acc_field=acc0_f, target_vel_field=velf_f)
-    delta = target[:2] - start[:2]
-    distance = float(np.hypot(*delta))
+    dx, dy = float(target[0] - start[0]), float(target[1] - start[1])
+    distance = math.hypot(dx, dy)
     if distance > 0.0:
-        angle = math.atan2(delta[1], delta[0])
-    elif np.hypot(*vel0_f[:2]) > 0.0:
+        angle = math.atan2(dy, dx)
+    elif math.hypot(vel0_f[0], vel0_f[1]) > 0.0:
         angle = math.atan2(vel0_f[1], vel0_f[0])
     else:
         angle = 0.0
@@ -528,7 +528,7 @@ def move_to(
     straight = max(abs(vel0[1]), abs(acc0[1]), abs(velf[1])) <= _LINE_TOL
     if straight:
         vel0[1] = acc0[1] = velf[1] = 0.0
-    dheading = float(wrap_angle(target[2] - start[2]))
+    dheading = wrap_angle_float(float(target[2] - start[2]))
     dpos = np.array([distance, 0.0])
 
     def solve(scale: float) -> RuckigSegment:
