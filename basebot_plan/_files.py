@@ -255,11 +255,14 @@ def json_too_deep(text: str, max_depth: int) -> int | None:
     depth = 0
     for start in range(0, plain.size, _JSON_DEPTH_CHUNK):
         chunk = plain[start : start + _JSON_DEPTH_CHUNK]
-        step = np.isin(chunk, (ord("["), ord("{"))).astype(np.int64) - np.isin(chunk, (ord("]"), ord("}")))
-        level = depth + np.cumsum(step)
+        opens = (chunk == ord("[")) | (chunk == ord("{"))
+        marks = np.flatnonzero(opens | (chunk == ord("]")) | (chunk == ord("}")))  # the brackets only
+        if not marks.size:
+            continue
+        level = depth + np.cumsum(np.where(opens[marks], 1, -1))
         deep = np.flatnonzero(level > max_depth)
         if deep.size:
-            return int(np.count_nonzero(plain[: start + deep[0]] == ord("\n"))) + 1
+            return int(np.count_nonzero(plain[: start + marks[deep[0]]] == ord("\n"))) + 1
         depth = int(level[-1])
     return None
 

@@ -192,3 +192,37 @@ def test_unclosed_strings_keep_the_nesting_scan_linear(tmp_path):
         [sys.executable, "-c", script, str(path)], capture_output=True, text=True, timeout=60
     )
     assert done.returncode == 0 and done.stdout.strip() == "True", done.stderr[-2000:]
+
+
+def _deep_line_by_hand(text: str, max_depth: int) -> int | None:
+    """The oracle: walk the characters, strings skipped, counting the nesting."""
+    depth, line, in_string, escaped = 0, 1, False, False
+    for ch in text:
+        if in_string:
+            in_string = escaped or ch != '"'
+            escaped = not escaped and ch == "\\"
+        elif ch == '"':
+            in_string = True
+        elif ch in "[{":
+            depth += 1
+            if depth > max_depth:
+                return line
+        elif ch in "]}":
+            depth -= 1
+        if ch == "\n":
+            line += 1
+    return None
+
+
+def test_json_too_deep_finds_the_line_a_hand_walk_finds_across_chunks_and_strings(monkeypatch):
+    import random
+
+    from basebot_plan import _files
+
+    monkeypatch.setattr(_files, "_JSON_DEPTH_CHUNK", 16)  # many chunks, brackets across their edges
+    rng = random.Random(4)
+    pieces = ["[", "]", "{", "}", '"a[b{"', '"x\\"]["', "1.5", ",", "\n", " "]
+    for _ in range(300):
+        text = "".join(rng.choice(pieces) for _ in range(rng.randint(0, 120)))
+        for max_depth in (1, 3, 6):
+            assert _files.json_too_deep(text, max_depth) == _deep_line_by_hand(text, max_depth), text
