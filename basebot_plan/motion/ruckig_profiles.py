@@ -78,15 +78,20 @@ class Phases:
         """
         p, v, a, j, starts = (x.tolist() for x in (self.p, self.v, self.a, self.j, self.starts))
         speed, accel, low, high = max(map(abs, v)), max(map(abs, a)), min(p), max(p)
-        for k in range(len(starts) - 1):
-            p0, v0, a0, j0, d = p[k], v[k], a[k], j[k], starts[k + 1] - starts[k]
-            if j0 != 0.0 and 0.0 < -a0 / j0 < d:
-                speed = max(speed, abs(v0 - 0.5 * a0 * a0 / j0))
+        ends = starts[1:]  # the last phase (the final state) has no end: zip stops before it
+        for p0, v0, a0, j0, t0, t1 in zip(p, v, a, j, starts, ends, strict=False):
+            d = t1 - t0
             if j0 != 0.0:
+                if 0.0 < -a0 / j0 < d:
+                    speed = max(speed, abs(v0 - 0.5 * a0 * a0 / j0))
                 disc = a0 * a0 - 2.0 * j0 * v0
-                roots = () if disc < 0.0 else ((-a0 + math.sqrt(disc)) / j0, (-a0 - math.sqrt(disc)) / j0)
+                if disc < 0.0:
+                    continue
+                roots = ((-a0 + math.sqrt(disc)) / j0, (-a0 - math.sqrt(disc)) / j0)
+            elif a0 != 0.0:
+                roots = (-v0 / a0,)
             else:
-                roots = (-v0 / a0,) if a0 != 0.0 else ()
+                continue
             for t in roots:
                 if 0.0 < t < d:
                     turn_p = p0 + t * (v0 + t * (0.5 * a0 + t * j0 / 6.0))
