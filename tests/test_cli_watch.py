@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -49,6 +50,12 @@ def _read_until(proc: subprocess.Popen, marker: str, timeout_s: float = 60.0) ->
     raise AssertionError(f"no {marker!r} within {timeout_s} s:\n" + "".join(seen))
 
 
+def _time_and_score(text: str) -> tuple[float, float]:
+    """The total time and the score of the plan printed in ``text``."""
+    found = re.search(r"  (\d+\.\d\d) s of 30 s \(slack [^)]*\), estimated score (\d+)", text)
+    return float(found.group(1)), float(found.group(2))
+
+
 def test_plan_watch_plans_again_after_an_edit_reports_a_bad_one_and_stops_cleanly(tmp_path):
     routine = tmp_path / "auto.toml"
     text = Path(str(DEFAULT_ROUTINE_PATH)).read_text(encoding="utf-8")
@@ -77,6 +84,13 @@ def test_plan_watch_plans_again_after_an_edit_reports_a_bad_one_and_stops_cleanl
         assert f"{routine} changed, planning again" in second
         assert "Edited: preload and two spike rows (red)" in second
         assert "intake middle" in first and "intake middle" not in second
+        # the line comparing it with the first, from the two plans' own summary lines
+        (t1, s1), (t2, s2) = (_time_and_score(text) for text in (first, second))
+        assert (
+            f"-- against the last plan: {t1:.2f} -> {t2:.2f} s ({t2 - t1:+.2f} s), score {s1:g} -> {s2:g}"
+            in (second)
+        )
+        assert t2 < t1 and s2 < s1
         # a broken edit: its one-line error, and the watch goes on
         routine.write_text(cut + "[[actions]]\ntype = 'fly'\n", encoding="utf-8")
         third = _read_until(proc, "-- planned in")

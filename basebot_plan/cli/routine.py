@@ -73,11 +73,12 @@ def _print_plan(plan, followed=None) -> None:
 def _cmd_plan(args: argparse.Namespace) -> int:
     if args.watch:
         return _watch_plan(args)
-    return _plan_once(args)
+    return _plan_once(args)[0]
 
 
-def _plan_once(args: argparse.Namespace, indent: int | None = 2) -> int:
-    """Plan the routine once and print it (JSON with ``indent`` under ``--json``); the exit status."""
+def _plan_once(args: argparse.Namespace, indent: int | None = 2):
+    """Plan the routine once and print it (JSON with ``indent`` under ``--json``); the exit status and
+    the plan."""
     plan = routine_plan(args, args.routine)
     followed = plan.follow() if args.follow else None
     if args.json:
@@ -97,8 +98,22 @@ def _plan_once(args: argparse.Namespace, indent: int | None = 2) -> int:
             f"the simulated follow did not settle: {m.final_position_error_in:.2f} in from the end pose "
             f"when it timed out (max error {m.max_position_error_in:.2f} in), so the plan is not followed "
             "as planned"
-        )
-    return 0 if plan.feasible else 1
+        ), plan
+    return (0 if plan.feasible else 1), plan
+
+
+def _against(last, plan) -> str:
+    """One line comparing ``plan`` with the ``last`` one planned: time, score, feasible or not."""
+    dt, ds = plan.total_time_s - last.total_time_s, plan.estimated_score - last.estimated_score
+    verdict = (
+        ""
+        if plan.feasible == last.feasible
+        else (", now feasible" if plan.feasible else ", now NOT feasible")
+    )
+    return (
+        f"-- against the last plan: {last.total_time_s:.2f} -> {plan.total_time_s:.2f} s ({dt:+.2f} s), "
+        f"score {last.estimated_score:g} -> {plan.estimated_score:g} ({ds:+g}){verdict}"
+    )
 
 
 def _watched_files(args: argparse.Namespace) -> list[str]:
@@ -112,19 +127,25 @@ def _watched_files(args: argparse.Namespace) -> list[str]:
 
 
 def _watch_plan(args: argparse.Namespace) -> int:
-    """``plan --watch``: plan, then plan again after every change of a file it reads, until Ctrl-C
-    (exit 0); a file that cannot be planned prints its one-line error and the watch goes on. With
-    ``--json`` each plan is one line of JSON."""
+    """``plan --watch``: plan, then plan again after every change of a file it reads, each compared with
+    the last one planned (time, score), until Ctrl-C (exit 0); a file that cannot be planned prints its
+    one-line error and the watch goes on. With ``--json`` each plan is one line of JSON."""
     files = _watched_files(args)
+    planned = []  # the last plan, to compare the next with
 
     def run(changed) -> None:
         if changed and not args.json:
             print(f"\n== {time.strftime('%H:%M:%S')}: {', '.join(changed)} changed, planning again")
         start = time.perf_counter()
         try:
-            _plan_once(args, indent=None)
+            _, plan = _plan_once(args, indent=None)
         except BasebotError as exc:
             error(exc)
+            plan = None
+        if plan is not None and planned and not args.json:
+            print(_against(planned[-1], plan))
+        if plan is not None:
+            planned[:] = [plan]
         if not args.json:
             print(
                 f"-- planned in {time.perf_counter() - start:.2f} s; watching {', '.join(files)} "
