@@ -102,3 +102,15 @@ def test_plan_watch_plans_again_after_an_edit_reports_a_bad_one_and_stops_cleanl
             proc.kill()
     assert proc.returncode == 0
     assert "basebot-plan: error:" in err and "actions[" in err and "stopped watching" in err
+
+
+def test_plan_watch_refuses_a_file_that_is_not_there(tmp_path, capsys):
+    from basebot_plan.cli import main
+
+    missing = tmp_path / "typo.toml"
+    assert main(["plan", str(missing), "--watch"]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith(f"basebot-plan: error: --watch: no such file {missing}") and err.count("\n") == 1
+    robot = tmp_path / "robot.toml"
+    assert main(["plan", "--watch", "--robot", str(robot)]) == 1
+    assert f"no such file {robot}" in capsys.readouterr().err

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 
@@ -131,6 +132,9 @@ def _watch_plan(args: argparse.Namespace) -> int:
     the last one planned (time, score), until Ctrl-C (exit 0); a file that cannot be planned prints its
     one-line error and the watch goes on. With ``--json`` each plan is one line of JSON."""
     files = _watched_files(args)
+    missing = [f for f in files if not os.path.isfile(f)]
+    if missing:  # a typo in a path would otherwise be watched for ever
+        return error(f"--watch: no such file {', '.join(missing)}; expected the files the plan reads")
     planned = []  # the last plan, to compare the next with
 
     def run(changed) -> None:
