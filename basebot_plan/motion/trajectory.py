@@ -15,6 +15,7 @@ Its limits are checked independently by :func:`~basebot_plan.motion.validation.v
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Protocol
@@ -24,7 +25,7 @@ import numpy as np
 from .._checks import finite_array, nonnegative_scalar, params_or_default, single_vector
 from ..errors import InfeasiblePathError, ParameterError
 from ..geometry import rotate_cos_sin, turn_offset, wrap_angle_float
-from ..params import RobotParams
+from ..params import DriveModel, RobotParams
 from ..robot.feedforward import MotorFeedforward
 from ..robot.kinematics import MecanumKinematics
 
@@ -53,6 +54,15 @@ class Segment(Protocol):
         field frame; the heading is continuous (not wrapped).
         """
         ...
+
+
+@functools.lru_cache(maxsize=32)
+def _wheel_matrix_t(drive: DriveModel) -> np.ndarray:
+    """M.T (3, 4) of a drive's kinematics (eq. 38), read-only: a trajectory samples its wheel speeds as
+    ``vel_robot @ M.T``, and every trajectory of one drive shares it."""
+    matrix = MecanumKinematics.from_drive(drive).matrix.T
+    matrix.flags.writeable = False
+    return matrix
 
 
 @dataclass(frozen=True)
@@ -170,7 +180,7 @@ class Trajectory:
     moving reports its final velocity at the final pose).
     """
 
-    __slots__ = ("_segments", "_robot", "_starts", "_heading_offsets", "_kinematics")
+    __slots__ = ("_segments", "_robot", "_starts", "_heading_offsets", "_wheel_matrix_t")
 
     def __init__(self, segments: Iterable[Segment], robot: RobotParams | None = None):
         if not isinstance(segments, Iterable):
@@ -186,7 +196,7 @@ class Trajectory:
             nonnegative_scalar(seg.duration, f"segments[{i}].duration")
         self._segments = segments
         self._robot = params_or_default(robot, RobotParams, "robot")
-        self._kinematics = MecanumKinematics.from_drive(self._robot.drive)
+        self._wheel_matrix_t = _wheel_matrix_t(self._robot.drive)
         durations = np.array([float(seg.duration) for seg in segments])
         self._starts = np.concatenate([[0.0], np.cumsum(durations)])
         offsets = np.zeros(len(segments))
@@ -320,7 +330,7 @@ class Trajectory:
                 local = np.clip(t[rows] - self._starts[i], 0.0, self._segments[i].duration)
                 pose[rows], vel[rows], acc[rows] = self.sample_segment(int(i), local)
         vel_robot, acc_robot = robot_twist(pose, vel, acc)
-        wheels = vel_robot @ self._kinematics.matrix.T
+        wheels = vel_robot @ self._wheel_matrix_t
         shape = t_in.shape
         out = TrajectorySample(
             t_s=float(t_in) if t_in.ndim == 0 else t_in,
