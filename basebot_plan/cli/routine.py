@@ -135,9 +135,10 @@ def _watch_plan(args: argparse.Namespace) -> int:
     missing = [f for f in files if not os.path.isfile(f)]
     if missing:  # a typo in a path would otherwise be watched for ever
         return error(f"--watch: no such file {', '.join(missing)}; expected the files the plan reads")
-    planned = []  # the last plan, to compare the next with
+    last = None  # the last plan, to compare the next with
 
     def run(changed) -> None:
+        nonlocal last
         if changed and not args.json:
             print(f"\n== {time.strftime('%H:%M:%S')}: {', '.join(changed)} changed, planning again")
         start = time.perf_counter()
@@ -146,10 +147,10 @@ def _watch_plan(args: argparse.Namespace) -> int:
         except BasebotError as exc:
             error(exc)
             plan = None
-        if plan is not None and planned and not args.json:
-            print(_against(planned[-1], plan))
         if plan is not None:
-            planned[:] = [plan]
+            if last is not None and not args.json:
+                print(_against(last, plan))
+            last = plan
         if not args.json:
             print(
                 f"-- planned in {time.perf_counter() - start:.2f} s; watching {', '.join(files)} "

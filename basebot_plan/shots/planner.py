@@ -114,7 +114,7 @@ class ShotPlan:
     attempts: tuple[ZoneAttempt, ...]
     start_pose_field: np.ndarray
     current_ticks_per_s: float
-    robot: RobotParams = field(default_factory=RobotParams, repr=False)
+    robot: RobotParams = field(repr=False)
 
     @functools.cached_property
     def turn_time_s(self) -> float:
@@ -283,12 +283,11 @@ class ShotPlanner:
         circles = keep_outs(keep_out)
         params = self._params(start[:2], current, weights, margin, circles)
         p_dm = ca.DM(params)  # converted once for every casadi call of this solve
-        interval = self._intervals.get(margin)
-        if interval is None:  # one per margin asked for: a pure function of the shooter and the margin
-            shooter = self.robot.shooter
-            interval = self._intervals[margin] = feasible_distance_interval(
-                self.height_ft, shooter=shooter, margin_ft=margin
+        if margin not in self._intervals:  # a pure function of the shooter and the margin: once per margin
+            self._intervals[margin] = feasible_distance_interval(
+                self.height_ft, shooter=self.robot.shooter, margin_ft=margin
             )
+        interval = self._intervals[margin]
         attempts: list[ZoneAttempt] = []
         best: tuple[float, dict, np.ndarray] | None = None
         failed_status, last = "", None
