@@ -155,12 +155,18 @@ def test_infeasible_boundary_conditions_name_the_limit():
     # a region no point of which is at the asked distance from the point it faces: IPOPT's verdict
     square = ConvexPolygon.from_points([[-10.0, -10.0], [10.0, -10.0], [10.0, 10.0], [-10.0, 10.0]])
     region = PassRegion(square, face_in=(0.0, 60.0), distance_range_in=(100.0, 120.0))
-    with pytest.raises(InfeasiblePathError, match=r"the region at waypoints\[1\]") as info:
+    verdict = (
+        r"IPOPT reports Infeasible_Problem_Detected; the row violated most is the region at waypoints\[1\]"
+    )
+    with pytest.raises(InfeasiblePathError, match=verdict) as info:
         optimize_path(np.array([[-30.0, 0.0, 0.0], [0.0, 0.0, 0.0], [30.0, 0.0, 0.0]]), passes=[region])
     assert info.value.return_code == "Infeasible_Problem_Detected"
-    # 45 in/s toward the wall 9 in away cannot stop (33.75 in at 30 in/s^2) nor turn away in time; with
-    # 8 intervals the first answer leaves the field between knots, 16 are tried, and IPOPT gives up
-    with pytest.raises(InfeasiblePathError, match="IPOPT reports Infeasible_Problem_Detected"):
+    # 45 in/s toward the wall 9 in away cannot stop (33.75 in at 30 in/s^2) nor turn away in time: the
+    # answers on 8 and then 16 intervals keep their knots on the field but leave it between them, and the
+    # seed cannot stand in (plan_path cannot start at that speed): the error names the walls
+    with pytest.raises(
+        InfeasiblePathError, match=r"refined from 8 to 16 intervals \| solve 1: the footprint enters walls"
+    ):
         optimize_path(
             np.array([[0.0, 54.0, HALF_PI], [0.0, 0.0, HALF_PI]]), start_vel=[0.0, 45.0, 0.0], knots=8
         )

@@ -101,6 +101,11 @@ _IPOPT_OPTIONS = {
     "ipopt.constr_viol_tol": 1e-9,
     "ipopt.max_iter": 1000,
     "ipopt.mu_strategy": "adaptive",
+    # IPOPT refines every linear solve at least once by default; MUMPS's first solve is already within
+    # its residual tolerance here, so the extra back-solve is skipped (it still refines when it is not):
+    # the same answers (to 3e-7 s over the shipped routines' and the standard routes' 45 solves) 11 %
+    # sooner (docs/design.md §12)
+    "ipopt.min_refinement_steps": 0,
 }
 _WARM_OPTIONS = {
     **_IPOPT_OPTIONS,
