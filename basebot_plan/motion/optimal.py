@@ -54,6 +54,8 @@ import math
 from collections import OrderedDict
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, replace
+from dataclasses import field as dataclass_field
+from functools import cached_property
 
 import numpy as np
 
@@ -124,7 +126,6 @@ class OptimalResult:
             pass-through that asks for a stop) or the ``seed`` given; NaN where plan_path could not plan
             the waypoints.
         seed: the seed trajectory (where plan_path failed, the straight legs that stood in).
-        seed_bounds: whether the seed met every condition and so bounded the answer (module docstring).
         leg_durations_s: (L,) each leg's time (s).
         waypoint_times_s: (N,) when each waypoint is passed (s): 0, the legs' ends, the duration.
         knots: intervals in all.
@@ -145,7 +146,6 @@ class OptimalResult:
     duration_s: float
     guess_duration_s: float
     seed: Trajectory
-    seed_bounds: bool
     leg_durations_s: tuple[float, ...]
     waypoint_times_s: tuple[float, ...]
     knots: int
@@ -154,6 +154,13 @@ class OptimalResult:
     planner: OptimalPlanner
     solution: tuple[np.ndarray, np.ndarray, np.ndarray]
     parameters: np.ndarray
+    seed_check: _Seed = dataclass_field(repr=False, compare=False)
+
+    @property
+    def seed_bounds(self) -> bool:
+        """Whether the seed met every condition and so bounded the answer (module docstring); its checks
+        run when first asked where the answer did not need them."""
+        return self.seed_check.bounds
 
     @property
     def saved_s(self) -> float:
@@ -170,21 +177,40 @@ class OptimalResult:
 @dataclass(frozen=True)
 class _Seed:
     """The seed, its checks, and why it does not bound the answer (``""`` where it meets every condition
-    and so bounds it)."""
+    and so bounds it). The checks run when first asked: an answer that passes its own and is no slower
+    than the seed never needs them."""
 
     trajectory: Trajectory
-    report: ValidationReport
-    unbounding: str
+    failure: str  # why plan_path failed, "" where it did not
+    ends: str  # how it misses the boundary states, "" where it meets them
+    meets_passes: bool
+    field: Field | None
+    walls: tuple[float, float, float, float]
+    circles: tuple[KeepOutCircle, ...]
+
+    @cached_property
+    def report(self) -> ValidationReport:
+        """:func:`_checked` of the seed."""
+        return _checked(self.trajectory, self.field, self.walls, self.circles)
+
+    @cached_property
+    def unbounding(self) -> str:
+        """Why the seed does not bound the answer: plan_path failed, it misses the boundary states or a
+        pass-through, or it fails a check; ``""`` where it bounds it."""
+        if self.failure:
+            return f"plan_path failed: {self.failure}"
+        if self.ends:
+            return f"it misses the boundary states: {self.ends}"
+        if not self.meets_passes:
+            return "it does not meet the pass-through conditions"
+        if not self.report.ok():
+            return "it fails validate: " + "; ".join(str(v) for v in self.report.violations)
+        return ""
 
     @property
     def bounds(self) -> bool:
         """Whether the seed meets every condition, so that the answer may never be slower than it."""
         return not self.unbounding
-
-    @property
-    def time_cap_s(self) -> float:
-        """The NLP's total-time bound: the seed's duration where it bounds the answer."""
-        return self.trajectory.duration if self.bounds else math.inf
 
 
 # --- the entry point -------------------------------------------------------------------------------
@@ -256,23 +282,6 @@ def _end_gaps(seed: Trajectory, waypoints, start_vel, end_vel) -> str:
     return "; ".join(out)
 
 
-def _seed(traj: Trajectory, failure: str, ends: str, guess: Guess, field, walls, circles) -> _Seed:
-    """The seed with its checks (``_checked``) and why it does not bound the answer: plan_path
-    failed, it misses the boundary states (``ends``) or a pass-through, or it fails a check."""
-    report = _checked(traj, field, walls, circles)
-    if failure:
-        unbounding = f"plan_path failed: {failure}"
-    elif ends:
-        unbounding = f"it misses the boundary states: {ends}"
-    elif not guess.meets_passes:
-        unbounding = "it does not meet the pass-through conditions"
-    elif not report.ok():
-        unbounding = "it fails validate: " + "; ".join(str(v) for v in report.violations)
-    else:
-        unbounding = ""
-    return _Seed(traj, report, unbounding)
-
-
 def _end_vel(value: object) -> np.ndarray | None:
     """``end_vel`` as a (3,) velocity, or None for :data:`FREE_END`."""
     if isinstance(value, str):
@@ -289,6 +298,8 @@ def _checked(trajectory: Trajectory, field: Field | None, walls, circles) -> Val
     """``validate(trajectory, field=field)`` with the circle obstacles (and, without a field, the
     nominal walls) added to its collisions, each at its deepest (1 ms samples)."""
     report = validate(trajectory, field=field)
+    if not circles and field is not None:  # validate has checked the field's walls and keep-outs
+        return report
     t = np.append(np.arange(0.0, trajectory.duration, 1e-3), trajectory.duration)
     pose = trajectory.sample(t).pose_field
     depths = circle_depths_in(pose, circles, trajectory.robot)
@@ -419,7 +430,7 @@ def optimize_path(
     if seed is not None and ends:
         raise ParameterError(f"seed must start and end in the boundary states; {ends}")
     first = Guess.cut(seed_traj, failure, waypoints, specs, total, warm_start)
-    best = _seed(seed_traj, failure, ends, first, field, walls, circles)
+    best = _Seed(seed_traj, failure, ends, first.meets_passes, field, walls, circles)
 
     notes: list[str] = []
     entered: set[str] = set()  # keep-outs an answer entered: in the problem from the next attempt on
@@ -510,21 +521,21 @@ def _solve_and_check(
     margins = {"obstacle": OBSTACLE_MARGIN_IN, "walls": WALL_MARGIN_IN}
     run = _refine(planner, params, z0, guess, math.inf, field, circles, notes, entered, scales, margins)
     iterations, solve_time = run.iterations, run.solve_time_s
-    cap = seed.time_cap_s
-    if run.valid and run.trajectory.duration > cap * (1.0 + TIE_TOL):  # another basin: back to the seed
+    seed_s = seed.trajectory.duration  # the seed's checks run only where an answer is slower or failed
+    if run.valid and run.trajectory.duration > seed_s * (1.0 + TIE_TOL) and seed.bounds:  # another basin
         notes.append(
-            f"the optimum {run.trajectory.duration:.4f} s is slower than the seed's {cap:.4f} s: solved "
+            f"the optimum {run.trajectory.duration:.4f} s is slower than the seed's {seed_s:.4f} s: solved "
             "again from the seed with the total time at most the seed's"
         )
         z_seed = (planner.initial_guess(guess.states, guess.leg_times_s, circles), None, None)
-        run = _refine(planner, params, z_seed, guess, cap, field, circles, notes, entered, scales, margins)
+        run = _refine(planner, params, z_seed, guess, seed_s, field, circles, notes, entered, scales, margins)
         iterations, solve_time = iterations + run.iterations, solve_time + run.solve_time_s
     if run.failed and not seed.bounds:
         lbg, ubg = planner.bounds(scales, margins, math.inf)
         _raise_on_failure(planner, run.sol, params, lbg, ubg)
     if run.slipped and not last:
         return None
-    accepted = run.valid and run.trajectory.duration <= cap
+    accepted = run.valid and (run.trajectory.duration <= seed_s or not seed.bounds)
     if accepted:
         trajectory, leg_times, report, reason = run.trajectory, run.leg_times, run.report, ""
     else:
@@ -532,7 +543,7 @@ def _solve_and_check(
         reason = run.failed or (
             f"no answer passed the checks: {'; '.join(run.slipped)}"
             if run.slipped
-            else f"the optimum {run.trajectory.duration:.6f} s is slower than the seed's {cap:.6f} s"
+            else f"the optimum {run.trajectory.duration:.6f} s is slower than the seed's {seed_s:.6f} s"
         )
     sol = run.sol
     return OptimalResult(
@@ -546,7 +557,6 @@ def _solve_and_check(
         duration_s=trajectory.duration,
         guess_duration_s=guess.duration_s,
         seed=seed.trajectory,
-        seed_bounds=seed.bounds,
         leg_durations_s=tuple(float(v) for v in leg_times),
         waypoint_times_s=tuple(float(v) for v in np.concatenate([[0.0], np.cumsum(leg_times)])),
         knots=planner.n_knots - 1,
@@ -555,6 +565,7 @@ def _solve_and_check(
         planner=planner,
         solution=(sol["z"], sol["lam_x"], sol["lam_g"]),
         parameters=params,
+        seed_check=seed,
     )
 
 
