@@ -65,6 +65,20 @@ def test_every_bench_route_is_never_slower_than_plan_path(path):
         assert result.ratio <= 0.97
 
 
+def test_the_seed_is_checked_only_where_its_check_decides_something():
+    # an answer that passes its checks and is quicker than the seed never needs the seed's: they run
+    # when seed_bounds is first read, and say what validate with the field says of the seed
+    result = optimize_path(TURN, field=FIELD)
+    assert result.optimized and result.duration_s < result.guess_duration_s
+    assert "report" not in vars(result.seed_check)
+    assert result.seed_bounds
+    assert str(result.seed_check.report) == str(validate(result.seed, field=FIELD))
+    # where the optimum is slower than the seed (the straight line: toppra's answer is the closed form),
+    # the seed's checks decide that it stands in
+    tie = optimize_path(LINE, field=FIELD)
+    assert not tie.optimized and "report" in vars(tie.seed_check) and tie.seed_bounds
+
+
 def test_a_gap_beyond_the_tie_tolerance_is_solved_again_from_the_seed_and_never_loses():
     # 6 intervals: the triangle profile's switch falls inside one, and the optimum is 1.1 % slower
     result = optimize_path(LINE, heading=Constant(), knots=6)

@@ -134,6 +134,8 @@ class OptimalResult:
         planner: the built problem (reused by a warm start).
         solution: the decision vector, its bound and constraint multipliers (for a warm start).
         parameters: the problem's parameter vector (boundary states, pass-throughs, circles).
+        seed_check: the seed's :class:`SeedCheck` (its report and whether it bounds the answer, worked
+            out when first read: :attr:`seed_bounds`).
     """
 
     trajectory: Trajectory
@@ -154,12 +156,12 @@ class OptimalResult:
     planner: OptimalPlanner
     solution: tuple[np.ndarray, np.ndarray, np.ndarray]
     parameters: np.ndarray
-    seed_check: _Seed = dataclass_field(repr=False, compare=False)
+    seed_check: SeedCheck = dataclass_field(repr=False, compare=False)
 
     @property
     def seed_bounds(self) -> bool:
         """Whether the seed met every condition and so bounded the answer (module docstring); its checks
-        run when first asked where the answer did not need them."""
+        run when this is first read where the answer did not need them."""
         return self.seed_check.bounds
 
     @property
@@ -175,14 +177,22 @@ class OptimalResult:
 
 
 @dataclass(frozen=True)
-class _Seed:
-    """The seed, its checks, and why it does not bound the answer (``""`` where it meets every condition
-    and so bounds it). The checks run when first asked: an answer that passes its own and is no slower
-    than the seed never needs them."""
+class SeedCheck:
+    """The seed, its checks (:attr:`report`), and why it does not bound the answer (:attr:`unbounding`,
+    ``""`` where it meets every condition and so bounds it). The checks run when first asked: an answer
+    that passes its own and is no slower than the seed never needs them.
+
+    Attributes:
+        trajectory: the seed.
+        failure: why plan_path failed (``""`` where it did not; straight legs then stood in).
+        ends: how it misses the boundary states (``""`` where it meets them).
+        meets_passes: whether it meets the pass-through conditions.
+        field, walls, circles: what it is checked against (:func:`_checked`).
+    """
 
     trajectory: Trajectory
-    failure: str  # why plan_path failed, "" where it did not
-    ends: str  # how it misses the boundary states, "" where it meets them
+    failure: str
+    ends: str
     meets_passes: bool
     field: Field | None
     walls: tuple[float, float, float, float]
@@ -430,7 +440,7 @@ def optimize_path(
     if seed is not None and ends:
         raise ParameterError(f"seed must start and end in the boundary states; {ends}")
     first = Guess.cut(seed_traj, failure, waypoints, specs, total, warm_start)
-    best = _Seed(seed_traj, failure, ends, first.meets_passes, field, walls, circles)
+    best = SeedCheck(seed_traj, failure, ends, first.meets_passes, field, walls, circles)
 
     notes: list[str] = []
     entered: set[str] = set()  # keep-outs an answer entered: in the problem from the next attempt on
@@ -505,7 +515,7 @@ def _solve_and_check(
     params,
     z0,
     guess: Guess,
-    seed: _Seed,
+    seed: SeedCheck,
     field,
     circles,
     notes: list[str],
@@ -669,7 +679,7 @@ def _near_obstacles(guess_pose: np.ndarray, field: Field | None, robot: RobotPar
     )
 
 
-def _fallback(guess: Guess, seed: _Seed, notes: list[str]):
+def _fallback(guess: Guess, seed: SeedCheck, notes: list[str]):
     """The seed's trajectory, its leg times and its report; InfeasiblePathError where it does not bound
     the answer (module docstring)."""
     if not seed.bounds:
