@@ -106,6 +106,10 @@ _IPOPT_OPTIONS = {
     # the same answers (to 3e-7 s over the shipped routines' and the standard routes' 45 solves) 11 %
     # sooner (docs/design.md §12)
     "ipopt.min_refinement_steps": 0,
+    # the multipliers take the full Newton step rather than the primal step length: over the same 45
+    # solves 25 % fewer iterations, no answer slower and one quicker (another local optimum;
+    # docs/design.md §12)
+    "ipopt.alpha_for_y": "full",
 }
 _WARM_OPTIONS = {
     **_IPOPT_OPTIONS,
