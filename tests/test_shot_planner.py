@@ -323,6 +323,11 @@ def test_plan_shot_with_default_arguments_reuses_one_built_planner():
     plan_shot([-40.0, -40.0, 0.0])
     plan_shot([10.0, -30.0, 1.0])
     assert shot_planner._default_planner() is first
+    # the one a routine on the default field gets too
+    field = load_field()
+    assert (
+        shot_planner.shot_planner_for(field, RobotParams(), field.goal("red"), field.rules.zone_rule) is first
+    )
     # and gives what a freshly built planner gives
     fresh = ShotPlanner().plan(np.array([10.0, -30.0, 1.0]))
     np.testing.assert_allclose(plan_shot([10.0, -30.0, 1.0]).pose_field, fresh.pose_field, atol=1e-9)

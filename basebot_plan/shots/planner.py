@@ -483,7 +483,7 @@ def plan_shot(
     )
     keep_out = keep_outs(keep_out)
     defaults = all(v is None for v in (goal, field, robot, zones, zone_rule))
-    if planner is None and defaults and len(keep_out) <= _DEFAULT_MAX_KEEP_OUT:
+    if planner is None and defaults and len(keep_out) <= _default_planner().max_keep_out:
         planner = _default_planner()
     elif planner is None:
         planner = ShotPlanner(
@@ -502,9 +502,6 @@ def plan_shot(
         margin_ft=margin_ft,
         warm_start=warm_start,
     )
-
-
-_DEFAULT_MAX_KEEP_OUT = 4
 
 
 SHOT_PLANNERS_KEPT = 8
@@ -530,9 +527,13 @@ def shot_planner_for(field: Field, robot: RobotParams, goal: Goal, zone_rule: st
 
 @functools.cache
 def _default_planner() -> ShotPlanner:
-    """The planner for the default field, robot and red goal, built once: ``plan_shot(pose)`` with
-    default arguments reuses it (a build costs 20-80 ms, a solve about 2 ms)."""
-    return ShotPlanner(max_keep_out=_DEFAULT_MAX_KEEP_OUT)
+    """The planner for the default field, robot and red goal: :func:`shot_planner_for`'s, so a routine
+    on the default field shares its build, and held here so that ``plan_shot(pose)`` with default
+    arguments reaches it without comparing any (a build costs 20-80 ms, a solve about 2 ms)."""
+    field = field_or_default(None)
+    return shot_planner_for(
+        field, RobotParams(), goal_or_default(None, field), zone_rule_or_default(None, field)
+    )
 
 
 @dataclass(frozen=True)
